@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Installs, from Debian 12's archive, everything warpvis needs to build, test and benchmark.
+# Idempotent: does nothing (and needs no network) when every package is present. Runs as root
+# without sudo; as another user it uses `sudo -n` when allowed, and otherwise prints the exact
+# command to run.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  cmake g++ make pkg-config
+  # libraries named by the product card
+  libboost1.81-dev          # Beast + Asio (>= 1.81; Debian's default libboost-dev is 1.74)
+  libegl-dev libgl-dev      # EGL + OpenGL headers and libglvnd's libEGL/libOpenGL
+  libegl-mesa0 libgl1-mesa-dri  # Mesa's EGL vendor and DRI drivers: llvmpipe when there is no GPU
+  libglm-dev libturbojpeg0-dev nlohmann-json3-dev
+  libcli11-dev              # command-line parsing
+  # grid readers (CGNS over HDF5/ADF, VTK XML, compression) and PNG frames
+  libcgns-dev libhdf5-dev libpugixml-dev zlib1g-dev libpng-dev
+  # tests and benchmarks
+  googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages are installed"
+  exit 0
+fi
+
+cmd="apt-get install -y --no-install-recommends ${missing[*]}"
+if [ "$(id -u)" -eq 0 ]; then
+  run=()
+elif command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then
+  run=(sudo -n)
+else
+  echo "install-deps: missing packages: ${missing[*]}" >&2
+  echo "install-deps: run as root:  apt-get update && $cmd" >&2
+  exit 1
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+if ! "${run[@]}" apt-get update -qq || ! "${run[@]}" $cmd; then
+  echo "install-deps: installation failed; run as root:  apt-get update && $cmd" >&2
+  exit 1
+fi
+echo "install-deps: done"

@@ -1,0 +1,4 @@
+warpvis_add_library(warpvis_grid
+  SOURCES src/CurvilinearGrid.cpp src/Synthetic.cpp src/RawDataset.cpp src/DemoDataset.cpp
+  PUBLIC_DEPS warpvis::warpvis_core glm::glm
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

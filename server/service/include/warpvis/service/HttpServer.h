@@ -1,0 +1,62 @@
+#pragma once
+// The daemon's HTTP front door (Boost.Beast): GET/HEAD routes by exact path, a static-file
+// fallback, explicit limits on request size and idle time. The WebSocket endpoint joins this
+// server on the same port when the wire protocol lands.
+
+#include <warpvis/core/EmbeddedFile.h>
+#include <warpvis/core/Result.h>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+
+namespace warpvis::service {
+
+struct HttpResponse {
+  unsigned status = 200;
+  std::string contentType = "text/plain; charset=utf-8";
+  std::string body;
+};
+
+// Called on a network thread; must be thread-safe and must not block for long.
+using Handler = std::function<HttpResponse()>;
+
+struct ServerOptions {
+  std::string bindAddress = "127.0.0.1";  // loopback by default: nothing is exposed by accident
+  std::uint16_t port = 8080;              // 0 picks a free port (tests)
+  int ioThreads = 1;
+  std::size_t headerLimit = 8 * 1024;     // bytes of request line + headers
+  std::size_t bodyLimit = 16 * 1024;      // bytes of a request body (only read to answer 405)
+  std::chrono::seconds idleTimeout{30};   // a silent connection is closed after this
+};
+
+// MIME type for a file name by extension ("text/html; charset=utf-8" for .html, …).
+std::string mimeTypeFor(std::string_view path);
+
+class HttpServer {
+ public:
+  // Binds and starts serving on background threads. Fails (no half-running server) when the
+  // address is invalid or the port is taken. `staticFiles` answers paths without a route;
+  // "/" maps to index.html.
+  static Result<std::unique_ptr<HttpServer>> start(const ServerOptions& options,
+                                                   std::map<std::string, Handler> routes,
+                                                   std::span<const EmbeddedFile> staticFiles);
+  ~HttpServer();  // stops and joins
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  std::uint16_t port() const;  // the bound port (useful when options.port was 0)
+  void stop();
+
+  struct Impl;
+
+ private:
+  explicit HttpServer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace warpvis::service

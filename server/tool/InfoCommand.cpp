@@ -1,0 +1,122 @@
+// `warpvis info`: the EGL devices and the renderer warpvis would use, checked by the exact
+// self-test; with dataset descriptors, their zones, fields and ranges.
+
+#include "Commands.h"
+
+#include <warpvis/egl/EglContext.h>
+#include <warpvis/grid/RawDataset.h>
+#include <warpvis/selftest/TestPattern.h>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+namespace warpvis::tool {
+namespace {
+
+struct InfoOptions {
+  std::string device = "auto";
+  std::vector<std::string> files;
+};
+
+int printRenderer(const InfoOptions& o) {
+  egl::ContextOptions options;
+  if (o.device == "auto") {
+    auto withEnv = egl::applyEnvironment(options);
+    if (!withEnv) {
+      std::cerr << "warpvis info: " << withEnv.error().message << '\n';
+      return 2;
+    }
+    options = *withEnv;
+  } else {
+    auto sel = egl::DeviceSelection::parse(o.device);
+    if (!sel) {
+      std::cerr << "warpvis info: " << sel.error().message << '\n';
+      return 2;
+    }
+    options.device = *sel;
+  }
+  auto devices = egl::enumerateDevices();
+  if (!devices) {
+    std::cerr << "warpvis info: " << devices.error().message << '\n';
+    return 1;
+  }
+  std::cout << "EGL devices:\n";
+  for (const egl::DeviceInfo& d : *devices) {
+    std::cout << "  #" << d.index << "  " << (d.kind == egl::DeviceKind::Software ? "software" : "hardware") << "  "
+              << d.name << '\n';
+  }
+  auto context = egl::Context::create(options);
+  if (!context) {
+    std::cerr << "warpvis info: " << context.error().message << '\n';
+    return 1;
+  }
+  const egl::ContextInfo& i = context->info();
+  std::cout << "selected:     #" << i.device.index << " " << i.device.name << " ("
+            << (i.isSoftware() ? "software" : "hardware") << ", platform " << i.platform << ")\n"
+            << "EGL:          " << i.eglVersion << " (" << i.eglVendor << ")\n"
+            << "GL vendor:    " << i.glVendor << '\n'
+            << "GL renderer:  " << i.glRenderer << '\n'
+            << "GL version:   " << i.glVersion << '\n'
+            << "GLSL version: " << i.glslVersion << '\n';
+  auto pattern = selftest::renderTestPattern(256, 256);
+  if (!pattern) {
+    std::cout << "self-test:    FAILED: " << pattern.error().message << '\n';
+    return 1;
+  }
+  std::cout << "self-test:    " << (pattern->mismatches == 0 ? "exact" : "FAILED") << " (256x256 pattern, "
+            << pattern->mismatches << " pixels differ)\n";
+  return pattern->mismatches == 0 ? 0 : 1;
+}
+
+int printDataset(const std::string& file) {
+  auto ds = grid::RawDataset::open(file);
+  if (!ds) {
+    std::cerr << "warpvis info: " << ds.error().message << '\n';
+    return 1;
+  }
+  std::cout << file << ": dataset '" << ds->desc().name << "', " << ds->desc().zones.size() << " zone(s)\n";
+  for (size_t z = 0; z < ds->desc().zones.size(); ++z) {
+    auto zone = ds->readZone(z);
+    if (!zone) {
+      std::cerr << "warpvis info: " << zone.error().message << '\n';
+      return 1;
+    }
+    const auto& b = zone->bounds();
+    std::cout << "  zone '" << zone->name() << "' " << zone->dims().toString() << ", box [" << b.lo.x << ", "
+              << b.lo.y << ", " << b.lo.z << "] - [" << b.hi.x << ", " << b.hi.y << ", " << b.hi.z << "]\n";
+  }
+  for (size_t f = 0; f < ds->desc().fields.size(); ++f) {
+    const auto& fd = ds->desc().fields[f];
+    std::cout << "  field '" << fd.name << "': " << fd.steps.size() << " step(s)";
+    if (!fd.steps.empty()) {
+      auto values = ds->readStep(f, 0, 0);
+      if (!values) {
+        std::cerr << "\nwarpvis info: " << values.error().message << '\n';
+        return 1;
+      }
+      const auto [lo, hi] = std::minmax_element(values->begin(), values->end());
+      std::cout << ", t = " << fd.steps.front().time << " .. " << fd.steps.back().time << ", step 0 range ["
+                << *lo << ", " << *hi << "]";
+    }
+    std::cout << '\n';
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner addInfoCommand(CLI::App& app) {
+  auto options = std::make_shared<InfoOptions>();
+  CLI::App* cmd = app.add_subcommand("info", "Print the EGL renderer warpvis would use, or describe dataset files");
+  cmd->add_option("--egl-device", options->device, "auto, hardware, software or a device index");
+  cmd->add_option("files", options->files, "warpvis-raw dataset descriptors (.json) to describe");
+  return [options] {
+    if (options->files.empty()) return printRenderer(*options);
+    int status = 0;
+    for (const std::string& f : options->files) status = std::max(status, printDataset(f));
+    return status;
+  };
+}
+
+}  // namespace warpvis::tool

@@ -1,0 +1,93 @@
+// `warpvis make-grid`: writes a synthetic dataset (grid + time-varying analytic scalar) in the
+// warpvis-raw format, for tests, benchmarks and demos.
+
+#include "Commands.h"
+
+#include <warpvis/grid/DemoDataset.h>
+#include <warpvis/grid/RawDataset.h>
+#include <warpvis/grid/Synthetic.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+namespace warpvis::tool {
+namespace {
+
+struct MakeGridOptions {
+  std::string kind = "shell";
+  std::string dims;
+  int steps = 8;
+  double timeStep = 0.25;
+  std::string output;
+};
+
+bool parseDims(const std::string& text, grid::Dims& out) {
+  long long a = 0, b = 0, c = 0;
+  char x1 = 0, x2 = 0;
+  int consumed = 0;
+  if (std::sscanf(text.c_str(), "%lld%c%lld%c%lld%n", &a, &x1, &b, &x2, &c, &consumed) != 5 || x1 != 'x' ||
+      x2 != 'x' || static_cast<size_t>(consumed) != text.size()) {
+    return false;
+  }
+  out = {a, b, c};
+  return true;
+}
+
+int run(const MakeGridOptions& o) {
+  grid::Dims dims;
+  if (!o.dims.empty() && !parseDims(o.dims, dims)) {
+    std::cerr << "warpvis make-grid: --dims '" << o.dims << "' is not NIxNJxNK (e.g. 192x192x64)\n";
+    return 2;
+  }
+  if (o.steps < 1 || o.steps > 100000) {
+    std::cerr << "warpvis make-grid: --steps must be 1..100000\n";
+    return 2;
+  }
+  Result<grid::Zone> zone = makeError(ErrorCode::InvalidArgument, "unknown kind");
+  if (o.kind == "shell") {
+    grid::ShellSectorParams p;
+    if (!o.dims.empty()) p.dims = dims;
+    zone = grid::makeShellSector(p);
+  } else if (o.kind == "box") {
+    grid::ShearedBoxParams p;
+    if (!o.dims.empty()) p.dims = dims;
+    zone = grid::makeShearedBox(p);
+  } else {
+    std::cerr << "warpvis make-grid: kind '" << o.kind << "' is not shell or box\n";
+    return 2;
+  }
+  if (!zone) {
+    std::cerr << "warpvis make-grid: " << zone.error().message << '\n';
+    return 2;
+  }
+  const grid::OrbitingBlobs blobs = grid::OrbitingBlobs::demo();
+  std::vector<double> times;
+  std::vector<std::vector<std::vector<float>>> density;
+  for (int s = 0; s < o.steps; ++s) {
+    times.push_back(s * o.timeStep);
+    density.push_back({blobs.sample(*zone, times.back())});
+  }
+  const std::filesystem::path descriptor = std::filesystem::path(o.output) / (o.kind + ".json");
+  if (auto ok = grid::writeRawDataset(descriptor, o.kind, {*zone}, {"density"}, times, {density}); !ok) {
+    std::cerr << "warpvis make-grid: " << ok.error().message << '\n';
+    return 1;
+  }
+  std::cout << "wrote " << descriptor.string() << " (" << zone->dims().toString() << ", " << o.steps << " steps)\n";
+  return 0;
+}
+
+}  // namespace
+
+Runner addMakeGridCommand(CLI::App& app) {
+  auto options = std::make_shared<MakeGridOptions>();
+  CLI::App* cmd = app.add_subcommand("make-grid", "Write a synthetic time-varying dataset (warpvis-raw format)");
+  cmd->add_option("kind", options->kind, "shell (spherical-shell sector) or box (sheared box)")->required();
+  cmd->add_option("--dims", options->dims, "Grid nodes NIxNJxNK");
+  cmd->add_option("--steps", options->steps, "Number of time steps");
+  cmd->add_option("--dt", options->timeStep, "Time between steps");
+  cmd->add_option("-o,--output", options->output, "Output folder")->required();
+  return [options] { return run(*options); };
+}
+
+}  // namespace warpvis::tool

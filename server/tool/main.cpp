@@ -1,0 +1,24 @@
+// warpvis: the command-line tool (renderer info, grid generation; later play, report, …).
+
+#include "Commands.h"
+
+#include <warpvis/core/Version.h>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"warpvis: tools for warp-texture visualization of curvilinear grids"};
+  app.set_version_flag("--version", std::string("warpvis ") + warpvis::kVersion);
+  app.require_subcommand(1);
+  const auto info = warpvis::tool::addInfoCommand(app);
+  const auto makeGrid = warpvis::tool::addMakeGridCommand(app);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (app.got_subcommand("info")) return info();
+    if (app.got_subcommand("make-grid")) return makeGrid();
+  } catch (const std::exception& e) {
+    std::cerr << "warpvis: unexpected error: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}

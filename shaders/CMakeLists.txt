@@ -1,0 +1,11 @@
+# GLSL sources: embedded into warpvis_shaders and validated offline with glslangValidator.
+set(WARPVIS_SHADER_FILES
+  ${CMAKE_CURRENT_SOURCE_DIR}/fullscreen.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_pattern.frag)
+set(WARPVIS_SHADER_FILES ${WARPVIS_SHADER_FILES} PARENT_SCOPE)
+
+warpvis_add_library(warpvis_shaders
+  SOURCES src/Shaders.cpp
+  PUBLIC_DEPS warpvis::warpvis_core)
+warpvis_embed_files(warpvis_shaders NAMESPACE warpvis::shaders
+  BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR} FILES ${WARPVIS_SHADER_FILES})

@@ -1,0 +1,65 @@
+# One test executable per module, registered with CTest through gtest_discover_tests.
+# Tests that need an EGL/OpenGL context end in GLTest and carry the label "gl"; they skip
+# without a context unless WARPVIS_REQUIRE_GL=1 (set by scripts/test.sh and CI), where a
+# missing context is a failure.
+
+add_library(warpvis_test_support STATIC support/GlTestContext.cpp support/TempDir.cpp)
+target_include_directories(warpvis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(warpvis_test_support PUBLIC GTest::gtest warpvis::warpvis_egl warpvis::warpvis_core
+  PRIVATE warpvis::build_options)
+
+function(warpvis_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE warpvis::build_options warpvis_test_support GTest::gtest_main ${ARG_LIBS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABEL}")
+endfunction()
+
+warpvis_add_test(warpvis_core_tests
+  SOURCES core/ResultTest.cpp core/LogTest.cpp core/EnvironmentTest.cpp
+  LIBS warpvis::warpvis_core)
+
+warpvis_add_test(warpvis_grid_tests
+  SOURCES grid/CurvilinearGridTest.cpp grid/SyntheticTest.cpp grid/RawDatasetTest.cpp
+  LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
+
+warpvis_add_test(warpvis_service_tests
+  SOURCES service/HttpServerTest.cpp
+  LIBS warpvis::warpvis_service Boost::headers)
+
+if(WARPVIS_BUILD_GL_TESTS)
+  warpvis_add_test(warpvis_egl_tests LABEL gl
+    SOURCES render/EglContextGLTest.cpp render/DeviceSelectionTest.cpp
+    LIBS warpvis::warpvis_egl warpvis::warpvis_gl OpenGL::EGL)
+  warpvis_add_test(warpvis_gl_tests LABEL gl
+    SOURCES render/GlObjectsGLTest.cpp render/ShaderBuildGLTest.cpp render/TestPatternGLTest.cpp
+    LIBS warpvis::warpvis_gl warpvis::warpvis_shaders warpvis::warpvis_selftest)
+endif()
+
+# Command-line behaviour of the executables, as a user sees it.
+find_program(BASH bash REQUIRED)
+add_test(NAME tool.version COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/version.sh $<TARGET_FILE:warpvis> $<TARGET_FILE:warpvisd>)
+add_test(NAME tool.make_grid_and_info COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/make_grid_info.sh $<TARGET_FILE:warpvis>)
+add_test(NAME tool.info_without_egl_driver COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_no_egl.sh $<TARGET_FILE:warpvis>)
+set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver PROPERTIES LABELS "unit")
+if(WARPVIS_BUILD_GL_TESTS)
+  add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
+  add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
+  set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest PROPERTIES LABELS "gl")
+endif()
+
+# Offline GLSL validation of every shader stage file (glslangValidator, from glslang-tools).
+find_program(GLSLANG_VALIDATOR glslangValidator)
+if(GLSLANG_VALIDATOR)
+  foreach(shader IN LISTS WARPVIS_SHADER_FILES)
+    get_filename_component(shader_name ${shader} NAME)
+    add_test(NAME shaders.validate.${shader_name}
+             COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/validate.sh ${GLSLANG_VALIDATOR} ${shader})
+    set_tests_properties(shaders.validate.${shader_name} PROPERTIES LABELS "unit")
+  endforeach()
+else()
+  message(WARNING "glslangValidator not found: shader validation tests are not registered (install glslang-tools)")
+endif()
