@@ -17,7 +17,7 @@ packages=(
   # grid readers (CGNS over HDF5/ADF, VTK XML, compression) and PNG frames
   libcgns-dev libhdf5-dev libpugixml-dev zlib1g-dev libpng-dev
   # tests and benchmarks
-  googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl
+  googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
 )
 
 missing=()

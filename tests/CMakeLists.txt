@@ -63,3 +63,12 @@ if(GLSLANG_VALIDATOR)
 else()
   message(WARNING "glslangValidator not found: shader validation tests are not registered (install glslang-tools)")
 endif()
+
+# The code follows .clang-format: a formatting drift fails the suite (fix: clang-format -i).
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME lint.clang_format
+           COMMAND ${BASH} -c "git ls-files '*.cpp' '*.h' | xargs '${CLANG_FORMAT}' --dry-run -Werror"
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(lint.clang_format PROPERTIES LABELS "unit")
+endif()

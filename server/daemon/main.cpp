@@ -161,7 +161,8 @@ int run(int argc, char** argv) {
     std::cerr << "warpvisd: " << http.error().message << '\n';
     return 1;
   }
-  const std::string host = server.bindAddress.find(':') != std::string::npos ? "[" + server.bindAddress + "]" : server.bindAddress;
+  const std::string host =
+      server.bindAddress.find(':') != std::string::npos ? "[" + server.bindAddress + "]" : server.bindAddress;
   std::cout << "warpvisd " << kVersion << " serving '" << dataset->desc().name << "' on " << gl.glRenderer << "\n"
             << "open http://" << host << ":" << (*http)->port() << "/" << std::endl;
 

@@ -1,11 +1,11 @@
 // `warpvis info`: the EGL devices and the renderer warpvis would use, checked by the exact
 // self-test; with dataset descriptors, their zones, fields and ranges.
 
-#include "Commands.h"
-
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/grid/RawDataset.h>
 #include <warpvis/selftest/TestPattern.h>
+
+#include "Commands.h"
 
 #include <algorithm>
 #include <iostream>
@@ -83,8 +83,8 @@ int printDataset(const std::string& file) {
       return 1;
     }
     const auto& b = zone->bounds();
-    std::cout << "  zone '" << zone->name() << "' " << zone->dims().toString() << ", box [" << b.lo.x << ", "
-              << b.lo.y << ", " << b.lo.z << "] - [" << b.hi.x << ", " << b.hi.y << ", " << b.hi.z << "]\n";
+    std::cout << "  zone '" << zone->name() << "' " << zone->dims().toString() << ", box [" << b.lo.x << ", " << b.lo.y
+              << ", " << b.lo.z << "] - [" << b.hi.x << ", " << b.hi.y << ", " << b.hi.z << "]\n";
   }
   for (size_t f = 0; f < ds->desc().fields.size(); ++f) {
     const auto& fd = ds->desc().fields[f];
@@ -96,8 +96,8 @@ int printDataset(const std::string& file) {
         return 1;
       }
       const auto [lo, hi] = std::minmax_element(values->begin(), values->end());
-      std::cout << ", t = " << fd.steps.front().time << " .. " << fd.steps.back().time << ", step 0 range ["
-                << *lo << ", " << *hi << "]";
+      std::cout << ", t = " << fd.steps.front().time << " .. " << fd.steps.back().time << ", step 0 range [" << *lo
+                << ", " << *hi << "]";
     }
     std::cout << '\n';
   }

@@ -1,11 +1,11 @@
 // `warpvis make-grid`: writes a synthetic dataset (grid + time-varying analytic scalar) in the
 // warpvis-raw format, for tests, benchmarks and demos.
 
-#include "Commands.h"
-
 #include <warpvis/grid/DemoDataset.h>
 #include <warpvis/grid/RawDataset.h>
 #include <warpvis/grid/Synthetic.h>
+
+#include "Commands.h"
 
 #include <cstdio>
 #include <iostream>
@@ -26,8 +26,8 @@ bool parseDims(const std::string& text, grid::Dims& out) {
   long long a = 0, b = 0, c = 0;
   char x1 = 0, x2 = 0;
   int consumed = 0;
-  if (std::sscanf(text.c_str(), "%lld%c%lld%c%lld%n", &a, &x1, &b, &x2, &c, &consumed) != 5 || x1 != 'x' ||
-      x2 != 'x' || static_cast<size_t>(consumed) != text.size()) {
+  if (std::sscanf(text.c_str(), "%lld%c%lld%c%lld%n", &a, &x1, &b, &x2, &c, &consumed) != 5 || x1 != 'x' || x2 != 'x' ||
+      static_cast<size_t>(consumed) != text.size()) {
     return false;
   }
   out = {a, b, c};

@@ -1,8 +1,8 @@
 // warpvis: the command-line tool (renderer info, grid generation; later play, report, …).
 
-#include "Commands.h"
-
 #include <warpvis/core/Version.h>
+
+#include "Commands.h"
 
 #include <iostream>
 

@@ -15,7 +15,10 @@ TEST(EnvironmentTest, DataRootPrefersTheVariable) {
   EXPECT_EQ(dataRoot("/fallback"), std::filesystem::path("/fallback"));
   setenv("WARPVIS_DATA", "", 1);  // empty counts as unset
   EXPECT_EQ(dataRoot("/fallback"), std::filesystem::path("/fallback"));
-  if (saved) setenv("WARPVIS_DATA", saved->c_str(), 1); else unsetenv("WARPVIS_DATA");
+  if (saved)
+    setenv("WARPVIS_DATA", saved->c_str(), 1);
+  else
+    unsetenv("WARPVIS_DATA");
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ TEST(CurvilinearGridTest, InterpolateScalarIsTrilinear) {
   std::vector<float> f(8);
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < 2; ++j)
-      for (int i = 0; i < 2; ++i) f[static_cast<size_t>(d.index(i, j, k))] = float(1 + 2 * i + 3 * j + 4 * k + 5 * i * j * k);
+      for (int i = 0; i < 2; ++i)
+        f[static_cast<size_t>(d.index(i, j, k))] = float(1 + 2 * i + 3 * j + 4 * k + 5 * i * j * k);
   for (double s : {0.0, 0.25, 0.5, 1.0})
     for (double t : {0.0, 0.75})
       for (double r : {0.1, 0.9}) {

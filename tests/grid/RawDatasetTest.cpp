@@ -1,6 +1,5 @@
-#include <warpvis/grid/RawDataset.h>
-
 #include <warpvis/grid/DemoDataset.h>
+#include <warpvis/grid/RawDataset.h>
 #include <warpvis/grid/Synthetic.h>
 
 #include "TempDir.h"
@@ -28,24 +27,31 @@ std::vector<unsigned char> encode(const std::vector<T>& values, bool bigEndian) 
   std::vector<unsigned char> out(values.size() * sizeof(T));
   std::memcpy(out.data(), values.data(), out.size());
   if (bigEndian) {
-    for (size_t v = 0; v < values.size(); ++v) std::reverse(out.begin() + long(v * sizeof(T)), out.begin() + long((v + 1) * sizeof(T)));
+    for (size_t v = 0; v < values.size(); ++v)
+      std::reverse(out.begin() + long(v * sizeof(T)), out.begin() + long((v + 1) * sizeof(T)));
   }
   return out;
 }
 
-void writeJson(const fs::path& p, const json& j) { std::ofstream(p) << j.dump(); }
+void writeJson(const fs::path& p, const json& j) {
+  std::ofstream(p) << j.dump();
+}
 
 json descriptor(const std::string& coordFile, const std::string& dtype, const std::string& endian,
                 const std::string& layout) {
   return {{"format", "warpvis-raw"},
           {"version", 1},
           {"name", "t"},
-          {"zones", {{{"name", "z"}, {"dims", {2, 2, 2}},
-                      {"coordinates", {{"file", coordFile}, {"dtype", dtype}, {"endian", endian}, {"layout", layout}}}}}},
+          {"zones",
+           {{{"name", "z"},
+             {"dims", {2, 2, 2}},
+             {"coordinates", {{"file", coordFile}, {"dtype", dtype}, {"endian", endian}, {"layout", layout}}}}}},
           {"fields", json::array()}};
 }
 
-std::string errorOf(const Result<Zone>& r) { return r ? std::string("(no error)") : r.error().message; }
+std::string errorOf(const Result<Zone>& r) {
+  return r ? std::string("(no error)") : r.error().message;
+}
 
 TEST(RawDatasetTest, RoundTripsZonesAndSteps) {
   test::TempDir dir;
@@ -92,7 +98,8 @@ TEST(RawDatasetTest, TruncatedCoordinatesNameTheFileAndSizes) {
   ASSERT_TRUE(ds);
   auto z = ds->readZone(0);
   ASSERT_FALSE(z);
-  EXPECT_NE(errorOf(z).find("c.f64: holds 184 bytes, expected 192 (24 values of float64)"), std::string::npos) << errorOf(z);
+  EXPECT_NE(errorOf(z).find("c.f64: holds 184 bytes, expected 192 (24 values of float64)"), std::string::npos)
+      << errorOf(z);
 }
 
 TEST(RawDatasetTest, NonFiniteCoordinatesAreRefused) {
@@ -125,22 +132,32 @@ TEST_P(RawDatasetBadDescriptorTest, FailsWithAClearMessage) {
   EXPECT_NE(ds.error().message.find(GetParam().expected), std::string::npos) << ds.error().message;
 }
 
-
 INSTANTIATE_TEST_SUITE_P(
     Cases, RawDatasetBadDescriptorTest,
     ::testing::Values(
         BadDescriptorCase{"format", {{"format", "other"}}, "\"format\" must be \"warpvis-raw\""},
         BadDescriptorCase{"version", {{"version", 2}}, "\"version\" must be 1"},
         BadDescriptorCase{"noZones", {{"zones", json::array()}}, "\"zones\" must be a non-empty array"},
-        BadDescriptorCase{"flat", {{"zones", {{{"dims", {4, 4, 1}}, {"coordinates", {{"file", "c"}}}}}}}, "not a 3D grid"},
-        BadDescriptorCase{"dims", {{"zones", {{{"dims", {4, 4}}, {"coordinates", {{"file", "c"}}}}}}}, "\"dims\" must be [ni, nj, nk]"},
-        BadDescriptorCase{"dtype", {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "c"}, {"dtype", "int8"}}}}}}}, "dtype 'int8'"},
-        BadDescriptorCase{"escape", {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "../etc/passwd"}}}}}}}, "leaves the dataset folder"},
-        BadDescriptorCase{"absolute", {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "/etc/passwd"}}}}}}}, "must be a relative path"},
+        BadDescriptorCase{
+            "flat", {{"zones", {{{"dims", {4, 4, 1}}, {"coordinates", {{"file", "c"}}}}}}}, "not a 3D grid"},
+        BadDescriptorCase{"dims",
+                          {{"zones", {{{"dims", {4, 4}}, {"coordinates", {{"file", "c"}}}}}}},
+                          "\"dims\" must be [ni, nj, nk]"},
+        BadDescriptorCase{"dtype",
+                          {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "c"}, {"dtype", "int8"}}}}}}},
+                          "dtype 'int8'"},
+        BadDescriptorCase{"escape",
+                          {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "../etc/passwd"}}}}}}},
+                          "leaves the dataset folder"},
+        BadDescriptorCase{"absolute",
+                          {{"zones", {{{"dims", {2, 2, 2}}, {"coordinates", {{"file", "/etc/passwd"}}}}}}},
+                          "must be a relative path"},
         BadDescriptorCase{"missingKey", {{"zones", {{{"dims", {2, 2, 2}}}}}}, "malformed descriptor"},
-        BadDescriptorCase{"timesDecrease",
-                          {{"fields", {{{"name", "p"}, {"steps", {{{"time", 1.0}, {"files", {"a"}}}, {{"time", 0.5}, {"files", {"b"}}}}}}}}},
-                          "times must increase"},
+        BadDescriptorCase{
+            "timesDecrease",
+            {{"fields",
+              {{{"name", "p"}, {"steps", {{{"time", 1.0}, {"files", {"a"}}}, {{"time", 0.5}, {"files", {"b"}}}}}}}}},
+            "times must increase"},
         BadDescriptorCase{"filesPerZone",
                           {{"fields", {{{"name", "p"}, {"steps", {{{"time", 0.0}, {"files", {"a", "b"}}}}}}}}},
                           "names 2 files for 1 zones"}),
@@ -167,7 +184,8 @@ TEST(RawDatasetTest, Float64StepOutsideFloatRangeIsAnError) {
   ASSERT_TRUE(ds) << ds.error().message;
   auto step = ds->readStep(0, 0, 0);
   ASSERT_FALSE(step);
-  EXPECT_NE(step.error().message.find("at index 6 is outside float32 range"), std::string::npos) << step.error().message;
+  EXPECT_NE(step.error().message.find("at index 6 is outside float32 range"), std::string::npos)
+      << step.error().message;
 }
 
 TEST(RawDatasetTest, MissingStepFileIsNotFound) {

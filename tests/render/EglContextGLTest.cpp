@@ -1,13 +1,11 @@
-#include <warpvis/egl/EglContext.h>
-
 #include <warpvis/core/Log.h>
+#include <warpvis/egl/EglContext.h>
 #include <warpvis/gl/Gl.h>
 
 #include "GlTestContext.h"
 
-#include <gtest/gtest.h>
-
 #include <EGL/egl.h>
+#include <gtest/gtest.h>
 
 #include <mutex>
 #include <string>

@@ -89,7 +89,8 @@ TEST(GlObjectsGLTest, IncompleteFramebufferSaysWhy) {
   Framebuffer fbo;
   auto r = fbo.checkComplete();
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("GL_FRAMEBUFFER_INCOMPLETE_MISSING_ATTACHMENT"), std::string::npos)
+      << r.error().message;
 }
 
 TEST(GlObjectsGLTest, CheckErrorNamesThePendingError) {

@@ -1,6 +1,5 @@
-#include <warpvis/gl/ShaderBuild.h>
-
 #include <warpvis/core/Log.h>
+#include <warpvis/gl/ShaderBuild.h>
 
 #include "GlTestContext.h"
 
@@ -49,13 +48,16 @@ TEST(ShaderBuildGLTest, CompilesAndLinksAValidProgram) {
 TEST(ShaderBuildGLTest, SyntaxErrorCarriesTheLogAndTheFileName) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   QuietLog quiet;
-  const std::array<SourceFile, 2> files{SourceFile{"shaders/common.glsl", "float ok() { return 1.0; }\n"},
-                                        SourceFile{"shaders/broken.frag", "out vec4 c;\nvoid main() {\n  c = vec4(1.0)\n}\n"}};
+  const std::array<SourceFile, 2> files{
+      SourceFile{"shaders/common.glsl", "float ok() { return 1.0; }\n"},
+      SourceFile{"shaders/broken.frag", "out vec4 c;\nvoid main() {\n  c = vec4(1.0)\n}\n"}};
   auto s = compileShader(GL_FRAGMENT_SHADER, {}, files);
   ASSERT_FALSE(s);
   const std::string& m = s.error().message;
   EXPECT_EQ(s.error().code, ErrorCode::BadData);
-  EXPECT_NE(m.find("compiling the fragment shader from shaders/common.glsl shaders/broken.frag failed"), std::string::npos) << m;
+  EXPECT_NE(m.find("compiling the fragment shader from shaders/common.glsl shaders/broken.frag failed"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("2 = shaders/broken.frag"), std::string::npos) << m;
   EXPECT_NE(m.find("error"), std::string::npos) << m;  // the driver's log itself
   // The error is reported in source string 2 (the broken file), at line 3 or 4 of it.
@@ -69,7 +71,8 @@ TEST(ShaderBuildGLTest, LinkErrorCarriesTheLog) {
   QuietLog quiet;
   // The fragment stage reads a varying the vertex stage never writes.
   const std::array<SourceFile, 1> vs{SourceFile{"v.vert", "void main() { gl_Position = vec4(0.0); }"}};
-  const std::array<SourceFile, 1> fs{SourceFile{"f.frag", "in vec3 missingVarying; out vec4 c; void main() { c = vec4(missingVarying, 1.0); }"}};
+  const std::array<SourceFile, 1> fs{
+      SourceFile{"f.frag", "in vec3 missingVarying; out vec4 c; void main() { c = vec4(missingVarying, 1.0); }"}};
   auto v = compileShader(GL_VERTEX_SHADER, {}, vs);
   auto f = compileShader(GL_FRAGMENT_SHADER, {}, fs);
   ASSERT_TRUE(v && f);
@@ -83,7 +86,8 @@ TEST(ShaderBuildGLTest, LinkErrorCarriesTheLog) {
 TEST(ShaderBuildGLTest, DefinesSelectCodePaths) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   // Without the define the #error fires; with it the shader compiles: the variant mechanism works.
-  const std::array<SourceFile, 1> fs{SourceFile{"f.frag", "#ifndef FEATURE\n#error FEATURE required\n#endif\nout vec4 c; void main() { c = vec4(1.0); }"}};
+  const std::array<SourceFile, 1> fs{SourceFile{
+      "f.frag", "#ifndef FEATURE\n#error FEATURE required\n#endif\nout vec4 c; void main() { c = vec4(1.0); }"}};
   {
     QuietLog quiet;
     EXPECT_FALSE(compileShader(GL_FRAGMENT_SHADER, {}, fs));

@@ -27,7 +27,8 @@ TEST_P(TestPatternGLTest, ReadbackIsBitExact) {
   // Spot-check raw bytes independently of the mismatch counter: pixel (x, y) = (x, y, x^y, 255).
   for (int y = 0; y < h; y += 7) {
     for (int x = 0; x < w; x += 5) {
-      const std::uint8_t* p = &r->pixels[4 * (static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x))];
+      const std::uint8_t* p =
+          &r->pixels[4 * (static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x))];
       ASSERT_EQ(p[0], x & 255) << x << "," << y;
       ASSERT_EQ(p[1], y & 255) << x << "," << y;
       ASSERT_EQ(p[2], (x ^ y) & 255) << x << "," << y;
@@ -38,7 +39,8 @@ TEST_P(TestPatternGLTest, ReadbackIsBitExact) {
 
 // Odd sizes catch row-alignment mistakes in the readback (a 3-pixel row is 12 bytes).
 INSTANTIATE_TEST_SUITE_P(Sizes, TestPatternGLTest,
-                         ::testing::Values(std::pair{256, 256}, std::pair{3, 1}, std::pair{301, 17}, std::pair{640, 480}));
+                         ::testing::Values(std::pair{256, 256}, std::pair{3, 1}, std::pair{301, 17},
+                                           std::pair{640, 480}));
 
 TEST(TestPatternTest, RefusesAbsurdSizes) {
   EXPECT_FALSE(renderTestPattern(0, 10));

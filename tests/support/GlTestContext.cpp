@@ -35,8 +35,14 @@ Shared& shared() {
 
 }  // namespace
 
-egl::Context* sharedGlContext() { return shared().context.get(); }
-const std::string& contextError() { return shared().error; }
-bool glRequired() { return env::get("WARPVIS_REQUIRE_GL").value_or("0") == "1"; }
+egl::Context* sharedGlContext() {
+  return shared().context.get();
+}
+const std::string& contextError() {
+  return shared().error;
+}
+bool glRequired() {
+  return env::get("WARPVIS_REQUIRE_GL").value_or("0") == "1";
+}
 
 }  // namespace warpvis::test

@@ -16,10 +16,10 @@ bool glRequired();
 }  // namespace warpvis::test
 
 // Put at the top of every GL test body.
-#define WARPVIS_REQUIRE_GL_CONTEXT()                                                               \
-  do {                                                                                             \
-    if (::warpvis::test::sharedGlContext() == nullptr) {                                           \
+#define WARPVIS_REQUIRE_GL_CONTEXT()                                                                     \
+  do {                                                                                                   \
+    if (::warpvis::test::sharedGlContext() == nullptr) {                                                 \
       if (::warpvis::test::glRequired()) FAIL() << "no GL context: " << ::warpvis::test::contextError(); \
-      GTEST_SKIP() << "no GL context: " << ::warpvis::test::contextError();                       \
-    }                                                                                              \
+      GTEST_SKIP() << "no GL context: " << ::warpvis::test::contextError();                              \
+    }                                                                                                    \
   } while (0)

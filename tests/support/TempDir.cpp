@@ -7,7 +7,8 @@ namespace warpvis::test {
 
 TempDir::TempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "warpvis-test-XXXXXX").string();
-  if (mkdtemp(pattern.data()) == nullptr) throw std::filesystem::filesystem_error("mkdtemp failed", std::error_code(errno, std::generic_category()));
+  if (mkdtemp(pattern.data()) == nullptr)
+    throw std::filesystem::filesystem_error("mkdtemp failed", std::error_code(errno, std::generic_category()));
   mPath = pattern;
 }
 

@@ -48,12 +48,18 @@ void writeStderr(Level l, std::string_view message) {
 
 const char* toString(Level l) {
   switch (l) {
-    case Level::Trace: return "trace";
-    case Level::Debug: return "debug";
-    case Level::Info: return "info";
-    case Level::Warn: return "warn";
-    case Level::Error: return "error";
-    case Level::Off: return "off";
+    case Level::Trace:
+      return "trace";
+    case Level::Debug:
+      return "debug";
+    case Level::Info:
+      return "info";
+    case Level::Warn:
+      return "warn";
+    case Level::Error:
+      return "error";
+    case Level::Off:
+      return "off";
   }
   return "?";
 }
@@ -68,8 +74,12 @@ bool parseLevel(std::string_view text, Level& out) {
   return false;
 }
 
-void setLevel(Level l) { levelStorage().store(l); }
-Level level() { return levelStorage().load(); }
+void setLevel(Level l) {
+  levelStorage().store(l);
+}
+Level level() {
+  return levelStorage().load();
+}
 
 Sink setSink(Sink sink) {
   SinkState& s = sinkState();

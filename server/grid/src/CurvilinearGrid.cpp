@@ -40,7 +40,9 @@ Result<void> validateDims(const Dims& d, std::int64_t bytesPerNode, std::int64_t
   return {};
 }
 
-double Aabb::diagonal() const { return glm::length(hi - lo); }
+double Aabb::diagonal() const {
+  return glm::length(hi - lo);
+}
 
 Result<Zone> Zone::create(std::string name, Dims dims, std::vector<glm::dvec3> coords,
                           std::optional<std::vector<std::int32_t>> iblank) {
@@ -61,8 +63,8 @@ Result<Zone> Zone::create(std::string name, Dims dims, std::vector<glm::dvec3> c
   for (size_t n = 0; n < coords.size(); ++n) {
     const glm::dvec3& p = coords[n];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      return makeError(ErrorCode::BadData, "zone '" + name + "': node " + std::to_string(n) +
-                                               " has a non-finite coordinate (NaN or Inf)");
+      return makeError(ErrorCode::BadData,
+                       "zone '" + name + "': node " + std::to_string(n) + " has a non-finite coordinate (NaN or Inf)");
     }
     box.lo = glm::min(box.lo, p);
     box.hi = glm::max(box.hi, p);

@@ -1,6 +1,5 @@
-#include <warpvis/grid/DemoDataset.h>
-
 #include <warpvis/core/Log.h>
+#include <warpvis/grid/DemoDataset.h>
 #include <warpvis/grid/RawDataset.h>
 
 namespace warpvis::grid {

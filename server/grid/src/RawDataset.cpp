@@ -18,7 +18,9 @@ Error bad(const fs::path& file, const std::string& what) {
   return makeError(ErrorCode::BadData, file.string() + ": " + what);
 }
 
-size_t dtypeSize(DType t) { return t == DType::Float32 ? 4 : 8; }
+size_t dtypeSize(DType t) {
+  return t == DType::Float32 ? 4 : 8;
+}
 
 Result<DType> parseDtype(const json& j, const std::string& where) {
   const std::string s = j.value("dtype", "float32");
@@ -37,7 +39,8 @@ Result<Endian> parseEndian(const json& j, const std::string& where) {
 // A file name from the descriptor must stay inside its folder (no absolute paths, no "..").
 Result<void> checkRelative(const std::string& name, const std::string& where) {
   const fs::path p(name);
-  if (name.empty() || p.is_absolute()) return makeError(ErrorCode::BadData, where + ": file '" + name + "' must be a relative path");
+  if (name.empty() || p.is_absolute())
+    return makeError(ErrorCode::BadData, where + ": file '" + name + "' must be a relative path");
   for (const auto& part : p) {
     if (part == "..") return makeError(ErrorCode::BadData, where + ": file '" + name + "' leaves the dataset folder");
   }
@@ -57,7 +60,8 @@ Result<std::vector<double>> readArray(const fs::path& path, DType dtype, Endian 
   if (ec) return makeError(ErrorCode::NotFound, path.string() + ": cannot read (" + ec.message() + ")");
   if (static_cast<std::int64_t>(size) != bytes) {
     return bad(path, "holds " + std::to_string(size) + " bytes, expected " + std::to_string(bytes) + " (" +
-                         std::to_string(count) + " values of " + (dtype == DType::Float32 ? "float32" : "float64") + ")");
+                         std::to_string(count) + " values of " + (dtype == DType::Float32 ? "float32" : "float64") +
+                         ")");
   }
   std::ifstream in(path, std::ios::binary);
   std::vector<unsigned char> raw(static_cast<size_t>(bytes));
@@ -84,7 +88,9 @@ Result<std::vector<double>> readArray(const fs::path& path, DType dtype, Endian 
   return out;
 }
 
-const char* toString(DType t) { return t == DType::Float32 ? "float32" : "float64"; }
+const char* toString(DType t) {
+  return t == DType::Float32 ? "float32" : "float64";
+}
 
 template <class T>
 Result<void> writeLittle(const fs::path& path, const T* data, size_t count) {
@@ -122,7 +128,8 @@ Result<RawDataset> RawDataset::open(const fs::path& descriptor, ReadLimits limit
       RawZoneDesc zd;
       zd.name = jz.value("name", "zone" + std::to_string(z));
       const json& dims = jz.at("dims");
-      if (!dims.is_array() || dims.size() != 3) return makeError(ErrorCode::BadData, where + ": \"dims\" must be [ni, nj, nk]");
+      if (!dims.is_array() || dims.size() != 3)
+        return makeError(ErrorCode::BadData, where + ": \"dims\" must be [ni, nj, nk]");
       zd.dims = {dims[0].get<std::int64_t>(), dims[1].get<std::int64_t>(), dims[2].get<std::int64_t>()};
       if (auto ok = validateDims(zd.dims, 24, std::numeric_limits<std::int64_t>::max(), where); !ok) return ok.error();
       const json& jc = jz.at("coordinates");
@@ -167,8 +174,8 @@ Result<RawDataset> RawDataset::open(const fs::path& descriptor, ReadLimits limit
         }
         sd.files = steps[s].at("files").get<std::vector<std::string>>();
         if (sd.files.size() != ds.mDesc.zones.size()) {
-          return makeError(ErrorCode::BadData, swhere + ": names " + std::to_string(sd.files.size()) +
-                                                   " files for " + std::to_string(ds.mDesc.zones.size()) + " zones");
+          return makeError(ErrorCode::BadData, swhere + ": names " + std::to_string(sd.files.size()) + " files for " +
+                                                   std::to_string(ds.mDesc.zones.size()) + " zones");
         }
         for (const std::string& file : sd.files) {
           if (auto ok = checkRelative(file, swhere); !ok) return ok.error();
@@ -191,7 +198,8 @@ Result<Zone> RawDataset::readZone(size_t zone) const {
   }
   const RawZoneDesc& zd = mDesc.zones[zone];
   const fs::path path = mFolder / zd.coordinates.file;
-  auto values = readArray(path, zd.coordinates.dtype, zd.coordinates.endian, 3 * zd.dims.nodes(), mLimits.maxBytesPerArray);
+  auto values =
+      readArray(path, zd.coordinates.dtype, zd.coordinates.endian, 3 * zd.dims.nodes(), mLimits.maxBytesPerArray);
   if (!values) return values.error();
   const auto n = static_cast<size_t>(zd.dims.nodes());
   std::vector<glm::dvec3> coords(n);
@@ -241,10 +249,11 @@ Result<void> writeRawDataset(const fs::path& descriptor, const std::string& name
   for (const Zone& z : zones) {
     const std::string file = z.name() + ".xyz.f64";
     if (auto ok = writeLittle(folder / file, &z.coords()[0].x, 3 * z.coords().size()); !ok) return ok;
-    j["zones"].push_back({{"name", z.name()},
-                          {"dims", {z.dims().ni, z.dims().nj, z.dims().nk}},
-                          {"coordinates", {{"file", file}, {"dtype", toString(DType::Float64)},
-                                           {"endian", "little"}, {"layout", "interleaved"}}}});
+    j["zones"].push_back(
+        {{"name", z.name()},
+         {"dims", {z.dims().ni, z.dims().nj, z.dims().nk}},
+         {"coordinates",
+          {{"file", file}, {"dtype", toString(DType::Float64)}, {"endian", "little"}, {"layout", "interleaved"}}}});
   }
   j["fields"] = json::array();
   for (size_t f = 0; f < fieldNames.size(); ++f) {

@@ -34,8 +34,8 @@ glm::dvec3 shellSectorPoint(const ShellSectorParams& p, const glm::dvec3& str) {
 }
 
 Result<Zone> makeShellSector(const ShellSectorParams& p) {
-  if (!(p.innerRadius > 0.0) || !(p.outerRadius > p.innerRadius) || !(p.radialRatio > 0.0) ||
-      !(p.phiMax > p.phiMin) || !(p.thetaMax > p.thetaMin) || p.thetaMin < 0.0 || p.thetaMax > 3.15) {
+  if (!(p.innerRadius > 0.0) || !(p.outerRadius > p.innerRadius) || !(p.radialRatio > 0.0) || !(p.phiMax > p.phiMin) ||
+      !(p.thetaMax > p.thetaMin) || p.thetaMin < 0.0 || p.thetaMax > 3.15) {
     return makeError(ErrorCode::InvalidArgument,
                      "shell sector: need 0 < innerRadius < outerRadius, radialRatio > 0, phiMin < phiMax and "
                      "0 <= thetaMin < thetaMax <= pi");

@@ -1,6 +1,5 @@
-#include <warpvis/service/HttpServer.h>
-
 #include <warpvis/core/Log.h>
+#include <warpvis/service/HttpServer.h>
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/strand.hpp>
@@ -158,7 +157,8 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(const ServerOptions& optio
 
   beast::error_code ec;
   const auto address = net::ip::make_address(options.bindAddress, ec);
-  if (ec) return makeError(ErrorCode::InvalidArgument, "bind address '" + options.bindAddress + "' is not an IP address");
+  if (ec)
+    return makeError(ErrorCode::InvalidArgument, "bind address '" + options.bindAddress + "' is not an IP address");
   const tcp::endpoint endpoint(address, options.port);
   const std::string where = options.bindAddress + ":" + std::to_string(options.port);
   impl->acceptor.open(endpoint.protocol(), ec);
@@ -175,9 +175,13 @@ Result<std::unique_ptr<HttpServer>> HttpServer::start(const ServerOptions& optio
   return std::unique_ptr<HttpServer>(new HttpServer(std::move(impl)));
 }
 
-HttpServer::~HttpServer() { stop(); }
+HttpServer::~HttpServer() {
+  stop();
+}
 
-std::uint16_t HttpServer::port() const { return mImpl->boundPort; }
+std::uint16_t HttpServer::port() const {
+  return mImpl->boundPort;
+}
 
 void HttpServer::stop() {
   if (mImpl->threads.empty()) return;

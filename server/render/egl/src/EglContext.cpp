@@ -1,7 +1,6 @@
-#include <warpvis/egl/EglContext.h>
-
 #include <warpvis/core/Environment.h>
 #include <warpvis/core/Log.h>
+#include <warpvis/egl/EglContext.h>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -40,14 +39,15 @@ bool hasExtension(const char* list, std::string_view name) {
   return false;
 }
 
-const char* clientExtensions() { return eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS); }
+const char* clientExtensions() {
+  return eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+}
 
 Result<EglEntryPoints> loadEntryPoints() {
   const char* ext = clientExtensions();
   EglEntryPoints ep;
   ep.queryDevices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-  ep.queryDeviceString =
-      reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+  ep.queryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
   ep.getPlatformDisplay =
       reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (!hasExtension(ext, "EGL_EXT_device_enumeration") || ep.queryDevices == nullptr ||
@@ -62,17 +62,28 @@ Result<EglEntryPoints> loadEntryPoints() {
 
 std::string errorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
     default: {
       std::ostringstream s;
       s << "EGL error 0x" << std::hex << e;
@@ -82,23 +93,31 @@ std::string errorName(EGLint e) {
 }
 
 void APIENTRY debugCallback(GLenum source, GLenum type, GLuint id, GLenum severity, GLsizei length,
-                              const GLchar* message, const void* /*user*/) {
+                            const GLchar* message, const void* /*user*/) {
   log::Level level = log::Level::Debug;
   switch (severity) {
-    case GL_DEBUG_SEVERITY_HIGH: level = log::Level::Error; break;
-    case GL_DEBUG_SEVERITY_MEDIUM: level = log::Level::Warn; break;
-    case GL_DEBUG_SEVERITY_LOW: level = log::Level::Info; break;
-    default: level = log::Level::Debug; break;
+    case GL_DEBUG_SEVERITY_HIGH:
+      level = log::Level::Error;
+      break;
+    case GL_DEBUG_SEVERITY_MEDIUM:
+      level = log::Level::Warn;
+      break;
+    case GL_DEBUG_SEVERITY_LOW:
+      level = log::Level::Info;
+      break;
+    default:
+      level = log::Level::Debug;
+      break;
   }
   if (type == GL_DEBUG_TYPE_ERROR && level < log::Level::Warn) level = log::Level::Warn;
   if (!log::enabled(level)) return;
-  const char* typeName = type == GL_DEBUG_TYPE_ERROR               ? "error"
-                         : type == GL_DEBUG_TYPE_PERFORMANCE       ? "performance"
+  const char* typeName = type == GL_DEBUG_TYPE_ERROR                 ? "error"
+                         : type == GL_DEBUG_TYPE_PERFORMANCE         ? "performance"
                          : type == GL_DEBUG_TYPE_DEPRECATED_BEHAVIOR ? "deprecated"
                          : type == GL_DEBUG_TYPE_UNDEFINED_BEHAVIOR  ? "undefined"
-                         : type == GL_DEBUG_TYPE_PORTABILITY       ? "portability"
-                                                                    : "other";
-  const char* sourceName = source == GL_DEBUG_SOURCE_API              ? "api"
+                         : type == GL_DEBUG_TYPE_PORTABILITY         ? "portability"
+                                                                     : "other";
+  const char* sourceName = source == GL_DEBUG_SOURCE_API               ? "api"
                            : source == GL_DEBUG_SOURCE_SHADER_COMPILER ? "shader compiler"
                            : source == GL_DEBUG_SOURCE_APPLICATION     ? "application"
                                                                        : "other";
@@ -154,10 +173,14 @@ Result<DeviceSelection> DeviceSelection::parse(std::string_view text) {
 
 std::string DeviceSelection::toString() const {
   switch (mode) {
-    case Mode::Auto: return "auto";
-    case Mode::Hardware: return "hardware";
-    case Mode::Software: return "software";
-    case Mode::Index: return std::to_string(index);
+    case Mode::Auto:
+      return "auto";
+    case Mode::Hardware:
+      return "hardware";
+    case Mode::Software:
+      return "software";
+    case Mode::Index:
+      return std::to_string(index);
   }
   return "auto";
 }
@@ -174,9 +197,9 @@ Result<ContextOptions> applyEnvironment(ContextOptions base) {
 
 std::string ContextInfo::summary() const {
   std::ostringstream s;
-  s << glRenderer << " | " << glVersion << " | vendor " << glVendor << " | EGL " << eglVersion << " ("
-    << eglVendor << ") | device #" << device.index << " " << device.name << " ("
-    << (isSoftware() ? "software" : "hardware") << ", platform " << platform << ")";
+  s << glRenderer << " | " << glVersion << " | vendor " << glVendor << " | EGL " << eglVersion << " (" << eglVendor
+    << ") | device #" << device.index << " " << device.name << " (" << (isSoftware() ? "software" : "hardware")
+    << ", platform " << platform << ")";
   return s.str();
 }
 
@@ -321,8 +344,7 @@ Result<Context> Context::create(const ContextOptions& options) {
     std::string msg = "no EGL device matches '" + options.device.toString() + "' among " +
                       std::to_string(devices->size()) + " device(s)";
     if (options.device.mode == DeviceSelection::Mode::Hardware) msg += std::string("; ") + kNvidiaHint;
-    if (options.device.mode == DeviceSelection::Mode::Software)
-      msg += std::string("; for llvmpipe: ") + kMesaPackages;
+    if (options.device.mode == DeviceSelection::Mode::Software) msg += std::string("; for llvmpipe: ") + kMesaPackages;
     return makeError(ErrorCode::NotFound, msg);
   }
 
@@ -338,8 +360,8 @@ Result<Context> Context::create(const ContextOptions& options) {
         ep->getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, handles[static_cast<size_t>(d.index)], nullptr);
     auto state = std::make_unique<State>();
     Result<void> made = display == EGL_NO_DISPLAY
-                            ? Result<void>(makeError(ErrorCode::Unavailable, "eglGetPlatformDisplayEXT failed: " +
-                                                                                 errorName(eglGetError())))
+                            ? Result<void>(makeError(ErrorCode::Unavailable,
+                                                     "eglGetPlatformDisplayEXT failed: " + errorName(eglGetError())))
                             : createOn(display, options, *state);
     if (made) {
       state->info.device = d;
@@ -352,10 +374,10 @@ Result<Context> Context::create(const ContextOptions& options) {
     failures += "\n  device #" + std::to_string(d.index) + " (" + d.name + "): " + made.error().message;
     log::debug("EGL device #" + std::to_string(d.index) + " unusable: " + made.error().message);
   }
-  return makeError(ErrorCode::Unavailable,
-                   "no EGL device could create an OpenGL " + std::to_string(options.majorVersion) + "." +
-                       std::to_string(options.minorVersion) + " core context:" + failures +
-                       "\nfor llvmpipe the DRI driver is needed: " + kMesaPackages);
+  return makeError(ErrorCode::Unavailable, "no EGL device could create an OpenGL " +
+                                               std::to_string(options.majorVersion) + "." +
+                                               std::to_string(options.minorVersion) + " core context:" + failures +
+                                               "\nfor llvmpipe the DRI driver is needed: " + kMesaPackages);
 }
 
 Context::Context(std::unique_ptr<State> state) : mState(std::move(state)) {}
@@ -392,6 +414,8 @@ void Context::releaseCurrent() {
   }
 }
 
-const ContextInfo& Context::info() const { return mState->info; }
+const ContextInfo& Context::info() const {
+  return mState->info;
+}
 
 }  // namespace warpvis::egl

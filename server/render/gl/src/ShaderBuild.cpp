@@ -28,13 +28,20 @@ std::string infoLog(GLuint id, bool isProgram) {
 
 const char* stageName(GLenum stage) {
   switch (stage) {
-    case GL_VERTEX_SHADER: return "vertex";
-    case GL_FRAGMENT_SHADER: return "fragment";
-    case GL_GEOMETRY_SHADER: return "geometry";
-    case GL_COMPUTE_SHADER: return "compute";
-    case GL_TESS_CONTROL_SHADER: return "tessellation control";
-    case GL_TESS_EVALUATION_SHADER: return "tessellation evaluation";
-    default: return "unknown-stage";
+    case GL_VERTEX_SHADER:
+      return "vertex";
+    case GL_FRAGMENT_SHADER:
+      return "fragment";
+    case GL_GEOMETRY_SHADER:
+      return "geometry";
+    case GL_COMPUTE_SHADER:
+      return "compute";
+    case GL_TESS_CONTROL_SHADER:
+      return "tessellation control";
+    case GL_TESS_EVALUATION_SHADER:
+      return "tessellation evaluation";
+    default:
+      return "unknown-stage";
   }
 }
 
@@ -53,7 +60,8 @@ std::string composeSource(std::span<const Define> defines, std::span<const Sourc
 Result<Shader> compileShader(GLenum stage, std::span<const Define> defines, std::span<const SourceFile> files) {
   const std::string source = composeSource(defines, files);
   Shader shader(stage);
-  if (!shader) return makeError(ErrorCode::Internal, std::string("glCreateShader failed for a ") + stageName(stage) + " shader");
+  if (!shader)
+    return makeError(ErrorCode::Internal, std::string("glCreateShader failed for a ") + stageName(stage) + " shader");
   const char* text = source.c_str();
   glShaderSource(shader.id(), 1, &text, nullptr);
   glCompileShader(shader.id());

@@ -1,7 +1,6 @@
-#include <warpvis/selftest/TestPattern.h>
-
 #include <warpvis/gl/Readback.h>
 #include <warpvis/gl/ShaderBuild.h>
+#include <warpvis/selftest/TestPattern.h>
 #include <warpvis/shaders/Shaders.h>
 
 #include <array>
@@ -56,8 +55,10 @@ Result<PatternReport> renderTestPattern(int width, int height) {
   if (auto ok = gl::checkError("rendering the test pattern"); !ok) return ok.error();
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
-      const std::uint8_t* p = &report.pixels[4 * (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x))];
-      const std::uint32_t got = p[0] | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[3]} << 24);
+      const std::uint8_t* p =
+          &report.pixels[4 * (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x))];
+      const std::uint32_t got =
+          p[0] | (std::uint32_t{p[1]} << 8) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[3]} << 24);
       if (got != expectedPatternPixel(x, y)) ++report.mismatches;
     }
   }

@@ -12,8 +12,7 @@ struct EmbeddedFile {
   std::string_view data;
 };
 
-inline std::optional<std::string_view> findEmbedded(std::span<const EmbeddedFile> files,
-                                                    std::string_view path) {
+inline std::optional<std::string_view> findEmbedded(std::span<const EmbeddedFile> files, std::string_view path) {
   for (const EmbeddedFile& f : files) {
     if (f.path == path) return f.data;
   }

@@ -18,17 +18,29 @@ bool parseLevel(std::string_view text, Level& out);
 
 void setLevel(Level level);
 Level level();
-inline bool enabled(Level l) { return l >= level() && l != Level::Off; }
+inline bool enabled(Level l) {
+  return l >= level() && l != Level::Off;
+}
 
 // Replaces the sink and returns the previous one; an empty sink restores stderr.
 Sink setSink(Sink sink);
 
 void write(Level level, std::string_view message);
 
-inline void trace(std::string_view m) { write(Level::Trace, m); }
-inline void debug(std::string_view m) { write(Level::Debug, m); }
-inline void info(std::string_view m) { write(Level::Info, m); }
-inline void warn(std::string_view m) { write(Level::Warn, m); }
-inline void error(std::string_view m) { write(Level::Error, m); }
+inline void trace(std::string_view m) {
+  write(Level::Trace, m);
+}
+inline void debug(std::string_view m) {
+  write(Level::Debug, m);
+}
+inline void info(std::string_view m) {
+  write(Level::Info, m);
+}
+inline void warn(std::string_view m) {
+  write(Level::Warn, m);
+}
+inline void error(std::string_view m) {
+  write(Level::Error, m);
+}
 
 }  // namespace warpvis::log

@@ -27,28 +27,42 @@ struct Error {
   std::string message;  // names what is wrong: the file, field, offset or option, and what was expected
 };
 
-inline Error makeError(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
+inline Error makeError(ErrorCode code, std::string message) {
+  return Error{code, std::move(message)};
+}
 
 template <class T>
 class [[nodiscard]] Result {
  public:
   using value_type = T;
 
-  Result(T value) : mStorage(std::in_place_index<0>, std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : mStorage(std::in_place_index<0>, std::move(value)) {}      // NOLINT: implicit by design
   Result(Error error) : mStorage(std::in_place_index<1>, std::move(error)) {}  // NOLINT
 
   bool hasValue() const { return mStorage.index() == 0; }
   explicit operator bool() const { return hasValue(); }
 
-  T& value() & { assert(hasValue()); return std::get<0>(mStorage); }
-  const T& value() const& { assert(hasValue()); return std::get<0>(mStorage); }
-  T&& value() && { assert(hasValue()); return std::get<0>(std::move(mStorage)); }
+  T& value() & {
+    assert(hasValue());
+    return std::get<0>(mStorage);
+  }
+  const T& value() const& {
+    assert(hasValue());
+    return std::get<0>(mStorage);
+  }
+  T&& value() && {
+    assert(hasValue());
+    return std::get<0>(std::move(mStorage));
+  }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
 
-  const Error& error() const { assert(!hasValue()); return std::get<1>(mStorage); }
+  const Error& error() const {
+    assert(!hasValue());
+    return std::get<1>(mStorage);
+  }
 
  private:
   std::variant<T, Error> mStorage;
@@ -62,7 +76,10 @@ class [[nodiscard]] Result<void> {
   Result(Error error) : mError(std::move(error)), mFailed(true) {}  // NOLINT: implicit by design
   bool hasValue() const { return !mFailed; }
   explicit operator bool() const { return hasValue(); }
-  const Error& error() const { assert(mFailed); return mError; }
+  const Error& error() const {
+    assert(mFailed);
+    return mError;
+  }
 
  private:
   Error mError;

@@ -18,7 +18,7 @@ struct ShellSectorParams {
   double innerRadius = 1.0;
   double outerRadius = 4.0;
   double radialRatio = 1.04;
-  double phiMin = 0.0, phiMax = 1.5 * 3.14159265358979323846;   // azimuth, radians
+  double phiMin = 0.0, phiMax = 1.5 * 3.14159265358979323846;        // azimuth, radians
   double thetaMin = 0.35, thetaMax = 3.14159265358979323846 - 0.35;  // polar, radians
 };
 Result<Zone> makeShellSector(const ShellSectorParams& params);

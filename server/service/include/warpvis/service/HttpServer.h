@@ -29,9 +29,9 @@ struct ServerOptions {
   std::string bindAddress = "127.0.0.1";  // loopback by default: nothing is exposed by accident
   std::uint16_t port = 8080;              // 0 picks a free port (tests)
   int ioThreads = 1;
-  std::size_t headerLimit = 8 * 1024;     // bytes of request line + headers
-  std::size_t bodyLimit = 16 * 1024;      // bytes of a request body (only read to answer 405)
-  std::chrono::seconds idleTimeout{30};   // a silent connection is closed after this
+  std::size_t headerLimit = 8 * 1024;    // bytes of request line + headers
+  std::size_t bodyLimit = 16 * 1024;     // bytes of a request body (only read to answer 405)
+  std::chrono::seconds idleTimeout{30};  // a silent connection is closed after this
 };
 
 // MIME type for a file name by extension ("text/html; charset=utf-8" for .html, …).
@@ -42,8 +42,7 @@ class HttpServer {
   // Binds and starts serving on background threads. Fails (no half-running server) when the
   // address is invalid or the port is taken. `staticFiles` answers paths without a route;
   // "/" maps to index.html.
-  static Result<std::unique_ptr<HttpServer>> start(const ServerOptions& options,
-                                                   std::map<std::string, Handler> routes,
+  static Result<std::unique_ptr<HttpServer>> start(const ServerOptions& options, std::map<std::string, Handler> routes,
                                                    std::span<const EmbeddedFile> staticFiles);
   ~HttpServer();  // stops and joins
   HttpServer(const HttpServer&) = delete;

@@ -17,10 +17,10 @@ namespace warpvis::egl {
 enum class DeviceKind { Hardware, Software };
 
 struct DeviceInfo {
-  int index = -1;           // position in eglQueryDevicesEXT's list
+  int index = -1;  // position in eglQueryDevicesEXT's list
   DeviceKind kind = DeviceKind::Hardware;
-  std::string name;         // DRM node, "cuda", "software" or "unnamed"
-  std::string extensions;   // the device's EGL extension string
+  std::string name;        // DRM node, "cuda", "software" or "unnamed"
+  std::string extensions;  // the device's EGL extension string
 };
 
 // Which device to use: a preference or one exact index.
@@ -45,7 +45,7 @@ Result<ContextOptions> applyEnvironment(ContextOptions base);
 
 struct ContextInfo {
   DeviceInfo device;
-  std::string platform;      // "device" or "surfaceless"
+  std::string platform;  // "device" or "surfaceless"
   std::string eglVendor;
   std::string eglVersion;
   std::string glVendor;

@@ -6,9 +6,9 @@
 #ifndef GL_GLEXT_PROTOTYPES
 #define GL_GLEXT_PROTOTYPES 1
 #endif
-#include <GL/glcorearb.h>
-
 #include <warpvis/core/Result.h>
+
+#include <GL/glcorearb.h>
 
 #include <string_view>
 

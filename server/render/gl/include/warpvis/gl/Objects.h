@@ -48,13 +48,27 @@ class Name {
   GLuint mId = 0;
 };
 
-struct DeleteBuffer { void operator()(GLuint id) const { glDeleteBuffers(1, &id); } };
-struct DeleteTexture { void operator()(GLuint id) const { glDeleteTextures(1, &id); } };
-struct DeleteFramebuffer { void operator()(GLuint id) const { glDeleteFramebuffers(1, &id); } };
-struct DeleteRenderbuffer { void operator()(GLuint id) const { glDeleteRenderbuffers(1, &id); } };
-struct DeleteVertexArray { void operator()(GLuint id) const { glDeleteVertexArrays(1, &id); } };
-struct DeleteShader { void operator()(GLuint id) const { glDeleteShader(id); } };
-struct DeleteProgram { void operator()(GLuint id) const { glDeleteProgram(id); } };
+struct DeleteBuffer {
+  void operator()(GLuint id) const { glDeleteBuffers(1, &id); }
+};
+struct DeleteTexture {
+  void operator()(GLuint id) const { glDeleteTextures(1, &id); }
+};
+struct DeleteFramebuffer {
+  void operator()(GLuint id) const { glDeleteFramebuffers(1, &id); }
+};
+struct DeleteRenderbuffer {
+  void operator()(GLuint id) const { glDeleteRenderbuffers(1, &id); }
+};
+struct DeleteVertexArray {
+  void operator()(GLuint id) const { glDeleteVertexArrays(1, &id); }
+};
+struct DeleteShader {
+  void operator()(GLuint id) const { glDeleteShader(id); }
+};
+struct DeleteProgram {
+  void operator()(GLuint id) const { glDeleteProgram(id); }
+};
 
 }  // namespace detail
 

@@ -22,8 +22,7 @@ struct Define {
 };
 
 // The full text handed to the compiler (also what tests inspect to see a feature left out).
-std::string composeSource(std::span<const Define> defines, std::span<const SourceFile> files,
-                          int glslVersion = 450);
+std::string composeSource(std::span<const Define> defines, std::span<const SourceFile> files, int glslVersion = 450);
 
 // Compiles one stage; on failure the error carries the GLSL log and the file names.
 Result<Shader> compileShader(GLenum stage, std::span<const Define> defines, std::span<const SourceFile> files);

@@ -15,8 +15,8 @@ std::uint32_t expectedPatternPixel(int x, int y);
 
 struct PatternReport {
   int width = 0, height = 0;
-  std::int64_t mismatches = 0;          // pixels that differ from expectedPatternPixel
-  std::vector<std::uint8_t> pixels;     // the readback, RGBA8, rows bottom-up
+  std::int64_t mismatches = 0;       // pixels that differ from expectedPatternPixel
+  std::vector<std::uint8_t> pixels;  // the readback, RGBA8, rows bottom-up
 };
 
 // Renders and reads back the pattern; needs a current GL 4.5 context.
