@@ -68,7 +68,7 @@ endif()
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME lint.clang_format
-           COMMAND ${BASH} -c "git ls-files '*.cpp' '*.h' | xargs '${CLANG_FORMAT}' --dry-run -Werror"
+           COMMAND ${BASH} -c "set -o pipefail; git ls-files '*.cpp' '*.h' | xargs -r '${CLANG_FORMAT}' --dry-run -Werror"
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint.clang_format PROPERTIES LABELS "unit")
 endif()
