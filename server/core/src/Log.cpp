@@ -48,18 +48,12 @@ void writeStderr(Level l, std::string_view message) {
 
 const char* toString(Level l) {
   switch (l) {
-    case Level::Trace:
-      return "trace";
-    case Level::Debug:
-      return "debug";
-    case Level::Info:
-      return "info";
-    case Level::Warn:
-      return "warn";
-    case Level::Error:
-      return "error";
-    case Level::Off:
-      return "off";
+    case Level::Trace: return "trace";
+    case Level::Debug: return "debug";
+    case Level::Info: return "info";
+    case Level::Warn: return "warn";
+    case Level::Error: return "error";
+    case Level::Off: return "off";
   }
   return "?";
 }

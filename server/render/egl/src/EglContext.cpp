@@ -62,28 +62,17 @@ Result<EglEntryPoints> loadEntryPoints() {
 
 std::string errorName(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS:
-      return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED:
-      return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS:
-      return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC:
-      return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE:
-      return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG:
-      return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT:
-      return "EGL_BAD_CONTEXT";
-    case EGL_BAD_DISPLAY:
-      return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH:
-      return "EGL_BAD_MATCH";
-    case EGL_BAD_PARAMETER:
-      return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE:
-      return "EGL_BAD_SURFACE";
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
     default: {
       std::ostringstream s;
       s << "EGL error 0x" << std::hex << e;
@@ -96,18 +85,10 @@ void APIENTRY debugCallback(GLenum source, GLenum type, GLuint id, GLenum severi
                             const GLchar* message, const void* /*user*/) {
   log::Level level = log::Level::Debug;
   switch (severity) {
-    case GL_DEBUG_SEVERITY_HIGH:
-      level = log::Level::Error;
-      break;
-    case GL_DEBUG_SEVERITY_MEDIUM:
-      level = log::Level::Warn;
-      break;
-    case GL_DEBUG_SEVERITY_LOW:
-      level = log::Level::Info;
-      break;
-    default:
-      level = log::Level::Debug;
-      break;
+    case GL_DEBUG_SEVERITY_HIGH: level = log::Level::Error; break;
+    case GL_DEBUG_SEVERITY_MEDIUM: level = log::Level::Warn; break;
+    case GL_DEBUG_SEVERITY_LOW: level = log::Level::Info; break;
+    default: level = log::Level::Debug; break;
   }
   if (type == GL_DEBUG_TYPE_ERROR && level < log::Level::Warn) level = log::Level::Warn;
   if (!log::enabled(level)) return;
@@ -173,14 +154,10 @@ Result<DeviceSelection> DeviceSelection::parse(std::string_view text) {
 
 std::string DeviceSelection::toString() const {
   switch (mode) {
-    case Mode::Auto:
-      return "auto";
-    case Mode::Hardware:
-      return "hardware";
-    case Mode::Software:
-      return "software";
-    case Mode::Index:
-      return std::to_string(index);
+    case Mode::Auto: return "auto";
+    case Mode::Hardware: return "hardware";
+    case Mode::Software: return "software";
+    case Mode::Index: return std::to_string(index);
   }
   return "auto";
 }

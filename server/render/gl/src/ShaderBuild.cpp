@@ -28,20 +28,13 @@ std::string infoLog(GLuint id, bool isProgram) {
 
 const char* stageName(GLenum stage) {
   switch (stage) {
-    case GL_VERTEX_SHADER:
-      return "vertex";
-    case GL_FRAGMENT_SHADER:
-      return "fragment";
-    case GL_GEOMETRY_SHADER:
-      return "geometry";
-    case GL_COMPUTE_SHADER:
-      return "compute";
-    case GL_TESS_CONTROL_SHADER:
-      return "tessellation control";
-    case GL_TESS_EVALUATION_SHADER:
-      return "tessellation evaluation";
-    default:
-      return "unknown-stage";
+    case GL_VERTEX_SHADER: return "vertex";
+    case GL_FRAGMENT_SHADER: return "fragment";
+    case GL_GEOMETRY_SHADER: return "geometry";
+    case GL_COMPUTE_SHADER: return "compute";
+    case GL_TESS_CONTROL_SHADER: return "tessellation control";
+    case GL_TESS_EVALUATION_SHADER: return "tessellation evaluation";
+    default: return "unknown-stage";
   }
 }
 
