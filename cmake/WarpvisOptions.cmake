@@ -12,6 +12,23 @@ if(WARPVIS_WARNINGS_AS_ERRORS)
   target_compile_options(warpvis_build_options INTERFACE -Werror)
 endif()
 
+# GCC 12.2 miscompiles float rounding under -O2's SLP vectoriser (docs/compiler.md). Probe the
+# compiler once; when it drops the rounding, turn that one pass off for warpvis code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT DEFINED WARPVIS_SLP_ROUNDTRIP_OK)
+  try_run(_slp_run _slp_compile ${CMAKE_BINARY_DIR}/checks/slp
+          ${CMAKE_CURRENT_LIST_DIR}/checks/slp_float_roundtrip.cpp
+          COMPILE_DEFINITIONS -O2 -std=c++20)
+  if(_slp_compile AND _slp_run EQUAL 0)
+    set(WARPVIS_SLP_ROUNDTRIP_OK ON CACHE INTERNAL "")
+  else()
+    set(WARPVIS_SLP_ROUNDTRIP_OK OFF CACHE INTERNAL "")
+  endif()
+endif()
+if(DEFINED WARPVIS_SLP_ROUNDTRIP_OK AND NOT WARPVIS_SLP_ROUNDTRIP_OK)
+  message(STATUS "warpvis: ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} drops float rounding under SLP vectorisation; adding -fno-tree-slp-vectorize")
+  target_compile_options(warpvis_build_options INTERFACE -fno-tree-slp-vectorize)
+endif()
+
 if(WARPVIS_ENABLE_ASAN_UBSAN)
   # -fno-sanitize-recover makes every UBSan finding fail the test that triggered it.
   set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

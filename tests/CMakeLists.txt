@@ -3,10 +3,11 @@
 # without a context unless WARPVIS_REQUIRE_GL=1 (set by scripts/test.sh and CI), where a
 # missing context is a failure.
 
-add_library(warpvis_test_support STATIC support/GlTestContext.cpp support/TempDir.cpp)
+add_library(warpvis_test_support STATIC support/GlTestContext.cpp support/TempDir.cpp support/SharedData.cpp)
 target_include_directories(warpvis_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(warpvis_test_support PUBLIC GTest::gtest warpvis::warpvis_egl warpvis::warpvis_core
   PRIVATE warpvis::build_options)
+target_compile_definitions(warpvis_test_support PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
 
 function(warpvis_add_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
@@ -19,11 +20,12 @@ function(warpvis_add_test name)
 endfunction()
 
 warpvis_add_test(warpvis_core_tests
-  SOURCES core/ResultTest.cpp core/LogTest.cpp core/EnvironmentTest.cpp
+  SOURCES core/ResultTest.cpp core/LogTest.cpp core/EnvironmentTest.cpp core/CompilerTest.cpp
   LIBS warpvis::warpvis_core)
 
 warpvis_add_test(warpvis_grid_tests
-  SOURCES grid/CurvilinearGridTest.cpp grid/SyntheticTest.cpp grid/RawDatasetTest.cpp
+  SOURCES grid/CurvilinearGridTest.cpp grid/SyntheticTest.cpp grid/RawDatasetTest.cpp grid/Plot3dRealDataTest.cpp
+          grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp
   LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
 
 warpvis_add_test(warpvis_service_tests
@@ -44,7 +46,9 @@ find_program(BASH bash REQUIRED)
 add_test(NAME tool.version COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/version.sh $<TARGET_FILE:warpvis> $<TARGET_FILE:warpvisd>)
 add_test(NAME tool.make_grid_and_info COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/make_grid_info.sh $<TARGET_FILE:warpvis>)
 add_test(NAME tool.info_without_egl_driver COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_no_egl.sh $<TARGET_FILE:warpvis>)
-set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver PROPERTIES LABELS "unit")
+add_test(NAME tool.info_plot3d COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_plot3d.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
+set_tests_properties(tool.info_plot3d PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d PROPERTIES LABELS "unit")
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)

@@ -2,6 +2,8 @@
 // self-test; with dataset descriptors, their zones, fields and ranges.
 
 #include <warpvis/egl/EglContext.h>
+#include <warpvis/grid/Plot3d.h>
+#include <warpvis/grid/Plot3dDerived.h>
 #include <warpvis/grid/RawDataset.h>
 #include <warpvis/selftest/TestPattern.h>
 
@@ -17,7 +19,54 @@ namespace {
 struct InfoOptions {
   std::string device = "auto";
   std::vector<std::string> files;
+  std::string solution;  // PLOT3D Q file for the grid given in files
 };
+
+void printZone(const grid::Zone& zone) {
+  const auto& b = zone.bounds();
+  std::cout << "  zone '" << zone.name() << "' " << zone.dims().toString() << ", box [" << b.lo.x << ", " << b.lo.y
+            << ", " << b.lo.z << "] - [" << b.hi.x << ", " << b.hi.y << ", " << b.hi.z << "]";
+  if (zone.iblank()) {
+    const auto& ib = *zone.iblank();
+    const auto blanked = std::count_if(ib.begin(), ib.end(), [](std::int32_t v) { return v == 0; });
+    std::cout << ", iblank (" << blanked << " blanked, "
+              << std::count_if(ib.begin(), ib.end(), [](std::int32_t v) { return v < 0; }) << " negative)";
+  }
+  std::cout << '\n';
+}
+
+int printPlot3d(const std::string& file, const std::string& qFile) {
+  auto g = grid::plot3d::readGrid(file);
+  if (!g) {
+    std::cerr << "warpvis info: " << g.error().message << '\n';
+    return 1;
+  }
+  std::cout << file << ": PLOT3D grid (" << g->format.toString() << "), " << g->zones.size() << " zone(s)\n";
+  for (const grid::Zone& z : g->zones) printZone(z);
+  if (qFile.empty()) return 0;
+  auto q = grid::plot3d::readSolution(qFile, g->zones);
+  if (!q) {
+    std::cerr << "warpvis info: " << q.error().message << '\n';
+    return 1;
+  }
+  std::cout << qFile << ": PLOT3D Q (" << q->format.toString() << ")\n";
+  for (size_t b = 0; b < q->blocks.size(); ++b) {
+    const auto& fs = q->blocks[b].freestream;
+    std::cout << "  block " << b << ": mach " << fs.mach << ", alpha " << fs.alpha << ", re " << fs.reynolds
+              << ", time " << fs.time << '\n';
+    for (grid::plot3d::Quantity quantity : grid::plot3d::allQuantities()) {
+      auto v = grid::plot3d::derive(q->blocks[b], g->zones[b], quantity);
+      std::cout << "    " << grid::plot3d::toString(quantity) << ": ";
+      if (!v) {
+        std::cout << "unavailable (" << v.error().message << ")\n";
+        continue;
+      }
+      const auto [lo, hi] = std::minmax_element(v->begin(), v->end());
+      std::cout << "[" << *lo << ", " << *hi << "]\n";
+    }
+  }
+  return 0;
+}
 
 int printRenderer(const InfoOptions& o) {
   egl::ContextOptions options;
@@ -110,11 +159,19 @@ Runner addInfoCommand(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* cmd = app.add_subcommand("info", "Print the EGL renderer warpvis would use, or describe dataset files");
   cmd->add_option("--egl-device", options->device, "auto, hardware, software or a device index");
-  cmd->add_option("files", options->files, "warpvis-raw dataset descriptors (.json) to describe");
+  cmd->add_option("files", options->files, "Datasets to describe: warpvis-raw descriptors (.json) or PLOT3D grids");
+  cmd->add_option("--q", options->solution, "PLOT3D Q file of the (single) PLOT3D grid given");
   return [options] {
     if (options->files.empty()) return printRenderer(*options);
+    if (!options->solution.empty() && options->files.size() != 1) {
+      std::cerr << "warpvis info: --q needs exactly one grid file\n";
+      return 2;
+    }
     int status = 0;
-    for (const std::string& f : options->files) status = std::max(status, printDataset(f));
+    for (const std::string& f : options->files) {
+      const bool raw = std::filesystem::path(f).extension() == ".json";
+      status = std::max(status, raw ? printDataset(f) : printPlot3d(f, options->solution));
+    }
     return status;
   };
 }

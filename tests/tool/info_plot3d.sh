@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# `warpvis info` on the real Blunt Fin PLOT3D files: detected format, dims, and derived ranges.
+# Exit 77 (skipped) when the real datasets are absent.
+set -euo pipefail
+warpvis=$1 data=${WARPVIS_DATA:-$2}
+[ -f "$data/blunt-fin/bluntfinxyz.bin" ] || { echo "skipped: $data/blunt-fin is absent (set WARPVIS_DATA)"; exit 77; }
+out=$("$warpvis" info "$data/blunt-fin/bluntfinxyz.bin" --q "$data/blunt-fin/bluntfinq.bin")
+echo "$out"
+grep -q "PLOT3D grid (C binary, big-endian, float32, single-block), 1 zone(s)" <<<"$out"
+grep -q "zone 'block0' 40x32x32" <<<"$out"
+grep -q "mach 2.95" <<<"$out"
+grep -q "density: \[0.1926" <<<"$out"
+grep -q "vorticity-magnitude: \[" <<<"$out"
+set +e
+msg=$("$warpvis" info "$data/vtk-plot3d-format-tests/multi-bin-2D.xyz" 2>&1); rc=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "2D PLOT3D grid" <<<"$msg"
+echo ok
