@@ -1,1 +1,8 @@
+# Google Benchmark programs. They read the real datasets from $WARPVIS_DATA (default
+# ../shared/data) and skip a case with a message when it is absent. Not part of the test run.
+find_package(benchmark REQUIRED)
 
+add_executable(warpvis_bench_readers ReadersBench.cpp)
+target_link_libraries(warpvis_bench_readers PRIVATE warpvis::build_options warpvis::warpvis_grid warpvis::warpvis_core
+  benchmark::benchmark)
+target_compile_definitions(warpvis_bench_readers PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")

@@ -2,6 +2,7 @@
 // self-test; with dataset descriptors, their zones, fields and ranges.
 
 #include <warpvis/egl/EglContext.h>
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/grid/Plot3d.h>
 #include <warpvis/grid/Plot3dDerived.h>
 #include <warpvis/grid/RawDataset.h>
@@ -32,7 +33,12 @@ void printZone(const grid::Zone& zone) {
     std::cout << ", iblank (" << blanked << " blanked, "
               << std::count_if(ib.begin(), ib.end(), [](std::int32_t v) { return v < 0; }) << " negative)";
   }
-  std::cout << '\n';
+  const grid::CellQuality q = grid::measureCells(zone);
+  const double mib =
+      static_cast<double>(zone.dims().nodes()) * (sizeof(glm::dvec3) + sizeof(float)) / (1024.0 * 1024.0);
+  std::cout << "\n    cells " << q.cells << (q.leftHanded ? " (left-handed)" : "") << ", inverted " << q.inverted
+            << ", degenerate " << q.degenerate << ", aspect ratio " << q.minAspect << " .. " << q.maxAspect
+            << ", memory " << mib << " MiB (coordinates + one float32 scalar)\n";
 }
 
 int printPlot3d(const std::string& file, const std::string& qFile) {

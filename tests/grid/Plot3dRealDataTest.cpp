@@ -96,6 +96,25 @@ TEST(Plot3dRealDataTest, LoxPostWithIblank) {
   EXPECT_NEAR(ehi, 4.3958373, 5e-7);
 }
 
+TEST(Plot3dRealDataTest, DeltaWing) {
+  WARPVIS_SHARED_DATA(xyz, "delta-wing/plot3d/deltaxyz.bin");
+  WARPVIS_SHARED_DATA(q, "delta-wing/plot3d/deltaq.bin");
+  auto g = readGrid(xyz);
+  ASSERT_TRUE(g) << g.error().message;
+  EXPECT_EQ(g->zones[0].dims(), (Dims{37, 65, 65}));
+  expectBox(g->zones[0], {-0.8, -5.675e-15, -1.654392}, {1.8, 1.654392, 1.772322}, 5e-7);
+  auto s = readSolution(q, g->zones);
+  ASSERT_TRUE(s) << s.error().message;
+  EXPECT_NEAR(s->blocks[0].freestream.mach, 0.3, 1e-7);
+  EXPECT_NEAR(s->blocks[0].freestream.alpha, 20.5, 1e-6);
+  auto [dlo, dhi] = range(s->blocks[0].q[0]);
+  EXPECT_NEAR(dlo, 0.864386, 5e-7);
+  EXPECT_NEAR(dhi, 1.016187, 5e-7);
+  auto [elo, ehi] = range(s->blocks[0].q[4]);
+  EXPECT_NEAR(elo, 1.571331, 5e-7);
+  EXPECT_NEAR(ehi, 1.856045, 5e-7);
+}
+
 // The VTK format-test files: one data set (2 blocks of 8x12x12, float64) in several encodings.
 struct Encoded {
   const char* xyz;
