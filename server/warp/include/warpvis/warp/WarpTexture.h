@@ -1,0 +1,31 @@
+#pragma once
+// The warp as the GPU stores it: RGBA16 unorm ((s,t,r) scaled and biased into [0,1] with the
+// range of all stored values, extrapolated boundary values included; stencil in A) or RGBA32F.
+// decode() gives back exactly what a texture fetch at a voxel centre returns, so the error is
+// measured on the quantised values.
+
+#include <warpvis/warp/Warp.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace warpvis::warp {
+
+enum class Storage { Float32, Unorm16 };
+const char* toString(Storage s);
+
+struct WarpTexture {
+  Storage storage = Storage::Unorm16;
+  Resolution res;
+  glm::vec3 scale{1.0f}, bias{0.0f};  // str = bias + scale · texel (texel in [0,1] for Unorm16)
+  std::vector<std::uint16_t> rgba16;  // Unorm16: 4 per voxel
+  std::vector<float> rgba32f;         // Float32: 4 per voxel (scale 1, bias 0)
+
+  glm::dvec3 decode(std::size_t voxel) const;
+  double stencil(std::size_t voxel) const;
+  std::size_t bytes() const { return rgba16.size() * 2 + rgba32f.size() * 4; }
+};
+
+WarpTexture pack(const Warp& warp, Storage storage);
+
+}  // namespace warpvis::warp
