@@ -12,5 +12,6 @@ using Runner = std::function<int()>;
 
 Runner addInfoCommand(CLI::App& app);
 Runner addMakeGridCommand(CLI::App& app);
+Runner addWarpCommand(CLI::App& app);
 
 }  // namespace warpvis::tool

@@ -12,10 +12,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const auto info = warpvis::tool::addInfoCommand(app);
   const auto makeGrid = warpvis::tool::addMakeGridCommand(app);
+  const auto warp = warpvis::tool::addWarpCommand(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("info")) return info();
     if (app.got_subcommand("make-grid")) return makeGrid();
+    if (app.got_subcommand("warp")) return warp();
   } catch (const std::exception& e) {
     std::cerr << "warpvis: unexpected error: " << e.what() << '\n';
     return 1;

@@ -1,0 +1,55 @@
+#pragma once
+// Warp files and the on-disk warp cache.
+//
+// A warp file is a little-endian binary: the 8-byte magic "WVWARP01", a fixed header (format
+// version, the grid's content hash, resolution, method, storage, bounding box, scale/bias,
+// voxel counts, the §4 error summary, payload size and FNV-1a checksum), then the payload: the
+// texture (RGBA16 or RGBA32F) followed by one class byte per voxel. Files are written to a
+// temporary name and renamed, so a reader never sees half a file; a file whose magic, version,
+// sizes or checksum disagree is refused (the cache then rebuilds it).
+
+#include <warpvis/warp/WarpError.h>
+
+#include <filesystem>
+#include <optional>
+
+namespace warpvis::warp {
+
+// 64-bit FNV-1a of the zone's dims and coordinate bytes: the cache key's grid part.
+std::uint64_t gridHash(const grid::Zone& zone);
+
+struct StoredWarp {
+  std::uint64_t gridHash = 0;
+  grid::Aabb box;
+  Method method = Method::Trilinear;
+  WarpTexture texture;
+  std::vector<VoxelClass> cls;
+  BuildStats stats;
+  ErrorStats error;  // the "all points" row of measureError, when measured (samples 0 otherwise)
+};
+
+StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error);
+
+Result<void> writeWarpFile(const std::filesystem::path& path, const StoredWarp& warp);
+Result<StoredWarp> readWarpFile(const std::filesystem::path& path);
+
+// A folder of warp files named by the hash of (grid, resolution, method, storage). get()
+// returns the cached warp when a valid file matches, else builds, measures and stores it.
+class WarpCache {
+ public:
+  explicit WarpCache(std::filesystem::path folder) : mFolder(std::move(folder)) {}
+
+  struct Lookup {
+    StoredWarp warp;
+    bool hit = false;  // read from the cache (no build)
+  };
+  Result<Lookup> get(const grid::Zone& zone, const BuildParams& params, Storage storage,
+                     const ErrorParams& error = {100'000, 1, 0});
+
+  std::filesystem::path pathFor(const grid::Zone& zone, const BuildParams& params, Storage storage) const;
+
+ private:
+  std::filesystem::path mFolder;
+};
+
+}  // namespace warpvis::warp

@@ -1,0 +1,112 @@
+#include <warpvis/grid/Synthetic.h>
+#include <warpvis/warp/WarpFile.h>
+
+#include "TempDir.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+namespace warpvis::warp {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Fixture {
+  grid::Zone zone = *grid::makeShellSector({grid::Dims{12, 10, 8}});
+  BuildParams params{Resolution{16, 14, 12}, Method::Trilinear, 2};
+};
+
+TEST(WarpFileTest, RoundTripsEveryField) {
+  test::TempDir dir;
+  Fixture f;
+  auto w = buildWarp(f.zone, f.params);
+  ASSERT_TRUE(w);
+  for (Storage s : {Storage::Unorm16, Storage::Float32}) {
+    const WarpTexture t = pack(*w, s);
+    const StoredWarp stored = toStored(f.zone, *w, t, ErrorStats{10, 0.1, 0.2, 0.3, 0.4});
+    ASSERT_TRUE(writeWarpFile(dir.path() / "a.warp", stored));
+    auto back = readWarpFile(dir.path() / "a.warp");
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(back->gridHash, gridHash(f.zone));
+    EXPECT_EQ(back->texture.rgba16, t.rgba16);
+    EXPECT_EQ(back->texture.rgba32f, t.rgba32f);
+    EXPECT_EQ(back->texture.scale, t.scale);
+    EXPECT_EQ(back->texture.bias, t.bias);
+    EXPECT_EQ(back->cls, w->cls);
+    EXPECT_EQ(back->box.lo, w->box.lo);
+    EXPECT_EQ(back->stats.interior, w->stats.interior);
+    EXPECT_EQ(back->error.p99, 0.3);
+    EXPECT_FALSE(fs::exists(dir.path() / "a.warp.tmp"));
+  }
+}
+
+TEST(WarpFileTest, CorruptionIsDetected) {
+  test::TempDir dir;
+  Fixture f;
+  auto w = buildWarp(f.zone, f.params);
+  ASSERT_TRUE(writeWarpFile(dir.path() / "a.warp", toStored(f.zone, *w, pack(*w, Storage::Unorm16), {})));
+  std::string bytes;
+  {
+    std::ifstream in(dir.path() / "a.warp", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto writeVariant = [&](const std::string& b) {
+    std::ofstream(dir.path() / "b.warp", std::ios::binary) << b;
+    return readWarpFile(dir.path() / "b.warp");
+  };
+  std::string flipped = bytes;
+  flipped[flipped.size() - 100] ^= 0x10;
+  auto r1 = writeVariant(flipped);
+  ASSERT_FALSE(r1);
+  EXPECT_NE(r1.error().message.find("checksum mismatch"), std::string::npos);
+  auto r2 = writeVariant(bytes.substr(0, bytes.size() - 1));
+  ASSERT_FALSE(r2);
+  EXPECT_NE(r2.error().message.find("truncated or corrupt"), std::string::npos);
+  auto r3 = writeVariant("not a warp file at all");
+  ASSERT_FALSE(r3);
+  EXPECT_NE(r3.error().message.find("bad magic"), std::string::npos);
+  for (size_t cut = 0; cut < 200; cut += 7) EXPECT_FALSE(writeVariant(bytes.substr(0, cut)));
+}
+
+TEST(WarpCacheTest, SecondRequestHitsAndACorruptFileIsRebuilt) {
+  test::TempDir dir;
+  Fixture f;
+  WarpCache cache(dir.path());
+  auto first = cache.get(f.zone, f.params, Storage::Unorm16, {5000, 1, 2});
+  ASSERT_TRUE(first) << first.error().message;
+  EXPECT_FALSE(first->hit);
+  EXPECT_GT(first->warp.error.samples, 0);
+  auto second = cache.get(f.zone, f.params, Storage::Unorm16, {5000, 1, 2});
+  ASSERT_TRUE(second);
+  EXPECT_TRUE(second->hit);
+  EXPECT_EQ(second->warp.texture.rgba16, first->warp.texture.rgba16);
+  // Other parameters, other file.
+  BuildParams tetra = f.params;
+  tetra.method = Method::Tetra;
+  EXPECT_NE(cache.pathFor(f.zone, tetra, Storage::Unorm16), cache.pathFor(f.zone, f.params, Storage::Unorm16));
+  EXPECT_NE(cache.pathFor(f.zone, f.params, Storage::Float32), cache.pathFor(f.zone, f.params, Storage::Unorm16));
+  // Corrupt the cached file: the cache must rebuild, not use it.
+  const fs::path path = cache.pathFor(f.zone, f.params, Storage::Unorm16);
+  {
+    std::fstream io(path, std::ios::binary | std::ios::in | std::ios::out);
+    io.seekp(-50, std::ios::end);
+    io.put('\x7f');
+  }
+  auto third = cache.get(f.zone, f.params, Storage::Unorm16, {5000, 1, 2});
+  ASSERT_TRUE(third);
+  EXPECT_FALSE(third->hit);
+  EXPECT_EQ(third->warp.texture.rgba16, first->warp.texture.rgba16);
+  EXPECT_TRUE(readWarpFile(path));  // and the rebuilt file is valid again
+}
+
+TEST(WarpCacheTest, AMovedGridNodeChangesTheKey) {
+  Fixture f;
+  std::vector<glm::dvec3> c = f.zone.coords();
+  c[17].x += 1e-12;
+  auto moved = grid::Zone::create("moved", f.zone.dims(), c);
+  EXPECT_NE(gridHash(*moved), gridHash(f.zone));
+}
+
+}  // namespace
+}  // namespace warpvis::warp
