@@ -6,3 +6,8 @@ add_executable(warpvis_bench_readers ReadersBench.cpp)
 target_link_libraries(warpvis_bench_readers PRIVATE warpvis::build_options warpvis::warpvis_grid warpvis::warpvis_core
   benchmark::benchmark)
 target_compile_definitions(warpvis_bench_readers PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
+
+add_executable(warpvis_bench_warp WarpBench.cpp)
+target_link_libraries(warpvis_bench_warp PRIVATE warpvis::build_options warpvis::warpvis_warp warpvis::warpvis_core
+  benchmark::benchmark)
+target_compile_definitions(warpvis_bench_warp PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")

@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(grid)
+add_subdirectory(warp)
 add_subdirectory(render/egl)
 add_subdirectory(render/gl)
 add_subdirectory(render/selftest)
@@ -9,7 +10,8 @@ add_executable(warpvisd daemon/main.cpp)
 target_link_libraries(warpvisd PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
   warpvis::warpvis_grid warpvis::warpvis_service warpvis::warpvis_web nlohmann_json::nlohmann_json CLI11::CLI11)
 
-add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.cpp)
+add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.cpp tool/WarpCommand.cpp
+  tool/LoadGrid.cpp)
 target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
-  warpvis::warpvis_grid CLI11::CLI11)
+  warpvis::warpvis_grid warpvis::warpvis_warp CLI11::CLI11)
 install(TARGETS warpvisd warpvis RUNTIME DESTINATION bin)

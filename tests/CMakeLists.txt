@@ -25,8 +25,12 @@ warpvis_add_test(warpvis_core_tests
 
 warpvis_add_test(warpvis_grid_tests
   SOURCES grid/CurvilinearGridTest.cpp grid/SyntheticTest.cpp grid/RawDatasetTest.cpp grid/Plot3dRealDataTest.cpp
-          grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp
+          grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp grid/Plot3dMetaTest.cpp grid/CellQualityTest.cpp
   LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
+
+warpvis_add_test(warpvis_warp_tests
+  SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp
+  LIBS warpvis::warpvis_warp)
 
 warpvis_add_test(warpvis_service_tests
   SOURCES service/HttpServerTest.cpp
@@ -48,7 +52,9 @@ add_test(NAME tool.make_grid_and_info COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME tool.info_without_egl_driver COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_no_egl.sh $<TARGET_FILE:warpvis>)
 add_test(NAME tool.info_plot3d COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_plot3d.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
 set_tests_properties(tool.info_plot3d PROPERTIES SKIP_RETURN_CODE 77)
-set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d PROPERTIES LABELS "unit")
+add_test(NAME tool.warp_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/warp_command.sh $<TARGET_FILE:warpvis>)
+set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d
+  tool.warp_command PROPERTIES LABELS "unit")
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
