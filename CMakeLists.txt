@@ -24,6 +24,10 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(Boost 1.81 REQUIRED CONFIG)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(pugixml REQUIRED)
+find_library(CGNS_LIBRARY cgns REQUIRED)  # Debian's libcgns-dev ships no CMake config
+find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 if(NOT TARGET CLI11::CLI11)
   # Debian's libcli11-dev is header-only; fall back to the header when no config is installed.

@@ -13,5 +13,5 @@ target_link_libraries(warpvisd PRIVATE warpvis::build_options warpvis::warpvis_e
 add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.cpp tool/WarpCommand.cpp
   tool/LoadGrid.cpp)
 target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
-  warpvis::warpvis_grid warpvis::warpvis_warp CLI11::CLI11)
+  warpvis::warpvis_grid warpvis::warpvis_grid_cgns warpvis::warpvis_grid_vtk warpvis::warpvis_warp CLI11::CLI11)
 install(TARGETS warpvisd warpvis RUNTIME DESTINATION bin)

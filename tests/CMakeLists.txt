@@ -28,6 +28,14 @@ warpvis_add_test(warpvis_grid_tests
           grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp grid/Plot3dMetaTest.cpp grid/CellQualityTest.cpp
   LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
 
+warpvis_add_test(warpvis_cgns_tests
+  SOURCES grid/CgnsTest.cpp
+  LIBS warpvis::warpvis_grid_cgns ${CGNS_LIBRARY} ZLIB::ZLIB)  # the tests write CGNS files themselves
+
+warpvis_add_test(warpvis_vtk_tests
+  SOURCES grid/VtkTest.cpp
+  LIBS warpvis::warpvis_grid_vtk)
+
 warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp
   LIBS warpvis::warpvis_warp)

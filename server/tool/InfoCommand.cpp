@@ -9,6 +9,7 @@
 #include <warpvis/selftest/TestPattern.h>
 
 #include "Commands.h"
+#include "LoadGrid.h"
 
 #include <algorithm>
 #include <iostream>
@@ -39,6 +40,17 @@ void printZone(const grid::Zone& zone) {
   std::cout << "\n    cells " << q.cells << (q.leftHanded ? " (left-handed)" : "") << ", inverted " << q.inverted
             << ", degenerate " << q.degenerate << ", aspect ratio " << q.minAspect << " .. " << q.maxAspect
             << ", memory " << mib << " MiB (coordinates + one float32 scalar)\n";
+}
+
+int printZones(const std::string& file) {
+  auto zones = loadGrid(file);
+  if (!zones) {
+    std::cerr << "warpvis info: " << zones.error().message << '\n';
+    return 1;
+  }
+  std::cout << file << ": " << zones->size() << " zone(s)\n";
+  for (const grid::Zone& z : *zones) printZone(z);
+  return 0;
 }
 
 int printPlot3d(const std::string& file, const std::string& qFile) {
@@ -175,8 +187,14 @@ Runner addInfoCommand(CLI::App& app) {
     }
     int status = 0;
     for (const std::string& f : options->files) {
-      const bool raw = std::filesystem::path(f).extension() == ".json";
-      status = std::max(status, raw ? printDataset(f) : printPlot3d(f, options->solution));
+      const std::string ext = std::filesystem::path(f).extension().string();
+      if (ext == ".json") {
+        status = std::max(status, printDataset(f));
+      } else if (ext == ".vts" || ext == ".pvd" || ext == ".cgns" || ext == ".gz") {
+        status = std::max(status, printZones(f));
+      } else {
+        status = std::max(status, printPlot3d(f, options->solution));
+      }
     }
     return status;
   };

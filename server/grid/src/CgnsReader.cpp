@@ -1,0 +1,533 @@
+#include <warpvis/grid/Cgns.h>
+
+#include "CgnsAverage.h"
+#include "CgnsInflate.h"
+
+#include <algorithm>
+#include <cgnslib.h>
+#include <mutex>
+#include <optional>
+
+namespace warpvis::grid::cgns {
+namespace {
+
+namespace fs = std::filesystem;
+using detail::Rind;
+
+// CGNS node names hold at most 32 characters; libcgns writes them NUL-terminated.
+constexpr size_t kNameBytes = 33;
+
+// libcgns keeps every open file, the error text and the cg_goto position in globals.
+std::mutex& libraryMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string libraryMessage() {
+  const char* text = cg_get_error();
+  return text != nullptr && *text != '\0' ? std::string(text) : std::string("no message from libcgns");
+}
+
+Error bad(const std::string& where, const std::string& what) {
+  return makeError(ErrorCode::BadData, where + ": " + what);
+}
+
+// A failed libcgns call: what we asked for, and libcgns's own account.
+Error libraryError(const std::string& where, const std::string& what) {
+  return bad(where, what + " failed (libcgns: " + libraryMessage() + ")");
+}
+
+// Closes the libcgns file on every path out of the reader.
+class OpenFile {
+ public:
+  explicit OpenFile(int fn) : mFn(fn) {}
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  ~OpenFile() { cg_close(mFn); }
+  int fn() const { return mFn; }
+
+ private:
+  int mFn;
+};
+
+bool endsWithGz(const fs::path& path) {
+  return path.extension() == ".gz";
+}
+
+// Names in CGNS character arrays are fixed-width and padded with blanks, or NUL-terminated
+// with whatever the writer's buffer held after the NUL (CFL3D's files do that).
+std::string trimmed(std::string s) {
+  s.erase(std::min(s.find('\0'), s.size()));
+  const auto end = s.find_last_not_of(' ');
+  s.erase(end == std::string::npos ? 0 : end + 1);
+  return s;
+}
+
+struct ArrayInfo {
+  std::string name;
+  CGNS_ENUMT(DataType_t) type = CGNS_ENUMV(DataTypeNull);
+  std::vector<std::int64_t> dims;
+};
+
+bool isNumeric(CGNS_ENUMT(DataType_t) t) {
+  return t == CGNS_ENUMV(Integer) || t == CGNS_ENUMV(LongInteger) || t == CGNS_ENUMV(RealSingle) ||
+         t == CGNS_ENUMV(RealDouble);
+}
+
+std::string dimsText(const std::vector<std::int64_t>& dims) {
+  std::string s;
+  for (size_t a = 0; a < dims.size(); ++a) s += (a ? "x" : "") + std::to_string(dims[a]);
+  return s.empty() ? "(none)" : s;
+}
+
+const char* locationName(CGNS_ENUMT(GridLocation_t) loc) {
+  switch (loc) {
+    case CGNS_ENUMV(Vertex): return "Vertex";
+    case CGNS_ENUMV(CellCenter): return "CellCenter";
+    case CGNS_ENUMV(FaceCenter): return "FaceCenter";
+    case CGNS_ENUMV(IFaceCenter): return "IFaceCenter";
+    case CGNS_ENUMV(JFaceCenter): return "JFaceCenter";
+    case CGNS_ENUMV(KFaceCenter): return "KFaceCenter";
+    case CGNS_ENUMV(EdgeCenter): return "EdgeCenter";
+    default: return "an unknown location";
+  }
+}
+
+// One FlowSolution_t of a zone as read, before steps are assigned.
+struct SolutionRead {
+  std::string name;
+  bool usable = false;  // false: a location warpvis does not handle (the note says so)
+  ZoneSolution solution;
+};
+
+struct ZoneRead {
+  std::vector<SolutionRead> solutions;
+  std::optional<std::vector<std::string>> pointers;  // ZoneIterativeData FlowSolutionPointers
+};
+
+// Reads the first base of an open file. Every libcgns call that addresses a node of the tree
+// goes through here, under the library mutex that readOpened holds.
+class Reader {
+ public:
+  Reader(int fn, std::string file, const Options& options) : mFn(fn), mFile(std::move(file)), mOptions(options) {
+    mBudget = options.maxBytes;
+  }
+
+  Result<CgnsFile> read();
+
+ private:
+  std::string zoneWhere(const std::string& zone) const { return mFile + ": zone '" + zone + "'"; }
+  Result<void> charge(std::int64_t bytes, const std::string& where);
+
+  Result<std::optional<Zone>> readZone(int z, ZoneRead& zr);
+  Result<std::vector<glm::dvec3>> readCoordinates(int z, const Dims& dims, const std::string& where);
+  Result<Rind> readRind(const std::string& where);
+  Result<ArrayInfo> arrayInfo(int a, const std::string& where);
+  Result<std::vector<double>> readNumericArray(int a, const ArrayInfo& info, const std::vector<std::int64_t>& expected,
+                                               const std::string& where);
+  Result<SolutionRead> readSolution(int z, int s, const Dims& dims, const std::string& zoneName);
+  Result<std::optional<std::vector<std::string>>> readSolutionPointers(int z, const std::string& where);
+  Result<std::optional<std::vector<double>>> readTimeValues(int& nsteps);
+  Result<std::vector<Step>> buildSteps(const std::vector<Zone>& zones, std::vector<ZoneRead>& reads);
+
+  int mFn;
+  int mBase = 1;
+  std::string mFile;
+  Options mOptions;
+  std::int64_t mBudget = 0;  // bytes of decoded arrays still allowed
+  std::vector<std::string> mNotes;
+};
+
+// Decoded arrays are bounded by the same limit as the file: a small file can still declare a
+// huge zone (HDF5 stores unwritten datasets in no space at all).
+Result<void> Reader::charge(std::int64_t bytes, const std::string& where) {
+  if (bytes < 0 || bytes > mBudget) {
+    return makeError(ErrorCode::LimitExceeded, where + ": the decoded arrays exceed the size limit of " +
+                                                   std::to_string(mOptions.maxBytes) + " bytes");
+  }
+  mBudget -= bytes;
+  return {};
+}
+
+Result<CgnsFile> Reader::read() {
+  CgnsFile out;
+  int nbases = 0;
+  if (cg_nbases(mFn, &nbases) != CG_OK) return libraryError(mFile, "counting the CGNSBase_t nodes");
+  if (nbases < 1) return bad(mFile, "holds no CGNSBase_t node");
+  if (nbases > 1) mNotes.push_back(std::to_string(nbases) + " bases in the file: only the first one is read");
+  char name[kNameBytes] = {};
+  int cellDim = 0, physDim = 0;
+  if (cg_base_read(mFn, mBase, name, &cellDim, &physDim) != CG_OK) return libraryError(mFile, "reading base 1");
+  out.baseName = name;
+
+  int nzones = 0;
+  if (cg_nzones(mFn, mBase, &nzones) != CG_OK) return libraryError(mFile, "counting the zones");
+  std::vector<ZoneRead> reads;
+  for (int z = 1; z <= nzones; ++z) {
+    ZoneRead zr;
+    auto zone = readZone(z, zr);
+    if (!zone) return zone.error();
+    if (!*zone) continue;
+    out.zones.push_back(std::move(**zone));
+    reads.push_back(std::move(zr));
+  }
+  if (out.zones.empty()) return bad(mFile, "base '" + out.baseName + "' holds no structured zone");
+
+  auto steps = buildSteps(out.zones, reads);
+  if (!steps) return steps.error();
+  out.steps = std::move(*steps);
+  out.notes = std::move(mNotes);
+  return out;
+}
+
+// An empty optional: a zone skipped with a note (not structured).
+Result<std::optional<Zone>> Reader::readZone(int z, ZoneRead& zr) {
+  char name[kNameBytes] = {};
+  cgsize_t size[9] = {};
+  if (cg_zone_read(mFn, mBase, z, name, size) != CG_OK) {
+    return libraryError(mFile, "reading zone " + std::to_string(z));
+  }
+  const std::string zoneName = name;
+  const std::string where = zoneWhere(zoneName);
+  CGNS_ENUMT(ZoneType_t) type = CGNS_ENUMV(ZoneTypeNull);
+  if (cg_zone_type(mFn, mBase, z, &type) != CG_OK) return libraryError(where, "reading the zone type");
+  if (type != CGNS_ENUMV(Structured)) {
+    mNotes.push_back("zone '" + zoneName + "' is not Structured: skipped");
+    return std::optional<Zone>{};
+  }
+  int indexDim = 0;
+  if (cg_index_dim(mFn, mBase, z, &indexDim) != CG_OK) return libraryError(where, "reading the index dimension");
+  if (indexDim != 3) {
+    return bad(where, "index dimension " + std::to_string(indexDim) + " (a " + std::to_string(indexDim) +
+                          "D zone): only 3D structured zones can be read");
+  }
+  const Dims dims{size[0], size[1], size[2]};
+  if (auto ok = validateDims(dims, sizeof(glm::dvec3), mBudget, where); !ok) return ok.error();
+  if (auto ok = charge(dims.nodes() * std::int64_t{sizeof(glm::dvec3)}, where); !ok) return ok.error();
+
+  auto coords = readCoordinates(z, dims, where);
+  if (!coords) return coords.error();
+  auto zone = Zone::create(zoneName, dims, std::move(*coords));
+  if (!zone) return makeError(zone.error().code, mFile + ": " + zone.error().message);
+
+  int nsols = 0;
+  if (cg_nsols(mFn, mBase, z, &nsols) != CG_OK) return libraryError(where, "counting the FlowSolution_t nodes");
+  for (int s = 1; s <= nsols; ++s) {
+    auto sol = readSolution(z, s, dims, zoneName);
+    if (!sol) return sol.error();
+    zr.solutions.push_back(std::move(*sol));
+  }
+  auto pointers = readSolutionPointers(z, where);
+  if (!pointers) return pointers.error();
+  zr.pointers = std::move(*pointers);
+  return std::optional<Zone>(std::move(*zone));
+}
+
+Result<Rind> Reader::readRind(const std::string& where) {
+  int raw[6] = {};
+  const int rc = cg_rind_read(raw);
+  if (rc == CG_NODE_NOT_FOUND) return Rind{};
+  if (rc != CG_OK) return libraryError(where, "reading Rind");
+  Rind rind{};
+  for (size_t a = 0; a < rind.size(); ++a) {
+    if (raw[a] < 0) return bad(where, "negative rind layer count " + std::to_string(raw[a]));
+    rind[a] = raw[a];
+  }
+  return rind;
+}
+
+Result<ArrayInfo> Reader::arrayInfo(int a, const std::string& where) {
+  char name[kNameBytes] = {};
+  CGNS_ENUMT(DataType_t) type = CGNS_ENUMV(DataTypeNull);
+  int ndim = 0;
+  cgsize_t dims[12] = {};
+  if (cg_array_info(a, name, &type, &ndim, dims) != CG_OK) {
+    return libraryError(where, "reading DataArray_t " + std::to_string(a));
+  }
+  if (ndim < 0 || ndim > 12)
+    return bad(where, "DataArray_t '" + std::string(name) + "' has " + std::to_string(ndim) + " dimensions");
+  ArrayInfo info{name, type, {}};
+  for (int d = 0; d < ndim; ++d) info.dims.push_back(dims[d]);
+  return info;
+}
+
+// Reads the whole array `a` of the node cg_goto last reached, converted to double by libcgns.
+// Reading whole arrays (not ranges) keeps rind handling ours: libcgns's range semantics for
+// rind changed across versions (CG_CONFIG_RIND_INDEX).
+Result<std::vector<double>> Reader::readNumericArray(int a, const ArrayInfo& info,
+                                                     const std::vector<std::int64_t>& expected,
+                                                     const std::string& where) {
+  const std::string what = where + ": DataArray_t '" + info.name + "'";
+  if (!isNumeric(info.type)) return bad(what, "is not numeric");
+  if (info.dims != expected) {
+    return bad(what, "has dimensions " + dimsText(info.dims) + ", expected " + dimsText(expected));
+  }
+  std::int64_t count = 1;
+  for (std::int64_t d : expected) count *= d;
+  if (auto ok = charge(count * std::int64_t{sizeof(double)}, what); !ok) return ok.error();
+  std::vector<double> values(static_cast<size_t>(count));
+  if (cg_array_read_as(a, CGNS_ENUMV(RealDouble), values.data()) != CG_OK) return libraryError(what, "reading");
+  return values;
+}
+
+Result<std::vector<glm::dvec3>> Reader::readCoordinates(int z, const Dims& dims, const std::string& where) {
+  const std::string at = where + ": GridCoordinates";
+  if (cg_goto(mFn, mBase, "Zone_t", z, "GridCoordinates_t", 1, "end") != CG_OK) {
+    return libraryError(where, "finding GridCoordinates");
+  }
+  auto rind = readRind(at);
+  if (!rind) return rind.error();
+  const Dims full = detail::padded(dims, *rind);
+  const std::vector<std::int64_t> expected{full.ni, full.nj, full.nk};
+  int narrays = 0;
+  if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting the coordinate arrays");
+
+  static constexpr const char* kNames[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
+  std::vector<glm::dvec3> coords(static_cast<size_t>(dims.nodes()));
+  bool found[3] = {false, false, false};
+  for (int a = 1; a <= narrays; ++a) {
+    auto info = arrayInfo(a, at);
+    if (!info) return info.error();
+    const auto it = std::find(std::begin(kNames), std::end(kNames), info->name);
+    if (it == std::end(kNames)) continue;
+    const auto axis = static_cast<size_t>(it - std::begin(kNames));
+    auto values = readNumericArray(a, *info, expected, at);
+    if (!values) return values.error();
+    const std::vector<double> core = detail::hasRind(*rind) ? detail::stripRind(dims, *values, *rind) : *values;
+    for (size_t n = 0; n < coords.size(); ++n) coords[n][static_cast<glm::length_t>(axis)] = core[n];
+    found[axis] = true;
+    mBudget += std::int64_t{sizeof(double)} * static_cast<std::int64_t>(values->size());  // freed again
+  }
+  for (size_t axis = 0; axis < 3; ++axis) {
+    if (!found[axis]) {
+      return bad(at, std::string("has no ") + kNames[axis] + " (Cartesian X, Y and Z coordinates are required)");
+    }
+  }
+  return coords;
+}
+
+Result<SolutionRead> Reader::readSolution(int z, int s, const Dims& dims, const std::string& zoneName) {
+  char name[kNameBytes] = {};
+  CGNS_ENUMT(GridLocation_t) location = CGNS_ENUMV(GridLocationNull);
+  const std::string where = zoneWhere(zoneName);
+  if (cg_sol_info(mFn, mBase, z, s, name, &location) != CG_OK) {
+    return libraryError(where, "reading FlowSolution_t " + std::to_string(s));
+  }
+  SolutionRead out;
+  out.name = name;
+  out.solution.solutionName = name;
+  const std::string label = "zone '" + zoneName + "' solution '" + out.name + "'";
+  const std::string at = mFile + ": " + label;
+  const bool cells = location == CGNS_ENUMV(CellCenter);
+  if (!cells && location != CGNS_ENUMV(Vertex)) {
+    mNotes.push_back(label + ": GridLocation " + locationName(location) + " is not supported: skipped");
+    return out;
+  }
+  out.usable = true;
+  if (cg_goto(mFn, mBase, "Zone_t", z, "FlowSolution_t", s, "end") != CG_OK) return libraryError(at, "finding it");
+  auto rind = readRind(at);
+  if (!rind) return rind.error();
+  const Dims core = cells ? Dims{dims.ni - 1, dims.nj - 1, dims.nk - 1} : dims;
+  const Dims full = detail::padded(core, *rind);
+  const std::vector<std::int64_t> expected{full.ni, full.nj, full.nk};
+
+  int narrays = 0;
+  if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting its fields");
+  for (int a = 1; a <= narrays; ++a) {
+    auto info = arrayInfo(a, at);
+    if (!info) return info.error();
+    if (!isNumeric(info->type)) {
+      mNotes.push_back(label + ": field '" + info->name + "' is not numeric: skipped");
+      continue;
+    }
+    auto values = readNumericArray(a, *info, expected, at);
+    if (!values) return values.error();
+    Field f;
+    f.name = info->name;
+    f.location = cells ? Location::CellCenter : Location::Vertex;
+    f.averagedToNodes = cells;
+    if (cells) {
+      f.values = detail::averageCellsToNodes(dims, *values, *rind);
+    } else {
+      f.values = detail::hasRind(*rind) ? detail::stripRind(dims, *values, *rind) : std::move(*values);
+    }
+    out.solution.fields.push_back(std::move(f));
+  }
+  if (cells) {
+    mNotes.push_back(label + ": cell-centred fields averaged to nodes (" +
+                     (detail::hasRind(*rind) ? "rind " + detail::rindText(*rind) + ": 1 layer used"
+                                             : std::string("no rind: boundary nodes average the cells inside")) +
+                     ")");
+  } else if (detail::hasRind(*rind)) {
+    mNotes.push_back(label + ": vertex rind layers " + detail::rindText(*rind) + " dropped");
+  }
+  return out;
+}
+
+Result<std::optional<std::vector<std::string>>> Reader::readSolutionPointers(int z, const std::string& where) {
+  using Pointers = std::optional<std::vector<std::string>>;
+  char name[kNameBytes] = {};
+  const int rc = cg_ziter_read(mFn, mBase, z, name);
+  if (rc == CG_NODE_NOT_FOUND) return Pointers{};
+  if (rc != CG_OK) return libraryError(where, "reading ZoneIterativeData");
+  const std::string at = where + ": ZoneIterativeData '" + std::string(name) + "'";
+  if (cg_goto(mFn, mBase, "Zone_t", z, "ZoneIterativeData_t", 1, "end") != CG_OK) return libraryError(at, "finding it");
+  int narrays = 0;
+  if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting its arrays");
+  for (int a = 1; a <= narrays; ++a) {
+    auto info = arrayInfo(a, at);
+    if (!info) return info.error();
+    if (info->name != "FlowSolutionPointers") continue;
+    if (info->type != CGNS_ENUMV(Character) || info->dims.size() != 2 || info->dims[0] < 1 || info->dims[1] < 0 ||
+        info->dims[0] > 1024) {
+      return bad(at, "FlowSolutionPointers is not a character array of names (type " + std::to_string(info->type) +
+                         ", dimensions " + dimsText(info->dims) + ")");
+    }
+    const auto width = static_cast<size_t>(info->dims[0]);
+    const auto count = static_cast<size_t>(info->dims[1]);
+    if (auto ok = charge(static_cast<std::int64_t>(width * count), at); !ok) return ok.error();
+    std::string chars(width * count, '\0');
+    if (cg_array_read(a, chars.data()) != CG_OK) return libraryError(at, "reading FlowSolutionPointers");
+    std::vector<std::string> names;
+    for (size_t n = 0; n < count; ++n) names.push_back(trimmed(chars.substr(n * width, width)));
+    return Pointers(std::move(names));
+  }
+  return Pointers{};
+}
+
+// BaseIterativeData: the step count, and TimeValues when present.
+Result<std::optional<std::vector<double>>> Reader::readTimeValues(int& nsteps) {
+  using Times = std::optional<std::vector<double>>;
+  nsteps = 0;
+  char name[kNameBytes] = {};
+  const int rc = cg_biter_read(mFn, mBase, name, &nsteps);
+  if (rc == CG_NODE_NOT_FOUND) return Times{};
+  if (rc != CG_OK) return libraryError(mFile, "reading BaseIterativeData");
+  const std::string at = mFile + ": BaseIterativeData '" + std::string(name) + "'";
+  if (nsteps < 0) return bad(at, "NumberOfSteps is " + std::to_string(nsteps));
+  if (cg_goto(mFn, mBase, "BaseIterativeData_t", 1, "end") != CG_OK) return libraryError(at, "finding it");
+  int narrays = 0;
+  if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting its arrays");
+  for (int a = 1; a <= narrays; ++a) {
+    auto info = arrayInfo(a, at);
+    if (!info) return info.error();
+    if (info->name != "TimeValues") continue;
+    auto values = readNumericArray(a, *info, {nsteps}, at);
+    if (!values) return values.error();
+    return Times(std::move(*values));
+  }
+  return Times{};
+}
+
+Result<std::vector<Step>> Reader::buildSteps(const std::vector<Zone>& zones, std::vector<ZoneRead>& reads) {
+  size_t maxSolutions = 0;
+  for (const ZoneRead& zr : reads) maxSolutions = std::max(maxSolutions, zr.solutions.size());
+  if (maxSolutions == 0) return std::vector<Step>{};  // a grid-only file
+
+  int nsteps = 0;
+  auto times = readTimeValues(nsteps);
+  if (!times) return times.error();
+  const bool baseIter = nsteps > 0;
+  bool allPointers = baseIter;
+  for (const ZoneRead& zr : reads) {
+    if (!zr.solutions.empty() && !zr.pointers) allPointers = false;
+  }
+
+  std::vector<Step> steps;
+  if (allPointers) {
+    // Iterative data names the solution of each zone at each step.
+    steps.resize(static_cast<size_t>(nsteps));
+    for (size_t s = 0; s < steps.size(); ++s) {
+      steps[s].time = *times ? (**times)[s] : 0.0;
+      for (size_t z = 0; z < reads.size(); ++z) {
+        const ZoneRead& zr = reads[z];
+        ZoneSolution zs;
+        if (zr.pointers) {
+          if (zr.pointers->size() != steps.size()) {
+            return bad(zoneWhere(zones[z].name()), "FlowSolutionPointers names " + std::to_string(zr.pointers->size()) +
+                                                       " solutions for " + std::to_string(steps.size()) + " steps");
+          }
+          const std::string& wanted = (*zr.pointers)[s];
+          const auto it = std::find_if(zr.solutions.begin(), zr.solutions.end(),
+                                       [&](const SolutionRead& r) { return r.name == wanted; });
+          if (it == zr.solutions.end()) {
+            if (wanted != "Null") {
+              return bad(zoneWhere(zones[z].name()), "FlowSolutionPointers names '" + wanted + "' for step " +
+                                                         std::to_string(s) +
+                                                         ", which is no FlowSolution_t of the zone");
+            }
+          } else if (it->usable) {
+            zs = it->solution;
+          }
+          zs.solutionName = wanted;
+        }
+        steps[s].zones.push_back(std::move(zs));
+      }
+    }
+    return steps;
+  }
+
+  // No usable iterative data: the k-th FlowSolution_t of every zone is step k.
+  steps.resize(maxSolutions);
+  const bool useTimes = *times && (**times).size() == maxSolutions;
+  for (size_t s = 0; s < steps.size(); ++s) {
+    steps[s].time = useTimes ? (**times)[s] : (maxSolutions > 1 ? static_cast<double>(s) : 0.0);
+    for (ZoneRead& zr : reads) {
+      ZoneSolution zs;
+      if (s < zr.solutions.size()) {
+        zs.solutionName = zr.solutions[s].name;
+        if (zr.solutions[s].usable) zs.fields = std::move(zr.solutions[s].solution.fields);
+      }
+      steps[s].zones.push_back(std::move(zs));
+    }
+  }
+  if (maxSolutions > 1) {
+    mNotes.push_back(std::to_string(maxSolutions) + " FlowSolution_t nodes per zone without " +
+                     (baseIter ? "ZoneIterativeData FlowSolutionPointers" : "iterative data") +
+                     ": one step per solution in file order, time = " + (useTimes ? "TimeValues" : "its index"));
+  }
+  return steps;
+}
+
+Result<CgnsFile> readOpened(const fs::path& cgnsPath, const std::string& label, const Options& options) {
+  std::lock_guard lock(libraryMutex());
+  int fn = -1;
+  if (cg_open(cgnsPath.c_str(), CG_MODE_READ, &fn) != CG_OK) {
+    Error error =
+        makeError(ErrorCode::BadData, label + ": not a readable CGNS file (libcgns: " + libraryMessage() + ")");
+    // When the tree fails to load after the file itself opened, cg_open has already handed out
+    // the file number and keeps the descriptor and the part of the tree it read: close it.
+    if (fn > 0) cg_close(fn);
+    return error;
+  }
+  OpenFile file(fn);
+  Reader reader(file.fn(), label, options);
+  return reader.read();
+}
+
+}  // namespace
+
+Result<CgnsFile> readCgns(const fs::path& path, const Options& options) {
+  const std::string label = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    return makeError(ErrorCode::NotFound, label + ": no such file" + (ec ? " (" + ec.message() + ")" : ""));
+  }
+  if (!endsWithGz(path)) {
+    const auto size = fs::file_size(path, ec);
+    if (ec) return makeError(ErrorCode::NotFound, label + ": cannot read (" + ec.message() + ")");
+    if (static_cast<std::int64_t>(size) > options.maxBytes) {
+      return makeError(
+          ErrorCode::LimitExceeded,
+          label + ": " + std::to_string(size) + " bytes exceed the size limit of " + std::to_string(options.maxBytes));
+    }
+    return readOpened(path, label, options);
+  }
+  // The temporary file outlives the libcgns handle (closed inside readOpened) and is removed
+  // on every path out of here.
+  auto inflated = detail::inflateToTempFile(path, options.maxBytes);
+  if (!inflated) return inflated.error();
+  return readOpened(inflated->path(), label, options);
+}
+
+}  // namespace warpvis::grid::cgns
