@@ -22,6 +22,7 @@ struct InfoOptions {
   std::string device = "auto";
   std::vector<std::string> files;
   std::string solution;  // PLOT3D Q file for the grid given in files
+  Plot3dFlags plot3d;
 };
 
 void printZone(const grid::Zone& zone) {
@@ -53,8 +54,10 @@ int printZones(const std::string& file) {
   return 0;
 }
 
-int printPlot3d(const std::string& file, const std::string& qFile) {
-  auto g = grid::plot3d::readGrid(file);
+int printPlot3d(const std::string& file, const std::string& qFile, const grid::plot3d::FormatHints& hints) {
+  grid::plot3d::Options options;
+  options.hints = hints;
+  auto g = grid::plot3d::readGrid(file, options);
   if (!g) {
     std::cerr << "warpvis info: " << g.error().message << '\n';
     return 1;
@@ -62,7 +65,7 @@ int printPlot3d(const std::string& file, const std::string& qFile) {
   std::cout << file << ": PLOT3D grid (" << g->format.toString() << "), " << g->zones.size() << " zone(s)\n";
   for (const grid::Zone& z : g->zones) printZone(z);
   if (qFile.empty()) return 0;
-  auto q = grid::plot3d::readSolution(qFile, g->zones);
+  auto q = grid::plot3d::readSolution(qFile, g->zones, options);
   if (!q) {
     std::cerr << "warpvis info: " << q.error().message << '\n';
     return 1;
@@ -179,6 +182,7 @@ Runner addInfoCommand(CLI::App& app) {
   cmd->add_option("--egl-device", options->device, "auto, hardware, software or a device index");
   cmd->add_option("files", options->files, "Datasets to describe: warpvis-raw descriptors (.json) or PLOT3D grids");
   cmd->add_option("--q", options->solution, "PLOT3D Q file of the (single) PLOT3D grid given");
+  options->plot3d.addTo(*cmd);
   return [options] {
     if (options->files.empty()) return printRenderer(*options);
     if (!options->solution.empty() && options->files.size() != 1) {
@@ -193,7 +197,12 @@ Runner addInfoCommand(CLI::App& app) {
       } else if (ext == ".vts" || ext == ".pvd" || ext == ".cgns" || ext == ".gz") {
         status = std::max(status, printZones(f));
       } else {
-        status = std::max(status, printPlot3d(f, options->solution));
+        auto hints = options->plot3d.hints();
+        if (!hints) {
+          std::cerr << "warpvis info: " << hints.error().message << '\n';
+          return 2;
+        }
+        status = std::max(status, printPlot3d(f, options->solution, *hints));
       }
     }
     return status;

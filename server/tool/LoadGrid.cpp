@@ -18,7 +18,50 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-Result<std::vector<grid::Zone>> loadGrid(const std::string& file) {
+void Plot3dFlags::addTo(CLI::App& cmd) {
+  cmd.add_option("--plot3d-endian", endian, "PLOT3D byte order: big or little (default: detect)");
+  cmd.add_option("--plot3d-precision", precision, "PLOT3D reals: 32 or 64 bits (default: detect)");
+  cmd.add_option("--plot3d-encoding", encoding, "PLOT3D encoding: c, fortran or ascii (default: detect)");
+  cmd.add_option("--plot3d-blocks", blocks, "PLOT3D block header: single or multi (default: detect)");
+  cmd.add_option("--plot3d-iblank", iblank, "PLOT3D grid iblank array: yes or no (default: detect)");
+}
+
+Result<grid::plot3d::FormatHints> Plot3dFlags::hints() const {
+  grid::plot3d::FormatHints h;
+  auto bad = [](const char* flag, const std::string& v, const char* allowed) {
+    return makeError(ErrorCode::InvalidArgument, std::string(flag) + " '" + v + "' is not " + allowed);
+  };
+  if (!endian.empty()) {
+    if (endian != "big" && endian != "little") return bad("--plot3d-endian", endian, "big or little");
+    h.bigEndian = endian == "big";
+  }
+  if (!precision.empty()) {
+    if (precision != "32" && precision != "64") return bad("--plot3d-precision", precision, "32 or 64");
+    h.realBytes = precision == "32" ? 4 : 8;
+  }
+  if (!encoding.empty()) {
+    if (encoding == "c") {
+      h.encoding = grid::plot3d::Encoding::CBinary;
+    } else if (encoding == "fortran") {
+      h.encoding = grid::plot3d::Encoding::Fortran;
+    } else if (encoding == "ascii") {
+      h.encoding = grid::plot3d::Encoding::Ascii;
+    } else {
+      return bad("--plot3d-encoding", encoding, "c, fortran or ascii");
+    }
+  }
+  if (!blocks.empty()) {
+    if (blocks != "single" && blocks != "multi") return bad("--plot3d-blocks", blocks, "single or multi");
+    h.multiBlock = blocks == "multi";
+  }
+  if (!iblank.empty()) {
+    if (iblank != "yes" && iblank != "no") return bad("--plot3d-iblank", iblank, "yes or no");
+    h.iblank = iblank == "yes";
+  }
+  return h;
+}
+
+Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints) {
   const std::string ext = std::filesystem::path(file).extension().string();
   if (ext == ".cgns" || endsWith(file, ".cgns.gz")) {
     auto c = grid::cgns::readCgns(file);
@@ -50,6 +93,7 @@ Result<std::vector<grid::Zone>> loadGrid(const std::string& file) {
     return zones;
   }
   grid::plot3d::Options options;
+  options.hints = hints;
   std::string gridFile = file;
   if (ext == ".p3d") {
     auto meta = grid::plot3d::readMeta(file);

@@ -1,13 +1,22 @@
 #pragma once
 // The zones of a grid file, whatever its format (chosen by extension; PLOT3D otherwise).
 
-#include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/Plot3d.h>
+
+#include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
 namespace warpvis::tool {
 
-Result<std::vector<grid::Zone>> loadGrid(const std::string& file);
+// PLOT3D layout options for what a file cannot tell (or the user knows better); empty = detect.
+struct Plot3dFlags {
+  std::string endian, precision, encoding, blocks, iblank;
+  void addTo(CLI::App& cmd);
+  Result<grid::plot3d::FormatHints> hints() const;  // errors name the bad flag value
+};
+
+Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints = {});
 
 }  // namespace warpvis::tool

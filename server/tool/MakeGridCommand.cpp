@@ -53,20 +53,31 @@ int run(const MakeGridOptions& o) {
     grid::ShearedBoxParams p;
     if (!o.dims.empty()) p.dims = dims;
     zone = grid::makeShearedBox(p);
+  } else if (o.kind == "cylinder") {
+    grid::TaperedCylinderParams p;
+    if (!o.dims.empty()) p.dims = dims;
+    zone = grid::makeTaperedCylinder(p);
+  } else if (o.kind == "wall") {
+    grid::WallBoundedParams p;
+    if (!o.dims.empty()) p.dims = dims;
+    zone = grid::makeWallBounded(p);
   } else {
-    std::cerr << "warpvis make-grid: kind '" << o.kind << "' is not shell or box\n";
+    std::cerr << "warpvis make-grid: kind '" << o.kind << "' is not shell, box, cylinder or wall\n";
     return 2;
   }
   if (!zone) {
     std::cerr << "warpvis make-grid: " << zone.error().message << '\n';
     return 2;
   }
+  // The wake suits the cylinder and the wall (flow past a body); the blobs the others.
+  const bool wake = o.kind == "cylinder" || o.kind == "wall";
   const grid::OrbitingBlobs blobs = grid::OrbitingBlobs::demo();
+  const grid::TravellingWake wakeField;
   std::vector<double> times;
   std::vector<std::vector<std::vector<float>>> density;
   for (int s = 0; s < o.steps; ++s) {
     times.push_back(s * o.timeStep);
-    density.push_back({blobs.sample(*zone, times.back())});
+    density.push_back({wake ? wakeField.sample(*zone, times.back()) : blobs.sample(*zone, times.back())});
   }
   const std::filesystem::path descriptor = std::filesystem::path(o.output) / (o.kind + ".json");
   if (auto ok = grid::writeRawDataset(descriptor, o.kind, {*zone}, {"density"}, times, {density}); !ok) {
@@ -82,7 +93,10 @@ int run(const MakeGridOptions& o) {
 Runner addMakeGridCommand(CLI::App& app) {
   auto options = std::make_shared<MakeGridOptions>();
   CLI::App* cmd = app.add_subcommand("make-grid", "Write a synthetic time-varying dataset (warpvis-raw format)");
-  cmd->add_option("kind", options->kind, "shell (spherical-shell sector) or box (sheared box)")->required();
+  cmd->add_option("kind", options->kind,
+                  "shell (spherical-shell sector), box (sheared box), cylinder (O-grid around a tapered "
+                  "cylinder, with its seam) or wall (wall-bounded, boundary-layer clustering)")
+      ->required();
   cmd->add_option("--dims", options->dims, "Grid nodes NIxNJxNK");
   cmd->add_option("--steps", options->steps, "Number of time steps");
   cmd->add_option("--dt", options->timeStep, "Time between steps");

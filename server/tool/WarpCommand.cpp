@@ -27,6 +27,7 @@ struct WarpOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string output;  // warp file (one zone) or folder (several zones)
+  Plot3dFlags plot3d;
 };
 
 void printRow(const char* name, const warp::ErrorStats& s, double diagonal, double voxel) {
@@ -58,7 +59,12 @@ int run(const WarpOptions& o) {
     std::cerr << "warpvis warp: --samples must be 0..1e9\n";
     return 2;
   }
-  auto zones = loadGrid(o.file);
+  auto hints = o.plot3d.hints();
+  if (!hints) {
+    std::cerr << "warpvis warp: " << hints.error().message << '\n';
+    return 2;
+  }
+  auto zones = loadGrid(o.file, *hints);
   if (!zones) {
     std::cerr << "warpvis warp: " << zones.error().message << '\n';
     return 1;
@@ -129,6 +135,7 @@ Runner addWarpCommand(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Seed of the Monte Carlo points");
   cmd->add_option("--threads", options->threads, "Threads (default: all)");
   cmd->add_option("-o,--output", options->output, "Write the warp file here (a folder for multi-zone grids)");
+  options->plot3d.addTo(*cmd);
   return [options] { return run(*options); };
 }
 

@@ -68,3 +68,61 @@ TEST(SyntheticTest, SampleEvaluatesAtEveryNodeAsFloat) {
 
 }  // namespace
 }  // namespace warpvis::grid
+
+namespace warpvis::grid {
+namespace {
+
+TEST(SyntheticTest, TaperedCylinderClosesItsSeamAndTapers) {
+  TaperedCylinderParams p;
+  p.dims = {16, 10, 6};
+  auto zone = makeTaperedCylinder(p);
+  ASSERT_TRUE(zone) << zone.error().message;
+  const Dims d = zone->dims();
+  for (std::int64_t k = 0; k < d.nk; ++k) {
+    const double wall = p.baseRadius + (p.tipRadius - p.baseRadius) * double(k) / double(d.nk - 1);
+    for (std::int64_t j = 0; j < d.nj; ++j) {
+      // The O-grid seam: the last i is bit-for-bit the first.
+      EXPECT_EQ(zone->node(d.ni - 1, j, k), zone->node(0, j, k));
+    }
+    for (std::int64_t i = 0; i < d.ni; ++i) {
+      const glm::dvec3 w = zone->node(i, 0, k), o = zone->node(i, d.nj - 1, k);
+      EXPECT_NEAR(std::hypot(w.x, w.y), wall, 1e-12);
+      EXPECT_NEAR(std::hypot(o.x, o.y), p.outerRadius, 1e-12);
+      EXPECT_NEAR(w.z, p.length * double(k) / double(d.nk - 1), 1e-12);
+    }
+  }
+}
+
+TEST(SyntheticTest, WallBoundedGridHasTheRequestedFirstSpacing) {
+  for (double first : {1e-2, 1e-6}) {
+    WallBoundedParams p;
+    p.dims = {12, 10, 16};
+    p.firstSpacing = first;
+    auto zone = makeWallBounded(p);
+    ASSERT_TRUE(zone) << zone.error().message;
+    // Above the bump's crest (x = 0, y = 0 is the closest node: i with x nearest 0) the first
+    // cell is firstSpacing thick; everywhere it is at most that (larger gaps scale it up by
+    // gap ratio, which is above 1 only away from the bump).
+    double smallest = 1e300;
+    for (std::int64_t j = 0; j < 10; ++j)
+      for (std::int64_t i = 0; i < 12; ++i) {
+        const double dz = zone->node(i, j, 1).z - zone->node(i, j, 0).z;
+        smallest = std::min(smallest, dz);
+        EXPECT_GT(dz, 0.0);
+        EXPECT_NEAR(zone->node(i, j, 15).z, p.height, 1e-12);
+      }
+    EXPECT_GE(smallest, first * (1.0 - 1e-9));
+    EXPECT_LE(smallest, first * (p.height / (p.height - p.bumpHeight)) * (1.0 + 1e-9));
+  }
+}
+
+TEST(SyntheticTest, TravellingWakeMovesDownstream) {
+  const TravellingWake w;
+  const glm::dvec3 p(3.0, 0.5, 8.0);
+  // A shift of U·dt in x at time dt gives the same value.
+  EXPECT_NEAR(w.value(p + glm::dvec3(w.speed * 0.7, 0, 0), 0.7), w.value(p, 0.0), 1e-14);
+  EXPECT_NEAR(w.value(glm::dvec3(0.0, 0.0, 8.0), 0.0), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace warpvis::grid

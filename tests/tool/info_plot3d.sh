@@ -15,4 +15,15 @@ set +e
 msg=$("$warpvis" info "$data/vtk-plot3d-format-tests/multi-bin-2D.xyz" 2>&1); rc=$?
 set -e
 [ "$rc" -eq 1 ] && grep -q "2D PLOT3D grid" <<<"$msg"
+# Forcing a layout the file contradicts is refused, naming the layouts tried; a bad flag value is exit 2.
+set +e
+msg=$("$warpvis" info "$data/blunt-fin/bluntfinxyz.bin" --plot3d-endian little 2>&1); rc=$?
+set -e
+[ "$rc" -eq 1 ] && grep -q "in any layout the hints allow" <<<"$msg"
+out=$("$warpvis" info "$data/blunt-fin/bluntfinxyz.bin" --plot3d-endian big --plot3d-encoding c --plot3d-blocks single)
+grep -q "zone 'block0' 40x32x32" <<<"$out"
+set +e
+msg=$("$warpvis" info "$data/blunt-fin/bluntfinxyz.bin" --plot3d-precision 16 2>&1); rc=$?
+set -e
+[ "$rc" -eq 2 ] && grep -q "\-\-plot3d-precision '16' is not 32 or 64" <<<"$msg"
 echo ok

@@ -1,5 +1,6 @@
 #include <warpvis/grid/Synthetic.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace warpvis::grid {
@@ -49,6 +50,63 @@ Result<Zone> makeShearedBox(const ShearedBoxParams& p) {
     q.x += p.shearXY * (q.y - p.origin.y) + p.shearXZ * (q.z - p.origin.z);
     return q;
   });
+}
+
+Result<Zone> makeTaperedCylinder(const TaperedCylinderParams& p) {
+  if (!(p.baseRadius > 0.0) || !(p.tipRadius > 0.0) || !(p.outerRadius > std::max(p.baseRadius, p.tipRadius)) ||
+      !(p.length > 0.0) || !(p.radialRatio > 0.0)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "tapered cylinder: need radii > 0, outerRadius above both, length > 0, radialRatio > 0");
+  }
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  return buildZone("tapered-cylinder", p.dims, [&](const glm::dvec3& str) {
+    const double zf = str.z / static_cast<double>(p.dims.nk - 1);
+    const double wall = p.baseRadius + (p.tipRadius - p.baseRadius) * zf;
+    const double r = wall + (p.outerRadius - wall) * stretched(str.y, p.dims.nj, p.radialRatio);
+    // The last i repeats the first exactly (not merely within rounding): the seam is closed.
+    const double a =
+        str.x >= static_cast<double>(p.dims.ni - 1) ? 0.0 : kTwoPi * str.x / static_cast<double>(p.dims.ni - 1);
+    return glm::dvec3(r * std::cos(a), r * std::sin(a), p.length * zf);
+  });
+}
+
+Result<Zone> makeWallBounded(const WallBoundedParams& p) {
+  if (!(p.lengthX > 0.0) || !(p.widthY > 0.0) || !(p.height > p.bumpHeight) || !(p.bumpWidth > 0.0) ||
+      !(p.firstSpacing > 0.0) || !(p.firstSpacing < p.height - p.bumpHeight)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "wall-bounded grid: need positive sizes, height above the bump and firstSpacing below the gap");
+  }
+  // The clustering ratio q whose first step, over the smallest gap (above the bump), is
+  // firstSpacing: solve gap · (q - 1) / (q^(n-1) - 1) = firstSpacing by bisection.
+  const double gap = p.height - p.bumpHeight;
+  const double steps = static_cast<double>(p.dims.nk - 1);
+  double lo = 1.0 + 1e-12, hi = 2.0;
+  auto first = [&](double q) { return gap * (q - 1.0) / (std::pow(q, steps) - 1.0); };
+  const bool uniformEnough = gap / steps <= p.firstSpacing;
+  while (!uniformEnough && first(hi) > p.firstSpacing) hi *= 2.0;
+  for (int it = 0; it < 200 && !uniformEnough; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (first(mid) > p.firstSpacing ? lo : hi) = mid;
+  }
+  const double ratio = uniformEnough ? 1.0 : 0.5 * (lo + hi);
+  return buildZone("wall-bounded", p.dims, [&](const glm::dvec3& str) {
+    const double x = -0.35 * p.lengthX + p.lengthX * str.x / static_cast<double>(p.dims.ni - 1);
+    const double y = p.widthY * str.y / static_cast<double>(p.dims.nj - 1);
+    const double wall = p.bumpHeight * std::exp(-(x * x + y * y) / (p.bumpWidth * p.bumpWidth));
+    return glm::dvec3(x, y, wall + (p.height - wall) * stretched(str.z, p.dims.nk, ratio));
+  });
+}
+
+double TravellingWake::value(const glm::dvec3& p, double time) const {
+  const double dz = p.z - zCentre;
+  return std::sin(wavenumber * (p.x - speed * time)) * std::cos(0.5 * wavenumber * p.y) *
+         std::exp(-(p.y * p.y + dz * dz) / (2.0 * width * width));
+}
+
+std::vector<float> TravellingWake::sample(const Zone& zone, double time) const {
+  std::vector<float> out(zone.coords().size());
+  for (size_t n = 0; n < out.size(); ++n) out[n] = static_cast<float>(value(zone.coords()[n], time));
+  return out;
 }
 
 OrbitingBlobs OrbitingBlobs::demo() {
