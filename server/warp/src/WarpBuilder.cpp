@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 
 namespace warpvis::warp {
 namespace {
@@ -67,6 +69,20 @@ struct Builder {
     VoxelRange v{};
     const int n[3] = {warp.res.nx, warp.res.ny, warp.res.nz};
     for (int a = 0; a < 3; ++a) axisRange(lo[a], hi[a], warp.box.lo[a], h[a], n[a], v.lo[a], v.hi[a]);
+    return v;
+  }
+
+  // The same range straight from the 8 nodes (no corner set-up): for bucketing cells by slab.
+  VoxelRange nodeRange(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    glm::dvec3 lo = zone.node(i, j, k), hi = lo;
+    for (int n = 1; n < 8; ++n) {
+      const glm::dvec3& x = zone.node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+      lo = glm::min(lo, x);
+      hi = glm::max(hi, x);
+    }
+    VoxelRange v{};
+    const int res[3] = {warp.res.nx, warp.res.ny, warp.res.nz};
+    for (int a = 0; a < 3; ++a) axisRange(lo[a], hi[a], warp.box.lo[a], h[a], res[a], v.lo[a], v.hi[a]);
     return v;
   }
 
@@ -129,7 +145,7 @@ struct Builder {
     for (std::int64_t c = 0; c < cellCount(); ++c) {
       std::int64_t i, j, k;
       cellIjk(c, i, j, k);
-      const VoxelRange r = range(cellCorners(zone, i, j, k));
+      const VoxelRange r = nodeRange(i, j, k);
       if (r.lo[0] > r.hi[0] || r.lo[1] > r.hi[1] || r.lo[2] > r.hi[2]) continue;
       for (int s = slabOf(r.lo[2]); s <= slabOf(r.hi[2]); ++s)
         slabCells[size_t(s)].push_back(static_cast<std::int32_t>(c));
@@ -168,8 +184,11 @@ struct Builder {
     Location start;        // the interior centre's location
   };
 
-  // Bisection for the last point of the line inside the grid: 26 halvings put it within
-  // 1.5e-8 of the line (a voxel), below the float32 rounding of the stored values.
+  // Where the line from an interior centre to cb leaves the grid. A short bisection brackets the
+  // crossing to 1/1024 of the line; then Newton on the boundary face the walk leaves by solves
+  // X(face(a, b)) = c_in + τ (cb - c_in) for (a, b, τ) directly. When that does not converge
+  // inside the face and the bracket (a crossing at an edge or corner of faces), bisection goes
+  // on to 26 halvings (1.5e-8 of the line, below the stored values' float rounding).
   Crossing crossing(const glm::ivec3& in, const glm::dvec3& cb) const {
     const std::size_t n = warp.index(in.x, in.y, in.z);
     const glm::dvec3 cin = warp.centre(in.x, in.y, in.z);
@@ -184,7 +203,7 @@ struct Builder {
     out.grid = out.start.grid();
     Location last = out.start;
     double inside = 0.0, outside = 1.0;
-    for (int it = 0; it < 26; ++it) {
+    auto halve = [&] {
       const double mid = 0.5 * (inside + outside);
       const Location loc = locate(zone, glm::mix(cin, cb, mid), last.i, last.j, last.k);
       if (loc.inside) {
@@ -193,10 +212,56 @@ struct Builder {
       } else {
         outside = mid;
       }
+    };
+    for (int it = 0; it < 10; ++it) halve();
+    if (auto face = solveOnFace(cin, cb, last, inside, outside)) {
+      out.tau = face->first;
+      out.grid = face->second;
+      return out;
     }
+    for (int it = 10; it < 26; ++it) halve();
     out.tau = inside;
     if (inside > 0.0) out.grid = last.grid();
     return out;
+  }
+
+  // Newton for the crossing of the line with the boundary face through which the bracket's
+  // outer end leaves `last`'s cell; nullopt unless it converges inside the face and bracket.
+  std::optional<std::pair<double, glm::dvec3>> solveOnFace(const glm::dvec3& cin, const glm::dvec3& cb,
+                                                           const Location& last, double lo, double hi) const {
+    const Location exit = locate(zone, glm::mix(cin, cb, hi), last.i, last.j, last.k);
+    if (exit.inside) return std::nullopt;
+    const double viol[3] = {std::max(-exit.uvw.x, exit.uvw.x - 1.0), std::max(-exit.uvw.y, exit.uvw.y - 1.0),
+                            std::max(-exit.uvw.z, exit.uvw.z - 1.0)};
+    const int axis = int(std::max_element(viol, viol + 3) - viol);
+    if (!(viol[axis] > 0.0)) return std::nullopt;
+    const double side = exit.uvw[axis] > 1.0 ? 1.0 : 0.0;
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const CellCorners c = cellCorners(zone, exit.i, exit.j, exit.k);
+    const glm::dvec3 dir = cb - cin;
+    glm::dvec3 uvw = glm::clamp(exit.uvw, glm::dvec3(0.0), glm::dvec3(1.0));
+    uvw[axis] = side;
+    double tau = 0.5 * (lo + hi);
+    for (int it = 0; it < 12; ++it) {
+      const glm::dvec3 r = c.origin + trilinearRelative(c, uvw) - (cin + tau * dir);
+      const glm::dmat3 J = jacobianAt(c, uvw);
+      const glm::dmat3 m(J[a1], J[a2], -dir);
+      const double det = glm::determinant(m);
+      if (!(std::abs(det) > 1e-14 * c.size * c.size * glm::length(dir))) return std::nullopt;
+      const glm::dvec3 step = glm::inverse(m) * r;
+      uvw[a1] -= step.x;
+      uvw[a2] -= step.y;
+      tau -= step.z;
+      if (std::max({std::abs(step.x), std::abs(step.y), std::abs(step.z)}) < 1e-13) {
+        const double eps = 1e-9;
+        if (uvw[a1] < -eps || uvw[a1] > 1 + eps || uvw[a2] < -eps || uvw[a2] > 1 + eps) return std::nullopt;
+        if (tau < lo - 1e-9 || tau > hi + 1e-9) return std::nullopt;
+        const glm::dvec3 g = glm::dvec3(double(exit.i), double(exit.j), double(exit.k)) +
+                             glm::clamp(uvw, glm::dvec3(0.0), glm::dvec3(1.0));
+        return std::pair{tau, g};
+      }
+    }
+    return std::nullopt;
   }
 
   // g_b for boundary voxel centre cb: g_in + (g* - g_in)/τ puts the interpolated warp on the
