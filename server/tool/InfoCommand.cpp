@@ -3,17 +3,21 @@
 
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/grid/CellQuality.h>
+#include <warpvis/grid/Cgns.h>
 #include <warpvis/grid/Plot3d.h>
 #include <warpvis/grid/Plot3dDerived.h>
 #include <warpvis/grid/RawDataset.h>
+#include <warpvis/grid/Vtk.h>
 #include <warpvis/selftest/TestPattern.h>
 
 #include "Commands.h"
-#include "LoadGrid.h"
+#include "LoadGrid.h"  // Plot3dFlags
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace warpvis::tool {
 namespace {
@@ -43,14 +47,81 @@ void printZone(const grid::Zone& zone) {
             << ", memory " << mib << " MiB (coordinates + one float32 scalar)\n";
 }
 
-int printZones(const std::string& file) {
-  auto zones = loadGrid(file);
-  if (!zones) {
-    std::cerr << "warpvis info: " << zones.error().message << '\n';
+template <class Values>
+std::string rangeOf(const Values& v) {
+  if (v.empty()) return "[]";
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  std::ostringstream s;
+  s << "[" << *lo << ", " << *hi << "]";
+  return s.str();
+}
+
+int printCgns(const std::string& file) {
+  auto c = grid::cgns::readCgns(file);
+  if (!c) {
+    std::cerr << "warpvis info: " << c.error().message << '\n';
     return 1;
   }
-  std::cout << file << ": " << zones->size() << " zone(s)\n";
-  for (const grid::Zone& z : *zones) printZone(z);
+  std::cout << file << ": CGNS base '" << c->baseName << "', " << c->zones.size() << " zone(s), " << c->steps.size()
+            << " step(s)\n";
+  for (const grid::Zone& z : c->zones) printZone(z);
+  for (size_t s = 0; s < c->steps.size(); ++s) {
+    const grid::cgns::Step& step = c->steps[s];
+    std::cout << "  step " << s << " (t = " << step.time << ")";
+    if (step.zones.empty() || step.zones[0].fields.empty()) {
+      std::cout << ": no fields\n";
+      continue;
+    }
+    std::cout << ", solution '" << step.zones[0].solutionName << "':\n";
+    // Ranges over all zones, per field of the first zone's solution.
+    for (size_t f = 0; f < step.zones[0].fields.size(); ++f) {
+      const grid::cgns::Field& field = step.zones[0].fields[f];
+      std::vector<double> all;
+      for (const auto& zs : step.zones)
+        if (f < zs.fields.size()) all.insert(all.end(), zs.fields[f].values.begin(), zs.fields[f].values.end());
+      std::cout << "    " << field.name << (field.averagedToNodes ? " (cell-centred, averaged to nodes)" : "") << ": "
+                << rangeOf(all) << '\n';
+    }
+  }
+  for (const std::string& note : c->notes) std::cout << "  note: " << note << '\n';
+  return 0;
+}
+
+int printVts(const std::string& file) {
+  std::filesystem::path piece = file;
+  if (std::filesystem::path(file).extension() == ".pvd") {
+    auto entries = grid::vtk::readPvd(file);
+    if (!entries) {
+      std::cerr << "warpvis info: " << entries.error().message << '\n';
+      return 1;
+    }
+    std::cout << file << ": VTK collection of " << entries->size() << " dataset(s), t = " << entries->front().time
+              << " .. " << entries->back().time << "; the first:\n";
+    piece = entries->front().file;
+  }
+  auto v = grid::vtk::readVts(piece);
+  if (!v) {
+    std::cerr << "warpvis info: " << v.error().message << '\n';
+    return 1;
+  }
+  std::cout << piece.string() << ": VTK StructuredGrid, extent " << v->extent[0] << " " << v->extent[1] << " "
+            << v->extent[2] << " " << v->extent[3] << " " << v->extent[4] << " " << v->extent[5] << '\n';
+  printZone(v->zone);
+  for (const grid::vtk::PointArray& a : v->pointData) {
+    std::vector<double> shown;
+    if (a.components == 1) {
+      shown = a.values;
+    } else {
+      for (size_t n = 0; n + size_t(a.components) <= a.values.size(); n += size_t(a.components)) {
+        double sq = 0;
+        for (int c = 0; c < a.components; ++c) sq += a.values[n + size_t(c)] * a.values[n + size_t(c)];
+        shown.push_back(std::sqrt(sq));
+      }
+    }
+    std::cout << "    " << a.name
+              << (a.components == 1 ? "" : " (magnitude of " + std::to_string(a.components) + " components)") << ": "
+              << rangeOf(shown) << '\n';
+  }
   return 0;
 }
 
@@ -194,8 +265,10 @@ Runner addInfoCommand(CLI::App& app) {
       const std::string ext = std::filesystem::path(f).extension().string();
       if (ext == ".json") {
         status = std::max(status, printDataset(f));
-      } else if (ext == ".vts" || ext == ".pvd" || ext == ".cgns" || ext == ".gz") {
-        status = std::max(status, printZones(f));
+      } else if (ext == ".vts" || ext == ".pvd") {
+        status = std::max(status, printVts(f));
+      } else if (ext == ".cgns" || ext == ".gz") {
+        status = std::max(status, printCgns(f));
       } else {
         auto hints = options->plot3d.hints();
         if (!hints) {

@@ -241,3 +241,48 @@ TEST(DemoDatasetTest, GeneratesOnceAndMatchesTheClosedForm) {
 
 }  // namespace
 }  // namespace warpvis::grid
+
+namespace warpvis::grid {
+namespace {
+
+TEST(RawDatasetTest, MappedStepsAreTheSameValuesWithoutACopy) {
+  test::TempDir dir;
+  DemoParams p;
+  p.dims = {9, 7, 5};
+  p.steps = 2;
+  auto descriptor = ensureDemoDataset(dir.path(), p);
+  ASSERT_TRUE(descriptor);
+  auto ds = RawDataset::open(*descriptor);
+  ASSERT_TRUE(ds);
+  auto copied = ds->readStep(0, 1, 0);
+  auto mapped = ds->mapStep(0, 1, 0);
+  ASSERT_TRUE(copied && mapped) << (mapped ? "" : mapped.error().message);
+  ASSERT_EQ(mapped->values().size(), copied->size());
+  EXPECT_TRUE(std::equal(copied->begin(), copied->end(), mapped->values().begin()));
+  MappedFloats moved = std::move(*mapped);  // the mapping moves with its owner
+  EXPECT_EQ(moved.values()[3], (*copied)[3]);
+  EXPECT_FALSE(ds->mapStep(0, 5, 0));
+}
+
+TEST(RawDatasetTest, MappingRefusesFilesThatNeedConversion) {
+  test::TempDir dir;
+  writeBytes(dir.path() / "c.f64", encode(std::vector<double>(24, 0.0), false));
+  writeBytes(dir.path() / "s.f64", encode(std::vector<double>(8, 1.0), false));
+  writeBytes(dir.path() / "short.f32", encode(std::vector<float>(7, 1.0f), false));
+  json j = descriptor("c.f64", "float64", "little", "interleaved");
+  j["fields"] = {{{"name", "p"}, {"dtype", "float64"}, {"steps", {{{"time", 0.0}, {"files", {"s.f64"}}}}}},
+                 {{"name", "q"}, {"dtype", "float32"}, {"steps", {{{"time", 0.0}, {"files", {"short.f32"}}}}}}};
+  writeJson(dir.path() / "d.json", j);
+  auto ds = RawDataset::open(dir.path() / "d.json");
+  ASSERT_TRUE(ds) << ds.error().message;
+  auto f64 = ds->mapStep(0, 0, 0);
+  ASSERT_FALSE(f64);
+  EXPECT_NE(f64.error().message.find("cannot be used in place; use readStep"), std::string::npos);
+  auto shortFile = ds->mapStep(1, 0, 0);
+  ASSERT_FALSE(shortFile);
+  EXPECT_NE(shortFile.error().message.find("holds 28 bytes, expected 32"), std::string::npos)
+      << shortFile.error().message;
+}
+
+}  // namespace
+}  // namespace warpvis::grid

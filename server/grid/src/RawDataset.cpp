@@ -3,10 +3,15 @@
 #include <nlohmann/json.hpp>
 
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <limits>
+#include <sys/mman.h>
+#include <unistd.h>
+#include <utility>
 
 namespace warpvis::grid {
 namespace {
@@ -232,6 +237,58 @@ Result<std::vector<float>> RawDataset::readStep(size_t field, size_t step, size_
     out[i] = static_cast<float>(v);
   }
   return out;
+}
+
+MappedFloats::MappedFloats(MappedFloats&& o) noexcept
+    : mData(std::exchange(o.mData, nullptr)), mBytes(std::exchange(o.mBytes, 0)), mCount(std::exchange(o.mCount, 0)) {}
+
+MappedFloats& MappedFloats::operator=(MappedFloats&& o) noexcept {
+  if (this != &o) {
+    MappedFloats dying(std::move(*this));
+    mData = std::exchange(o.mData, nullptr);
+    mBytes = std::exchange(o.mBytes, 0);
+    mCount = std::exchange(o.mCount, 0);
+  }
+  return *this;
+}
+
+MappedFloats::~MappedFloats() {
+  if (mData != nullptr) munmap(mData, mBytes);
+}
+
+Result<MappedFloats> RawDataset::mapStep(size_t field, size_t step, size_t zone) const {
+  if (field >= mDesc.fields.size() || zone >= mDesc.zones.size() || step >= mDesc.fields[field].steps.size()) {
+    return makeError(ErrorCode::InvalidArgument, "field " + std::to_string(field) + ", step " + std::to_string(step) +
+                                                     ", zone " + std::to_string(zone) + " is out of range");
+  }
+  const RawFieldDesc& fd = mDesc.fields[field];
+  const fs::path path = mFolder / fd.steps[step].files[zone];
+  const bool native = (fd.endian == Endian::Little) == (std::endian::native == std::endian::little);
+  if (fd.dtype != DType::Float32 || !native) {
+    return makeError(ErrorCode::InvalidArgument, path.string() + ": " + toString(fd.dtype) + " " +
+                                                     (fd.endian == Endian::Little ? "little" : "big") +
+                                                     "-endian values cannot be used in place; use readStep");
+  }
+  const auto count = static_cast<std::size_t>(mDesc.zones[zone].dims.nodes());
+  const std::size_t bytes = count * sizeof(float);
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) return makeError(ErrorCode::NotFound, path.string() + ": cannot read (" + ec.message() + ")");
+  if (size != bytes) {
+    return bad(path, "holds " + std::to_string(size) + " bytes, expected " + std::to_string(bytes) + " (" +
+                         std::to_string(count) + " values of float32)");
+  }
+  const int fd0 = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd0 < 0) return makeError(ErrorCode::NotFound, path.string() + ": cannot open (" + std::strerror(errno) + ")");
+  void* data = mmap(nullptr, bytes, PROT_READ, MAP_PRIVATE, fd0, 0);
+  ::close(fd0);  // the mapping keeps the file's pages
+  if (data == MAP_FAILED)
+    return makeError(ErrorCode::Internal, path.string() + ": mmap failed (" + std::strerror(errno) + ")");
+  MappedFloats m;
+  m.mData = data;
+  m.mBytes = bytes;
+  m.mCount = count;
+  return m;
 }
 
 Result<void> writeRawDataset(const fs::path& descriptor, const std::string& name, const std::vector<Zone>& zones,

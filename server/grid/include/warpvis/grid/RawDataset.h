@@ -18,6 +18,7 @@
 #include <warpvis/grid/CurvilinearGrid.h>
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,26 @@ struct ReadLimits {
   std::int64_t maxBytesPerArray = std::int64_t{8} << 30;  // refuse arrays over 8 GiB by default
 };
 
+// A step file mapped read-only into memory: float32 values of the host's byte order used in
+// place, with no copy and no conversion (the zero-copy path for streaming time steps).
+class MappedFloats {
+ public:
+  MappedFloats() = default;
+  MappedFloats(MappedFloats&& o) noexcept;
+  MappedFloats& operator=(MappedFloats&& o) noexcept;
+  MappedFloats(const MappedFloats&) = delete;
+  MappedFloats& operator=(const MappedFloats&) = delete;
+  ~MappedFloats();
+
+  std::span<const float> values() const { return {static_cast<const float*>(mData), mCount}; }
+
+ private:
+  friend class RawDataset;
+  void* mData = nullptr;
+  std::size_t mBytes = 0;
+  std::size_t mCount = 0;
+};
+
 // A descriptor opened from disk, with its folder for resolving file names.
 class RawDataset {
  public:
@@ -77,6 +98,9 @@ class RawDataset {
   // Reads one field's step for one zone, converted to float32 (no silent narrowing: a float64
   // value outside float range is an error naming its index).
   Result<std::vector<float>> readStep(size_t field, size_t step, size_t zone) const;
+  // Maps the same step without copying; only float32 files in the host's byte order can be used
+  // in place (others: an InvalidArgument error saying to use readStep, which converts).
+  Result<MappedFloats> mapStep(size_t field, size_t step, size_t zone) const;
 
  private:
   RawDatasetDesc mDesc;
