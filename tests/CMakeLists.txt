@@ -37,7 +37,7 @@ warpvis_add_test(warpvis_vtk_tests
   LIBS warpvis::warpvis_grid_vtk)
 
 warpvis_add_test(warpvis_warp_tests
-  SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp
+  SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp
   LIBS warpvis::warpvis_warp)
 
 warpvis_add_test(warpvis_service_tests

@@ -5,6 +5,7 @@
 #include <warpvis/warp/Warp.h>
 #include <warpvis/warp/WarpError.h>
 #include <warpvis/warp/WarpFile.h>
+#include <warpvis/warp/WarpVti.h>
 
 #include "Commands.h"
 #include "LoadGrid.h"
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 namespace warpvis::tool {
 namespace {
@@ -27,6 +29,7 @@ struct WarpOptions {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string output;  // warp file (one zone) or folder (several zones)
+  std::string vti;     // VTK ImageData export (one zone) or folder
   Plot3dFlags plot3d;
 };
 
@@ -82,7 +85,17 @@ int run(const WarpOptions& o) {
     } else {
       res = warp::resolutionForBudget(zone.bounds(), o.budget);
     }
-    auto w = warp::buildWarp(zone, {res, method, o.threads});
+    // A progress bar on a terminal only: scripts and logs get the summary lines alone.
+    warp::Progress progress;
+    if (isatty(STDERR_FILENO)) {
+      progress = [](double f) {
+        const int filled = static_cast<int>(f * 40.0);
+        std::fprintf(stderr, "\r  building [%-40.*s] %3d%%", filled, "########################################",
+                     static_cast<int>(f * 100.0));
+        if (f >= 1.0) std::fprintf(stderr, "\n");
+      };
+    }
+    auto w = warp::buildWarp(zone, {res, method, o.threads}, std::int64_t{8} << 30, progress);
     if (!w) {
       std::cerr << "warpvis warp: zone '" << zone.name() << "': " << w.error().message << '\n';
       status = 1;
@@ -101,6 +114,10 @@ int run(const WarpOptions& o) {
         w->stats.seconds, static_cast<long long>(w->stats.interior), static_cast<long long>(w->stats.boundary),
         static_cast<long long>(w->stats.exterior), static_cast<long long>(w->stats.extrapolationsClamped),
         static_cast<long long>(w->stats.newtonNotConverged));
+    std::printf("  grid: %lld inverted cells (skipped), %lld degenerate cells, %lld seam crossings%s\n",
+                static_cast<long long>(w->stats.invertedCells), static_cast<long long>(w->stats.degenerateCells),
+                static_cast<long long>(w->stats.seamCrossings),
+                w->stats.seamCrossings > 0 ? " (the zone closes on itself: split it at the seam)" : "");
     std::printf("  error (%.3f s, seed %llu; %% of the diagonal %.6g, and in voxel widths of %.6g):\n", errorSeconds,
                 static_cast<unsigned long long>(o.seed), e.diagonal, e.voxelWidth);
     std::printf("  %-9s %10s  %11s  %11s  %11s  %11s   %9s  %9s\n", "points", "samples", "mean %", "std %", "p99 %",
@@ -112,6 +129,15 @@ int run(const WarpOptions& o) {
       const std::filesystem::path out = zones->size() == 1 ? std::filesystem::path(o.output)
                                                            : std::filesystem::path(o.output) / (zone.name() + ".warp");
       if (auto ok = warp::writeWarpFile(out, warp::toStored(zone, *w, texture, e.all)); !ok) {
+        std::cerr << "warpvis warp: " << ok.error().message << '\n';
+        return 1;
+      }
+      std::printf("  wrote %s\n", out.string().c_str());
+    }
+    if (!o.vti.empty()) {
+      const std::filesystem::path out =
+          zones->size() == 1 ? std::filesystem::path(o.vti) : std::filesystem::path(o.vti) / (zone.name() + ".vti");
+      if (auto ok = warp::writeVti(out, *w, texture, &e.localMax); !ok) {
         std::cerr << "warpvis warp: " << ok.error().message << '\n';
         return 1;
       }
@@ -135,6 +161,7 @@ Runner addWarpCommand(CLI::App& app) {
   cmd->add_option("--seed", options->seed, "Seed of the Monte Carlo points");
   cmd->add_option("--threads", options->threads, "Threads (default: all)");
   cmd->add_option("-o,--output", options->output, "Write the warp file here (a folder for multi-zone grids)");
+  cmd->add_option("--vti", options->vti, "Export the warp as VTK ImageData (.vti) for ParaView");
   options->plot3d.addTo(*cmd);
   return [options] { return run(*options); };
 }

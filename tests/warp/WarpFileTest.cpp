@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 namespace warpvis::warp {
@@ -106,6 +107,53 @@ TEST(WarpCacheTest, AMovedGridNodeChangesTheKey) {
   c[17].x += 1e-12;
   auto moved = grid::Zone::create("moved", f.zone.dims(), c);
   EXPECT_NE(gridHash(*moved), gridHash(f.zone));
+}
+
+}  // namespace
+}  // namespace warpvis::warp
+
+#include <warpvis/warp/WarpVti.h>
+
+namespace warpvis::warp {
+namespace {
+
+// Reads appended array `name` back out of a .vti we wrote: finds its offset in the XML, then
+// its UInt64 size header and the raw bytes after the '_' marker.
+std::string vtiArray(const std::string& file, const std::string& name) {
+  const std::string key = "Name=\"" + name + "\" format=\"appended\" offset=\"";
+  const auto at = file.find(key);
+  if (at == std::string::npos) return {};
+  const std::uint64_t offset = std::stoull(file.substr(at + key.size()));
+  const auto base = file.find('_', file.find("<AppendedData")) + 1;
+  std::uint64_t size = 0;
+  std::memcpy(&size, file.data() + base + offset, sizeof size);
+  return file.substr(base + offset + sizeof size, size);
+}
+
+TEST(WarpVtiTest, ImageDataHoldsTheLatticeAndTheDecodedValues) {
+  test::TempDir dir;
+  Fixture f;
+  auto w = buildWarp(f.zone, f.params);
+  ASSERT_TRUE(w);
+  const WarpTexture t = pack(*w, Storage::Unorm16);
+  const WarpError e = measureError(f.zone, *w, t, {2000, 1, 2});
+  ASSERT_TRUE(writeVti(dir.path() / "w.vti", *w, t, &e.localMax));
+  std::ifstream in(dir.path() / "w.vti", std::ios::binary);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(file.find("WholeExtent=\"0 15 0 13 0 11\""), std::string::npos);
+  const std::string s = vtiArray(file, "s"), cls = vtiArray(file, "class"), err = vtiArray(file, "localError");
+  ASSERT_EQ(s.size(), w->str.size() * 4);
+  ASSERT_EQ(cls.size(), w->str.size());
+  ASSERT_EQ(err.size(), w->str.size() * 4);
+  for (std::size_t v = 0; v < w->str.size(); v += 13) {
+    float sv;
+    std::memcpy(&sv, s.data() + 4 * v, 4);
+    EXPECT_EQ(sv, static_cast<float>(t.decode(v).x)) << v;
+    EXPECT_EQ(static_cast<std::uint8_t>(cls[v]), static_cast<std::uint8_t>(w->cls[v]));
+  }
+  EXPECT_TRUE(file.size() > 8 && file.compare(file.size() - 11, 11, "</VTKFile>\n") == 0);
+  const std::vector<float> wrong(3);
+  EXPECT_FALSE(writeVti(dir.path() / "x.vti", *w, t, &wrong));
 }
 
 }  // namespace

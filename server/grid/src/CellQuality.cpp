@@ -18,6 +18,21 @@ enum class Corner : std::int8_t { Negative = -1, Zero = 0, Positive = 1 };
 
 }  // namespace
 
+std::array<std::int8_t, 8> cornerSigns(const Zone& zone, std::int64_t i, std::int64_t j, std::int64_t k) {
+  std::array<std::int8_t, 8> out{};
+  for (int c = 0; c < 8; ++c) {
+    const int a = c & 1, b = (c >> 1) & 1, e = (c >> 2) & 1;
+    const glm::dvec3& p = zone.node(i + a, j + b, k + e);
+    const glm::dvec3 e0 = (zone.node(i + 1 - a, j + b, k + e) - p) * (a ? -1.0 : 1.0);
+    const glm::dvec3 e1 = (zone.node(i + a, j + 1 - b, k + e) - p) * (b ? -1.0 : 1.0);
+    const glm::dvec3 e2 = (zone.node(i + a, j + b, k + 1 - e) - p) * (e ? -1.0 : 1.0);
+    const double det = glm::dot(e0, glm::cross(e1, e2));
+    const double scale = glm::length(e0) * glm::length(e1) * glm::length(e2);
+    if (scale > 0.0 && std::abs(det) > kDegenerate * scale) out[static_cast<size_t>(c)] = det > 0.0 ? 1 : -1;
+  }
+  return out;
+}
+
 CellQuality measureCells(const Zone& zone) {
   const Dims& d = zone.dims();
   CellQuality q;
@@ -30,19 +45,12 @@ CellQuality measureCells(const Zone& zone) {
   for (std::int64_t k = 0; k + 1 < d.nk; ++k)
     for (std::int64_t j = 0; j + 1 < d.nj; ++j)
       for (std::int64_t i = 0; i + 1 < d.ni; ++i, ++cell) {
+        const std::array<std::int8_t, 8> signs = cornerSigns(zone, i, j, k);
         for (int c = 0; c < 8; ++c) {
-          const int a = c & 1, b = (c >> 1) & 1, e = (c >> 2) & 1;
-          const glm::dvec3& p = zone.node(i + a, j + b, k + e);
-          const glm::dvec3 e0 = (zone.node(i + 1 - a, j + b, k + e) - p) * (a ? -1.0 : 1.0);
-          const glm::dvec3 e1 = (zone.node(i + a, j + 1 - b, k + e) - p) * (b ? -1.0 : 1.0);
-          const glm::dvec3 e2 = (zone.node(i + a, j + b, k + 1 - e) - p) * (e ? -1.0 : 1.0);
-          const double det = glm::dot(e0, glm::cross(e1, e2));
-          const double scale = glm::length(e0) * glm::length(e1) * glm::length(e2);
-          Corner s = Corner::Zero;
-          if (std::abs(det) > kDegenerate * scale && scale > 0.0) s = det > 0.0 ? Corner::Positive : Corner::Negative;
-          corners[cell][static_cast<size_t>(c)] = s;
-          positive += s == Corner::Positive;
-          negative += s == Corner::Negative;
+          const auto sc = static_cast<Corner>(signs[static_cast<size_t>(c)]);
+          corners[cell][static_cast<size_t>(c)] = sc;
+          positive += sc == Corner::Positive;
+          negative += sc == Corner::Negative;
         }
         // The cell's 12 edges: 4 along each axis.
         double shortest = std::numeric_limits<double>::infinity(), longest = 0.0;

@@ -1,4 +1,5 @@
 #include <warpvis/core/Log.h>
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/warp/CellInverse.h>
 #include <warpvis/warp/Warp.h>
 
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <utility>
 
@@ -39,12 +41,29 @@ void axisRange(double a, double b, double boxLo, double h, int n, int& lo, int& 
 }
 
 struct Builder {
+  Builder(const grid::Zone& z, const BuildParams& p, const Progress& pr, Warp& w)
+      : zone(z), params(p), progress(pr), warp(w), d(z.dims()), h(w.voxelSize()) {}
+
   const grid::Zone& zone;
   const BuildParams& params;
+  const Progress& progress;
   Warp& warp;
   grid::Dims d;
   glm::dvec3 h;
   std::atomic<std::int64_t> notConverged{0}, clamped{0};
+  bool leftHanded = false;
+  std::vector<std::uint8_t> inverted;  // per cell: folded against the zone's orientation
+  std::mutex progressMutex;
+  std::atomic<std::int64_t> tasksDone{0};
+  std::int64_t tasksTotal = 1;
+
+  // Reports progress after a task; the callback runs under a mutex, one call at a time.
+  void taskDone() {
+    const std::int64_t done = ++tasksDone;
+    if (!progress) return;
+    std::lock_guard lock(progressMutex);
+    progress(std::min(1.0, static_cast<double>(done) / static_cast<double>(tasksTotal)));
+  }
 
   std::int64_t cellCount() const { return d.cells(); }
   void cellIjk(std::int64_t c, std::int64_t& i, std::int64_t& j, std::int64_t& k) const {
@@ -98,6 +117,9 @@ struct Builder {
   // Interior classification for the cells of one z-slab of voxels [z0, z1].
   void scatterSlab(const std::vector<std::int32_t>& cells, int z0, int z1) {
     for (std::int32_t c : cells) {
+      // A folded cell's trilinear map is not invertible; its neighbours (or the boundary pass)
+      // give the voxels it overlaps their values, so it cannot poison them.
+      if (inverted[static_cast<size_t>(c)]) continue;
       std::int64_t i, j, k;
       cellIjk(c, i, j, k);
       const CellCorners corners = cellCorners(zone, i, j, k);
@@ -126,7 +148,7 @@ struct Builder {
               // In this cell's tetrahedra but outside its curved trilinear faces: the point
               // belongs to a neighbour's trilinear cell (or lies just outside the grid).
               const Location loc = locate(zone, p, i, j, k, 4);
-              if (loc.inside) {
+              if (loc.inside && !inverted[static_cast<size_t>(cellIndex(loc.i, loc.j, loc.k))]) {
                 offer(v, cellIndex(loc.i, loc.j, loc.k), loc.grid());
               } else if (!inv.converged) {
                 ++notConverged;
@@ -156,6 +178,7 @@ struct Builder {
       int z1 = z0;
       while (z1 + 1 < nz && slabOf(z1 + 1) == s) ++z1;
       scatterSlab(slabCells[size_t(s)], z0, z1);
+      taskDone();
     });
     for (std::size_t v = 0; v < warp.cls.size(); ++v) {
       if (warp.cell[v] != kNoCell) warp.cls[v] = VoxelClass::Interior;
@@ -304,6 +327,55 @@ struct Builder {
     return true;
   }
 
+  // Marks folded cells and counts folded/degenerate ones for the stats.
+  void markCells() {
+    const std::int64_t cells = cellCount();
+    inverted.assign(static_cast<size_t>(cells), 0);
+    std::int64_t positive = 0, negative = 0;
+    std::vector<std::array<std::int8_t, 8>> signs(static_cast<size_t>(cells));
+    for (std::int64_t c = 0; c < cells; ++c) {
+      std::int64_t i, j, k;
+      cellIjk(c, i, j, k);
+      signs[size_t(c)] = grid::cornerSigns(zone, i, j, k);
+      for (std::int8_t v : signs[size_t(c)]) {
+        positive += v > 0;
+        negative += v < 0;
+      }
+    }
+    leftHanded = negative > positive;
+    for (std::int64_t c = 0; c < cells; ++c) {
+      const auto& sc = signs[size_t(c)];
+      if (grid::isInverted(sc, leftHanded)) {
+        inverted[size_t(c)] = 1;
+        ++warp.stats.invertedCells;
+      } else if (std::find(sc.begin(), sc.end(), std::int8_t{0}) != sc.end()) {
+        ++warp.stats.degenerateCells;
+      }
+    }
+  }
+
+  void countSeamCrossings() {
+    const double half[3] = {0.5 * double(d.ni - 1), 0.5 * double(d.nj - 1), 0.5 * double(d.nk - 1)};
+    for (int z = 0; z < warp.res.nz; ++z)
+      for (int y = 0; y < warp.res.ny; ++y)
+        for (int x = 0; x < warp.res.nx; ++x) {
+          const std::size_t v = warp.index(x, y, z);
+          if (warp.cls[v] != VoxelClass::Interior) continue;
+          const int next[3][3] = {{x + 1, y, z}, {x, y + 1, z}, {x, y, z + 1}};
+          for (const auto& q : next) {
+            if (q[0] >= warp.res.nx || q[1] >= warp.res.ny || q[2] >= warp.res.nz) continue;
+            const std::size_t n = warp.index(q[0], q[1], q[2]);
+            if (warp.cls[n] != VoxelClass::Interior) continue;
+            for (int a = 0; a < 3; ++a) {
+              if (std::abs(static_cast<double>(warp.str[n][a] - warp.str[v][a])) > half[a] && half[a] >= 1.0) {
+                ++warp.stats.seamCrossings;
+                break;
+              }
+            }
+          }
+        }
+  }
+
   void extrapolateBoundary() {
     const int nz = warp.res.nz;
     std::vector<glm::vec3> out(warp.str.size());
@@ -318,6 +390,7 @@ struct Builder {
           if (!extrapolate(x, y, z, out[v], outCell[v])) continue;
           isBoundary[v] = 1;
         }
+      taskDone();
     });
     for (std::size_t v = 0; v < warp.str.size(); ++v) {
       if (isBoundary[v]) {
@@ -367,7 +440,8 @@ Resolution resolutionForBudget(const grid::Aabb& box, std::int64_t voxels) {
   return {axis(s.x), axis(s.y), axis(s.z)};
 }
 
-Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::int64_t maxBytes) {
+Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::int64_t maxBytes,
+                       const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   const Resolution& res = params.resolution;
   if (res.nx < 2 || res.ny < 2 || res.nz < 2 || res.nx > 4096 || res.ny > 4096 || res.nz > 4096) {
@@ -396,8 +470,11 @@ Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::i
   warp.cls.assign(n, VoxelClass::Exterior);
   warp.cell.assign(n, kNoCell);
 
-  Builder b{zone, params, warp, zone.dims(), warp.voxelSize()};
+  Builder b(zone, params, progress, warp);
+  b.tasksTotal = std::min(res.nz, 8 * detail::threadCount(params.threads)) + res.nz;
+  b.markCells();
   b.classifyInterior();
+  b.countSeamCrossings();
   const auto interiorDone = std::chrono::steady_clock::now();
   b.extrapolateBoundary();
   log::debug("warp " + res.toString() + " of zone '" + zone.name() + "': interior " +
@@ -412,6 +489,14 @@ Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::i
   warp.stats.newtonNotConverged = b.notConverged;
   warp.stats.extrapolationsClamped = b.clamped;
   warp.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (warp.stats.seamCrossings > 0) {
+    log::warn("warp of zone '" + zone.name() + "': " + std::to_string(warp.stats.seamCrossings) +
+              " voxel pairs straddle a seam where the zone closes on itself (paper §5.3); split the zone there");
+  }
+  if (warp.stats.invertedCells > 0) {
+    log::warn("warp of zone '" + zone.name() + "': " + std::to_string(warp.stats.invertedCells) +
+              " folded (inverted) cells were skipped");
+  }
   return warp;
 }
 

@@ -8,6 +8,9 @@
 
 #include <warpvis/grid/CurvilinearGrid.h>
 
+#include <array>
+#include <cstdint>
+
 namespace warpvis::grid {
 
 struct CellQuality {
@@ -20,5 +23,16 @@ struct CellQuality {
 };
 
 CellQuality measureCells(const Zone& zone);
+
+// The sign of each of cell (i,j,k)'s 8 corner Jacobians: +1, -1, or 0 (degenerate).
+std::array<std::int8_t, 8> cornerSigns(const Zone& zone, std::int64_t i, std::int64_t j, std::int64_t k);
+
+// Whether cell (i,j,k) has a corner of the sign opposite to the zone's orientation.
+inline bool isInverted(const std::array<std::int8_t, 8>& signs, bool leftHanded) {
+  const std::int8_t wrong = leftHanded ? 1 : -1;
+  for (std::int8_t s : signs)
+    if (s == wrong) return true;
+  return false;
+}
 
 }  // namespace warpvis::grid

@@ -19,6 +19,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,10 +48,19 @@ struct BuildParams {
   int threads = 0;  // 0: all hardware threads
 };
 
+// Called with the fraction done (0..1), from the building threads, one call at a time.
+using Progress = std::function<void(double)>;
+
 struct BuildStats {
   std::int64_t interior = 0, boundary = 0, exterior = 0;
   std::int64_t newtonNotConverged = 0;     // candidate voxels whose Newton solve failed
   std::int64_t extrapolationsClamped = 0;  // boundary crossings too close to the interior centre
+  std::int64_t invertedCells = 0;          // cells folded against the zone's orientation: skipped
+  std::int64_t degenerateCells = 0;        // cells with a collapsed edge or face
+  // Pairs of axis-adjacent interior voxels whose grid coordinates jump by over half the zone:
+  // the zone closes on itself there (an O-grid seam, paper §5.3) and interpolating across the
+  // jump maps to the wrong side of the grid. Non-zero means: split the zone at the seam.
+  std::int64_t seamCrossings = 0;
   double seconds = 0.0;
 };
 
@@ -76,7 +86,7 @@ class Warp {
 
 // Builds the warp of one zone on `params.threads` threads. Fails on invalid resolutions or when
 // the voxel arrays would exceed `maxBytes`.
-Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params,
-                       std::int64_t maxBytes = std::int64_t{8} << 30);
+Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::int64_t maxBytes = std::int64_t{8} << 30,
+                       const Progress& progress = {});
 
 }  // namespace warpvis::warp

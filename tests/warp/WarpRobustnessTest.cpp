@@ -1,0 +1,109 @@
+// Stiff and extreme grids: folded cells, an O-grid seam, boundary-layer cells of aspect ratio
+// 1e6, a polar axis. Each builds without NaN, reports what is wrong with the grid, and keeps the
+// voxels that valid cells own correct.
+
+#include <warpvis/grid/Synthetic.h>
+#include <warpvis/warp/Warp.h>
+#include <warpvis/warp/WarpError.h>
+#include <warpvis/warp/WarpTexture.h>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace warpvis::warp {
+namespace {
+
+void expectFinite(const Warp& w) {
+  for (const glm::vec3& s : w.str) ASSERT_TRUE(std::isfinite(s.x) && std::isfinite(s.y) && std::isfinite(s.z));
+}
+
+// Every interior voxel maps back onto its centre within `tol` (the Newton + float tolerance).
+void expectInteriorMapsBack(const grid::Zone& zone, const Warp& w, double tol) {
+  for (int z = 0; z < w.res.nz; ++z)
+    for (int y = 0; y < w.res.ny; ++y)
+      for (int x = 0; x < w.res.nx; ++x) {
+        const std::size_t v = w.index(x, y, z);
+        if (w.cls[v] != VoxelClass::Interior) continue;
+        ASSERT_LT(glm::length(zone.map(glm::dvec3(w.str[v])) - w.centre(x, y, z)), tol) << x << "," << y << "," << z;
+      }
+}
+
+TEST(WarpRobustnessTest, FoldedCellsAreReportedAndDoNotPoisonTheirNeighbours) {
+  grid::ShearedBoxParams p;
+  p.dims = {5, 5, 5};
+  p.shearXY = 0.0;
+  p.shearXZ = 0.0;
+  auto box = grid::makeShearedBox(p);
+  std::vector<glm::dvec3> c = box->coords();
+  c[size_t(box->dims().index(2, 2, 2))].x = 3.5;  // folds the 4 cells with i = 2 around it
+  auto folded = grid::Zone::create("folded", box->dims(), c);
+  auto w = buildWarp(*folded, {Resolution{17, 17, 17}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_EQ(w->stats.invertedCells, 4);
+  expectFinite(*w);
+  expectInteriorMapsBack(*folded, *w, 1e-5);
+}
+
+TEST(WarpRobustnessTest, OGridSeamIsDetected) {
+  grid::TaperedCylinderParams p;
+  p.dims = {32, 16, 8};
+  auto cylinder = grid::makeTaperedCylinder(p);
+  ASSERT_TRUE(cylinder);
+  auto w = buildWarp(*cylinder, {Resolution{48, 48, 16}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_GT(w->stats.seamCrossings, 0);
+  expectFinite(*w);
+
+  auto shell = grid::makeShellSector({grid::Dims{16, 12, 10}});
+  auto ws = buildWarp(*shell, {Resolution{32, 32, 32}, Method::Trilinear, 2});
+  ASSERT_TRUE(ws);
+  EXPECT_EQ(ws->stats.seamCrossings, 0);
+}
+
+TEST(WarpRobustnessTest, BoundaryLayerCellsOfAspectRatioAMillion) {
+  grid::WallBoundedParams p;
+  p.dims = {20, 16, 24};
+  p.firstSpacing = 1e-6;  // first cells ~1 wide and 1e-6 thick
+  auto wall = grid::makeWallBounded(p);
+  ASSERT_TRUE(wall) << wall.error().message;
+  auto w = buildWarp(*wall, {Resolution{40, 24, 32}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_EQ(w->stats.newtonNotConverged, 0);
+  EXPECT_EQ(w->stats.invertedCells, 0);
+  expectFinite(*w);
+  expectInteriorMapsBack(*wall, *w, 1e-5 * wall->bounds().diagonal());
+  const WarpError e = measureError(*wall, *w, pack(*w, Storage::Float32), {50000, 2, 2});
+  EXPECT_TRUE(std::isfinite(e.all.max));
+  EXPECT_GT(e.all.samples, 25000);
+}
+
+TEST(WarpRobustnessTest, PolarAxisWhereAFaceCollapsesToALine) {
+  grid::ShellSectorParams p;
+  p.dims = {16, 12, 8};
+  p.thetaMin = 0.0;  // the j = 0 face collapses onto the z axis
+  auto shell = grid::makeShellSector(p);
+  ASSERT_TRUE(shell);
+  auto w = buildWarp(*shell, {Resolution{32, 32, 32}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_GT(w->stats.degenerateCells, 0);
+  EXPECT_EQ(w->stats.invertedCells, 0);
+  expectFinite(*w);
+  const WarpError e = measureError(*shell, *w, pack(*w, Storage::Unorm16), {50000, 2, 2});
+  EXPECT_TRUE(std::isfinite(e.all.max));
+  EXPECT_LT(e.all.mean, 1.0);  // % of the diagonal
+}
+
+TEST(WarpRobustnessTest, ProgressRisesToOne) {
+  auto shell = grid::makeShellSector({grid::Dims{12, 10, 8}});
+  std::vector<double> seen;
+  const BuildParams params{Resolution{24, 24, 24}, Method::Trilinear, 2};
+  ASSERT_TRUE(buildWarp(*shell, params, std::int64_t{1} << 30, [&](double f) { seen.push_back(f); }));
+  ASSERT_FALSE(seen.empty());
+  for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]);
+  EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+}
+
+}  // namespace
+}  // namespace warpvis::warp
