@@ -114,10 +114,12 @@ int run(const WarpOptions& o) {
         w->stats.seconds, static_cast<long long>(w->stats.interior), static_cast<long long>(w->stats.boundary),
         static_cast<long long>(w->stats.exterior), static_cast<long long>(w->stats.extrapolationsClamped),
         static_cast<long long>(w->stats.newtonNotConverged));
-    std::printf("  grid: %lld inverted cells (skipped), %lld degenerate cells, %lld seam crossings%s\n",
-                static_cast<long long>(w->stats.invertedCells), static_cast<long long>(w->stats.degenerateCells),
-                static_cast<long long>(w->stats.seamCrossings),
-                w->stats.seamCrossings > 0 ? " (the zone closes on itself: split it at the seam)" : "");
+    std::printf(
+        "  grid: %lld inverted cells (skipped), %lld iblank-hole cells (skipped), %lld degenerate cells, "
+        "%lld seam crossings%s\n",
+        static_cast<long long>(w->stats.invertedCells), static_cast<long long>(w->stats.blankedCells),
+        static_cast<long long>(w->stats.degenerateCells), static_cast<long long>(w->stats.seamCrossings),
+        w->stats.seamCrossings > 0 ? " (the zone closes on itself: split it at the seam)" : "");
     std::printf("  error (%.3f s, seed %llu; %% of the diagonal %.6g, and in voxel widths of %.6g):\n", errorSeconds,
                 static_cast<unsigned long long>(o.seed), e.diagonal, e.voxelWidth);
     std::printf("  %-9s %10s  %11s  %11s  %11s  %11s   %9s  %9s\n", "points", "samples", "mean %", "std %", "p99 %",

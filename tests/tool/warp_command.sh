@@ -15,7 +15,7 @@ grep -Eq "^  boundary +[0-9]+ " <<<"$out"
 grep -q "wrote $dir/shell.warp" <<<"$out"
 [ "$(head -c 8 "$dir/shell.warp")" = "WVWARP01" ]
 grep -q '<VTKFile type="ImageData"' "$dir/shell.vti"
-grep -q "0 inverted cells (skipped), 0 degenerate cells, 0 seam crossings" <<<"$out"
+grep -q "0 inverted cells (skipped), 0 iblank-hole cells (skipped), 0 degenerate cells, 0 seam crossings" <<<"$out"
 "$warpvis" make-grid cylinder --dims 32x16x8 --steps 1 -o "$dir" >/dev/null
 out=$("$warpvis" warp "$dir/cylinder.json" --res 48x48x16 --samples 1000 2>/dev/null)
 grep -q "split it at the seam" <<<"$out"

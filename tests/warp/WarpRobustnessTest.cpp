@@ -107,3 +107,46 @@ TEST(WarpRobustnessTest, ProgressRisesToOne) {
 
 }  // namespace
 }  // namespace warpvis::warp
+
+#include <warpvis/grid/Plot3d.h>
+
+#include "SharedData.h"
+
+namespace warpvis::warp {
+namespace {
+
+TEST(WarpRobustnessTest, IblankHolesAreLeftOut) {
+  grid::ShearedBoxParams p;
+  p.dims = {5, 5, 5};
+  p.shearXY = 0.0;
+  p.shearXZ = 0.0;
+  auto box = grid::makeShearedBox(p);
+  std::vector<std::int32_t> iblank(125, 1);
+  iblank[size_t(box->dims().index(2, 2, 2))] = 0;  // a hole at the centre node: its 8 cells go
+  auto holed = grid::Zone::create("holed", box->dims(), box->coords(), iblank);
+  auto w = buildWarp(*holed, {Resolution{9, 9, 9}, Method::Trilinear, 2});
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->stats.blankedCells, 8);
+  // The sample at the hole's centre (x = y = z = 2, lattice index 4) lies in no remaining cell.
+  EXPECT_NE(w->cls[w->index(4, 4, 4)], VoxelClass::Interior);
+  EXPECT_EQ(w->cls[w->index(0, 0, 0)], VoxelClass::Interior);
+}
+
+TEST(WarpRobustnessTest, RealBluntFinWarpIsCleanAndBeatsThePaper) {
+  WARPVIS_SHARED_DATA(xyz, "blunt-fin/bluntfinxyz.bin");
+  auto g = grid::plot3d::readGrid(xyz);
+  ASSERT_TRUE(g);
+  const grid::Zone& zone = g->zones[0];
+  auto w = buildWarp(zone, {Resolution{64, 64, 64}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  expectFinite(*w);
+  EXPECT_EQ(w->stats.degenerateCells, 39);  // the collapsed edge `warpvis info` reports
+  EXPECT_EQ(w->stats.invertedCells, 0);
+  EXPECT_EQ(w->stats.seamCrossings, 0);
+  const WarpError e = measureError(zone, *w, pack(*w, Storage::Unorm16), {200000, 1, 2});
+  // The paper's Figure 4: Blunt Fin at 64^3, mean .02095 % of the diagonal.
+  EXPECT_LT(e.all.mean, 0.02095);
+}
+
+}  // namespace
+}  // namespace warpvis::warp

@@ -327,7 +327,18 @@ struct Builder {
     return true;
   }
 
-  // Marks folded cells and counts folded/degenerate ones for the stats.
+  // PLOT3D/OVERFLOW iblank: 0 marks a hole (no flow there); cells with a hole node are not part
+  // of the domain. Negative values (overset fringe points) are valid nodes.
+  bool touchesHole(const std::vector<std::int32_t>& iblank, std::int64_t c) const {
+    std::int64_t i, j, k;
+    cellIjk(c, i, j, k);
+    for (int n = 0; n < 8; ++n) {
+      if (iblank[static_cast<size_t>(d.index(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)))] == 0) return true;
+    }
+    return false;
+  }
+
+  // Marks the cells the warp must not use (folded, or touching an iblank hole) and counts them.
   void markCells() {
     const std::int64_t cells = cellCount();
     inverted.assign(static_cast<size_t>(cells), 0);
@@ -343,8 +354,14 @@ struct Builder {
       }
     }
     leftHanded = negative > positive;
+    const auto& iblank = zone.iblank();
     for (std::int64_t c = 0; c < cells; ++c) {
       const auto& sc = signs[size_t(c)];
+      if (iblank && touchesHole(*iblank, c)) {
+        inverted[size_t(c)] = 1;  // excluded like a folded cell, but counted apart
+        ++warp.stats.blankedCells;
+        continue;
+      }
       if (grid::isInverted(sc, leftHanded)) {
         inverted[size_t(c)] = 1;
         ++warp.stats.invertedCells;

@@ -57,6 +57,7 @@ struct BuildStats {
   std::int64_t extrapolationsClamped = 0;  // boundary crossings too close to the interior centre
   std::int64_t invertedCells = 0;          // cells folded against the zone's orientation: skipped
   std::int64_t degenerateCells = 0;        // cells with a collapsed edge or face
+  std::int64_t blankedCells = 0;           // cells with an iblank = 0 (hole) node: skipped
   // Pairs of axis-adjacent interior voxels whose grid coordinates jump by over half the zone:
   // the zone closes on itself there (an O-grid seam, paper §5.3) and interpolating across the
   // jump maps to the wrong side of the grid. Non-zero means: split the zone at the seam.
