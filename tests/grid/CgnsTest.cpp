@@ -780,6 +780,41 @@ TEST(CgnsBrokenFileTest, TruncatedRealFiles) {
   if (tried == 0) GTEST_SKIP() << "no real CGNS file under " << test::sharedDataRoot();
 }
 
+TEST(CgnsBrokenFileTest, BitFlippedRealFilesNeverCrash) {
+  // Random bit flips in an ADF and an HDF5 file: each read either succeeds (the flip hit data or
+  // unused space) or fails with an error naming the file; it never crashes or hangs.
+  const char* files[] = {"constricting-channel-cgns/sqnz_s.adf.cgns.gz",
+                         "constricting-channel-cgns/sqnz_s.hdf.cgns.gz"};
+  test::TempDir dir;
+  std::mt19937 rng(2026);
+  int tried = 0;
+  for (const char* rel : files) {
+    const fs::path gz = test::sharedDataRoot() / rel;
+    if (!fs::exists(gz)) continue;
+    ++tried;
+    const std::vector<char> full = gunzip(gz);
+    ASSERT_FALSE(full.empty()) << rel;
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<char> flipped = full;
+      for (int f = 0; f < 4; ++f) {
+        // Half the flips in the first 4 KiB, where both formats keep their headers and trees.
+        const size_t at = (f % 2 == 0) ? rng() % std::min<size_t>(4096, flipped.size()) : rng() % flipped.size();
+        flipped[at] = static_cast<char>(flipped[at] ^ static_cast<char>(1 << (rng() % 8)));
+      }
+      const fs::path path = dir.path() / ("flip-" + std::to_string(tried) + "-" + std::to_string(trial) + ".cgns");
+      writeBytes(path, flipped.data(), flipped.size());
+      auto r = readBrokenFile(path);
+      if (!r) {
+        EXPECT_NE(r.error().message.find(path.string()), std::string::npos) << r.error().message;
+      } else {
+        for (const Zone& z : r->zones) EXPECT_EQ(z.coords().size(), static_cast<size_t>(z.dims().nodes()));
+      }
+      fs::remove(path);
+    }
+  }
+  if (tried == 0) GTEST_SKIP() << "no real CGNS file under " << test::sharedDataRoot();
+}
+
 TEST(CgnsBrokenFileTest, TruncatedWrittenFile) {
   test::TempDir dir;
   const fs::path path = dir.path() / "whole.cgns";

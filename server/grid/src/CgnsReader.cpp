@@ -495,9 +495,11 @@ Result<CgnsFile> readOpened(const fs::path& cgnsPath, const std::string& label, 
   if (cg_open(cgnsPath.c_str(), CG_MODE_READ, &fn) != CG_OK) {
     Error error =
         makeError(ErrorCode::BadData, label + ": not a readable CGNS file (libcgns: " + libraryMessage() + ")");
-    // When the tree fails to load after the file itself opened, cg_open has already handed out
-    // the file number and keeps the descriptor and the part of the tree it read: close it.
-    if (fn > 0) cg_close(fn);
+    // When the tree fails to load after the file itself opened, libcgns 3.4 keeps the file number
+    // and its descriptor, but cg_close on that half-built state can free garbage: a bit-flipped
+    // HDF5 file crashed there (CgnsBrokenFileTest.BitFlippedRealFilesNeverCrash). Leaking one
+    // descriptor per unreadable file is the lesser harm; reading CGNS in a child process would
+    // contain both (see docs/readers.md).
     return error;
   }
   OpenFile file(fn);
