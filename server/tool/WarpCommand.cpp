@@ -130,7 +130,7 @@ int run(const WarpOptions& o) {
     if (!o.output.empty()) {
       const std::filesystem::path out = zones->size() == 1 ? std::filesystem::path(o.output)
                                                            : std::filesystem::path(o.output) / (zone.name() + ".warp");
-      if (auto ok = warp::writeWarpFile(out, warp::toStored(zone, *w, texture, e.all)); !ok) {
+      if (auto ok = warp::writeWarpFile(out, warp::toStored(zone, *w, texture, e.all, e.localMax)); !ok) {
         std::cerr << "warpvis warp: " << ok.error().message << '\n';
         return 1;
       }

@@ -25,7 +25,9 @@ TEST(WarpFileTest, RoundTripsEveryField) {
   ASSERT_TRUE(w);
   for (Storage s : {Storage::Unorm16, Storage::Float32}) {
     const WarpTexture t = pack(*w, s);
-    const StoredWarp stored = toStored(f.zone, *w, t, ErrorStats{10, 0.1, 0.2, 0.3, 0.4});
+    std::vector<float> local(w->str.size());
+    for (std::size_t v = 0; v < local.size(); ++v) local[v] = static_cast<float>(v) * 0.5f;
+    const StoredWarp stored = toStored(f.zone, *w, t, ErrorStats{10, 0.1, 0.2, 0.3, 0.4}, local);
     ASSERT_TRUE(writeWarpFile(dir.path() / "a.warp", stored));
     auto back = readWarpFile(dir.path() / "a.warp");
     ASSERT_TRUE(back) << back.error().message;
@@ -38,6 +40,7 @@ TEST(WarpFileTest, RoundTripsEveryField) {
     EXPECT_EQ(back->box.lo, w->box.lo);
     EXPECT_EQ(back->stats.interior, w->stats.interior);
     EXPECT_EQ(back->error.p99, 0.3);
+    EXPECT_EQ(back->localError, local);
     EXPECT_FALSE(fs::exists(dir.path() / "a.warp.tmp"));
   }
 }
@@ -78,10 +81,12 @@ TEST(WarpCacheTest, SecondRequestHitsAndACorruptFileIsRebuilt) {
   ASSERT_TRUE(first) << first.error().message;
   EXPECT_FALSE(first->hit);
   EXPECT_GT(first->warp.error.samples, 0);
+  EXPECT_EQ(first->warp.localError.size(), first->warp.cls.size());
   auto second = cache.get(f.zone, f.params, Storage::Unorm16, {5000, 1, 2});
   ASSERT_TRUE(second);
   EXPECT_TRUE(second->hit);
   EXPECT_EQ(second->warp.texture.rgba16, first->warp.texture.rgba16);
+  EXPECT_EQ(second->warp.localError, first->warp.localError);
   // Other parameters, other file.
   BuildParams tetra = f.params;
   tetra.method = Method::Tetra;

@@ -29,7 +29,7 @@ struct Header {
   std::uint32_t version = kVersion;
   std::uint64_t gridHash = 0;
   std::int32_t nx = 0, ny = 0, nz = 0;
-  std::uint8_t method = 0, storage = 0;
+  std::uint8_t method = 0, storage = 0, hasLocalError = 0;
   double box[6] = {};
   float scale[3] = {}, bias[3] = {};
   std::int64_t interior = 0, boundary = 0, exterior = 0;
@@ -54,7 +54,8 @@ bool take(const std::string& in, std::size_t& at, T& v) {
 
 std::string encodeHeader(const Header& h) {
   std::string s(kMagic, sizeof kMagic);
-  put(s, h.version), put(s, h.gridHash), put(s, h.nx), put(s, h.ny), put(s, h.nz), put(s, h.method), put(s, h.storage);
+  put(s, h.version), put(s, h.gridHash), put(s, h.nx), put(s, h.ny), put(s, h.nz), put(s, h.method), put(s, h.storage),
+      put(s, h.hasLocalError);
   for (double b : h.box) put(s, b);
   for (float f : h.scale) put(s, f);
   for (float f : h.bias) put(s, f);
@@ -68,7 +69,7 @@ bool decodeHeader(const std::string& s, std::size_t& at, Header& h) {
   if (s.size() < sizeof kMagic || std::memcmp(s.data(), kMagic, sizeof kMagic) != 0) return false;
   at = sizeof kMagic;
   bool ok = take(s, at, h.version) && take(s, at, h.gridHash) && take(s, at, h.nx) && take(s, at, h.ny) &&
-            take(s, at, h.nz) && take(s, at, h.method) && take(s, at, h.storage);
+            take(s, at, h.nz) && take(s, at, h.method) && take(s, at, h.storage) && take(s, at, h.hasLocalError);
   for (double& b : h.box) ok = ok && take(s, at, b);
   for (float& f : h.scale) ok = ok && take(s, at, f);
   for (float& f : h.bias) ok = ok && take(s, at, f);
@@ -93,8 +94,9 @@ std::uint64_t gridHash(const grid::Zone& zone) {
   return f.h;
 }
 
-StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error) {
-  return StoredWarp{gridHash(zone), warp.box, warp.method, texture, warp.cls, warp.stats, error};
+StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error,
+                    std::vector<float> localError) {
+  return StoredWarp{gridHash(zone), warp.box, warp.method, texture, warp.cls, warp.stats, error, std::move(localError)};
 }
 
 Result<void> writeWarpFile(const fs::path& path, const StoredWarp& w) {
@@ -114,12 +116,20 @@ Result<void> writeWarpFile(const fs::path& path, const StoredWarp& w) {
   h.errorSamples = w.error.samples;
   h.errorMean = w.error.mean, h.errorStd = w.error.stddev, h.errorP99 = w.error.p99, h.errorMax = w.error.max;
   h.buildSeconds = w.stats.seconds;
+  if (!w.localError.empty() && w.localError.size() != w.cls.size()) {
+    return makeError(ErrorCode::InvalidArgument, path.string() + ": local error has " +
+                                                     std::to_string(w.localError.size()) + " values for " +
+                                                     std::to_string(w.cls.size()) + " voxels");
+  }
+  h.hasLocalError = w.localError.empty() ? 0 : 1;
   Fnv sum;
   const void* texels = t.storage == Storage::Unorm16 ? static_cast<const void*>(t.rgba16.data()) : t.rgba32f.data();
   const std::size_t texelBytes = t.bytes();
   sum.add(texels, texelBytes);
   sum.add(w.cls.data(), w.cls.size());
-  h.payloadBytes = texelBytes + w.cls.size();
+  const std::size_t errorBytes = w.localError.size() * sizeof(float);
+  sum.add(w.localError.data(), errorBytes);
+  h.payloadBytes = texelBytes + w.cls.size() + errorBytes;
   h.checksum = sum.h;
 
   std::error_code ec;
@@ -133,6 +143,7 @@ Result<void> writeWarpFile(const fs::path& path, const StoredWarp& w) {
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
     out.write(static_cast<const char*>(texels), static_cast<std::streamsize>(texelBytes));
     out.write(reinterpret_cast<const char*>(w.cls.data()), static_cast<std::streamsize>(w.cls.size()));
+    out.write(reinterpret_cast<const char*>(w.localError.data()), static_cast<std::streamsize>(errorBytes));
     if (!out) {
       fs::remove(tmp, ec);
       return makeError(ErrorCode::Internal, tmp.string() + ": write failed");
@@ -152,7 +163,8 @@ Result<StoredWarp> readWarpFile(const fs::path& path) {
   if (!decodeHeader(bytes, at, h)) return bad(path, "not a warp file (bad magic or short header)");
   if (h.version != kVersion)
     return bad(path, "warp file version " + std::to_string(h.version) + ", expected " + std::to_string(kVersion));
-  if (h.nx < 2 || h.ny < 2 || h.nz < 2 || h.nx > 4096 || h.ny > 4096 || h.nz > 4096 || h.method > 1 || h.storage > 1) {
+  if (h.nx < 2 || h.ny < 2 || h.nz < 2 || h.nx > 4096 || h.ny > 4096 || h.nz > 4096 || h.method > 1 || h.storage > 1 ||
+      h.hasLocalError > 1) {
     return bad(path, "header holds an invalid resolution, method or storage");
   }
   StoredWarp w;
@@ -163,9 +175,11 @@ Result<StoredWarp> readWarpFile(const fs::path& path) {
   t.res = {h.nx, h.ny, h.nz};
   const auto voxels = static_cast<std::uint64_t>(t.res.voxels());
   const std::uint64_t texelBytes = voxels * 4 * (t.storage == Storage::Unorm16 ? 2 : 4);
-  if (h.payloadBytes != texelBytes + voxels || bytes.size() - at != h.payloadBytes) {
+  const std::uint64_t errorBytes = h.hasLocalError ? voxels * sizeof(float) : 0;
+  const std::uint64_t expected = texelBytes + voxels + errorBytes;
+  if (h.payloadBytes != expected || bytes.size() - at != h.payloadBytes) {
     return bad(path, "payload of " + std::to_string(bytes.size() - at) + " bytes, expected " +
-                         std::to_string(texelBytes + voxels) + " (truncated or corrupt)");
+                         std::to_string(expected) + " (truncated or corrupt)");
   }
   Fnv sum;
   sum.add(bytes.data() + at, h.payloadBytes);
@@ -179,6 +193,10 @@ Result<StoredWarp> readWarpFile(const fs::path& path) {
   }
   w.cls.resize(voxels);
   std::memcpy(w.cls.data(), bytes.data() + at + texelBytes, voxels);
+  if (h.hasLocalError) {
+    w.localError.resize(voxels);
+    std::memcpy(w.localError.data(), bytes.data() + at + texelBytes + voxels, errorBytes);
+  }
   for (int a = 0; a < 3; ++a) {
     w.box.lo[a] = h.box[a];
     w.box.hi[a] = h.box[3 + a];
@@ -221,8 +239,12 @@ Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildPara
   auto w = buildWarp(zone, params);
   if (!w) return w.error();
   const WarpTexture texture = pack(*w, storage);
-  const ErrorStats e = error.samples > 0 ? measureError(zone, *w, texture, error).all : ErrorStats{};
-  StoredWarp stored = toStored(zone, *w, texture, e);
+  StoredWarp stored = toStored(zone, *w, texture, ErrorStats{});
+  if (error.samples > 0) {
+    WarpError e = measureError(zone, *w, texture, error);
+    stored.error = e.all;
+    stored.localError = std::move(e.localMax);
+  }
   if (auto ok = writeWarpFile(path, stored); !ok) log::warn("warp cache: " + ok.error().message);
   return Lookup{std::move(stored), false};
 }

@@ -4,7 +4,8 @@
 // A warp file is a little-endian binary: the 8-byte magic "WVWARP01", a fixed header (format
 // version, the grid's content hash, resolution, method, storage, bounding box, scale/bias,
 // voxel counts, the §4 error summary, payload size and FNV-1a checksum), then the payload: the
-// texture (RGBA16 or RGBA32F) followed by one class byte per voxel. Files are written to a
+// texture (RGBA16 or RGBA32F), one class byte per voxel, and, when the error was measured, one
+// float32 per voxel with the local maximum error (for the renderer's error in screen pixels). Files are written to a
 // temporary name and renamed, so a reader never sees half a file; a file whose magic, version,
 // sizes or checksum disagree is refused (the cache then rebuilds it).
 
@@ -25,10 +26,12 @@ struct StoredWarp {
   WarpTexture texture;
   std::vector<VoxelClass> cls;
   BuildStats stats;
-  ErrorStats error;  // the "all points" row of measureError, when measured (samples 0 otherwise)
+  ErrorStats error;               // the "all points" row of measureError (samples 0: not measured)
+  std::vector<float> localError;  // per voxel: the largest error near it (empty: not measured)
 };
 
-StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error);
+StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error,
+                    std::vector<float> localError = {});
 
 Result<void> writeWarpFile(const std::filesystem::path& path, const StoredWarp& warp);
 Result<StoredWarp> readWarpFile(const std::filesystem::path& path);
