@@ -1,5 +1,7 @@
 #include <warpvis/grid/Plot3dMeta.h>
 
+#include "JsonFile.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -33,14 +35,9 @@ Result<fs::path> resolve(const fs::path& descriptor, const json& entry, const ch
 }  // namespace
 
 Result<MetaFile> readMeta(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return makeError(ErrorCode::NotFound, path.string() + ": cannot open the descriptor");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    return bad(path, std::string("not valid JSON: ") + e.what());
-  }
+  auto parsed = detail::readJsonFile(path);
+  if (!parsed) return parsed.error();
+  const json& j = *parsed;
   if (!j.is_object()) return bad(path, "the descriptor must be a JSON object");
   MetaFile meta;
   try {

@@ -1,5 +1,7 @@
 #include <warpvis/grid/RawDataset.h>
 
+#include "JsonFile.h"
+
 #include <nlohmann/json.hpp>
 
 #include <bit>
@@ -109,14 +111,9 @@ Result<void> writeLittle(const fs::path& path, const T* data, size_t count) {
 }  // namespace
 
 Result<RawDataset> RawDataset::open(const fs::path& descriptor, ReadLimits limits) {
-  std::ifstream in(descriptor);
-  if (!in) return makeError(ErrorCode::NotFound, descriptor.string() + ": cannot open the descriptor");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
-    return bad(descriptor, std::string("not valid JSON: ") + e.what());
-  }
+  auto parsed = detail::readJsonFile(descriptor);
+  if (!parsed) return parsed.error();
+  const json& j = *parsed;
   RawDataset ds;
   ds.mFolder = descriptor.parent_path();
   ds.mLimits = limits;
