@@ -54,14 +54,16 @@ struct Builder {
   bool leftHanded = false;
   std::vector<std::uint8_t> inverted;  // per cell: folded against the zone's orientation
   std::mutex progressMutex;
-  std::atomic<std::int64_t> tasksDone{0};
+  std::int64_t tasksDone = 0;  // guarded by progressMutex
   std::int64_t tasksTotal = 1;
 
   // Reports progress after a task; the callback runs under a mutex, one call at a time.
   void taskDone() {
-    const std::int64_t done = ++tasksDone;
     if (!progress) return;
+    // Count under the lock too: counting outside it let a later count be reported first
+    // (found by WarpRobustnessTest.ProgressRisesToOne under load).
     std::lock_guard lock(progressMutex);
+    const std::int64_t done = ++tasksDone;
     progress(std::min(1.0, static_cast<double>(done) / static_cast<double>(tasksTotal)));
   }
 
