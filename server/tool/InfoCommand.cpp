@@ -6,6 +6,7 @@
 #include <warpvis/grid/Cgns.h>
 #include <warpvis/grid/Plot3d.h>
 #include <warpvis/grid/Plot3dDerived.h>
+#include <warpvis/grid/Plot3dMeta.h>
 #include <warpvis/grid/RawDataset.h>
 #include <warpvis/grid/Vtk.h>
 #include <warpvis/selftest/TestPattern.h>
@@ -125,9 +126,15 @@ int printVts(const std::string& file) {
   return 0;
 }
 
+int printPlot3dWith(const std::string& file, const std::string& qFile, const grid::plot3d::Options& options);
+
 int printPlot3d(const std::string& file, const std::string& qFile, const grid::plot3d::FormatHints& hints) {
   grid::plot3d::Options options;
   options.hints = hints;
+  return printPlot3dWith(file, qFile, options);
+}
+
+int printPlot3dWith(const std::string& file, const std::string& qFile, const grid::plot3d::Options& options) {
   auto g = grid::plot3d::readGrid(file, options);
   if (!g) {
     std::cerr << "warpvis info: " << g.error().message << '\n';
@@ -245,6 +252,20 @@ int printDataset(const std::string& file) {
   return 0;
 }
 
+// A VTK .p3d descriptor: its format settings, then its first time step's grid and Q file.
+int printPlot3dMeta(const std::string& file) {
+  auto meta = grid::plot3d::readMeta(file);
+  if (!meta) {
+    std::cerr << "warpvis info: " << meta.error().message << '\n';
+    return 1;
+  }
+  std::cout << file << ": VTK PLOT3D descriptor, " << meta->steps.size()
+            << " time step(s), t = " << meta->steps.front().time << " .. " << meta->steps.back().time
+            << "; the first:\n";
+  const grid::plot3d::MetaStep& first = meta->steps.front();
+  return printPlot3dWith(first.grid.string(), first.solution ? first.solution->string() : std::string(), meta->options);
+}
+
 }  // namespace
 
 Runner addInfoCommand(CLI::App& app) {
@@ -261,21 +282,18 @@ Runner addInfoCommand(CLI::App& app) {
       return 2;
     }
     int status = 0;
+    auto hints = options->plot3d.hints();
+    if (!hints) {
+      std::cerr << "warpvis info: " << hints.error().message << '\n';
+      return 2;
+    }
     for (const std::string& f : options->files) {
-      const std::string ext = std::filesystem::path(f).extension().string();
-      if (ext == ".json") {
-        status = std::max(status, printDataset(f));
-      } else if (ext == ".vts" || ext == ".pvd") {
-        status = std::max(status, printVts(f));
-      } else if (ext == ".cgns" || ext == ".gz") {
-        status = std::max(status, printCgns(f));
-      } else {
-        auto hints = options->plot3d.hints();
-        if (!hints) {
-          std::cerr << "warpvis info: " << hints.error().message << '\n';
-          return 2;
-        }
-        status = std::max(status, printPlot3d(f, options->solution, *hints));
+      switch (classifyGridFile(f)) {
+        case GridFormat::Raw: status = std::max(status, printDataset(f)); break;
+        case GridFormat::Vtk: status = std::max(status, printVts(f)); break;
+        case GridFormat::Cgns: status = std::max(status, printCgns(f)); break;
+        case GridFormat::Plot3dMeta: status = std::max(status, printPlot3dMeta(f)); break;
+        case GridFormat::Plot3d: status = std::max(status, printPlot3d(f, options->solution, *hints)); break;
       }
     }
     return status;

@@ -61,14 +61,24 @@ Result<grid::plot3d::FormatHints> Plot3dFlags::hints() const {
   return h;
 }
 
+GridFormat classifyGridFile(const std::string& file) {
+  const std::string ext = std::filesystem::path(file).extension().string();
+  if (ext == ".cgns" || endsWith(file, ".cgns.gz")) return GridFormat::Cgns;
+  if (ext == ".vts" || ext == ".pvd") return GridFormat::Vtk;
+  if (ext == ".json") return GridFormat::Raw;
+  if (ext == ".p3d") return GridFormat::Plot3dMeta;
+  return GridFormat::Plot3d;
+}
+
 Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints) {
   const std::string ext = std::filesystem::path(file).extension().string();
-  if (ext == ".cgns" || endsWith(file, ".cgns.gz")) {
+  const GridFormat format = classifyGridFile(file);
+  if (format == GridFormat::Cgns) {
     auto c = grid::cgns::readCgns(file);
     if (!c) return c.error();
     return std::move(c->zones);
   }
-  if (ext == ".vts" || ext == ".pvd") {
+  if (format == GridFormat::Vtk) {
     std::filesystem::path piece = file;
     if (ext == ".pvd") {
       auto entries = grid::vtk::readPvd(file);
@@ -81,7 +91,7 @@ Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::pl
     zones.push_back(std::move(v->zone));
     return zones;
   }
-  if (ext == ".json") {
+  if (format == GridFormat::Raw) {
     auto ds = grid::RawDataset::open(file);
     if (!ds) return ds.error();
     std::vector<grid::Zone> zones;
@@ -95,7 +105,7 @@ Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::pl
   grid::plot3d::Options options;
   options.hints = hints;
   std::string gridFile = file;
-  if (ext == ".p3d") {
+  if (format == GridFormat::Plot3dMeta) {
     auto meta = grid::plot3d::readMeta(file);
     if (!meta) return meta.error();
     options = meta->options;

@@ -17,6 +17,10 @@ struct Plot3dFlags {
   Result<grid::plot3d::FormatHints> hints() const;  // errors name the bad flag value
 };
 
+// What a grid file is, by its name: the one place both `info` and `warp` decide it.
+enum class GridFormat { Raw, Vtk, Cgns, Plot3dMeta, Plot3d };
+GridFormat classifyGridFile(const std::string& file);
+
 Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints = {});
 
 }  // namespace warpvis::tool

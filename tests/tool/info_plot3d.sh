@@ -26,4 +26,9 @@ set +e
 msg=$("$warpvis" info "$data/blunt-fin/bluntfinxyz.bin" --plot3d-precision 16 2>&1); rc=$?
 set -e
 [ "$rc" -eq 2 ] && grep -q "\-\-plot3d-precision '16' is not 32 or 64" <<<"$msg"
+# A VTK .p3d descriptor is read as such (not as a PLOT3D grid): its first step's grid and Q.
+out=$("$warpvis" info "$data/vtk-plot3d-format-tests/multi.p3d")
+grep -q "VTK PLOT3D descriptor, 1 time step(s)" <<<"$out"
+grep -q "PLOT3D grid (Fortran unformatted, little-endian, float64, multi-block), 2 zone(s)" <<<"$out"
+grep -q "density: \[" <<<"$out"
 echo ok
