@@ -25,6 +25,7 @@ find_package(Boost 1.81 REQUIRED CONFIG)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 find_package(pugixml REQUIRED)
 find_library(CGNS_LIBRARY cgns REQUIRED)  # Debian's libcgns-dev ships no CMake config
 find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)

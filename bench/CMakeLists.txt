@@ -11,3 +11,10 @@ add_executable(warpvis_bench_warp WarpBench.cpp)
 target_link_libraries(warpvis_bench_warp PRIVATE warpvis::build_options warpvis::warpvis_warp warpvis::warpvis_core
   benchmark::benchmark)
 target_compile_definitions(warpvis_bench_warp PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
+
+if(WARPVIS_BUILD_GL_TESTS)
+  add_executable(warpvis_bench_render RenderBench.cpp)
+  target_link_libraries(warpvis_bench_render PRIVATE warpvis::build_options warpvis::warpvis_volume
+    warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_egl warpvis::warpvis_image)
+  target_compile_definitions(warpvis_bench_render PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
+endif()

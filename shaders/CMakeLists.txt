@@ -1,7 +1,12 @@
 # GLSL sources: embedded into warpvis_shaders and validated offline with glslangValidator.
 set(WARPVIS_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/fullscreen.vert
-  ${CMAKE_CURRENT_SOURCE_DIR}/test_pattern.frag)
+  ${CMAKE_CURRENT_SOURCE_DIR}/test_pattern.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/volume.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/sample.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/raycast.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/slice.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/resolve.frag)
 set(WARPVIS_SHADER_FILES ${WARPVIS_SHADER_FILES} PARENT_SCOPE)
 
 warpvis_add_library(warpvis_shaders

@@ -36,9 +36,25 @@ warpvis_add_test(warpvis_vtk_tests
   SOURCES grid/VtkTest.cpp
   LIBS warpvis::warpvis_grid_vtk)
 
+warpvis_add_test(warpvis_dataset_tests
+  SOURCES dataset/DatasetTest.cpp
+  LIBS warpvis::warpvis_dataset nlohmann_json::nlohmann_json)
+
+warpvis_add_test(warpvis_image_tests
+  SOURCES image/PngTest.cpp image/CompareTest.cpp
+  LIBS warpvis::warpvis_image PNG::PNG ZLIB::ZLIB)  # the tests write PNG files with libpng themselves
+
 warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp
   LIBS warpvis::warpvis_warp)
+
+warpvis_add_test(warpvis_scene_tests
+  SOURCES render/SceneTest.cpp render/CameraTest.cpp render/TransferFunctionTest.cpp render/SceneJsonTest.cpp
+  LIBS warpvis::warpvis_scene)
+
+warpvis_add_test(warpvis_reference_tests
+  SOURCES render/PointLocatorTest.cpp render/ReferenceRendererTest.cpp
+  LIBS warpvis::warpvis_reference)
 
 warpvis_add_test(warpvis_service_tests
   SOURCES service/HttpServerTest.cpp
@@ -51,6 +67,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_gl_tests LABEL gl
     SOURCES render/GlObjectsGLTest.cpp render/ShaderBuildGLTest.cpp render/TestPatternGLTest.cpp
     LIBS warpvis::warpvis_gl warpvis::warpvis_shaders warpvis::warpvis_selftest)
+  warpvis_add_test(warpvis_volume_tests LABEL gl
+    SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
+    LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
 endif()
 
 # Command-line behaviour of the executables, as a user sees it.
@@ -61,6 +80,8 @@ add_test(NAME tool.info_without_egl_driver COMMAND ${BASH} ${CMAKE_CURRENT_SOURC
 add_test(NAME tool.info_plot3d COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info_plot3d.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
 set_tests_properties(tool.info_plot3d PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME tool.warp_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/warp_command.sh $<TARGET_FILE:warpvis>)
+add_test(NAME tool.compare_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/compare_command.sh $<TARGET_FILE:warpvis>)
+set_tests_properties(tool.compare_command PROPERTIES LABELS "unit")
 set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d
   tool.warp_command PROPERTIES LABELS "unit")
 if(WARPVIS_BUILD_GL_TESTS)
@@ -69,14 +90,32 @@ if(WARPVIS_BUILD_GL_TESTS)
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest PROPERTIES LABELS "gl")
 endif()
 
-# Offline GLSL validation of every shader stage file (glslangValidator, from glslang-tools).
+# Offline GLSL validation of every shader stage as the runtime composes it (glslangValidator,
+# from glslang-tools): NAME|DEFINES|FILES, files joined by ':' and relative to shaders/. The
+# volume shaders are checked with no feature and with every feature, so both sides of each
+# #ifdef compile.
+set(WARPVIS_SHADER_CASES
+  "fullscreen.vert|-|fullscreen.vert"
+  "test_pattern.frag|-|test_pattern.frag"
+  "volume.vert|-|volume.vert"
+  "resolve.frag|-|resolve.frag"
+  "raycast.frag.minimal|-|sample.glsl:raycast.frag"
+  "raycast.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES|sample.glsl:raycast.frag"
+  "raycast.frag.resampled|RESAMPLED,LOG_MAPPING|sample.glsl:raycast.frag"
+  "slice.frag.minimal|-|sample.glsl:slice.frag"
+  "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag")
 find_program(GLSLANG_VALIDATOR glslangValidator)
 if(GLSLANG_VALIDATOR)
-  foreach(shader IN LISTS WARPVIS_SHADER_FILES)
-    get_filename_component(shader_name ${shader} NAME)
-    add_test(NAME shaders.validate.${shader_name}
-             COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/validate.sh ${GLSLANG_VALIDATOR} ${shader})
-    set_tests_properties(shaders.validate.${shader_name} PROPERTIES LABELS "unit")
+  foreach(case IN LISTS WARPVIS_SHADER_CASES)
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 case_name)
+    list(GET parts 1 case_defines)
+    list(GET parts 2 case_files)
+    string(REPLACE ":" ";" case_files "${case_files}")
+    list(TRANSFORM case_files PREPEND ${PROJECT_SOURCE_DIR}/shaders/)
+    add_test(NAME shaders.validate.${case_name}
+             COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/shaders/validate.sh ${GLSLANG_VALIDATOR} ${case_defines} ${case_files})
+    set_tests_properties(shaders.validate.${case_name} PROPERTIES LABELS "unit")
   endforeach()
 else()
   message(WARNING "glslangValidator not found: shader validation tests are not registered (install glslang-tools)")

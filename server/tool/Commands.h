@@ -13,5 +13,7 @@ using Runner = std::function<int()>;
 Runner addInfoCommand(CLI::App& app);
 Runner addMakeGridCommand(CLI::App& app);
 Runner addWarpCommand(CLI::App& app);
+Runner addRenderCommand(CLI::App& app);
+Runner addCompareCommand(CLI::App& app);
 
 }  // namespace warpvis::tool

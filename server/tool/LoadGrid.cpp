@@ -10,14 +10,6 @@
 
 namespace warpvis::tool {
 
-namespace {
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-}  // namespace
-
 void Plot3dFlags::addTo(CLI::App& cmd) {
   cmd.add_option("--plot3d-endian", endian, "PLOT3D byte order: big or little (default: detect)");
   cmd.add_option("--plot3d-precision", precision, "PLOT3D reals: 32 or 64 bits (default: detect)");
@@ -59,15 +51,6 @@ Result<grid::plot3d::FormatHints> Plot3dFlags::hints() const {
     h.iblank = iblank == "yes";
   }
   return h;
-}
-
-GridFormat classifyGridFile(const std::string& file) {
-  const std::string ext = std::filesystem::path(file).extension().string();
-  if (ext == ".cgns" || endsWith(file, ".cgns.gz")) return GridFormat::Cgns;
-  if (ext == ".vts" || ext == ".pvd") return GridFormat::Vtk;
-  if (ext == ".json") return GridFormat::Raw;
-  if (ext == ".p3d") return GridFormat::Plot3dMeta;
-  return GridFormat::Plot3d;
 }
 
 Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints) {

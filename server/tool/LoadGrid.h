@@ -1,6 +1,7 @@
 #pragma once
 // The zones of a grid file, whatever its format (chosen by extension; PLOT3D otherwise).
 
+#include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/Plot3d.h>
 
 #include <CLI/CLI.hpp>
@@ -17,9 +18,10 @@ struct Plot3dFlags {
   Result<grid::plot3d::FormatHints> hints() const;  // errors name the bad flag value
 };
 
-// What a grid file is, by its name: the one place both `info` and `warp` decide it.
-enum class GridFormat { Raw, Vtk, Cgns, Plot3dMeta, Plot3d };
-GridFormat classifyGridFile(const std::string& file);
+// What a grid file is, by its name: decided in the dataset library only, so `info`, `warp` and
+// openDataset never disagree.
+using dataset::classifyGridFile;
+using dataset::GridFormat;
 
 Result<std::vector<grid::Zone>> loadGrid(const std::string& file, const grid::plot3d::FormatHints& hints = {});
 

@@ -13,11 +13,15 @@ int main(int argc, char** argv) {
   const auto info = warpvis::tool::addInfoCommand(app);
   const auto makeGrid = warpvis::tool::addMakeGridCommand(app);
   const auto warp = warpvis::tool::addWarpCommand(app);
+  const auto compare = warpvis::tool::addCompareCommand(app);
+  const auto render = warpvis::tool::addRenderCommand(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("info")) return info();
     if (app.got_subcommand("make-grid")) return makeGrid();
     if (app.got_subcommand("warp")) return warp();
+    if (app.got_subcommand("compare")) return compare();
+    if (app.got_subcommand("render")) return render();
   } catch (const std::exception& e) {
     std::cerr << "warpvis: unexpected error: " << e.what() << '\n';
     return 1;

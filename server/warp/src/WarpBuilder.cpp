@@ -1,9 +1,8 @@
 #include <warpvis/core/Log.h>
+#include <warpvis/core/Parallel.h>
 #include <warpvis/grid/CellQuality.h>
 #include <warpvis/warp/CellInverse.h>
 #include <warpvis/warp/Warp.h>
-
-#include "Parallel.h"
 
 #include <glm/common.hpp>
 #include <glm/mat3x3.hpp>
@@ -162,7 +161,7 @@ struct Builder {
 
   void classifyInterior() {
     const int nz = warp.res.nz;
-    const int threads = detail::threadCount(params.threads);
+    const int threads = threadCount(params.threads);
     const int slabs = std::min(nz, 8 * threads);
     std::vector<std::vector<std::int32_t>> slabCells(static_cast<size_t>(slabs));
     auto slabOf = [&](int z) { return static_cast<int>(std::int64_t{z} * slabs / nz); };
@@ -174,7 +173,7 @@ struct Builder {
       for (int s = slabOf(r.lo[2]); s <= slabOf(r.hi[2]); ++s)
         slabCells[size_t(s)].push_back(static_cast<std::int32_t>(c));
     }
-    detail::parallelFor(slabs, params.threads, [&](std::int64_t s) {
+    parallelFor(slabs, params.threads, [&](std::int64_t s) {
       int z0 = 0;
       while (slabOf(z0) < s) ++z0;
       int z1 = z0;
@@ -400,7 +399,7 @@ struct Builder {
     std::vector<glm::vec3> out(warp.str.size());
     std::vector<std::int32_t> outCell(warp.str.size(), -1);
     std::vector<std::uint8_t> isBoundary(warp.str.size(), 0);
-    detail::parallelFor(nz, params.threads, [&](std::int64_t zz) {
+    parallelFor(nz, params.threads, [&](std::int64_t zz) {
       const int z = static_cast<int>(zz);
       for (int y = 0; y < warp.res.ny; ++y)
         for (int x = 0; x < warp.res.nx; ++x) {
@@ -490,7 +489,7 @@ Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::i
   warp.cell.assign(n, kNoCell);
 
   Builder b(zone, params, progress, warp);
-  b.tasksTotal = std::min(res.nz, 8 * detail::threadCount(params.threads)) + res.nz;
+  b.tasksTotal = std::min(res.nz, 8 * threadCount(params.threads)) + res.nz;
   b.markCells();
   b.classifyInterior();
   b.countSeamCrossings();

@@ -1,7 +1,6 @@
+#include <warpvis/core/Parallel.h>
 #include <warpvis/warp/CellInverse.h>
 #include <warpvis/warp/WarpError.h>
-
-#include "Parallel.h"
 
 #include <glm/geometric.hpp>
 
@@ -97,7 +96,7 @@ WarpError measureError(const grid::Zone& zone, const Warp& warp, const WarpTextu
     nearest = static_cast<std::uint32_t>(warp.index(near[0], near[1], near[2]));
   };
 
-  detail::parallelFor(chunks, params.threads, [&](std::int64_t chunk) {
+  parallelFor(chunks, params.threads, [&](std::int64_t chunk) {
     std::mt19937_64 rng(params.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(chunk));
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     const std::int64_t count = std::min(kChunk, params.samples - chunk * kChunk);

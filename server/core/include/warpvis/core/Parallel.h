@@ -1,6 +1,7 @@
 #pragma once
 // parallelFor: runs fn(task) for task in [0, count) on `threads` threads, tasks handed out by
-// an atomic counter (dynamic balance). fn must only write state owned by its task.
+// an atomic counter (dynamic balance). fn must only write state owned by its task. Shared by the
+// warp builder, the error measurement and the CPU reference renderer.
 
 #include <algorithm>
 #include <atomic>
@@ -8,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-namespace warpvis::warp::detail {
+namespace warpvis {
 
 inline int threadCount(int requested) {
   if (requested > 0) return requested;
@@ -28,4 +29,4 @@ void parallelFor(std::int64_t count, int threads, Fn&& fn) {
   for (std::thread& t : pool) t.join();
 }
 
-}  // namespace warpvis::warp::detail
+}  // namespace warpvis

@@ -1,0 +1,169 @@
+// VTK XML: one .vts piece (one zone, one step), or a .pvd collection whose distinct times are the
+// steps and whose parts at the first time are the zones.
+
+#include <warpvis/grid/Vtk.h>
+
+#include "Sources.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace warpvis::dataset::detail {
+namespace {
+
+namespace fs = std::filesystem;
+namespace vtk = grid::vtk;
+
+// A point array as a field: scalars by name, several components by the magnitude.
+struct FieldSource {
+  std::string name;  // the array's
+  int components = 1;
+  bool operator==(const FieldSource&) const = default;
+};
+
+std::string fieldName(const FieldSource& f) {
+  return f.components == 1 ? f.name : f.name + "_magnitude";
+}
+
+std::vector<FieldSource> fieldsOf(const vtk::StructuredGrid& g) {
+  std::vector<FieldSource> out;
+  for (const vtk::PointArray& a : g.pointData) out.push_back({a.name, a.components});
+  return out;
+}
+
+std::string describe(const std::vector<FieldSource>& fields) {
+  std::string out;
+  for (const FieldSource& f : fields)
+    out += (out.empty() ? "" : ", ") + f.name + "(" + std::to_string(f.components) + ")";
+  return out.empty() ? "no point arrays" : out;
+}
+
+class VtkSource final : public Dataset {
+ public:
+  // files[step][zone]: the piece of each zone at each step, with the step times.
+  static Result<std::unique_ptr<Dataset>> open(const fs::path& path, std::vector<double> times,
+                                               std::vector<std::vector<fs::path>> files, const vtk::Options& options) {
+    Contents c;
+    c.name = datasetName(path);
+    c.format = GridFormat::Vtk;
+    std::vector<vtk::StructuredGrid> first;
+    for (const fs::path& piece : files.front()) {
+      auto g = vtk::readVts(piece, options);
+      if (!g) return g.error();
+      first.push_back(std::move(*g));
+    }
+    const std::vector<FieldSource> sources = fieldsOf(first.front());
+    for (std::size_t z = 0; z < first.size(); ++z) {
+      if (fieldsOf(first[z]) != sources) {
+        return makeError(ErrorCode::BadData, files.front()[z].string() + " has " + describe(fieldsOf(first[z])) + ", " +
+                                                 files.front()[0].string() + " " + describe(sources) +
+                                                 "; every zone must have the same point arrays");
+      }
+    }
+    // Every later piece is read once here, so that a series that does not fit together is
+    // refused when it is opened rather than part-way through playing it.
+    for (std::size_t s = 1; s < files.size(); ++s) {
+      if (files[s].size() != first.size()) {
+        std::ostringstream msg;
+        msg << path.string() << ": time " << times[s] << " has " << files[s].size() << " part(s), time " << times[0]
+            << " " << first.size() << "; every step must have the same parts";
+        return makeError(ErrorCode::BadData, msg.str());
+      }
+      for (std::size_t z = 0; z < files[s].size(); ++z) {
+        auto g = vtk::readVts(files[s][z], options);
+        if (!g) return g.error();
+        if (auto ok = matches(*g, first[z], files[s][z], files.front()[z], sources); !ok) return ok.error();
+        if (g->zone.coords() != first[z].zone.coords()) {
+          std::ostringstream note;
+          note << files[s][z].filename().string() << " (t = " << times[s] << ") moves the nodes of "
+               << files.front()[z].filename().string() << "; the first step's grid is used for every step";
+          c.notes.push_back(note.str());
+        }
+      }
+    }
+    for (vtk::StructuredGrid& g : first) c.zones.push_back(std::move(g.zone));
+    if (sources.empty()) {
+      return makeGeometryDataset(std::move(c.name), c.format, std::move(c.zones), std::move(times), std::move(c.notes));
+    }
+    for (const FieldSource& f : sources) c.fields.push_back({fieldName(f)});
+    for (double t : times) c.steps.push_back({t});
+    std::vector<std::vector<vtk::PointArray>> arrays;
+    for (vtk::StructuredGrid& g : first) arrays.push_back(std::move(g.pointData));
+    return std::unique_ptr<Dataset>(new VtkSource(std::move(c), std::move(files), options, std::move(arrays)));
+  }
+
+  Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const override {
+    if (auto ok = checkIndices(field, step, zone); !ok) return ok.error();
+    const std::string what = mFiles[step][zone].string() + ": " + fields()[field].name;
+    if (step == 0) return valuesOf(mFirst[zone][field], what);
+    auto g = vtk::readVts(mFiles[step][zone], mOptions);
+    if (!g) return g.error();
+    // The file may have changed since open checked it.
+    if (g->zone.dims() != zones()[zone].dims() || field >= g->pointData.size() ||
+        g->pointData[field].name != mFirst[zone][field].name ||
+        g->pointData[field].components != mFirst[zone][field].components) {
+      return makeError(ErrorCode::BadData, mFiles[step][zone].string() + " no longer matches the dataset opened");
+    }
+    return valuesOf(g->pointData[field], what);
+  }
+
+ private:
+  VtkSource(Contents c, std::vector<std::vector<fs::path>> files, vtk::Options options,
+            std::vector<std::vector<vtk::PointArray>> first)
+      : Dataset(std::move(c)), mFiles(std::move(files)), mOptions(options), mFirst(std::move(first)) {}
+
+  static Result<void> matches(const vtk::StructuredGrid& g, const vtk::StructuredGrid& first, const fs::path& file,
+                              const fs::path& firstFile, const std::vector<FieldSource>& sources) {
+    if (g.zone.dims() != first.zone.dims()) {
+      return makeError(ErrorCode::BadData, file.string() + " is " + g.zone.dims().toString() + ", " +
+                                               firstFile.string() + " " + first.zone.dims().toString() +
+                                               "; every step must have the first step's grid dims");
+    }
+    if (fieldsOf(g) != sources) {
+      return makeError(ErrorCode::BadData, file.string() + " has " + describe(fieldsOf(g)) + ", " + firstFile.string() +
+                                               " " + describe(sources) +
+                                               "; every step must have the same point arrays");
+    }
+    return {};
+  }
+
+  static Result<std::vector<float>> valuesOf(const vtk::PointArray& a, const std::string& what) {
+    if (a.components == 1) return toFloats(a.values, what);
+    const auto components = static_cast<std::size_t>(a.components);
+    std::vector<double> magnitude(a.values.size() / components);
+    for (std::size_t n = 0; n < magnitude.size(); ++n) {
+      double sq = 0.0;
+      for (std::size_t k = 0; k < components; ++k) sq += a.values[n * components + k] * a.values[n * components + k];
+      magnitude[n] = std::sqrt(sq);
+    }
+    return toFloats(magnitude, what);
+  }
+
+  std::vector<std::vector<fs::path>> mFiles;
+  vtk::Options mOptions;
+  // The first step's arrays, [zone][field]; later steps are re-read per call.
+  std::vector<std::vector<vtk::PointArray>> mFirst;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Dataset>> openVtk(const fs::path& path, const OpenOptions& options) {
+  vtk::Options vtkOptions;
+  vtkOptions.maxBytes = options.maxBytes;
+  if (path.extension() != ".pvd") return VtkSource::open(path, {0.0}, {{path}}, vtkOptions);
+  auto entries = vtk::readPvd(path);
+  if (!entries) return entries.error();
+  // Entries come sorted by (time, part): each run of one time is a step, its parts the zones.
+  std::vector<double> times;
+  std::vector<std::vector<fs::path>> files;
+  for (const vtk::PvdEntry& e : *entries) {
+    if (times.empty() || e.time != times.back()) {
+      times.push_back(e.time);
+      files.emplace_back();
+    }
+    files.back().push_back(e.file);
+  }
+  return VtkSource::open(path, std::move(times), std::move(files), vtkOptions);
+}
+
+}  // namespace warpvis::dataset::detail

@@ -1,0 +1,77 @@
+#pragma once
+// Everything that decides one image: which zone and time step, the camera, the transfer
+// function, the image size, how densely to sample, the background, the render mode and the
+// precisions. Plain data; validate() checks it against configurable limits and resolve() fills
+// the automatic values from the volume's box.
+
+#include <warpvis/render/Camera.h>
+#include <warpvis/render/TransferFunction.h>
+
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace warpvis::render {
+
+enum class RenderMode {
+  Raycast,    // warp-texture ray casting (default)
+  Slice,      // the paper's view-aligned slicing with `slices` slices
+  Resampled,  // the scalar field resampled onto a regular grid through the warp, ray cast directly
+  Reference,  // the CPU reference: exact point location at every ray sample
+};
+const char* toString(RenderMode m);
+Result<RenderMode> parseRenderMode(const std::string& text);
+
+// How the GPU interpolates the warp (and the scalar) between texels. GPUs filter with 8-bit
+// fractional weights (1/256 of a texel), which can dominate the warp error at fine resolutions;
+// Manual fetches the 8 texels and weighs them in fp32. Auto picks Manual only when the scene's
+// error target (below) is smaller than what 8-bit weights allow.
+enum class Filter { Auto, Hardware, Manual };
+const char* toString(Filter f);
+Result<Filter> parseFilter(const std::string& text);
+
+enum class Precision { Float32, Unorm16 };
+const char* toString(Precision p);
+Result<Precision> parsePrecision(const std::string& text);
+
+struct Scene {
+  std::size_t zone = 0;
+  std::size_t step = 0;  // time step index
+  Camera camera;
+  TransferFunction transfer;
+  int width = 640, height = 480;
+  double sampleDistance = 0.0;       // world units between ray samples; 0: box diagonal / 500
+  int slices = 800;                  // slice mode (the paper's count)
+  double opacityUnitDistance = 0.0;  // world units; 0: box diagonal / 60 (the peers' setting)
+  glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+  RenderMode mode = RenderMode::Raycast;
+  Filter filter = Filter::Auto;
+  double errorTarget = 0.0;  // acceptable warp error in texels for Filter::Auto; 0: 1/256 (hardware suffices)
+  Precision warpPrecision = Precision::Unorm16;
+  Precision scalarPrecision = Precision::Float32;
+  int resampledResolution = 256;  // Resampled mode: voxels along the box's longest side
+};
+
+struct SceneLimits {
+  int maxWidth = 8192, maxHeight = 8192;
+  std::int64_t maxPixels = std::int64_t{8192} * 4096;
+  int maxSlices = 16384;
+  std::int64_t maxSamplesPerRay = 1 << 16;  // box diagonal / sampleDistance
+  int maxResampledResolution = 1024;
+};
+
+// Fails with a message naming the field and the allowed range: sizes < 1 or over the limits, a
+// bad camera or transfer function, a non-finite or negative distance, too many samples per ray,
+// background components outside [0, 1], a zone or step index the dataset does not have.
+Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
+                           std::size_t steps);
+
+// The scene with its automatic values (sampleDistance, opacityUnitDistance) filled in for a
+// volume with this box.
+Scene resolveScene(const Scene& scene, const grid::Aabb& box);
+
+// Filter::Auto's choice: Manual when errorTarget > 0 and below 1/256 texel.
+Filter effectiveFilter(const Scene& scene);
+
+}  // namespace warpvis::render

@@ -1,0 +1,160 @@
+#include <warpvis/render/Scene.h>
+
+#include "Format.h"
+
+#include <cmath>
+#include <initializer_list>
+#include <string>
+#include <utility>
+
+namespace warpvis::render {
+namespace {
+
+using detail::num;
+
+// Looks `text` up among (word, value) pairs; the error lists the accepted words.
+template <class E>
+Result<E> parseWord(const std::string& text, const char* what, std::initializer_list<std::pair<const char*, E>> words) {
+  std::string known;
+  for (const auto& [word, value] : words) {
+    if (text == word) return value;
+    known += (known.empty() ? "" : ", ") + std::string(word);
+  }
+  return makeError(ErrorCode::InvalidArgument, std::string(what) + " '" + text + "' is not one of " + known);
+}
+
+// "scene.<field>: <v> is outside lo..hi"; above the limit is LimitExceeded, below it a bad value.
+Result<void> checkRange(const char* field, std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (v >= lo && v <= hi) return {};
+  return makeError(v > hi ? ErrorCode::LimitExceeded : ErrorCode::InvalidArgument,
+                   std::string("scene.") + field + ": " + std::to_string(v) + " is outside " + std::to_string(lo) +
+                       ".." + std::to_string(hi));
+}
+
+Result<void> checkDistance(const char* field, double v) {
+  if (std::isfinite(v) && v >= 0.0) return {};
+  return makeError(ErrorCode::InvalidArgument,
+                   std::string("scene.") + field + ": " + num(v) + " is not a finite number ≥ 0 (0: automatic)");
+}
+
+Result<void> checkIndex(const char* field, std::size_t v, std::size_t count, const char* what) {
+  if (v < count) return {};
+  if (count == 0) {
+    return makeError(ErrorCode::NotFound, std::string("scene.") + field + ": " + std::to_string(v) +
+                                              " is out of range (the dataset has no " + what + "s)");
+  }
+  return makeError(ErrorCode::NotFound, std::string("scene.") + field + ": " + std::to_string(v) + " is outside 0.." +
+                                            std::to_string(count - 1) + " (the dataset has " + std::to_string(count) +
+                                            " " + what + (count == 1 ? "" : "s") + ")");
+}
+
+}  // namespace
+
+const char* toString(RenderMode m) {
+  switch (m) {
+    case RenderMode::Raycast: return "raycast";
+    case RenderMode::Slice: return "slice";
+    case RenderMode::Resampled: return "resampled";
+    case RenderMode::Reference: return "reference";
+  }
+  return "?";
+}
+
+Result<RenderMode> parseRenderMode(const std::string& text) {
+  return parseWord<RenderMode>(text, "render mode",
+                               {{"raycast", RenderMode::Raycast},
+                                {"slice", RenderMode::Slice},
+                                {"resampled", RenderMode::Resampled},
+                                {"reference", RenderMode::Reference}});
+}
+
+const char* toString(Filter f) {
+  switch (f) {
+    case Filter::Auto: return "auto";
+    case Filter::Hardware: return "hardware";
+    case Filter::Manual: return "manual";
+  }
+  return "?";
+}
+
+Result<Filter> parseFilter(const std::string& text) {
+  return parseWord<Filter>(text, "filter",
+                           {{"auto", Filter::Auto}, {"hardware", Filter::Hardware}, {"manual", Filter::Manual}});
+}
+
+const char* toString(Precision p) {
+  return p == Precision::Float32 ? "float32" : "unorm16";
+}
+
+Result<Precision> parsePrecision(const std::string& text) {
+  return parseWord<Precision>(text, "precision", {{"float32", Precision::Float32}, {"unorm16", Precision::Unorm16}});
+}
+
+Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
+                           std::size_t steps) {
+  if (auto r = checkIndex("zone", scene.zone, zones, "zone"); !r) return r;
+  if (auto r = checkIndex("step", scene.step, steps, "time step"); !r) return r;
+  if (auto r = checkRange("width", scene.width, 1, limits.maxWidth); !r) return r;
+  if (auto r = checkRange("height", scene.height, 1, limits.maxHeight); !r) return r;
+  const std::int64_t pixels = std::int64_t{scene.width} * scene.height;
+  if (pixels > limits.maxPixels) {
+    return makeError(ErrorCode::LimitExceeded, "scene.width × scene.height: " + std::to_string(scene.width) + "×" +
+                                                   std::to_string(scene.height) + " = " + std::to_string(pixels) +
+                                                   " pixels exceed the limit of " + std::to_string(limits.maxPixels));
+  }
+  if (auto r = validateCamera(scene.camera); !r) return r;
+  if (auto r = validateTransferFunction(scene.transfer); !r) return r;
+  if (auto r = checkDistance("sample_distance", scene.sampleDistance); !r) return r;
+  if (auto r = checkDistance("opacity_unit_distance", scene.opacityUnitDistance); !r) return r;
+  if (auto r = checkRange("slices", scene.slices, 1, limits.maxSlices); !r) return r;
+  for (int c = 0; c < 4; ++c) {
+    const double v = scene.background[c];
+    if (!(v >= 0.0 && v <= 1.0)) {
+      return makeError(ErrorCode::InvalidArgument,
+                       "scene.background[" + std::to_string(c) + "]: " + num(v) + " is outside 0..1");
+    }
+  }
+  if (!std::isfinite(scene.errorTarget) || !(scene.errorTarget >= 0.0)) {
+    return makeError(ErrorCode::InvalidArgument, "scene.error_target: " + num(scene.errorTarget) +
+                                                     " is not a finite number ≥ 0 (texels; 0: 1/256)");
+  }
+  if (auto r = checkRange("resampled_resolution", scene.resampledResolution, 2, limits.maxResampledResolution); !r)
+    return r;
+
+  // The automatic distances come from the box, so an empty box leaves them 0: report the cause.
+  const double diagonal = box.diagonal();
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "volume box: diagonal " + num(diagonal) + " is not positive; sample distances cannot be set");
+  }
+  const Scene resolved = resolveScene(scene, box);
+  const double samples = diagonal / resolved.sampleDistance;
+  if (!(samples <= static_cast<double>(limits.maxSamplesPerRay))) {
+    return makeError(ErrorCode::LimitExceeded, "scene.sample_distance: " + num(resolved.sampleDistance) + " gives " +
+                                                   num(std::ceil(samples)) + " samples along the box diagonal " +
+                                                   num(diagonal) + "; the limit is " +
+                                                   std::to_string(limits.maxSamplesPerRay));
+  }
+  if (!(resolved.opacityUnitDistance > 0.0)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "scene.opacity_unit_distance: " + num(resolved.opacityUnitDistance) + " is not positive");
+  }
+  return {};
+}
+
+Scene resolveScene(const Scene& scene, const grid::Aabb& box) {
+  Scene s = scene;
+  const double diagonal = box.diagonal();
+  if (!(diagonal > 0.0) || !std::isfinite(diagonal)) return s;  // left for validateScene to report
+  if (s.sampleDistance == 0.0) s.sampleDistance = diagonal / 500.0;
+  if (s.opacityUnitDistance == 0.0) s.opacityUnitDistance = diagonal / 60.0;
+  return s;
+}
+
+Filter effectiveFilter(const Scene& scene) {
+  if (scene.filter != Filter::Auto) return scene.filter;
+  // Hardware filtering weighs texels with 8-bit fractions: errors below 1/256 texel need fp32.
+  return scene.errorTarget > 0.0 && scene.errorTarget < 1.0 / 256.0 ? Filter::Manual : Filter::Hardware;
+}
+
+}  // namespace warpvis::render

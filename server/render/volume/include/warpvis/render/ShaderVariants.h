@@ -1,0 +1,53 @@
+#pragma once
+// Shader variants compiled from what a scene needs. Each feature is a preprocessor define of
+// shaders/sample.glsl, raycast.frag and slice.frag; a feature the scene does not use is not in
+// the compiled program at all (its uniforms vanish, which tests check). Programs are cached by
+// feature set, so a scene change that keeps the features compiles nothing.
+
+#include <warpvis/gl/Objects.h>
+#include <warpvis/gl/ShaderBuild.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace warpvis::render {
+
+enum class Pass { Raycast, Slice, Resampled };
+const char* toString(Pass p);
+
+struct ShaderFeatures {
+  Pass pass = Pass::Raycast;
+  bool stencil = false;        // the grid's box has exterior voxels
+  bool manualFilter = false;   // fp32 trilinear weights from 8 texelFetch
+  bool scalarUnorm16 = false;  // 16-bit scalar texels (decoded in the shader only for log mapping)
+  bool logMapping = false;     // transfer function indexed by log10(value)
+  bool orthographic = false;
+  bool countSamples = false;  // benchmark counter of sample() calls
+
+  std::vector<gl::Define> defines() const;
+  std::string key() const;  // e.g. "raycast+STENCIL+WARP_UNORM16"
+  bool operator==(const ShaderFeatures&) const = default;
+};
+
+// The fragment and vertex sources of a variant, as compiled (tests read these).
+struct VariantSources {
+  std::vector<gl::SourceFile> vertex, fragment;
+  std::vector<gl::Define> defines;
+};
+Result<VariantSources> variantSources(const ShaderFeatures& features);
+
+class ProgramCache {
+ public:
+  // The linked program of a variant, compiled on first use.
+  Result<const gl::Program*> get(const ShaderFeatures& features);
+  std::size_t size() const { return mPrograms.size(); }
+  int compiles() const { return mCompiles; }
+
+ private:
+  std::map<std::string, std::unique_ptr<gl::Program>> mPrograms;
+  int mCompiles = 0;
+};
+
+}  // namespace warpvis::render

@@ -1,0 +1,90 @@
+#pragma once
+// The GPU volume renderer on the current EGL/GL context: warp-texture ray casting, the paper's
+// view-aligned slicing, and ray casting of a resampled regular grid, into an offscreen FBO read
+// back through a pixel-buffer object.
+//
+// Textures follow the data's life: the warp is uploaded once per zone and precision and kept;
+// the scalar texture is allocated once per zone and replaced with glTexSubImage3D per time step;
+// the transfer-function table is rebuilt only when the function, the step length or the mode's
+// opacity convention changes. All calls must be made on the thread that owns the context.
+
+#include <warpvis/image/Image.h>
+#include <warpvis/render/Resampler.h>
+#include <warpvis/render/Scene.h>
+#include <warpvis/render/ShaderVariants.h>
+#include <warpvis/warp/WarpTexture.h>
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+
+namespace warpvis::render {
+
+struct RenderStats {
+  std::string variant;           // the shader variant's key
+  double uploadSeconds = 0.0;    // textures (re)uploaded for this frame
+  double drawSeconds = 0.0;      // the draw, to glFinish
+  double readbackSeconds = 0.0;  // PBO readback and row flip
+  std::uint64_t samples = 0;     // sample() calls, only when counting samples
+  bool compiled = false;         // a variant was compiled for this frame
+};
+
+struct Frame {
+  image::Image image;
+  RenderStats stats;
+};
+
+struct RendererOptions {
+  int tableEntries = 4096;    // transfer-function texels
+  bool countSamples = false;  // compile the sample counter in (benchmarks)
+  int threads = 0;            // CPU threads for resampling
+  // Diagnostics (and the paper's Figure 3 test): leave the stencil test out even where the grid
+  // has exterior voxels, to show what it removes.
+  bool withoutStencil = false;
+};
+
+class VolumeRenderer {
+ public:
+  // Needs a current GL 4.5 context.
+  static Result<std::unique_ptr<VolumeRenderer>> create(const RendererOptions& options = {});
+  ~VolumeRenderer();
+  VolumeRenderer(const VolumeRenderer&) = delete;
+  VolumeRenderer& operator=(const VolumeRenderer&) = delete;
+
+  // The zone and its warp; replaces textures of a previous zone. The warp must have been built
+  // for this zone.
+  Result<void> setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp);
+
+  // One time step's node scalars (one per node, i fastest); `step` identifies it so the same
+  // step is not uploaded twice. NaN values render transparent (float32 scalar storage).
+  Result<void> setScalars(std::span<const float> values, std::uint64_t step);
+
+  // Renders a scene (raycast, slice or resampled; reference is the CPU renderer's job). The scene
+  // is resolved against the zone's box and validated against `limits` first.
+  Result<Frame> render(const Scene& scene, const SceneLimits& limits = {});
+
+  // The features render() would compile for this scene.
+  ShaderFeatures featuresFor(const Scene& scene) const;
+  const ProgramCache& programs() const { return mPrograms; }
+
+ private:
+  VolumeRenderer() = default;
+  struct Gpu;
+  Result<void> ensureWarp(Precision precision);
+  Result<void> ensureScalars(Precision precision);
+  Result<void> ensureResampled(int longestSide);
+  Result<void> ensureTable(const Scene& scene, bool precorrected);
+  Result<void> ensureTargets(int width, int height, bool accumulation);
+
+  RendererOptions mOptions;
+  std::shared_ptr<const grid::Zone> mZone;
+  std::shared_ptr<const warp::Warp> mWarp;
+  std::vector<float> mScalars;  // the current step, kept for precision changes and resampling
+  std::optional<std::uint64_t> mStep;
+  std::unique_ptr<Gpu> mGpu;
+  ProgramCache mPrograms;
+  std::optional<ResampledLattice> mLattice;
+};
+
+}  // namespace warpvis::render

@@ -1,0 +1,498 @@
+#include <warpvis/gl/Gl.h>
+#include <warpvis/render/Compositing.h>
+#include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/shaders/Shaders.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace warpvis::render {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+glm::vec3 toVec3(const glm::dvec3& v) {
+  return glm::vec3(v);
+}
+
+void setLinearClamp(GLuint tex) {
+  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(tex, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+}
+
+// Program uniforms by name; absent ones (compiled out of this variant) are skipped by GL (-1).
+struct Uniforms {
+  GLuint program;
+  GLint at(const char* name) const { return glGetUniformLocation(program, name); }
+  void set(const char* name, float v) const { glProgramUniform1f(program, at(name), v); }
+  void set(const char* name, const glm::vec2& v) const { glProgramUniform2f(program, at(name), v.x, v.y); }
+  void set(const char* name, const glm::vec3& v) const { glProgramUniform3f(program, at(name), v.x, v.y, v.z); }
+  void set(const char* name, const glm::vec4& v) const { glProgramUniform4f(program, at(name), v.x, v.y, v.z, v.w); }
+  void set(const char* name, const glm::ivec3& v) const { glProgramUniform3i(program, at(name), v.x, v.y, v.z); }
+  void set(const char* name, const glm::mat4& m) const {
+    glProgramUniformMatrix4fv(program, at(name), 1, GL_FALSE, glm::value_ptr(m));
+  }
+};
+
+// Range of the box's corners along `forward`, measured from `eye`.
+void depthRange(const grid::Aabb& box, const glm::dvec3& eye, const glm::dvec3& forward, double& dmin, double& dmax) {
+  dmin = std::numeric_limits<double>::max();
+  dmax = std::numeric_limits<double>::lowest();
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 corner((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+                            (c & 4) ? box.hi.z : box.lo.z);
+    const double d = glm::dot(corner - eye, forward);
+    dmin = std::min(dmin, d);
+    dmax = std::max(dmax, d);
+  }
+}
+
+}  // namespace
+
+struct VolumeRenderer::Gpu {
+  gl::VertexArray vao;
+  gl::Texture warp{gl::NoCreate};
+  std::optional<Precision> warpPrecision;
+  glm::vec3 warpScale{1.0f}, warpBias{0.0f};
+  gl::Texture scalar{gl::NoCreate};
+  std::optional<Precision> scalarPrecision;
+  std::optional<std::uint64_t> scalarStep;  // the step the scalar texture holds
+  glm::vec2 scalarDecode{1.0f, 0.0f};
+  gl::Texture resampled{gl::NoCreate};
+  std::optional<std::uint64_t> resampledStep;
+  int resampledSide = 0;
+  gl::Texture table{gl::Texture(GL_TEXTURE_1D)};
+  std::vector<double> tableKey;
+  gl::Renderbuffer color{gl::NoCreate};
+  gl::Texture accumulation{gl::NoCreate};
+  gl::Framebuffer fbo{gl::NoCreate}, accumulationFbo{gl::NoCreate};
+  gl::Buffer pbo{gl::NoCreate};
+  gl::Buffer counter{gl::NoCreate};
+  gl::Program resolve{gl::NoCreate};
+  int width = 0, height = 0;
+  double uploadSeconds = 0.0;
+};
+
+VolumeRenderer::~VolumeRenderer() = default;
+
+Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const RendererOptions& options) {
+  if (options.tableEntries < 2 || options.tableEntries > 65536) {
+    return makeError(ErrorCode::InvalidArgument, "transfer-function table entries must be 2..65536");
+  }
+  std::unique_ptr<VolumeRenderer> r(new VolumeRenderer());
+  r->mOptions = options;
+  r->mGpu = std::make_unique<Gpu>();
+  glTextureStorage1D(r->mGpu->table.id(), 1, GL_RGBA32F, options.tableEntries);
+  glTextureParameteri(r->mGpu->table.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(r->mGpu->table.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(r->mGpu->table.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  if (options.countSamples) {
+    r->mGpu->counter = gl::Buffer();
+    r->mGpu->counter.storage(sizeof(GLuint), nullptr, GL_DYNAMIC_STORAGE_BIT);
+  }
+  if (auto ok = gl::checkError("creating the volume renderer"); !ok) return ok.error();
+  return r;
+}
+
+Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp) {
+  if (!zone || !warp) return makeError(ErrorCode::InvalidArgument, "setVolume: zone and warp are required");
+  const glm::dvec3 size = warp->box.size();
+  if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "zone '" + zone->name() + "' has a flat bounding box: nothing to render");
+  }
+  if (warp->str.size() != static_cast<std::size_t>(warp->res.voxels())) {
+    return makeError(ErrorCode::InvalidArgument, "setVolume: the warp holds no voxels");
+  }
+  mZone = std::move(zone);
+  mWarp = std::move(warp);
+  mScalars.clear();
+  mStep.reset();
+  mLattice.reset();
+  mGpu->warp = gl::Texture(gl::NoCreate);
+  mGpu->warpPrecision.reset();
+  mGpu->scalar = gl::Texture(gl::NoCreate);
+  mGpu->scalarPrecision.reset();
+  mGpu->scalarStep.reset();
+  mGpu->resampled = gl::Texture(gl::NoCreate);
+  mGpu->resampledStep.reset();
+  return {};
+}
+
+Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint64_t step) {
+  if (!mZone) return makeError(ErrorCode::InvalidArgument, "setScalars before setVolume");
+  if (static_cast<std::int64_t>(values.size()) != mZone->dims().nodes()) {
+    return makeError(ErrorCode::InvalidArgument, "setScalars: " + std::to_string(values.size()) + " values for zone '" +
+                                                     mZone->name() + "' of " + std::to_string(mZone->dims().nodes()) +
+                                                     " nodes");
+  }
+  if (mStep == step) return {};
+  mScalars.assign(values.begin(), values.end());
+  mStep = step;
+  return {};
+}
+
+Result<void> VolumeRenderer::ensureWarp(Precision precision) {
+  if (mGpu->warpPrecision == precision) return {};
+  const auto t0 = Clock::now();
+  const warp::WarpTexture packed =
+      warp::pack(*mWarp, precision == Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32);
+  gl::Texture tex(GL_TEXTURE_3D);
+  const warp::Resolution& r = mWarp->res;
+  glTextureStorage3D(tex.id(), 1, precision == Precision::Unorm16 ? GL_RGBA16 : GL_RGBA32F, r.nx, r.ny, r.nz);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (precision == Precision::Unorm16) {
+    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RGBA, GL_UNSIGNED_SHORT, packed.rgba16.data());
+  } else {
+    glTextureSubImage3D(tex.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RGBA, GL_FLOAT, packed.rgba32f.data());
+  }
+  setLinearClamp(tex.id());
+  if (auto ok = gl::checkError("uploading the warp texture " + r.toString()); !ok) return ok.error();
+  mGpu->warp = std::move(tex);
+  mGpu->warpPrecision = precision;
+  mGpu->warpScale = packed.scale;
+  mGpu->warpBias = packed.bias;
+  mGpu->uploadSeconds += secondsSince(t0);
+  return {};
+}
+
+Result<void> VolumeRenderer::ensureScalars(Precision precision) {
+  if (!mStep) return makeError(ErrorCode::InvalidArgument, "render: no scalar values set (setScalars)");
+  if (mGpu->scalarPrecision == precision && mGpu->scalarStep == mStep) return {};
+  const auto t0 = Clock::now();
+  const grid::Dims& d = mZone->dims();
+  const auto ni = static_cast<GLsizei>(d.ni), nj = static_cast<GLsizei>(d.nj), nk = static_cast<GLsizei>(d.nk);
+  if (mGpu->scalarPrecision != precision) {
+    // Storage once per zone and precision; each later step only replaces the texels.
+    mGpu->scalar = gl::Texture(GL_TEXTURE_3D);
+    glTextureStorage3D(mGpu->scalar.id(), 1, precision == Precision::Unorm16 ? GL_R16 : GL_R32F, ni, nj, nk);
+    setLinearClamp(mGpu->scalar.id());
+    mGpu->scalarPrecision = precision;
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (precision == Precision::Float32) {
+    glTextureSubImage3D(mGpu->scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, GL_FLOAT, mScalars.data());
+    mGpu->scalarDecode = {1.0f, 0.0f};
+  } else {
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    for (float v : mScalars)
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (lo > hi) lo = hi = 0.0f;
+    const float range = hi > lo ? hi - lo : 1.0f;
+    std::vector<std::uint16_t> q(mScalars.size());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const float v = std::isfinite(mScalars[i]) ? (mScalars[i] - lo) / range : 0.0f;
+      q[i] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
+    }
+    glTextureSubImage3D(mGpu->scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, GL_UNSIGNED_SHORT, q.data());
+    mGpu->scalarDecode = {range, lo};
+  }
+  if (auto ok = gl::checkError("uploading the scalar texture"); !ok) return ok.error();
+  mGpu->scalarStep = mStep;
+  mGpu->uploadSeconds += secondsSince(t0);
+  return {};
+}
+
+Result<void> VolumeRenderer::ensureResampled(int longestSide) {
+  if (!mStep) return makeError(ErrorCode::InvalidArgument, "render: no scalar values set (setScalars)");
+  if (!mLattice || mGpu->resampledSide != longestSide) {
+    auto lattice = ResampledLattice::build(*mZone, *mWarp, longestSide, mOptions.threads);
+    if (!lattice) return lattice.error();
+    mLattice = std::move(*lattice);
+    mGpu->resampled = gl::Texture(gl::NoCreate);
+    mGpu->resampledStep.reset();
+    mGpu->resampledSide = longestSide;
+  }
+  if (mGpu->resampledStep == mStep) return {};
+  const auto t0 = Clock::now();
+  auto rg = mLattice->resample(mScalars, mOptions.threads);
+  if (!rg) return rg.error();
+  const warp::Resolution& r = mLattice->resolution();
+  if (!mGpu->resampled) {
+    mGpu->resampled = gl::Texture(GL_TEXTURE_3D);
+    glTextureStorage3D(mGpu->resampled.id(), 1, GL_RG32F, r.nx, r.ny, r.nz);
+    setLinearClamp(mGpu->resampled.id());
+  }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(mGpu->resampled.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RG, GL_FLOAT, rg->data());
+  if (auto ok = gl::checkError("uploading the resampled grid " + r.toString()); !ok) return ok.error();
+  mGpu->resampledStep = mStep;
+  mGpu->uploadSeconds += secondsSince(t0);
+  return {};
+}
+
+Result<void> VolumeRenderer::ensureTable(const Scene& scene, bool precorrected) {
+  // The table depends on the function, and for ray casting on the step and unit distance too.
+  std::vector<double> key{precorrected ? 1.0 : 0.0, scene.sampleDistance, scene.opacityUnitDistance,
+                          scene.transfer.mapping == Mapping::Log ? 1.0 : 0.0};
+  for (const ColorPoint& c : scene.transfer.color) key.insert(key.end(), {c.value, c.r, c.g, c.b});
+  key.push_back(-1.0);
+  for (const OpacityPoint& o : scene.transfer.opacity) key.insert(key.end(), {o.value, o.alpha});
+  if (key == mGpu->tableKey) return {};
+  const auto t0 = Clock::now();
+  std::vector<glm::vec4> texels = table(scene.transfer, mOptions.tableEntries);
+  if (precorrected) {
+    for (glm::vec4& t : texels) {
+      t.a = static_cast<float>(correctOpacity(double(t.a), scene.sampleDistance, scene.opacityUnitDistance));
+    }
+  }
+  glTextureSubImage1D(mGpu->table.id(), 0, 0, mOptions.tableEntries, GL_RGBA, GL_FLOAT, texels.data());
+  if (auto ok = gl::checkError("uploading the transfer function"); !ok) return ok.error();
+  mGpu->tableKey = std::move(key);
+  mGpu->uploadSeconds += secondsSince(t0);
+  return {};
+}
+
+Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulation) {
+  Gpu& g = *mGpu;
+  if (g.width != width || g.height != height || !g.fbo) {
+    g.color = gl::Renderbuffer(GL_RGBA8, width, height);
+    g.fbo = gl::Framebuffer();
+    g.fbo.attach(GL_COLOR_ATTACHMENT0, g.color);
+    if (auto ok = g.fbo.checkComplete(); !ok) return ok.error();
+    g.pbo = gl::Buffer();
+    g.pbo.storage(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, nullptr, GL_MAP_READ_BIT);
+    g.accumulation = gl::Texture(gl::NoCreate);
+    g.accumulationFbo = gl::Framebuffer(gl::NoCreate);
+    g.width = width;
+    g.height = height;
+  }
+  if (accumulation && !g.accumulation) {
+    g.accumulation = gl::Texture(GL_TEXTURE_2D);
+    glTextureStorage2D(g.accumulation.id(), 1, GL_RGBA32F, width, height);
+    g.accumulationFbo = gl::Framebuffer();
+    g.accumulationFbo.attach(GL_COLOR_ATTACHMENT0, g.accumulation);
+    if (auto ok = g.accumulationFbo.checkComplete(); !ok) return ok.error();
+  }
+  if (accumulation && !g.resolve) {
+    auto vert = shaders::load("fullscreen.vert");
+    auto frag = shaders::load("resolve.frag");
+    if (!vert) return vert.error();
+    if (!frag) return frag.error();
+    const std::array<gl::SourceFile, 1> vf{gl::SourceFile{vert->name, vert->text}};
+    const std::array<gl::SourceFile, 1> ff{gl::SourceFile{frag->name, frag->text}};
+    auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, vf);
+    if (!vs) return vs.error();
+    auto fs = gl::compileShader(GL_FRAGMENT_SHADER, {}, ff);
+    if (!fs) return fs.error();
+    const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
+    auto program = gl::linkProgram(stages, "slice resolve");
+    if (!program) return program.error();
+    g.resolve = std::move(*program);
+  }
+  return gl::checkError("allocating render targets");
+}
+
+ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
+  ShaderFeatures f;
+  f.pass = scene.mode == RenderMode::Slice ? Pass::Slice
+                                           : (scene.mode == RenderMode::Resampled ? Pass::Resampled : Pass::Raycast);
+  // The stencil only matters where exterior voxels (whose warp values are meaningless) exist.
+  f.stencil = mWarp && mWarp->stats.exterior > 0 && !mOptions.withoutStencil;
+  f.scalarUnorm16 = scene.scalarPrecision == Precision::Unorm16;
+  f.manualFilter = effectiveFilter(scene) == Filter::Manual;
+  f.logMapping = scene.transfer.mapping == Mapping::Log;
+  f.orthographic = scene.camera.projection == Projection::Orthographic;
+  f.countSamples = mOptions.countSamples;
+  return f;
+}
+
+Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& limits) {
+  if (!mZone) return makeError(ErrorCode::InvalidArgument, "render before setVolume");
+  if (sceneIn.mode == RenderMode::Reference) {
+    return makeError(ErrorCode::InvalidArgument, "mode 'reference' is the CPU reference renderer, not the GPU's");
+  }
+  const grid::Aabb& box = mWarp->box;
+  if (auto ok = validateScene(sceneIn, limits, box, sceneIn.zone + 1, sceneIn.step + 1); !ok) return ok.error();
+  const Scene scene = resolveScene(sceneIn, box);
+  Gpu& g = *mGpu;
+  g.uploadSeconds = 0.0;
+
+  const ShaderFeatures features = featuresFor(scene);
+  const int compilesBefore = mPrograms.compiles();
+  auto program = mPrograms.get(features);
+  if (!program) return program.error();
+
+  const bool resampled = features.pass == Pass::Resampled;
+  const bool slice = features.pass == Pass::Slice;
+  if (resampled) {
+    if (auto ok = ensureResampled(scene.resampledResolution); !ok) return ok.error();
+  } else {
+    if (auto ok = ensureWarp(scene.warpPrecision); !ok) return ok.error();
+    if (auto ok = ensureScalars(scene.scalarPrecision); !ok) return ok.error();
+  }
+  if (auto ok = ensureTable(scene, !slice); !ok) return ok.error();
+  if (auto ok = ensureTargets(scene.width, scene.height, slice); !ok) return ok.error();
+
+  // Uniforms. Positions are relative to the box's lo corner, computed in double here, so fp32
+  // in the shader keeps its precision for grids far from the origin.
+  const RayFrame frame = makeRayFrame(scene.camera, scene.width, scene.height);
+  const glm::dvec3 eye = frame.origin - box.lo;
+  const Uniforms u{(*program)->id()};
+  const grid::Dims& dims = mZone->dims();
+  const glm::dvec3 size = box.size();
+  u.set("uBoxSize", toVec3(size));
+  u.set("uOrigin", toVec3(eye));
+  u.set("uForward", toVec3(frame.forward));
+  u.set("uStepRight", toVec3(frame.stepRight));
+  u.set("uStepUp", toVec3(frame.stepUp));
+  u.set("uViewport", glm::vec2(float(scene.width), float(scene.height)));
+  u.set("uStep", static_cast<float>(scene.sampleDistance));
+  u.set("uBackground", glm::vec4(scene.background));
+  // The warp's decode str = bias + scale · w folded into the range test and the scalar texture
+  // coordinate (str + 0.5) / dims (sample.glsl); double here, one rounding to float.
+  const glm::dvec3 gridMax(double(dims.ni - 1), double(dims.nj - 1), double(dims.nk - 1));
+  const glm::dvec3 warpScale(g.warpScale), warpBias(g.warpBias);
+  const glm::dvec3 gridDims = gridMax + 1.0;
+  u.set("uWarpLo", toVec3((0.0 - warpBias) / warpScale));
+  u.set("uWarpHi", toVec3((gridMax - warpBias) / warpScale));
+  u.set("uScalarScale", toVec3(warpScale / gridDims));
+  u.set("uScalarBias", toVec3((warpBias + 0.5) / gridDims));
+  u.set("uScalarTexels", glm::ivec3(int(dims.ni), int(dims.nj), int(dims.nk)));
+  const warp::Resolution lattice = resampled ? mLattice->resolution() : mWarp->res;
+  const glm::dvec3 n(lattice.nx, lattice.ny, lattice.nz);
+  u.set("uLatticeScale", toVec3((n - 1.0) / size));
+  u.set("uTexelSize", toVec3(1.0 / n));
+  u.set("uWarpTexels", glm::ivec3(lattice.nx, lattice.ny, lattice.nz));
+  u.set("uWarpScale", g.warpScale);
+  u.set("uWarpBias", g.warpBias);
+  u.set("uScalarDecode", g.scalarDecode);
+  u.set("uStencilCut", 0.0f);
+  TableMapping tm = tableMapping(scene.transfer);
+  if (!resampled && scene.scalarPrecision == Precision::Unorm16 && !tm.log) {
+    // value = a · texel + b folded into u = (value - offset) · scale.
+    const double a = g.scalarDecode.x, b = g.scalarDecode.y;
+    tm = {(tm.offset - b) / a, tm.scale * a, false};
+  }
+  u.set("uTableMapping", glm::vec2(float(tm.offset), float(tm.scale)));
+  const double entries = mOptions.tableEntries;
+  u.set("uTableTexture", glm::vec2(float((entries - 1.0) / entries), float(0.5 / entries)));
+  u.set("uUnitDistance", static_cast<float>(scene.opacityUnitDistance));
+
+  // The proxy's projection: the camera's own, with near and far planes around the box.
+  double dmin = 0.0, dmax = 0.0;
+  depthRange(box, frame.origin, frame.forward, dmin, dmax);
+  const double aspect = double(scene.width) / double(scene.height);
+  const double farPlane = std::max(dmax * 1.01, 1e-30);
+  glm::dmat4 projection;
+  if (frame.orthographic) {
+    const double s = scene.camera.parallelScale;
+    projection = glm::ortho(-s * aspect, s * aspect, -s, s, 0.0, farPlane);
+  } else {
+    const double nearPlane = std::max(dmin * 0.5, farPlane * 1e-6);
+    projection = glm::perspective(glm::radians(scene.camera.viewAngle), aspect, nearPlane, farPlane);
+  }
+  const glm::dmat4 view = glm::lookAt(eye, eye + frame.forward, frame.up);
+  u.set("uViewProjection", glm::mat4(projection * view));
+
+  // Slices: `slices` planes over the box's depth in front of the camera, nearest first.
+  int instances = 1;
+  if (slice) {
+    const double nearest = frame.orthographic ? std::max(dmin, 0.0) : std::max(dmin, farPlane * 1e-6);
+    const double spacing = (dmax - nearest) / scene.slices;
+    u.set("uSliceFirst", static_cast<float>(nearest + 0.5 * spacing));
+    u.set("uSliceSpacing", static_cast<float>(spacing));
+    instances = scene.slices;
+  }
+
+  const auto t0 = Clock::now();
+  const bool visible = dmax > 0.0;
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, slice ? g.accumulationFbo.id() : g.fbo.id());
+  glViewport(0, 0, scene.width, scene.height);
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_FRONT);
+  glFrontFace(GL_CCW);
+  if (slice) {
+    const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    glClearNamedFramebufferfv(g.accumulationFbo.id(), GL_COLOR, 0, zero);
+    // Front to back "under": dst += (1 - dst.a) · src, src premultiplied.
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
+  } else {
+    const glm::vec4 bg(scene.background);
+    glClearNamedFramebufferfv(g.fbo.id(), GL_COLOR, 0, &bg.x);
+    glDisable(GL_BLEND);
+  }
+  if (features.countSamples && !slice) {
+    const GLuint zero = 0;
+    g.counter.subData(0, sizeof zero, &zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, g.counter.id());
+  }
+  glBindTextureUnit(0, resampled ? g.resampled.id() : g.warp.id());
+  glBindTextureUnit(1, resampled ? 0 : g.scalar.id());
+  glBindTextureUnit(2, g.table.id());
+  glUseProgram((*program)->id());
+  glBindVertexArray(g.vao.id());
+  if (visible) glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instances);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  if (slice) {
+    // The background under the accumulated slices, into the RGBA8 target.
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo.id());
+    glUseProgram(g.resolve.id());
+    const glm::vec4 bg(scene.background);
+    glProgramUniform4f(g.resolve.id(), glGetUniformLocation(g.resolve.id(), "uBackground"), bg.r, bg.g, bg.b, bg.a);
+    glBindTextureUnit(0, g.accumulation.id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  glFinish();
+  Frame out;
+  out.stats.drawSeconds = secondsSince(t0);
+  if (auto ok = gl::checkError("drawing the volume"); !ok) return ok.error();
+
+  // Readback through the PBO, flipped to row 0 at the top.
+  const auto t1 = Clock::now();
+  const std::size_t rowBytes = static_cast<std::size_t>(scene.width) * 4;
+  const std::size_t bytes = rowBytes * static_cast<std::size_t>(scene.height);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo.id());
+  glNamedFramebufferReadBuffer(g.fbo.id(), GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, g.pbo.id());
+  glReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  const auto* mapped = static_cast<const std::uint8_t*>(
+      glMapNamedBufferRange(g.pbo.id(), 0, static_cast<GLsizeiptr>(bytes), GL_MAP_READ_BIT));
+  if (mapped == nullptr) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+    return makeError(ErrorCode::Internal, "mapping the pixel-buffer object for readback failed");
+  }
+  out.image = image::Image::blank(scene.width, scene.height);
+  for (int y = 0; y < scene.height; ++y) {
+    std::memcpy(out.image.pixel(0, y), mapped + rowBytes * static_cast<std::size_t>(scene.height - 1 - y), rowBytes);
+  }
+  glUnmapNamedBuffer(g.pbo.id());
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  if (features.countSamples && !slice) {
+    GLuint count = 0;
+    glGetNamedBufferSubData(g.counter.id(), 0, sizeof count, &count);
+    out.stats.samples = count;
+  }
+  out.stats.readbackSeconds = secondsSince(t1);
+  if (auto ok = gl::checkError("reading the frame back"); !ok) return ok.error();
+  out.stats.variant = features.key();
+  out.stats.uploadSeconds = g.uploadSeconds;
+  out.stats.compiled = mPrograms.compiles() != compilesBefore;
+  return out;
+}
+
+}  // namespace warpvis::render

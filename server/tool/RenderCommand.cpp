@@ -1,0 +1,419 @@
+// `warpvis render DATA -o out.png`: one frame of a dataset, by any render mode, on the EGL
+// device (raycast, slice, resampled) or the CPU (reference), with its timings, and for GPU
+// modes optionally the image error against the exact reference (--compare-reference).
+
+#include <warpvis/dataset/Dataset.h>
+#include <warpvis/egl/EglContext.h>
+#include <warpvis/image/Compare.h>
+#include <warpvis/image/Png.h>
+#include <warpvis/render/ReferenceRenderer.h>
+#include <warpvis/render/SceneJson.h>
+#include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/warp/WarpError.h>
+
+#include "Commands.h"
+#include "LoadGrid.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace warpvis::tool {
+namespace {
+
+struct RenderOptions {
+  std::string data, q, function;
+  std::string field;
+  std::size_t step = 0, zone = 0;
+  std::string camera, view = "30,20", projection = "perspective";
+  double viewAngle = 30.0;
+  std::string tf = "viridis";
+  std::string range;
+  double maxOpacity = 0.8;
+  bool log = false;
+  std::string size = "640x480";
+  std::string mode = "raycast";
+  std::string warpRes;
+  std::int64_t warpVoxels = 128 * 128 * 128;
+  std::string warpPrecision = "unorm16", scalarPrecision = "float32", filter = "auto";
+  int slices = 800;
+  double sampleDistance = 0.0, unitDistance = 0.0;
+  int resampled = 256;
+  std::string background = "0,0,0";
+  std::string output;
+  bool compareReference = false;
+  std::string diff;
+  int threads = 0;
+  std::string device = "auto";
+  Plot3dFlags plot3d;
+};
+
+// Text that is JSON, or the name of a file holding JSON.
+Result<nlohmann::json> jsonArgument(const std::string& text, const std::string& what) {
+  const std::size_t start = text.find_first_not_of(" \t\n");
+  if (start != std::string::npos && (text[start] == '{' || text[start] == '[')) {
+    return render::parseJsonText(text, what);
+  }
+  std::ifstream in(text);
+  if (!in) return makeError(ErrorCode::NotFound, what + ": '" + text + "' is neither JSON nor a readable file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return render::parseJsonText(ss.str(), what + " file '" + text + "'");
+}
+
+Result<std::vector<double>> numbers(const std::string& text, std::size_t count, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size() || !std::isfinite(v)) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      return makeError(ErrorCode::InvalidArgument, what + ": '" + item + "' is not a finite number");
+    }
+  }
+  if (out.size() != count) {
+    return makeError(ErrorCode::InvalidArgument,
+                     what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  }
+  return out;
+}
+
+// Finite min and max of a field.
+std::pair<double, double> finiteRange(const std::vector<float>& v) {
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (float x : v)
+    if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
+  if (lo > hi) lo = hi = 0.0;
+  if (lo == hi) hi = lo + 1.0;
+  return {lo, hi};
+}
+
+Result<render::Scene> buildScene(const RenderOptions& o, const grid::Zone& zone, const std::vector<float>& values) {
+  render::Scene s;
+  s.zone = o.zone;
+  s.step = o.step;
+  int w = 0, h = 0;
+  char x = 0;
+  std::istringstream size(o.size);
+  if (!(size >> w >> x >> h) || x != 'x' || !size.eof()) {
+    return makeError(ErrorCode::InvalidArgument, "--size: expected WIDTHxHEIGHT, got '" + o.size + "'");
+  }
+  s.width = w;
+  s.height = h;
+  auto mode = render::parseRenderMode(o.mode);
+  if (!mode) return mode.error();
+  s.mode = *mode;
+  auto wp = render::parsePrecision(o.warpPrecision);
+  if (!wp) return wp.error();
+  s.warpPrecision = *wp;
+  auto sp = render::parsePrecision(o.scalarPrecision);
+  if (!sp) return sp.error();
+  s.scalarPrecision = *sp;
+  auto f = render::parseFilter(o.filter);
+  if (!f) return f.error();
+  s.filter = *f;
+  s.slices = o.slices;
+  s.sampleDistance = o.sampleDistance;
+  s.opacityUnitDistance = o.unitDistance;
+  s.resampledResolution = o.resampled;
+  auto bg = numbers(o.background, 3, "--background");
+  if (!bg) return bg.error();
+  s.background = {(*bg)[0], (*bg)[1], (*bg)[2], 1.0};
+
+  // Camera: explicit JSON, else fitted to the box from --view azimuth,elevation.
+  render::Projection projection = render::Projection::Perspective;
+  if (o.projection == "orthographic") {
+    projection = render::Projection::Orthographic;
+  } else if (o.projection != "perspective") {
+    return makeError(ErrorCode::InvalidArgument,
+                     "--projection: '" + o.projection + "' is not perspective or orthographic");
+  }
+  auto view = numbers(o.view, 2, "--view");
+  if (!view) return view.error();
+  s.camera = render::fitCamera(zone.bounds(), render::orbitDirection((*view)[0], (*view)[1]), {0.0, 1.0, 0.0},
+                               double(std::max(w, 1)) / std::max(h, 1), projection, o.viewAngle, 0.95);
+  if (!o.camera.empty()) {
+    auto j = jsonArgument(o.camera, "--camera");
+    if (!j) return j.error();
+    auto cam = render::cameraFromJson(*j, s.camera);
+    if (!cam) return cam.error();
+    s.camera = *cam;
+  }
+
+  // Transfer function: JSON (inline or a file) or a preset name over --range or the data's range.
+  if (o.tf.find_first_of("{[") != std::string::npos || o.tf.find(".json") != std::string::npos) {
+    auto j = jsonArgument(o.tf, "--tf");
+    if (!j) return j.error();
+    auto tf = render::transferFunctionFromJson(*j);
+    if (!tf) return tf.error();
+    s.transfer = *tf;
+  } else {
+    auto [lo, hi] = finiteRange(values);
+    if (!o.range.empty()) {
+      auto r = numbers(o.range, 2, "--range");
+      if (!r) return r.error();
+      lo = (*r)[0];
+      hi = (*r)[1];
+    }
+    if (o.log && lo <= 0.0) {
+      if (hi <= 0.0) return makeError(ErrorCode::InvalidArgument, "--log: the field has no positive values");
+      lo = hi * 1e-6;
+    }
+    auto tf = render::preset(o.tf, lo, hi, o.maxOpacity, o.log ? render::Mapping::Log : render::Mapping::Linear);
+    if (!tf) return tf.error();
+    s.transfer = *tf;
+  }
+  return s;
+}
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int run(const RenderOptions& o) {
+  const char* cmd = "warpvis render";
+  if (o.output.empty()) {
+    std::cerr << cmd << ": -o FILE.png is required\n";
+    return 2;
+  }
+  auto hints = o.plot3d.hints();
+  if (!hints) {
+    std::cerr << cmd << ": " << hints.error().message << '\n';
+    return 2;
+  }
+  dataset::OpenOptions open;
+  open.hints = *hints;
+  if (!o.q.empty()) open.q = o.q;
+  if (!o.function.empty()) open.function = o.function;
+  auto ds = dataset::openDataset(o.data, open);
+  if (!ds) {
+    std::cerr << cmd << ": " << ds.error().message << '\n';
+    return 1;
+  }
+  const dataset::Dataset& data = **ds;
+  if (o.zone >= data.zones().size()) {
+    std::cerr << cmd << ": --zone " << o.zone << " is out of range: the dataset has " << data.zones().size()
+              << " zone(s)\n";
+    return 2;
+  }
+  std::size_t field = 0;
+  if (!o.field.empty()) {
+    auto f = data.fieldIndex(o.field);
+    if (!f) {
+      std::cerr << cmd << ": " << f.error().message << '\n';
+      return 2;
+    }
+    field = *f;
+  }
+  if (o.step >= data.steps().size()) {
+    std::cerr << cmd << ": --step " << o.step << " is out of range: the dataset has " << data.steps().size()
+              << " step(s)\n";
+    return 2;
+  }
+  auto values = data.readScalars(field, o.step, o.zone);
+  if (!values) {
+    std::cerr << cmd << ": " << values.error().message << '\n';
+    return 1;
+  }
+  auto zone = std::make_shared<const grid::Zone>(data.zones()[o.zone]);
+  auto sceneOr = buildScene(o, *zone, *values);
+  if (!sceneOr) {
+    std::cerr << cmd << ": " << sceneOr.error().message << '\n';
+    return 2;
+  }
+  render::Scene scene = *sceneOr;
+  if (auto ok = render::validateScene(scene, {}, zone->bounds(), data.zones().size(), data.steps().size()); !ok) {
+    std::cerr << cmd << ": " << ok.error().message << '\n';
+    return 2;
+  }
+  scene = render::resolveScene(scene, zone->bounds());
+  std::printf("%s: zone '%s' %s, field '%s', step %zu (t = %g)\n", data.name().c_str(), zone->name().c_str(),
+              zone->dims().toString().c_str(), data.fields()[field].name.c_str(), o.step, data.steps()[o.step].time);
+
+  const bool needWarp = scene.mode != render::RenderMode::Reference || o.compareReference;
+  std::shared_ptr<const warp::Warp> warp;
+  std::optional<warp::WarpError> warpError;
+  if (needWarp) {
+    warp::BuildParams params;
+    params.threads = o.threads;
+    if (!o.warpRes.empty()) {
+      auto r = warp::Resolution::parse(o.warpRes);
+      if (!r) {
+        std::cerr << cmd << ": --warp-res: " << r.error().message << '\n';
+        return 2;
+      }
+      params.resolution = *r;
+    } else {
+      params.resolution = warp::resolutionForBudget(zone->bounds(), o.warpVoxels);
+    }
+    auto w = warp::buildWarp(*zone, params);
+    if (!w) {
+      std::cerr << cmd << ": " << w.error().message << '\n';
+      return 1;
+    }
+    warp = std::make_shared<const warp::Warp>(std::move(*w));
+    std::printf("  warp %s built in %.3f s (%lld interior, %lld boundary, %lld exterior voxels)\n",
+                params.resolution.toString().c_str(), warp->stats.seconds, static_cast<long long>(warp->stats.interior),
+                static_cast<long long>(warp->stats.boundary), static_cast<long long>(warp->stats.exterior));
+  }
+
+  image::Image out;
+  if (scene.mode == render::RenderMode::Reference) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ref = render::renderReference(scene, *zone, *values, {o.threads, nullptr});
+    if (!ref) {
+      std::cerr << cmd << ": " << ref.error().message << '\n';
+      return 1;
+    }
+    std::printf("  reference: %.3f s, %lld samples (%lld inside the grid)\n", since(t0),
+                static_cast<long long>(ref->stats.samples), static_cast<long long>(ref->stats.insideSamples));
+    out = std::move(ref->image);
+  } else {
+    egl::ContextOptions ctxOptions;
+    if (o.device == "auto") {
+      auto withEnv = egl::applyEnvironment(ctxOptions);
+      if (!withEnv) {
+        std::cerr << cmd << ": " << withEnv.error().message << '\n';
+        return 2;
+      }
+      ctxOptions = *withEnv;
+    } else {
+      auto sel = egl::DeviceSelection::parse(o.device);
+      if (!sel) {
+        std::cerr << cmd << ": " << sel.error().message << '\n';
+        return 2;
+      }
+      ctxOptions.device = *sel;
+    }
+    auto context = egl::Context::create(ctxOptions);
+    if (!context) {
+      std::cerr << cmd << ": " << context.error().message << '\n';
+      return 1;
+    }
+    render::RendererOptions ro;
+    ro.threads = o.threads;
+    auto renderer = render::VolumeRenderer::create(ro);
+    if (!renderer) {
+      std::cerr << cmd << ": " << renderer.error().message << '\n';
+      return 1;
+    }
+    render::VolumeRenderer& r = **renderer;
+    if (auto ok = r.setVolume(zone, warp); !ok) {
+      std::cerr << cmd << ": " << ok.error().message << '\n';
+      return 1;
+    }
+    if (auto ok = r.setScalars(*values, o.step); !ok) {
+      std::cerr << cmd << ": " << ok.error().message << '\n';
+      return 1;
+    }
+    auto first = r.render(scene);
+    if (!first) {
+      std::cerr << cmd << ": " << first.error().message << '\n';
+      return 1;
+    }
+    // The second frame has nothing to compile or upload: the still-frame time.
+    auto frame = r.render(scene);
+    if (!frame) {
+      std::cerr << cmd << ": " << frame.error().message << '\n';
+      return 1;
+    }
+    std::printf("  %s on %s: first frame %.3f s (upload %.3f s), frame %.3f s (draw %.3f s, readback %.4f s)\n",
+                frame->stats.variant.c_str(), context->info().glRenderer.c_str(),
+                first->stats.uploadSeconds + first->stats.drawSeconds + first->stats.readbackSeconds,
+                first->stats.uploadSeconds, frame->stats.drawSeconds + frame->stats.readbackSeconds,
+                frame->stats.drawSeconds, frame->stats.readbackSeconds);
+    out = std::move(frame->image);
+  }
+
+  if (o.compareReference && scene.mode != render::RenderMode::Reference) {
+    const warp::WarpTexture texture = warp::pack(
+        *warp, scene.warpPrecision == render::Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32);
+    const warp::WarpError e = warp::measureError(*zone, *warp, texture, {200'000, 1, o.threads});
+    render::WarpErrorField errorField{warp->box, warp->res.nx, warp->res.ny, warp->res.nz, e.localMax};
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ref = render::renderReference(scene, *zone, *values, {o.threads, &errorField});
+    if (!ref) {
+      std::cerr << cmd << ": " << ref.error().message << '\n';
+      return 1;
+    }
+    auto c = image::compareImages(out, ref->image);
+    if (!c) {
+      std::cerr << cmd << ": " << c.error().message << '\n';
+      return 1;
+    }
+    double boundSq = 0.0;
+    for (float b : ref->bound) boundSq += double(b) * double(b);
+    const double predicted = 255.0 * std::sqrt(boundSq / double(std::max<std::size_t>(ref->bound.size(), 1)));
+    std::printf(
+        "  against the reference (%.2f s): rmse %.3f, psnr %.2f dB, max %d; predicted rmse from the warp error "
+        "%.3f (warp mean error %.5f %% of the diagonal)\n",
+        since(t0), c->rmse, c->psnr, c->maxError, predicted, e.all.mean);
+    if (!o.diff.empty()) {
+      if (auto ok = image::writePng(o.diff, image::differenceImage(out, ref->image, 8.0)); !ok) {
+        std::cerr << cmd << ": " << ok.error().message << '\n';
+        return 1;
+      }
+    }
+  }
+  if (auto ok = image::writePng(o.output, out); !ok) {
+    std::cerr << cmd << ": " << ok.error().message << '\n';
+    return 1;
+  }
+  std::printf("  wrote %s (%dx%d)\n", o.output.c_str(), out.width, out.height);
+  return 0;
+}
+
+}  // namespace
+
+Runner addRenderCommand(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand("render", "Render one frame of a dataset to a PNG");
+  cmd->add_option("data", o->data, "Dataset (warpvis-raw .json, PLOT3D grid, .p3d, .vts/.pvd, .cgns)")->required();
+  cmd->add_option("-o,--output", o->output, "Output PNG");
+  cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid");
+  cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
+  cmd->add_option("--field", o->field, "Scalar field (default: the first)");
+  cmd->add_option("--step", o->step, "Time step index (default 0)");
+  cmd->add_option("--zone", o->zone, "Zone index (default 0)");
+  cmd->add_option("--camera", o->camera,
+                  "Camera JSON or file: {position, focal_point, view_up, view_angle, projection, parallel_scale}");
+  cmd->add_option("--view", o->view, "AZIMUTH,ELEVATION in degrees of a camera fitted to the box (default 30,20)");
+  cmd->add_option("--projection", o->projection, "perspective (default) or orthographic, for the fitted camera");
+  cmd->add_option("--view-angle", o->viewAngle, "Vertical view angle in degrees (default 30)");
+  cmd->add_option("--tf", o->tf,
+                  "Transfer function: a preset (viridis, cool-warm, grey, hue) or JSON {color, opacity, mapping}");
+  cmd->add_option("--range", o->range, "LO,HI of a preset (default: the field's range)");
+  cmd->add_option("--max-opacity", o->maxOpacity, "A preset's opacity at HI (ramp from 0 at LO; default 0.8)");
+  cmd->add_flag("--log", o->log, "Logarithmic mapping for a preset");
+  cmd->add_option("--size", o->size, "WIDTHxHEIGHT (default 640x480)");
+  cmd->add_option("--mode", o->mode, "raycast (default), slice, resampled or reference (CPU, exact)");
+  cmd->add_option("--warp-res", o->warpRes, "Warp resolution NXxNYxNZ or N");
+  cmd->add_option("--warp-voxels", o->warpVoxels, "Warp voxel budget (default 128^3), per-axis by the box's aspect");
+  cmd->add_option("--warp-precision", o->warpPrecision, "unorm16 (default) or float32");
+  cmd->add_option("--scalar-precision", o->scalarPrecision, "float32 (default) or unorm16");
+  cmd->add_option("--filter", o->filter, "auto (default), hardware or manual warp filtering");
+  cmd->add_option("--slices", o->slices, "Slices for --mode slice (default 800, the paper's)");
+  cmd->add_option("--sample-distance", o->sampleDistance, "World units between ray samples (default diagonal/500)");
+  cmd->add_option("--unit-distance", o->unitDistance, "Opacity unit distance (default diagonal/60)");
+  cmd->add_option("--resampled", o->resampled, "Resampled grid points along the longest side (default 256)");
+  cmd->add_option("--background", o->background, "R,G,B in 0..1 (default 0,0,0)");
+  cmd->add_flag("--compare-reference", o->compareReference,
+                "Also render the exact CPU reference and print the image error and its prediction");
+  cmd->add_option("--diff", o->diff, "With --compare-reference: write the difference image (x8) here");
+  cmd->add_option("--threads", o->threads, "CPU threads (default: all)");
+  cmd->add_option("--egl-device", o->device, "auto, hardware, software or a device index");
+  o->plot3d.addTo(*cmd);
+  return [o] { return run(*o); };
+}
+
+}  // namespace warpvis::tool

@@ -1,0 +1,61 @@
+// Single-pass ray casting (raycast and resampled modes): the ray through this pixel's centre,
+// samples at t_k = (k + 0.5) h, front-to-back compositing, early termination. A transcription of
+// server/render/scene Camera.h (rays, samplesOnRay) and Compositing.h; the CPU reference
+// renderer follows the same lines in double precision.
+//
+//   ORTHOGRAPHIC   parallel rays from the image plane through the camera position
+//   COUNT_SAMPLES  counts sample() calls (benchmarks only): per fragment, then one atomicAdd
+
+layout(location = 0) out vec4 outColor;
+
+uniform vec3 uOrigin;     // camera position relative to the box's lo corner
+uniform vec3 uForward;
+uniform vec3 uStepRight;  // Camera.h's R (perspective) or right · scale · W/H (orthographic)
+uniform vec3 uStepUp;
+uniform vec2 uViewport;   // W, H
+uniform vec3 uBoxSize;
+uniform float uStep;      // h, world units
+uniform vec4 uBackground;
+#ifdef COUNT_SAMPLES
+layout(std430, binding = 0) buffer SampleCount { uint uSampleCount; };
+#endif
+
+const float kEarlyTerminationAlpha = 0.99;  // Compositing.h
+
+void main() {
+  // gl_FragCoord is the pixel centre, y from the bottom: ny = 1 - 2 (H - fy) / H = 2 fy / H - 1.
+  const vec2 ndc = 2.0 * gl_FragCoord.xy / uViewport - 1.0;
+#ifdef ORTHOGRAPHIC
+  const vec3 origin = uOrigin + ndc.x * uStepRight + ndc.y * uStepUp;
+  const vec3 dir = uForward;
+#else
+  const vec3 origin = uOrigin;
+  const vec3 dir = normalize(uForward + ndc.x * uStepRight + ndc.y * uStepUp);
+#endif
+  // Slab intersection with [0, box size]; components of dir that are 0 give ±inf, as intended.
+  const vec3 inv = 1.0 / dir;
+  const vec3 ta = -origin * inv, tb = (uBoxSize - origin) * inv;
+  const vec3 tmin = min(ta, tb), tmax = max(ta, tb);
+  const float tNear = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
+  const float tFar = min(min(tmax.x, tmax.y), tmax.z);
+
+  vec3 color = vec3(0.0);
+  float alpha = 0.0;
+  const int first = max(0, int(ceil(tNear / uStep - 0.5)));
+  const int end = int(ceil(tFar / uStep - 0.5));
+  int k = first;
+  for (; k < end && alpha < kEarlyTerminationAlpha; ++k) {
+    const vec3 p = origin + (float(k) + 0.5) * uStep * dir;
+    vec4 s;
+    if (sampleVolume(p, s)) {
+      // The table holds alpha already corrected for the step h (the step is fixed per frame).
+      const float w = (1.0 - alpha) * s.a;
+      color += w * s.rgb;
+      alpha += w;
+    }
+  }
+#ifdef COUNT_SAMPLES
+  atomicAdd(uSampleCount, uint(max(k - first, 0)));
+#endif
+  outColor = vec4(color + (1.0 - alpha) * uBackground.rgb, alpha + (1.0 - alpha) * uBackground.a);
+}

@@ -1,0 +1,105 @@
+// sample(p): the one sampling function of every render mode (DESIGN.md "Rendering").
+//
+// Warp-texture modes: (s,t,r) = W(p) (warp fetch) → stencil test → range test → scalar fetch
+// S(s,t,r) → transfer function. Resampled mode: the scalar straight from a regular grid with a
+// validity mask. p is relative to the box's lo corner. Returns false, before any scalar fetch,
+// when p is outside the grid (the paper's Figure 3b classes: stencil exactly 0, or (s,t,r)
+// outside the grid's index range).
+//
+// Features are compiled in or out by the variant's defines:
+//   RESAMPLED        regular-grid scalar with mask instead of warp + scalar
+//   STENCIL          the stencil test (only grids whose box has exterior voxels need it)
+//   MANUAL_FILTER    trilinear weights in fp32 from 8 texelFetch (GPUs filter with 8-bit weights)
+//   SCALAR_UNORM16   scalar texels are 16-bit unorm, decoded before the log10 of LOG_MAPPING
+//   LOG_MAPPING      transfer function indexed by log10(value)
+//
+// Decodes that are affine are folded into the constants instead of compiled in: a 16-bit warp
+// texel w stands for (s,t,r) = bias + scale · w, so the range test compares w itself against
+// (0 - bias) / scale and (max - bias) / scale, and the scalar texture coordinate is one
+// multiply-add of w; float warps use the same code with scale 1, bias 0. A 16-bit scalar's
+// decode folds into the transfer function's linear mapping the same way (not into log10).
+
+layout(binding = 0) uniform sampler3D uWarp;     // RGBA: (s,t,r) and stencil; RESAMPLED: RG = (value, mask)
+layout(binding = 1) uniform sampler3D uScalar;   // R: the scalar on the grid's nodes
+layout(binding = 2) uniform sampler1D uTransfer; // RGBA transfer function over [0, 1]
+
+uniform vec3 uLatticeScale;  // (n - 1) / box size: p → lattice coordinates of the warp (or resampled grid)
+uniform vec3 uTexelSize;     // 1 / n of the warp (or resampled) texture
+uniform vec3 uWarpLo, uWarpHi;  // the valid (s,t,r) range [0, dims - 1] in warp texel units
+uniform vec3 uScalarScale, uScalarBias;  // scalar texture coordinate = w * scale + bias
+uniform vec2 uTableMapping;  // u = (m(value) - x) * y, m = identity or log10
+uniform vec2 uTableTexture;  // texture coordinate = u * x + y (the table's texel centres)
+#ifdef SCALAR_UNORM16
+uniform vec2 uScalarDecode;  // value = x * texel + y
+#endif
+#ifdef STENCIL
+uniform float uStencilCut;  // 0: the paper's rule, stencil exactly 0 is outside
+#endif
+#ifdef MANUAL_FILTER
+uniform ivec3 uWarpTexels;    // texel counts of uWarp
+uniform ivec3 uScalarTexels;  // texel counts of uScalar
+uniform vec3 uWarpScale, uWarpBias;  // (s,t,r) = bias + scale * w, the lattice coordinates of uScalar
+#endif
+
+#ifdef MANUAL_FILTER
+// Trilinear interpolation at lattice coordinates u (texel i at u = i) with fp32 weights.
+vec4 fetchTrilinear(sampler3D tex, ivec3 texels, vec3 u) {
+  const ivec3 i0 = clamp(ivec3(floor(u)), ivec3(0), max(texels - 2, ivec3(0)));
+  const vec3 f = clamp(u - vec3(i0), 0.0, 1.0);
+  const ivec3 i1 = min(i0 + 1, texels - 1);
+  const vec4 c000 = texelFetch(tex, i0, 0);
+  const vec4 c100 = texelFetch(tex, ivec3(i1.x, i0.y, i0.z), 0);
+  const vec4 c010 = texelFetch(tex, ivec3(i0.x, i1.y, i0.z), 0);
+  const vec4 c110 = texelFetch(tex, ivec3(i1.x, i1.y, i0.z), 0);
+  const vec4 c001 = texelFetch(tex, ivec3(i0.x, i0.y, i1.z), 0);
+  const vec4 c101 = texelFetch(tex, ivec3(i1.x, i0.y, i1.z), 0);
+  const vec4 c011 = texelFetch(tex, ivec3(i0.x, i1.y, i1.z), 0);
+  const vec4 c111 = texelFetch(tex, i1, 0);
+  return mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
+             f.z);
+}
+#endif
+
+vec4 fetchLattice(vec3 p) {
+#ifdef MANUAL_FILTER
+  return fetchTrilinear(uWarp, uWarpTexels, p * uLatticeScale);
+#else
+  return texture(uWarp, (p * uLatticeScale + 0.5) * uTexelSize);
+#endif
+}
+
+// The transfer function at a data value: rgb and alpha as the table holds it.
+vec4 classify(float value) {
+#ifdef LOG_MAPPING
+  const float m = value > 0.0 ? log2(value) * 0.30102999566 : -3.4e38;
+#else
+  const float m = value;
+#endif
+  const float u = clamp((m - uTableMapping.x) * uTableMapping.y, 0.0, 1.0);
+  return texture(uTransfer, u * uTableTexture.x + uTableTexture.y);
+}
+
+bool sampleVolume(vec3 p, out vec4 rgba) {
+#ifdef RESAMPLED
+  const vec2 valueMask = fetchLattice(p).rg;
+  if (valueMask.g < 0.5) return false;  // the mask's half level is the resampled grid boundary
+  const float value = valueMask.r;
+#else
+  const vec4 w = fetchLattice(p);
+#ifdef STENCIL
+  if (w.a <= uStencilCut) return false;
+#endif
+  if (any(lessThan(w.xyz, uWarpLo)) || any(greaterThan(w.xyz, uWarpHi))) return false;
+#ifdef MANUAL_FILTER
+  float value = fetchTrilinear(uScalar, uScalarTexels, uWarpBias + uWarpScale * w.xyz).r;
+#else
+  float value = texture(uScalar, w.xyz * uScalarScale + uScalarBias).r;
+#endif
+#ifdef SCALAR_UNORM16
+  value = uScalarDecode.x * value + uScalarDecode.y;
+#endif
+#endif
+  if (isnan(value)) return false;  // missing data is transparent, as in the reference
+  rgba = classify(value);
+  return true;
+}

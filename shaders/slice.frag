@@ -1,0 +1,41 @@
+// The paper's view-aligned slicing: instance i of the box proxy is the plane at distance
+// d_i = uSliceFirst + i · uSliceSpacing along the view direction; this fragment samples where
+// its pixel's ray meets that plane and is blended front to back (instance 0 nearest) into a
+// float accumulation buffer with premultiplied colour: dst += (1 - dst.a) · src. A resolve pass
+// puts the background under it.
+//
+//   ORTHOGRAPHIC   parallel rays, as in raycast.frag
+
+layout(location = 0) out vec4 outColor;
+
+flat in int vSlice;
+
+uniform vec3 uOrigin;
+uniform vec3 uForward;
+uniform vec3 uStepRight;
+uniform vec3 uStepUp;
+uniform vec2 uViewport;
+uniform vec3 uBoxSize;
+uniform float uSliceFirst;    // distance of slice 0 from the camera along uForward
+uniform float uSliceSpacing;  // distance between slices along uForward
+uniform float uUnitDistance;  // opacity unit distance
+
+void main() {
+  const vec2 ndc = 2.0 * gl_FragCoord.xy / uViewport - 1.0;
+#ifdef ORTHOGRAPHIC
+  const vec3 origin = uOrigin + ndc.x * uStepRight + ndc.y * uStepUp;
+  const vec3 dir = uForward;
+#else
+  const vec3 origin = uOrigin;
+  const vec3 dir = normalize(uForward + ndc.x * uStepRight + ndc.y * uStepUp);
+#endif
+  const float cosine = dot(dir, uForward);
+  const float t = (uSliceFirst + float(vSlice) * uSliceSpacing) / cosine;
+  const vec3 p = origin + t * dir;
+  if (any(lessThan(p, vec3(0.0))) || any(greaterThan(p, uBoxSize))) discard;
+  vec4 s;
+  if (!sampleVolume(p, s)) discard;
+  // The segment this slice stands for along the ray is spacing / cos.
+  const float alpha = s.a >= 1.0 ? 1.0 : 1.0 - pow(1.0 - s.a, uSliceSpacing / (cosine * uUnitDistance));
+  outColor = vec4(alpha * s.rgb, alpha);
+}
