@@ -43,11 +43,12 @@ void main() {
   float alpha = 0.0;
   const int first = max(0, int(ceil(tNear / uStep - 0.5)));
   const int end = int(ceil(tFar / uStep - 0.5));
+  // Samples at t_k = (k + 0.5) h, stepped in texture space (latticeCoord is affine).
+  const vec3 originTc = latticeCoord(origin), dirTc = uStep * dir * uLatticeScale * uTexelSize;
   int k = first;
   for (; k < end && alpha < kEarlyTerminationAlpha; ++k) {
-    const vec3 p = origin + (float(k) + 0.5) * uStep * dir;
     vec4 s;
-    if (sampleVolume(p, s)) {
+    if (sampleVolume(originTc + (float(k) + 0.5) * dirTc, s)) {
       // The table holds alpha already corrected for the step h (the step is fixed per frame).
       const float w = (1.0 - alpha) * s.a;
       color += w * s.rgb;

@@ -60,11 +60,18 @@ vec4 fetchTrilinear(sampler3D tex, ivec3 texels, vec3 u) {
 }
 #endif
 
-vec4 fetchLattice(vec3 p) {
+// Where box-relative point p lies in the warp (or resampled) texture: texture coordinates, the
+// texel centres at (i + 0.5) / n. Affine in p, so a ray maps to a ray: raycast.frag maps its
+// origin and direction once and steps in texture space.
+vec3 latticeCoord(vec3 p) {
+  return (p * uLatticeScale + 0.5) * uTexelSize;
+}
+
+vec4 fetchLattice(vec3 tc) {
 #ifdef MANUAL_FILTER
-  return fetchTrilinear(uWarp, uWarpTexels, p * uLatticeScale);
+  return fetchTrilinear(uWarp, uWarpTexels, tc * vec3(uWarpTexels) - 0.5);
 #else
-  return texture(uWarp, (p * uLatticeScale + 0.5) * uTexelSize);
+  return texture(uWarp, tc);
 #endif
 }
 
@@ -79,13 +86,14 @@ vec4 classify(float value) {
   return texture(uTransfer, u * uTableTexture.x + uTableTexture.y);
 }
 
-bool sampleVolume(vec3 p, out vec4 rgba) {
+// tc: the sample's texture coordinate in the warp (or resampled) texture, latticeCoord(p).
+bool sampleVolume(vec3 tc, out vec4 rgba) {
 #ifdef RESAMPLED
-  const vec2 valueMask = fetchLattice(p).rg;
+  const vec2 valueMask = fetchLattice(tc).rg;
   if (valueMask.g < 0.5) return false;  // the mask's half level is the resampled grid boundary
   const float value = valueMask.r;
 #else
-  const vec4 w = fetchLattice(p);
+  const vec4 w = fetchLattice(tc);
 #ifdef STENCIL
   if (w.a <= uStencilCut) return false;
 #endif

@@ -87,7 +87,8 @@ set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
-  set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest PROPERTIES LABELS "gl")
+  add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
+  set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest PROPERTIES LABELS "gl")
 endif()
 
 # Offline GLSL validation of every shader stage as the runtime composes it (glslangValidator,
