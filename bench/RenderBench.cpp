@@ -4,9 +4,25 @@
 // peers in ../shared/peers/vtk).
 //
 //   build/dev/bench/warpvis_bench_render [--quick] [--frames N] [--only NAME]
+//   build/dev/bench/warpvis_bench_render --pvd FILE [--pvd FILE ...] [--frames N] [--warmup N]
+//                                        [--steps N] [--view AZ,EL] [--up y|z]
 //
 // Real datasets come from $WARPVIS_DATA (default ../shared/data); absent ones are skipped
 // with a message.
+//
+// --pvd FILE (repeatable; any dataset openDataset reads) replaces the built-in cases with that
+// dataset's zone 0 and first field, in the form bench/peers-side-by-side.sh compares with the
+// VTK peers: warp budgets 128^3 and 256^3, modes raycast and resampled (256 along the longest
+// side); first frame, median rotating frame after --warmup frames (default 1), median new time
+// step (the next step's values are read before the timer starts, as the peers leave out
+// their field generation; then setScalars + render) over --steps steps (default 3; the
+// dataset's steps are cycled), and the warp build (one-off). The camera is the existing
+// sphere fit (bounding sphere fills 95 % of the view) from --view (default 30,20, as the
+// built-in cases); --up z puts that view into a z-up frame (azimuth about +z starting from -y,
+// like VTK's Azimuth/Elevation from its front view) for grids whose "height" is z. One more
+// row per dataset times raycast at 256^3 with the camera zoomed so that the projected grid
+// nodes fill 95 % of the window over the whole orbit ("grid fit"), the peers' framing, and a
+// last one adds the peers' gpu256 sample distance (half a voxel of 256^3 over the box).
 
 #include <warpvis/core/Environment.h>
 #include <warpvis/dataset/Dataset.h>
@@ -18,6 +34,9 @@
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/warp/WarpError.h>
 
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -25,6 +44,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -38,6 +58,11 @@ using Clock = std::chrono::steady_clock;
 int gFrames = 5;
 bool gQuick = false;
 std::string gOnly;
+std::vector<std::string> gPvd;          // --pvd files: benchmark these instead of the built-in cases
+int gWarmup = 1;                        // --pvd: rotating frames left out before the timed ones
+int gSteps = 3;                         // --pvd: timed new time steps
+bool gUpZ = false;                      // --pvd: z-up view frame
+double gViewAz = 30.0, gViewEl = 20.0;  // --pvd: view direction (defaultScene's)
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -129,8 +154,10 @@ struct Timing {
   render::RenderStats stats;
 };
 
-// First frame (compile + upload), median rotating frame, median new-time-step frame.
-std::optional<Timing> timeFrames(render::VolumeRenderer& r, const Volume& v, render::Scene s) {
+// First frame (compile + upload), median rotating frame (after `warmup` untimed ones), median
+// new-time-step frame over `stepFrames` steps (-1: 1 with --quick, else 3).
+std::optional<Timing> timeFrames(render::VolumeRenderer& r, const Volume& v, render::Scene s, int warmup = 0,
+                                 int stepFrames = -1) {
   Timing t;
   auto values = v.field(0);
   if (!r.setScalars(values, 0)) return std::nullopt;
@@ -142,20 +169,29 @@ std::optional<Timing> timeFrames(render::VolumeRenderer& r, const Volume& v, ren
   }
   t.first = since(t0);
   std::vector<double> frames, steps;
-  for (int i = 0; i < gFrames; ++i) {
+  for (int i = 0; i < warmup + gFrames; ++i) {
     orbit(s.camera, 3.0);
     t0 = Clock::now();
     auto g = r.render(s);
+    if (!g) {
+      std::printf("render failed: %s\n", g.error().message.c_str());
+      return std::nullopt;
+    }
+    if (i < warmup) continue;
     frames.push_back(since(t0));
     t.stats = g->stats;
     t.samples = g->stats.samples;
   }
-  const int stepFrames = gQuick ? 1 : 3;
+  if (stepFrames < 0) stepFrames = gQuick ? 1 : 3;
   for (int i = 1; i <= stepFrames; ++i) {
     auto next = v.field(i);  // the field's evaluation is not the renderer's cost (as in the peers)
     t0 = Clock::now();
     if (!r.setScalars(next, std::uint64_t(i))) return std::nullopt;
     auto g = r.render(s);
+    if (!g) {
+      std::printf("render failed: %s\n", g.error().message.c_str());
+      return std::nullopt;
+    }
     steps.push_back(since(t0));
   }
   t.frame = median(frames);
@@ -350,6 +386,8 @@ void featureTable(const Volume& v, double rooflineRate) {
       {"log mapping", [](render::Scene& sc, auto&) { sc.transfer.mapping = render::Mapping::Log; },
        [](auto&, auto&) {}},
       {"sample counter", [](auto&, render::RendererOptions& o) { o.countSamples = true; }, [](auto&, auto&) {}},
+      {"empty-space skipping (same image)", [](auto&, auto&) {},
+       [](auto&, render::RendererOptions& o) { o.skipEmptySpace = false; }},
   };
   for (const Case& c : cases) {
     double secs[2];
@@ -390,7 +428,10 @@ void errorTable(const std::vector<Volume>& volumes) {
   for (const Volume& v : volumes) {
     if (!selected(v.name)) continue;
     const auto values = v.field(0);
+    // The whole grid visible (opacity ≥ 0.15), a hue ramp: boundary and value errors both show.
     render::Scene s = defaultScene(*v.zone, values, w, h);
+    s.transfer = *render::preset("hue", s.transfer.lo(), s.transfer.hi(), 0.9);
+    s.transfer.opacity = {{s.transfer.lo(), 0.15}, {s.transfer.hi(), 0.9}};
     const auto t0 = Clock::now();
     auto ref = render::renderReference(s, *v.zone, values, {0, nullptr});
     const double refSeconds = since(t0);
@@ -431,6 +472,157 @@ void errorTable(const std::vector<Volume>& volumes) {
   }
 }
 
+// ---- --pvd: one dataset, in the form of the VTK peers' table -------------------------------
+
+// Zone 0 and the first field of a dataset, with all of its time steps (cycled).
+std::optional<Volume> fileVolume(const std::string& path) {
+  auto ds = dataset::openDataset(path);
+  if (!ds) {
+    std::printf("(skipped %s: %s)\n", path.c_str(), ds.error().message.c_str());
+    return std::nullopt;
+  }
+  std::shared_ptr<dataset::Dataset> data(std::move(*ds));
+  if (data->zones().empty() || data->fields().empty() || data->steps().empty()) {
+    std::printf("(skipped %s: no zone, field or step)\n", path.c_str());
+    return std::nullopt;
+  }
+  auto zone = std::make_shared<const grid::Zone>(data->zones()[0]);
+  const std::size_t steps = data->steps().size();
+  const std::string label = std::filesystem::path(path).stem().string() + " " + zone->dims().toString();
+  return Volume{label, zone, [data, steps, path](int step) {
+                  auto values = data->readScalars(0, std::size_t(step) % steps, 0);
+                  if (!values) {
+                    std::printf("%s: %s\n", path.c_str(), values.error().message.c_str());
+                    std::exit(1);
+                  }
+                  return std::move(*values);
+                }};
+}
+
+// The largest |NDC x| or |NDC y| of the zone's nodes (at most ~200k of them) seen by a
+// perspective camera: 1 means the projected grid just touches the window's edge.
+double gridExtent(const grid::Zone& zone, const render::Camera& c, double aspect) {
+  const glm::dvec3 forward = glm::normalize(c.focalPoint - c.position);
+  const glm::dvec3 right = glm::normalize(glm::cross(forward, c.viewUp));
+  const glm::dvec3 up = glm::cross(right, forward);
+  const double ty = std::tan(glm::radians(c.viewAngle) / 2.0), tx = ty * aspect;
+  const auto& nodes = zone.coords();
+  const std::size_t stride = std::max<std::size_t>(1, nodes.size() / 200000);
+  double ext = 0.0;
+  for (std::size_t i = 0; i < nodes.size(); i += stride) {
+    const glm::dvec3 d = nodes[i] - c.position;
+    const double z = glm::dot(d, forward);
+    if (!(z > 0.0)) continue;  // behind the camera (not with a fitted camera)
+    ext = std::max({ext, std::abs(glm::dot(d, right)) / (z * tx), std::abs(glm::dot(d, up)) / (z * ty)});
+  }
+  return ext;
+}
+
+// The largest grid extent over the orbit of `degrees` (start, middle and end, as VTK's peers).
+double sweepExtent(const grid::Zone& zone, const render::Camera& c, double aspect, double degrees) {
+  double ext = 0.0;
+  for (double a : {0.0, 0.5 * degrees, degrees}) {
+    render::Camera o = c;
+    orbit(o, a);
+    ext = std::max(ext, gridExtent(zone, o, aspect));
+  }
+  return ext;
+}
+
+// The peers' framing: narrow the view angle (VTK's Zoom) until the projected grid nodes fill
+// `fill` of the window over the whole orbit. Exact after one pass for a perspective camera.
+render::Camera fitToGrid(const grid::Zone& zone, render::Camera c, double aspect, double degrees, double fill) {
+  for (int pass = 0; pass < 2; ++pass) {
+    const double ext = sweepExtent(zone, c, aspect, degrees);
+    if (!(ext > 0.0)) break;
+    c.viewAngle = 2.0 * glm::degrees(std::atan(std::tan(glm::radians(c.viewAngle) / 2.0) * ext / fill));
+  }
+  return c;
+}
+
+void pvdTable(const std::vector<std::string>& files) {
+  const double sweep = 3.0 * (gWarmup + gFrames);
+  std::printf(
+      "\n## Peer comparison, 640x480 (first frame; median of %d rotating frames after %d warm-up, 3 deg/frame; "
+      "median of %d new time steps)\n\n",
+      gFrames, gWarmup, gSteps);
+  std::printf(
+      "camera: sphere = bounding sphere fills 95 %% of the view (fitCamera), grid = projected nodes fill 95 %% of "
+      "the window over the %.0f deg orbit (the peers' framing); view %g,%g%s. grid extent: the largest |NDC| of the "
+      "projected nodes over the orbit (1 = window edge; the peers' is 0.95). sample distance: box diagonal / 500, or "
+      "half the smallest voxel side of a 256^3 lattice over the box (the peers' gpu256 step) in the last row.\n\n",
+      sweep, gViewAz, gViewEl,
+      gUpZ ? " in a z-up frame (azimuth about +z from -y, as VTK's Azimuth/Elevation)" : ", y up");
+  std::printf(
+      "| volume | budget | warp | mode | camera | variant | grid extent | first s | frame s | frames/s | new step s | "
+      "warp build s | sample distance |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  for (const std::string& file : files) {
+    auto v = fileVolume(file);
+    if (!v) continue;
+    const auto values = v->field(0);
+    render::Scene base = defaultScene(*v->zone, values);
+    {  // defaultScene's sphere fit, from --view; --up z maps +y -> +z and +z -> -y (a right-handed turn about x)
+      const glm::dvec3 d = render::orbitDirection(gViewAz, gViewEl);
+      base.camera = render::fitCamera(v->zone->bounds(), gUpZ ? glm::dvec3{d.x, -d.z, d.y} : d,
+                                      gUpZ ? glm::dvec3{0, 0, 1} : glm::dvec3{0, 1, 0}, 640.0 / 480.0,
+                                      render::Projection::Perspective, 30.0, 0.95);
+    }
+    struct Row {
+      std::int64_t budget;
+      render::RenderMode mode;
+      bool gridFit = false;    // the peers' framing instead of the sphere fit
+      bool halfVoxel = false;  // the peers' gpu256 step: half the smallest voxel side of 256^3 over the box
+    };
+    const std::vector<Row> rows = {
+        {128, render::RenderMode::Raycast},       {128, render::RenderMode::Resampled},
+        {256, render::RenderMode::Raycast},       {256, render::RenderMode::Resampled},
+        {256, render::RenderMode::Raycast, true}, {256, render::RenderMode::Raycast, true, true},
+    };
+    std::shared_ptr<const warp::Warp> warp;
+    std::int64_t warpBudget = 0;
+    for (const Row& row : rows) {
+      if (!warp || warpBudget != row.budget) {
+        warp.reset();  // free the previous warp before building the next
+        warpBudget = row.budget;
+        warp::BuildParams bp;
+        bp.resolution = warp::resolutionForBudget(v->zone->bounds(), row.budget * row.budget * row.budget);
+        auto w = warp::buildWarp(*v->zone, bp);
+        if (!w) {
+          std::printf("(%s: warp %lld^3: %s)\n", v->name.c_str(), static_cast<long long>(row.budget),
+                      w.error().message.c_str());
+          break;
+        }
+        warp = std::make_shared<const warp::Warp>(std::move(*w));
+      }
+      auto r = makeRenderer({});
+      if (auto ok = r->setVolume(v->zone, warp); !ok) {
+        std::printf("(%s: %s)\n", v->name.c_str(), ok.error().message.c_str());
+        continue;
+      }
+      render::Scene s = base;
+      s.mode = row.mode;
+      s.resampledResolution = 256;
+      if (row.gridFit) s.camera = fitToGrid(*v->zone, s.camera, 640.0 / 480.0, sweep, 0.95);
+      if (row.halfVoxel) {
+        const glm::dvec3 size = v->zone->bounds().size();
+        s.sampleDistance = 0.5 * std::min({size.x, size.y, size.z}) / 255.0;
+      }
+      const double extent = sweepExtent(*v->zone, s.camera, 640.0 / 480.0, sweep);
+      auto t = timeFrames(*r, *v, s, gWarmup, gSteps);
+      if (!t) continue;
+      std::printf("| %s | %lld^3 | %s | %s | %s | %s | %.2f | %.3f | %.3f | %.2f | %.3f | %.2f | %.4g (%s) |\n",
+                  v->name.c_str(), static_cast<long long>(row.budget), warp->res.toString().c_str(),
+                  row.mode == render::RenderMode::Resampled ? "resampled(256)" : render::toString(row.mode),
+                  row.gridFit ? "grid" : "sphere", t->stats.variant.c_str(), extent, t->first, t->frame, 1.0 / t->frame,
+                  t->step, warp->stats.seconds, s.sampleDistance,
+                  row.halfVoxel ? "half voxel of 256^3" : "diagonal/500");
+      std::fflush(stdout);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -438,6 +630,14 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--quick")) gQuick = true, gFrames = 3;
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) gFrames = std::atoi(argv[++i]);
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) gOnly = argv[++i];
+    if (!std::strcmp(argv[i], "--pvd") && i + 1 < argc) gPvd.emplace_back(argv[++i]);
+    if (!std::strcmp(argv[i], "--warmup") && i + 1 < argc) gWarmup = std::max(0, std::atoi(argv[++i]));
+    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) gSteps = std::max(1, std::atoi(argv[++i]));
+    if (!std::strcmp(argv[i], "--up") && i + 1 < argc) gUpZ = !std::strcmp(argv[++i], "z");
+    if (!std::strcmp(argv[i], "--view") && i + 1 < argc && std::sscanf(argv[++i], "%lf,%lf", &gViewAz, &gViewEl) != 2) {
+      std::printf("--view expects AZIMUTH,ELEVATION in degrees\n");
+      return 2;
+    }
   }
   egl::ContextOptions options;
   auto withEnv = egl::applyEnvironment(options);
@@ -448,6 +648,10 @@ int main(int argc, char** argv) {
   }
   std::printf("# warpvis render benchmark on %s (%s)\n", context->info().glRenderer.c_str(),
               context->info().glVersion.c_str());
+  if (!gPvd.empty()) {
+    pvdTable(gPvd);
+    return 0;
+  }
 
   const Volume shell = shellVolume();
   std::vector<Volume> others{cylinderVolume()};
@@ -455,7 +659,7 @@ int main(int argc, char** argv) {
     others.push_back(*v);
   if (auto v = realVolume("delta wing", "delta-wing/plot3d/deltaxyz.bin", "delta-wing/plot3d/deltaq.bin", "density"))
     others.push_back(*v);
-  if (auto v = realVolume("LOx post", "lox-post/postxyz.bin", "lox-post/postq.bin", "density")) others.push_back(*v);
+  if (auto v = realVolume("LOx post", "lox-post/postxyz.bin", "lox-post/postq.bin", "momentum-y")) others.push_back(*v);
   if (auto v = realVolume("combustor", "combustor/combxyz.bin", "combustor/combq.bin", "density")) others.push_back(*v);
 
   const double rate = roofline();

@@ -3,7 +3,27 @@
 # Idempotent: does nothing (and needs no network) when every package is present. Runs as root
 # without sudo; as another user it uses `sudo -n` when allowed, and otherwise prints the exact
 # command to run.
+#
+#   scripts/install-deps.sh            # what warpvis needs
+#   scripts/install-deps.sh --peers    # also what the VTK peer benchmark needs
+#                                      # (bench/peers-side-by-side.sh: Debian's VTK 9.1 for
+#                                      # /usr/bin/python3, numpy, Xvfb for its GLX-only build)
 set -euo pipefail
+
+peers=0
+for arg in "$@"; do
+  case "$arg" in
+    --peers) peers=1 ;;
+    -h | --help)
+      sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+      exit 0
+      ;;
+    *)
+      echo "install-deps: unknown option '$arg' (expected --peers)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 packages=(
   # toolchain
@@ -19,6 +39,12 @@ packages=(
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
 )
+if [ "$peers" -eq 1 ]; then
+  packages+=(
+    # the VTK 9.1 peers (bench/peers-side-by-side.sh): Debian's VTK is GLX-only, hence Xvfb
+    python3-vtk9 python3-numpy xvfb xauth time
+  )
+fi
 
 missing=()
 for p in "${packages[@]}"; do

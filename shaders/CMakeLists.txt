@@ -6,7 +6,9 @@ set(WARPVIS_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/sample.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/slice.frag
-  ${CMAKE_CURRENT_SOURCE_DIR}/resolve.frag)
+  ${CMAKE_CURRENT_SOURCE_DIR}/resolve.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/bricks.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/bricks.frag)
 set(WARPVIS_SHADER_FILES ${WARPVIS_SHADER_FILES} PARENT_SCOPE)
 
 warpvis_add_library(warpvis_shaders

@@ -5,6 +5,10 @@
 //
 //   ORTHOGRAPHIC   parallel rays from the image plane through the camera position
 //   COUNT_SAMPLES  counts sample() calls (benchmarks only): per fragment, then one atomicAdd
+//   RAY_BOUNDS     empty-space skipping: march only between the first entry into and the last
+//                  exit from an occupied brick (bricks.vert), widened by one step; the samples
+//                  kept are the same t_k, and those skipped lie where no voxel is inside, so the
+//                  image is the same bit for bit
 
 layout(location = 0) out vec4 outColor;
 
@@ -18,6 +22,9 @@ uniform float uStep;      // h, world units
 uniform vec4 uBackground;
 #ifdef COUNT_SAMPLES
 layout(std430, binding = 0) buffer SampleCount { uint uSampleCount; };
+#endif
+#ifdef RAY_BOUNDS
+layout(binding = 3) uniform sampler2D uRayBounds;  // (first entry t, -last exit t) per pixel
 #endif
 
 const float kEarlyTerminationAlpha = 0.99;  // Compositing.h
@@ -36,8 +43,14 @@ void main() {
   const vec3 inv = 1.0 / dir;
   const vec3 ta = -origin * inv, tb = (uBoxSize - origin) * inv;
   const vec3 tmin = min(ta, tb), tmax = max(ta, tb);
+#ifdef RAY_BOUNDS
+  const vec2 bounds = texelFetch(uRayBounds, ivec2(gl_FragCoord.xy), 0).rg;  // +inf: no brick
+  const float tNear = max(max(max(max(tmin.x, tmin.y), tmin.z), 0.0), bounds.r - uStep);
+  const float tFar = min(min(min(tmax.x, tmax.y), tmax.z), uStep - bounds.g);
+#else
   const float tNear = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
   const float tFar = min(min(tmax.x, tmax.y), tmax.z);
+#endif
 
   vec3 color = vec3(0.0);
   float alpha = 0.0;

@@ -100,8 +100,11 @@ set(WARPVIS_SHADER_CASES
   "test_pattern.frag|-|test_pattern.frag"
   "volume.vert|-|volume.vert"
   "resolve.frag|-|resolve.frag"
+  "bricks.vert|-|bricks.vert"
+  "bricks.frag|-|bricks.frag"
+  "bricks.frag.orthographic|ORTHOGRAPHIC|bricks.frag"
   "raycast.frag.minimal|-|sample.glsl:raycast.frag"
-  "raycast.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES|sample.glsl:raycast.frag"
+  "raycast.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES,RAY_BOUNDS|sample.glsl:raycast.frag"
   "raycast.frag.resampled|RESAMPLED,LOG_MAPPING|sample.glsl:raycast.frag"
   "slice.frag.minimal|-|sample.glsl:slice.frag"
   "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag")

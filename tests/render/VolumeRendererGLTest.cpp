@@ -306,3 +306,52 @@ TEST(VolumeRendererGLTest, RefusesBadScenesWithAClearMessage) {
 
 }  // namespace
 }  // namespace warpvis::render
+
+namespace warpvis::render {
+namespace {
+
+TEST(VolumeRendererGLTest, EmptySpaceSkippingChangesNoPixel) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  grid::TaperedCylinderParams cylinder;
+  cylinder.dims = {40, 24, 12};
+  std::vector<std::shared_ptr<const grid::Zone>> zones{
+      shell(), test::makeCGrid(0.3),
+      std::make_shared<const grid::Zone>(std::move(*grid::makeTaperedCylinder(cylinder)))};
+  RendererOptions off;
+  off.skipEmptySpace = false;
+  for (const auto& zone : zones) {
+    auto warp = test::buildWarpOrDie(*zone, 48);
+    const glm::dvec3 c = (zone->bounds().lo + zone->bounds().hi) * 0.5;
+    const auto values = test::nodeField(*zone, [&](const glm::dvec3& p) { return std::sin(3.0 * (p.x - c.x)) + p.z; });
+    auto with = makeRenderer(), without = makeRenderer(off);
+    for (auto* r : {with.get(), without.get()}) {
+      ASSERT_TRUE(r->setVolume(zone, warp));
+      ASSERT_TRUE(r->setScalars(values, 0));
+    }
+    for (Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+      for (const glm::dvec3& direction : {glm::dvec3(0.6, 0.5, 1.0), glm::dvec3(-1.0, 0.2, -0.3)}) {
+        Scene s = fittedScene(zone->bounds(), -1.0, 1.0 + zone->bounds().hi.z, 80, 60, direction, projection);
+        s.transfer.opacity = {{-1.0, 0.2}, {1.0 + zone->bounds().hi.z, 0.7}};
+        const ShaderFeatures f = with->featuresFor(s);
+        EXPECT_TRUE(f.rayBounds) << zone->name() << ": the camera is outside every brick";
+        auto a = with->render(s), b = without->render(s);
+        ASSERT_TRUE(a && b);
+        EXPECT_FALSE(without->featuresFor(s).rayBounds);
+        EXPECT_TRUE(a->image.rgba == b->image.rgba) << zone->name() << " " << toString(projection) << ": "
+                                                    << a->stats.variant << " against " << b->stats.variant;
+      }
+    }
+    // From inside the box, next to the grid, skipping would start rays inside a brick: it is off,
+    // and the image is still the plain one.
+    Scene inside = fittedScene(zone->bounds(), -1.0, 1.0, 40, 30);
+    inside.camera.position = zone->node(zone->dims().ni / 2, zone->dims().nj / 2, zone->dims().nk / 2);
+    inside.camera.focalPoint = inside.camera.position + glm::dvec3(1.0, 0.1, 0.2);
+    EXPECT_FALSE(with->featuresFor(inside).rayBounds) << zone->name();
+    auto a = with->render(inside), b = without->render(inside);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(a->image.rgba == b->image.rgba) << zone->name() << " from inside";
+  }
+}
+
+}  // namespace
+}  // namespace warpvis::render

@@ -15,7 +15,7 @@ for mode in raycast slice resampled reference; do
   grep -q "field 'density', step 1" <<<"$out"
   grep -q "wrote $dir/$mode.png (64x48)" <<<"$out"
 done
-grep -q "raycast+STENCIL on" <<<"$("$warpvis" render "$dir/shell.json" "${common[@]}" -o "$dir/r.png" 2>&1)"
+grep -q "raycast+STENCIL+RAY_BOUNDS on" <<<"$("$warpvis" render "$dir/shell.json" "${common[@]}" -o "$dir/r.png" 2>&1)"
 # The ray caster and the reference sample the same rays at the same points.
 "$warpvis" compare "$dir/raycast.png" "$dir/reference.png" --max-rmse 2
 out=$("$warpvis" render "$dir/shell.json" "${common[@]}" --compare-reference --diff "$dir/diff.png" -o "$dir/c.png" 2>&1)

@@ -25,6 +25,7 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (logMapping) d.push_back({"LOG_MAPPING"});
   if (orthographic) d.push_back({"ORTHOGRAPHIC"});
   if (countSamples && pass != Pass::Slice) d.push_back({"COUNT_SAMPLES"});
+  if (rayBounds && pass == Pass::Raycast) d.push_back({"RAY_BOUNDS"});
   return d;
 }
 

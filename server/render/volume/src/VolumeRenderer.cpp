@@ -3,6 +3,8 @@
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/shaders/Shaders.h>
 
+#include "EmptySpace.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
@@ -85,6 +87,14 @@ struct VolumeRenderer::Gpu {
   gl::Buffer pbo{gl::NoCreate};
   gl::Buffer counter{gl::NoCreate};
   gl::Program resolve{gl::NoCreate};
+  // Empty-space skipping: occupied bricks (per zone), their instance buffer, the per-pixel
+  // (entry, -exit) target and the programs that draw it (perspective, orthographic).
+  std::optional<detail::Bricks> bricks;
+  gl::Buffer brickBuffer{gl::NoCreate};
+  gl::VertexArray brickVao{gl::NoCreate};
+  gl::Texture bounds{gl::NoCreate};
+  gl::Framebuffer boundsFbo{gl::NoCreate};
+  std::array<gl::Program, 2> brickPrograms{gl::Program(gl::NoCreate), gl::Program(gl::NoCreate)};
   int width = 0, height = 0;
   double uploadSeconds = 0.0;
 };
@@ -132,6 +142,8 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
   mGpu->scalarStep.reset();
   mGpu->resampled = gl::Texture(gl::NoCreate);
   mGpu->resampledStep.reset();
+  mGpu->bricks = detail::occupiedBricks(*mWarp);
+  mGpu->brickBuffer = gl::Buffer(gl::NoCreate);
   return {};
 }
 
@@ -270,6 +282,8 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     g.pbo.storage(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4, nullptr, GL_MAP_READ_BIT);
     g.accumulation = gl::Texture(gl::NoCreate);
     g.accumulationFbo = gl::Framebuffer(gl::NoCreate);
+    g.bounds = gl::Texture(gl::NoCreate);
+    g.boundsFbo = gl::Framebuffer(gl::NoCreate);
     g.width = width;
     g.height = height;
   }
@@ -299,6 +313,70 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
   return gl::checkError("allocating render targets");
 }
 
+Result<void> VolumeRenderer::drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
+                                           const glm::vec3& forward) {
+  Gpu& g = *mGpu;
+  const detail::Bricks& bricks = *g.bricks;
+  if (!g.brickBuffer) {
+    g.brickBuffer = gl::Buffer();
+    g.brickBuffer.storage(bricks.loHi.size() * sizeof(glm::vec3), bricks.loHi.data(), 0);
+    g.brickVao = gl::VertexArray();
+    const GLuint vao = g.brickVao.id();
+    glVertexArrayVertexBuffer(vao, 0, g.brickBuffer.id(), 0, 2 * sizeof(glm::vec3));
+    glVertexArrayBindingDivisor(vao, 0, 1);
+    for (GLuint a = 0; a < 2; ++a) {
+      glEnableVertexArrayAttrib(vao, a);
+      glVertexArrayAttribFormat(vao, a, 3, GL_FLOAT, GL_FALSE, a * sizeof(glm::vec3));
+      glVertexArrayAttribBinding(vao, a, 0);
+    }
+  }
+  if (!g.bounds) {
+    g.bounds = gl::Texture(GL_TEXTURE_2D);
+    glTextureStorage2D(g.bounds.id(), 1, GL_RG32F, scene.width, scene.height);
+    g.boundsFbo = gl::Framebuffer();
+    g.boundsFbo.attach(GL_COLOR_ATTACHMENT0, g.bounds);
+    if (auto ok = g.boundsFbo.checkComplete(); !ok) return ok.error();
+  }
+  const bool ortho = scene.camera.projection == Projection::Orthographic;
+  gl::Program& program = g.brickPrograms[ortho ? 1 : 0];
+  if (!program) {
+    auto vert = shaders::load("bricks.vert");
+    auto frag = shaders::load("bricks.frag");
+    if (!vert) return vert.error();
+    if (!frag) return frag.error();
+    const std::array<gl::SourceFile, 1> vf{gl::SourceFile{vert->name, vert->text}};
+    const std::array<gl::SourceFile, 1> ff{gl::SourceFile{frag->name, frag->text}};
+    std::vector<gl::Define> defines;
+    if (ortho) defines.push_back({"ORTHOGRAPHIC"});
+    auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, vf);
+    if (!vs) return vs.error();
+    auto fs = gl::compileShader(GL_FRAGMENT_SHADER, defines, ff);
+    if (!fs) return fs.error();
+    const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
+    auto linked = gl::linkProgram(stages, ortho ? "bricks (orthographic)" : "bricks");
+    if (!linked) return linked.error();
+    program = std::move(*linked);
+  }
+  const Uniforms u{program.id()};
+  u.set("uViewProjection", viewProjection);
+  u.set("uOrigin", eye);
+  u.set("uForward", forward);
+  const float far[4] = {3.0e38f, 3.0e38f, 0.0f, 0.0f};
+  glClearNamedFramebufferfv(g.boundsFbo.id(), GL_COLOR, 0, far);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.boundsFbo.id());
+  glViewport(0, 0, scene.width, scene.height);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_BLEND);
+  glBlendEquation(GL_MIN);  // both channels: min t and min -t, i.e. the first entry and the last exit
+  glUseProgram(program.id());
+  glBindVertexArray(g.brickVao.id());
+  glDrawArraysInstanced(GL_TRIANGLES, 0, 36, static_cast<GLsizei>(bricks.occupied()));
+  glBlendEquation(GL_FUNC_ADD);
+  glDisable(GL_BLEND);
+  return gl::checkError("drawing the empty-space bounds");
+}
+
 ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   ShaderFeatures f;
   f.pass = scene.mode == RenderMode::Slice ? Pass::Slice
@@ -310,6 +388,19 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.logMapping = scene.transfer.mapping == Mapping::Log;
   f.orthographic = scene.camera.projection == Projection::Orthographic;
   f.countSamples = mOptions.countSamples;
+  // Empty-space skipping pays where bricks are empty, and is exact only while the camera is
+  // outside every occupied brick (a ray starting inside one would skip to its first exit).
+  if (f.pass == Pass::Raycast && mOptions.skipEmptySpace && mWarp && mGpu->bricks &&
+      mGpu->bricks->occupied() < mGpu->bricks->total) {
+    const Scene resolved = resolveScene(scene, mWarp->box);
+    const glm::dvec3 eye = scene.camera.position - mWarp->box.lo;
+    const double margin = 2.0 * resolved.sampleDistance + 1e-5 * mWarp->box.diagonal();
+    // Orthographic rays start on the image plane: every occupied brick must lie in front of it.
+    f.rayBounds = f.orthographic
+                      ? detail::nearestBrickDepth(
+                            *mGpu->bricks, eye, makeRayFrame(scene.camera, scene.width, scene.height).forward) > margin
+                      : detail::distanceToBricks(*mGpu->bricks, eye) > margin;
+  }
   return f;
 }
 
@@ -413,6 +504,11 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
 
   const auto t0 = Clock::now();
   const bool visible = dmax > 0.0;
+  if (features.rayBounds && visible) {
+    if (auto ok = drawRayBounds(scene, glm::mat4(projection * view), toVec3(eye), toVec3(frame.forward)); !ok) {
+      return ok.error();
+    }
+  }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, slice ? g.accumulationFbo.id() : g.fbo.id());
   glViewport(0, 0, scene.width, scene.height);
   glDisable(GL_DEPTH_TEST);
@@ -438,6 +534,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   glBindTextureUnit(0, resampled ? g.resampled.id() : g.warp.id());
   glBindTextureUnit(1, resampled ? 0 : g.scalar.id());
   glBindTextureUnit(2, g.table.id());
+  glBindTextureUnit(3, features.rayBounds ? g.bounds.id() : 0);
   glUseProgram((*program)->id());
   glBindVertexArray(g.vao.id());
   if (visible) glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instances);

@@ -25,6 +25,7 @@ struct ShaderFeatures {
   bool logMapping = false;     // transfer function indexed by log10(value)
   bool orthographic = false;
   bool countSamples = false;  // benchmark counter of sample() calls
+  bool rayBounds = false;     // raycast: march only between the first and last occupied brick
 
   std::vector<gl::Define> defines() const;
   std::string key() const;  // e.g. "raycast+STENCIL+WARP_UNORM16"

@@ -14,6 +14,8 @@
 #include <warpvis/render/ShaderVariants.h>
 #include <warpvis/warp/WarpTexture.h>
 
+#include <glm/mat4x4.hpp>
+
 #include <memory>
 #include <optional>
 #include <span>
@@ -42,6 +44,8 @@ struct RendererOptions {
   // Diagnostics (and the paper's Figure 3 test): leave the stencil test out even where the grid
   // has exterior voxels, to show what it removes.
   bool withoutStencil = false;
+  // Empty-space skipping for raycast (RAY_BOUNDS): same image, fewer samples. Off: march the box.
+  bool skipEmptySpace = true;
 };
 
 class VolumeRenderer {
@@ -76,6 +80,8 @@ class VolumeRenderer {
   Result<void> ensureResampled(int longestSide);
   Result<void> ensureTable(const Scene& scene, bool precorrected);
   Result<void> ensureTargets(int width, int height, bool accumulation);
+  Result<void> drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
+                             const glm::vec3& forward);
 
   RendererOptions mOptions;
   std::shared_ptr<const grid::Zone> mZone;
