@@ -287,7 +287,7 @@ void main() {
   const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
   auto program = gl::linkProgram(stages, "roofline");
   if (!program) return 0.0;
-  // A smooth RGBA16 "warp" (identity map) of 256^3 and an R32F scalar of 192x192x64.
+  // A smooth RGBA16 "warp" (identity map) of 128^3 and an R32F scalar of 192x192x64.
   const int n = 128;
   std::vector<std::uint16_t> warpTexels(std::size_t(n) * n * n * 4);
   for (int z = 0; z < n; ++z)

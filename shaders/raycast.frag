@@ -54,14 +54,19 @@ void main() {
 
   vec3 color = vec3(0.0);
   float alpha = 0.0;
-  const int first = max(0, int(ceil(tNear / uStep - 0.5)));
-  const int end = int(ceil(tFar / uStep - 0.5));
+  // Clamped before the conversion: float → int of an out-of-range value is undefined in GLSL (a
+  // ray that misses has tNear = +inf or, past the bricks, 3e38). Scenes allow far fewer samples.
+  const int first = int(clamp(ceil(tNear / uStep - 0.5), 0.0, 16777216.0));
+  const int end = int(clamp(ceil(tFar / uStep - 0.5), 0.0, 16777216.0));
   // Samples at t_k = (k + 0.5) h, stepped in texture space (latticeCoord is affine).
   const vec3 originTc = latticeCoord(origin), dirTc = uStep * dir * uLatticeScale * uTexelSize;
+  // From the first sample on, k - first stays small, so float(k - first) is exact even where the
+  // camera is far and k itself is large.
+  const vec3 firstTc = originTc + (float(first) + 0.5) * dirTc;
   int k = first;
   for (; k < end && alpha < kEarlyTerminationAlpha; ++k) {
     vec4 s;
-    if (sampleVolume(originTc + (float(k) + 0.5) * dirTc, s)) {
+    if (sampleVolume(firstTc + float(k - first) * dirTc, s)) {
       // The table holds alpha already corrected for the step h (the step is fixed per frame).
       const float w = (1.0 - alpha) * s.a;
       color += w * s.rgb;

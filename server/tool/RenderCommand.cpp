@@ -152,6 +152,12 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Zone& zone,
 
   // Transfer function: JSON (inline or a file) or a preset name over --range or the data's range.
   if (o.tf.find_first_of("{[") != std::string::npos || o.tf.find(".json") != std::string::npos) {
+    if (!o.range.empty() || o.log) {
+      // A JSON function states its own points and mapping; silently ignoring these would mislead.
+      return makeError(
+          ErrorCode::InvalidArgument,
+          "--range and --log apply to a preset; a JSON transfer function states its points and \"mapping\"");
+    }
     auto j = jsonArgument(o.tf, "--tf");
     if (!j) return j.error();
     auto tf = render::transferFunctionFromJson(*j);
@@ -166,8 +172,9 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Zone& zone,
       hi = (*r)[1];
     }
     if (o.log && lo <= 0.0) {
+      if (!o.range.empty()) return makeError(ErrorCode::InvalidArgument, "--log needs a --range above 0");
       if (hi <= 0.0) return makeError(ErrorCode::InvalidArgument, "--log: the field has no positive values");
-      lo = hi * 1e-6;
+      lo = hi * 1e-6;  // the data's own range reaches 0: show six decades below its maximum
     }
     auto tf = render::preset(o.tf, lo, hi, o.maxOpacity, o.log ? render::Mapping::Log : render::Mapping::Linear);
     if (!tf) return tf.error();
@@ -240,7 +247,15 @@ int run(const RenderOptions& o) {
   std::printf("%s: zone '%s' %s, field '%s', step %zu (t = %g)\n", data.name().c_str(), zone->name().c_str(),
               zone->dims().toString().c_str(), data.fields()[field].name.c_str(), o.step, data.steps()[o.step].time);
 
-  const bool needWarp = scene.mode != render::RenderMode::Reference || o.compareReference;
+  if (o.compareReference && scene.mode == render::RenderMode::Reference) {
+    std::cerr << cmd << ": --compare-reference compares a GPU mode with the reference; --mode is already reference\n";
+    return 2;
+  }
+  if (!o.diff.empty() && !o.compareReference) {
+    std::cerr << cmd << ": --diff needs --compare-reference\n";
+    return 2;
+  }
+  const bool needWarp = scene.mode != render::RenderMode::Reference;
   std::shared_ptr<const warp::Warp> warp;
   std::optional<warp::WarpError> warpError;
   if (needWarp) {

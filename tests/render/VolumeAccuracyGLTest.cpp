@@ -77,19 +77,29 @@ Outcome compareWithReference(const std::shared_ptr<const grid::Zone>& zone, cons
       warp::measureError(*zone, *boundWarp, warp::pack(*boundWarp, warp::Storage::Unorm16), {100'000, 1, 0});
   const WarpErrorField field{boundWarp->box, boundWarp->res.nx, boundWarp->res.ny, boundWarp->res.nz, e.localMax};
   auto ref = renderReference(s, *zone, values, {0, &field});
-  EXPECT_TRUE(ref) << ref.error().message;
+  if (!ref) {
+    ADD_FAILURE() << ref.error().message;
+    return {1e9, 0, 0};
+  }
   double sq = 0.0;
   for (float b : ref->bound) sq += double(b) * double(b);
   out.predicted = 255.0 * std::sqrt(sq / double(ref->bound.size()));
 
   auto r = VolumeRenderer::create();
-  EXPECT_TRUE(r);
-  EXPECT_TRUE((*r)->setVolume(zone, warp));
-  EXPECT_TRUE((*r)->setScalars(values, 0));
+  if (!r || !(*r)->setVolume(zone, warp) || !(*r)->setScalars(values, 0)) {
+    ADD_FAILURE() << "renderer set-up failed";
+    return {1e9, 0, 0};
+  }
   auto f = (*r)->render(s);
-  EXPECT_TRUE(f) << f.error().message;
+  if (!f) {
+    ADD_FAILURE() << f.error().message;
+    return {1e9, 0, 0};
+  }
   auto c = image::compareImages(f->image, ref->image);
-  EXPECT_TRUE(c);
+  if (!c) {
+    ADD_FAILURE() << c.error().message;
+    return {1e9, 0, 0};
+  }
   out.rmse = c->rmse;
   out.psnr = c->psnr;
   return out;

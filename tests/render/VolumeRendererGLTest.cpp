@@ -145,7 +145,10 @@ TEST(VolumeRendererGLTest, StencilRemovesTheExtraneousGridBetweenArmsOfACGrid) {
   const glm::dvec3 centre = (zone->bounds().lo + zone->bounds().hi) * 0.5;
   auto gapPixelsColoured = [&](VolumeRenderer& r) {
     auto f = r.render(s);
-    EXPECT_TRUE(f) << f.error().message;
+    if (!f) {
+      ADD_FAILURE() << f.error().message;
+      return -1;
+    }
     int coloured = 0, checked = 0;
     for (double x = 1.05; x <= 1.95; x += 0.01) {
       const double halfGap = x * std::sin(0.08);
@@ -172,6 +175,7 @@ TEST(VolumeRendererGLTest, StencilRemovesTheExtraneousGridBetweenArmsOfACGrid) {
   ASSERT_TRUE(without->setVolume(zone, warp));
   ASSERT_TRUE(without->setScalars(field, 0));
   EXPECT_GT(gapPixelsColoured(*without), 50) << "without the stencil the extraneous grid should fill the gap";
+  EXPECT_FALSE(without->featuresFor(s).rayBounds);
 }
 
 TEST(VolumeRendererGLTest, VariantsLeaveOutWhatTheSceneDoesNotUse) {
@@ -347,10 +351,51 @@ TEST(VolumeRendererGLTest, EmptySpaceSkippingChangesNoPixel) {
     inside.camera.position = zone->node(zone->dims().ni / 2, zone->dims().nj / 2, zone->dims().nk / 2);
     inside.camera.focalPoint = inside.camera.position + glm::dvec3(1.0, 0.1, 0.2);
     EXPECT_FALSE(with->featuresFor(inside).rayBounds) << zone->name();
-    auto a = with->render(inside), b = without->render(inside);
-    ASSERT_TRUE(a && b);
-    EXPECT_TRUE(a->image.rgba == b->image.rgba) << zone->name() << " from inside";
   }
+}
+
+TEST(VolumeRendererGLTest, DiagnosticsWithoutTheStencilMarchEveryBrick) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  // Without the stencil, exterior voxels' warp values show (the point of the diagnostic), so
+  // bricks holding only exterior voxels are not empty any more.
+  auto zone = shell();
+  auto warp = test::buildWarpOrDie(*zone, 32);
+  RendererOptions noStencil;
+  noStencil.withoutStencil = true;
+  auto r = makeRenderer(noStencil);
+  ASSERT_TRUE(r->setVolume(zone, warp));
+  const Scene s = fittedScene(zone->bounds(), 0.0, 1.0, 32, 24);
+  EXPECT_FALSE(r->featuresFor(s).stencil);
+  EXPECT_FALSE(r->featuresFor(s).rayBounds);
+  auto normal = makeRenderer();
+  ASSERT_TRUE(normal->setVolume(zone, warp));
+  EXPECT_TRUE(normal->featuresFor(s).rayBounds);
+}
+
+TEST(VolumeRendererGLTest, SixteenBitScalarsRefuseMissingValues) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  auto zone = shearedBox();
+  auto warp = test::buildWarpOrDie(*zone, 16);
+  auto r = makeRenderer();
+  ASSERT_TRUE(r->setVolume(zone, warp));
+  std::vector<float> values(static_cast<std::size_t>(zone->dims().nodes()), 0.5f);
+  values[7] = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_TRUE(r->setScalars(values, 0));
+  Scene s = fittedScene(zone->bounds(), 0.0, 1.0, 32, 24);
+  EXPECT_TRUE(r->render(s)) << "float32 keeps NaN (transparent)";
+  s.scalarPrecision = Precision::Unorm16;
+  auto refused = r->render(s);
+  ASSERT_FALSE(refused) << "16 bits would draw the NaN node as the field's minimum";
+  EXPECT_NE(refused.error().message.find("unorm16"), std::string::npos) << refused.error().message;
+}
+
+TEST(VolumeRendererGLTest, RefusesAWarpOfAnotherZone) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  auto r = makeRenderer();
+  auto a = shearedBox(), b = shell();
+  auto e = r->setVolume(a, test::buildWarpOrDie(*b, 16));
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("not built for zone"), std::string::npos) << e.error().message;
 }
 
 }  // namespace

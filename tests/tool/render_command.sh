@@ -46,5 +46,9 @@ refuse "view_up" --camera '{"view_up": [0, 0]}'
 refuse "mode" --mode ultra
 refuse "opacity" --tf '{"color": [[0, 0, 0, 0]], "opacity": [[1, 0.5], [0, 0.2]]}'
 refuse "out of range" --step 7
+refuse "needs --compare-reference" --diff "$dir/d.png"
+refuse "already reference" --mode reference --compare-reference
+refuse "needs a --range above 0" --log --range 0,1
+refuse "apply to a preset" --tf '{"color": [[0, 0, 0, 1]], "opacity": [[0, 0.5]]}' --range 0,1
 [ ! -e "$dir/bad.png" ]
 echo ok

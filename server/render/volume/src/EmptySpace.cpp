@@ -34,8 +34,11 @@ Bricks occupiedBricks(const warp::Warp& warp) {
                 break;
               }
         if (!occupied) continue;
-        out.loHi.emplace_back(glm::dvec3(lo[0], lo[1], lo[2]) * voxel);
-        out.loHi.emplace_back(glm::dvec3(hi[0], hi[1], hi[2]) * voxel);
+        // Half a voxel wider on every side: a ray grazing a brick's silhouette might miss its
+        // rasterised faces (fixed-point edges against float rays); the margin keeps such rays
+        // half a voxel away from anything occupied.
+        out.loHi.emplace_back((glm::dvec3(lo[0], lo[1], lo[2]) - 0.5) * voxel);
+        out.loHi.emplace_back((glm::dvec3(hi[0], hi[1], hi[2]) + 0.5) * voxel);
       }
   return out;
 }

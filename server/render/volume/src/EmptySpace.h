@@ -1,8 +1,8 @@
 #pragma once
 // Empty-space skipping: the warp lattice in bricks of kCellsPerBrick³ cells; a brick is occupied
-// when any voxel on its cells' corners is not exterior (so every point whose warp fetch could
-// pass the stencil and range tests lies in an occupied brick). The ray caster marches only
-// between a pixel's first entry into and last exit from an occupied brick.
+// when any voxel on its cells' corners is not exterior (so, with the stencil test compiled in,
+// every point whose warp fetch could pass the stencil and range tests lies in an occupied brick). The ray caster
+// marches only between a pixel's first entry into and last exit from an occupied brick.
 
 #include <warpvis/warp/Warp.h>
 
@@ -15,7 +15,7 @@ namespace warpvis::render::detail {
 inline constexpr int kCellsPerBrick = 8;
 
 struct Bricks {
-  std::vector<glm::vec3> loHi;  // per occupied brick: lo, hi, relative to the warp box's lo corner
+  std::vector<glm::vec3> loHi;  // per occupied brick: lo, hi (half a voxel wider), box-relative
   std::size_t total = 0;        // bricks in the lattice
   std::size_t occupied() const { return loHi.size() / 2; }
 };

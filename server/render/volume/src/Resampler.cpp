@@ -40,9 +40,9 @@ bool warpAt(const warp::Warp& w, const grid::Dims& dims, const glm::dvec3& p, gl
 
 Result<ResampledLattice> ResampledLattice::build(const grid::Zone& zone, const warp::Warp& warp, int longestSide,
                                                  int threads) {
-  if (longestSide < 2 || longestSide > 4096) {
+  if (longestSide < 2 || longestSide > 1024) {  // 1024³ points: 12 GiB of grid coordinates at most
     return makeError(ErrorCode::InvalidArgument,
-                     "resampled resolution " + std::to_string(longestSide) + " is outside 2..4096");
+                     "resampled resolution " + std::to_string(longestSide) + " is outside 2..1024");
   }
   ResampledLattice l;
   l.mDims = zone.dims();
@@ -90,7 +90,10 @@ Result<std::vector<float>> ResampledLattice::resample(std::span<const float> sca
     const int z = static_cast<int>(zz);
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x) {
-        const std::size_t v = static_cast<std::size_t>(x + nx * (y + ny * z));
+        const std::size_t v =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(nx) *
+                (static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(z));
         if (mStr[v].x >= 0.0f) continue;
         double sum = 0.0;
         int n = 0;
@@ -99,7 +102,10 @@ Result<std::vector<float>> ResampledLattice::resample(std::span<const float> sca
             for (int dx = -1; dx <= 1; ++dx) {
               const int a = x + dx, b = y + dy, c = z + dz;
               if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
-              const std::size_t u = static_cast<std::size_t>(a + nx * (b + ny * c));
+              const std::size_t u =
+                  static_cast<std::size_t>(a) +
+                  static_cast<std::size_t>(nx) *
+                      (static_cast<std::size_t>(b) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(c));
               if (mStr[u].x < 0.0f) continue;
               sum += static_cast<double>(rg[2 * u]);
               ++n;

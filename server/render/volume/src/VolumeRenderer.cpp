@@ -127,8 +127,14 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
     return makeError(ErrorCode::InvalidArgument,
                      "zone '" + zone->name() + "' has a flat bounding box: nothing to render");
   }
-  if (warp->str.size() != static_cast<std::size_t>(warp->res.voxels())) {
-    return makeError(ErrorCode::InvalidArgument, "setVolume: the warp holds no voxels");
+  const auto voxels = static_cast<std::size_t>(warp->res.voxels());
+  if (warp->str.size() != voxels || warp->cls.size() != voxels) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "setVolume: the warp's arrays do not match its resolution " + warp->res.toString());
+  }
+  if (warp->box.lo != zone->bounds().lo || warp->box.hi != zone->bounds().hi) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "setVolume: the warp was not built for zone '" + zone->name() + "' (its box differs)");
   }
   mZone = std::move(zone);
   mWarp = std::move(warp);
@@ -203,13 +209,20 @@ Result<void> VolumeRenderer::ensureScalars(Precision precision) {
     mGpu->scalarDecode = {1.0f, 0.0f};
   } else {
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-    for (float v : mScalars)
-      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    for (float v : mScalars) {
+      if (!std::isfinite(v)) {
+        // 16 bits have no code for "missing": the node would render as the field's minimum.
+        return makeError(ErrorCode::InvalidArgument,
+                         "scalar precision unorm16 cannot hold the step's NaN or infinite values; use float32");
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
     if (lo > hi) lo = hi = 0.0f;
     const float range = hi > lo ? hi - lo : 1.0f;
     std::vector<std::uint16_t> q(mScalars.size());
     for (std::size_t i = 0; i < q.size(); ++i) {
-      const float v = std::isfinite(mScalars[i]) ? (mScalars[i] - lo) / range : 0.0f;
+      const float v = (mScalars[i] - lo) / range;
       q[i] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
     }
     glTextureSubImage3D(mGpu->scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, GL_UNSIGNED_SHORT, q.data());
@@ -390,8 +403,10 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.countSamples = mOptions.countSamples;
   // Empty-space skipping pays where bricks are empty, and is exact only while the camera is
   // outside every occupied brick (a ray starting inside one would skip to its first exit).
-  if (f.pass == Pass::Raycast && mOptions.skipEmptySpace && mWarp && mGpu->bricks &&
-      mGpu->bricks->occupied() < mGpu->bricks->total) {
+  // Bricks of exterior voxels are empty only because the stencil cuts them: without the stencil
+  // (a diagnostic) their warp values would show, so they must be marched.
+  if (f.pass == Pass::Raycast && f.stencil && mOptions.skipEmptySpace && mWarp && mGpu->bricks &&
+      mGpu->bricks->occupied() > 0 && mGpu->bricks->occupied() < mGpu->bricks->total) {
     const Scene resolved = resolveScene(scene, mWarp->box);
     const glm::dvec3 eye = scene.camera.position - mWarp->box.lo;
     const double margin = 2.0 * resolved.sampleDistance + 1e-5 * mWarp->box.diagonal();
@@ -539,7 +554,9 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   glBindVertexArray(g.vao.id());
   if (visible) glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instances);
   glDisable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
   glDisable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ZERO);
   if (slice) {
     // The background under the accumulated slices, into the RGBA8 target.
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo.id());
@@ -581,6 +598,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   glUseProgram(0);
   if (features.countSamples && !slice) {
     GLuint count = 0;
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);  // shader atomics before the buffer read
     glGetNamedBufferSubData(g.counter.id(), 0, sizeof count, &count);
     out.stats.samples = count;
   }

@@ -28,7 +28,7 @@ struct ShaderFeatures {
   bool rayBounds = false;     // raycast: march only between the first and last occupied brick
 
   std::vector<gl::Define> defines() const;
-  std::string key() const;  // e.g. "raycast+STENCIL+WARP_UNORM16"
+  std::string key() const;  // e.g. "raycast+STENCIL+RAY_BOUNDS"
   bool operator==(const ShaderFeatures&) const = default;
 };
 
