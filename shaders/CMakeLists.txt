@@ -12,7 +12,7 @@ set(WARPVIS_SHADER_FILES
 set(WARPVIS_SHADER_FILES ${WARPVIS_SHADER_FILES} PARENT_SCOPE)
 
 warpvis_add_library(warpvis_shaders
-  SOURCES src/Shaders.cpp
-  PUBLIC_DEPS warpvis::warpvis_core)
+  SOURCES src/Shaders.cpp src/Program.cpp
+  PUBLIC_DEPS warpvis::warpvis_core warpvis::warpvis_gl)
 warpvis_embed_files(warpvis_shaders NAMESPACE warpvis::shaders
   BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR} FILES ${WARPVIS_SHADER_FILES})

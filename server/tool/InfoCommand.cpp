@@ -168,21 +168,10 @@ int printPlot3dWith(const std::string& file, const std::string& qFile, const gri
 }
 
 int printRenderer(const InfoOptions& o) {
-  egl::ContextOptions options;
-  if (o.device == "auto") {
-    auto withEnv = egl::applyEnvironment(options);
-    if (!withEnv) {
-      std::cerr << "warpvis info: " << withEnv.error().message << '\n';
-      return 2;
-    }
-    options = *withEnv;
-  } else {
-    auto sel = egl::DeviceSelection::parse(o.device);
-    if (!sel) {
-      std::cerr << "warpvis info: " << sel.error().message << '\n';
-      return 2;
-    }
-    options.device = *sel;
+  auto options = egl::optionsForDeviceFlag(o.device);
+  if (!options) {
+    std::cerr << "warpvis info: " << options.error().message << '\n';
+    return 2;
   }
   auto devices = egl::enumerateDevices();
   if (!devices) {
@@ -194,7 +183,7 @@ int printRenderer(const InfoOptions& o) {
     std::cout << "  #" << d.index << "  " << (d.kind == egl::DeviceKind::Software ? "software" : "hardware") << "  "
               << d.name << '\n';
   }
-  auto context = egl::Context::create(options);
+  auto context = egl::Context::create(*options);
   if (!context) {
     std::cerr << "warpvis info: " << context.error().message << '\n';
     return 1;

@@ -294,23 +294,12 @@ int run(const RenderOptions& o) {
                 static_cast<long long>(ref->stats.samples), static_cast<long long>(ref->stats.insideSamples));
     out = std::move(ref->image);
   } else {
-    egl::ContextOptions ctxOptions;
-    if (o.device == "auto") {
-      auto withEnv = egl::applyEnvironment(ctxOptions);
-      if (!withEnv) {
-        std::cerr << cmd << ": " << withEnv.error().message << '\n';
-        return 2;
-      }
-      ctxOptions = *withEnv;
-    } else {
-      auto sel = egl::DeviceSelection::parse(o.device);
-      if (!sel) {
-        std::cerr << cmd << ": " << sel.error().message << '\n';
-        return 2;
-      }
-      ctxOptions.device = *sel;
+    auto ctxOptions = egl::optionsForDeviceFlag(o.device);
+    if (!ctxOptions) {
+      std::cerr << cmd << ": " << ctxOptions.error().message << '\n';
+      return 2;
     }
-    auto context = egl::Context::create(ctxOptions);
+    auto context = egl::Context::create(*ctxOptions);
     if (!context) {
       std::cerr << cmd << ": " << context.error().message << '\n';
       return 1;

@@ -162,6 +162,15 @@ std::string DeviceSelection::toString() const {
   return "auto";
 }
 
+Result<ContextOptions> optionsForDeviceFlag(const std::string& flag) {
+  if (flag == "auto") return applyEnvironment({});
+  auto sel = DeviceSelection::parse(flag);
+  if (!sel) return sel.error();
+  ContextOptions options;
+  options.device = *sel;
+  return options;
+}
+
 Result<ContextOptions> applyEnvironment(ContextOptions base) {
   if (auto v = env::get("WARPVIS_EGL_DEVICE")) {
     auto sel = DeviceSelection::parse(*v);

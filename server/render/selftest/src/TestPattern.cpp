@@ -1,7 +1,7 @@
 #include <warpvis/gl/Readback.h>
 #include <warpvis/gl/ShaderBuild.h>
 #include <warpvis/selftest/TestPattern.h>
-#include <warpvis/shaders/Shaders.h>
+#include <warpvis/shaders/Program.h>
 
 #include <array>
 
@@ -17,18 +17,7 @@ Result<PatternReport> renderTestPattern(int width, int height) {
   if (width < 1 || height < 1 || width > 16384 || height > 16384) {
     return makeError(ErrorCode::InvalidArgument, "test pattern size must be 1..16384 in each direction");
   }
-  auto vert = shaders::load("fullscreen.vert");
-  auto frag = shaders::load("test_pattern.frag");
-  if (!vert) return vert.error();
-  if (!frag) return frag.error();
-  const std::array<gl::SourceFile, 1> vertFiles{gl::SourceFile{vert->name, vert->text}};
-  const std::array<gl::SourceFile, 1> fragFiles{gl::SourceFile{frag->name, frag->text}};
-  auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, vertFiles);
-  if (!vs) return vs.error();
-  auto fs = gl::compileShader(GL_FRAGMENT_SHADER, {}, fragFiles);
-  if (!fs) return fs.error();
-  const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
-  auto program = gl::linkProgram(stages, "test pattern");
+  auto program = shaders::buildProgram("fullscreen.vert", {"test_pattern.frag"}, {}, "test pattern");
   if (!program) return program.error();
 
   gl::Renderbuffer color(GL_RGBA8, width, height);

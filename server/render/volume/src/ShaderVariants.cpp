@@ -1,7 +1,5 @@
 #include <warpvis/render/ShaderVariants.h>
-#include <warpvis/shaders/Shaders.h>
-
-#include <array>
+#include <warpvis/shaders/Program.h>
 
 namespace warpvis::render {
 
@@ -35,32 +33,19 @@ std::string ShaderFeatures::key() const {
   return k;
 }
 
-Result<VariantSources> variantSources(const ShaderFeatures& features) {
-  auto vert = shaders::load("volume.vert");
-  if (!vert) return vert.error();
-  auto sample = shaders::load("sample.glsl");
-  if (!sample) return sample.error();
-  auto main = shaders::load(features.pass == Pass::Slice ? "slice.frag" : "raycast.frag");
-  if (!main) return main.error();
-  VariantSources s;
-  s.defines = features.defines();
-  s.vertex = {gl::SourceFile{vert->name, vert->text}};
-  s.fragment = {gl::SourceFile{sample->name, sample->text}, gl::SourceFile{main->name, main->text}};
-  return s;
+namespace {
+const char* fragmentFile(const ShaderFeatures& features) {
+  return features.pass == Pass::Slice ? "slice.frag" : "raycast.frag";
 }
+}  // namespace
 
 Result<const gl::Program*> ProgramCache::get(const ShaderFeatures& features) {
   const std::string key = features.key();
   if (auto it = mPrograms.find(key); it != mPrograms.end()) return it->second.get();
-  auto sources = variantSources(features);
-  if (!sources) return sources.error();
-  // The vertex stage has no features: it is compiled without defines.
-  auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, sources->vertex);
-  if (!vs) return vs.error();
-  auto fs = gl::compileShader(GL_FRAGMENT_SHADER, sources->defines, sources->fragment);
-  if (!fs) return fs.error();
-  const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
-  auto program = gl::linkProgram(stages, "volume " + key);
+  // The vertex stage has no features: only the fragment stage gets the defines.
+  const std::vector<gl::Define> defines = features.defines();
+  auto program =
+      shaders::buildProgram("volume.vert", {"sample.glsl", fragmentFile(features)}, defines, "volume " + key);
   if (!program) return program.error();
   ++mCompiles;
   auto owned = std::make_unique<gl::Program>(std::move(*program));

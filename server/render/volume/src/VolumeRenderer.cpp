@@ -1,7 +1,7 @@
 #include <warpvis/gl/Gl.h>
 #include <warpvis/render/Compositing.h>
 #include <warpvis/render/VolumeRenderer.h>
-#include <warpvis/shaders/Shaders.h>
+#include <warpvis/shaders/Program.h>
 
 #include "EmptySpace.h"
 
@@ -308,18 +308,7 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     if (auto ok = g.accumulationFbo.checkComplete(); !ok) return ok.error();
   }
   if (accumulation && !g.resolve) {
-    auto vert = shaders::load("fullscreen.vert");
-    auto frag = shaders::load("resolve.frag");
-    if (!vert) return vert.error();
-    if (!frag) return frag.error();
-    const std::array<gl::SourceFile, 1> vf{gl::SourceFile{vert->name, vert->text}};
-    const std::array<gl::SourceFile, 1> ff{gl::SourceFile{frag->name, frag->text}};
-    auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, vf);
-    if (!vs) return vs.error();
-    auto fs = gl::compileShader(GL_FRAGMENT_SHADER, {}, ff);
-    if (!fs) return fs.error();
-    const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
-    auto program = gl::linkProgram(stages, "slice resolve");
+    auto program = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, {}, "slice resolve");
     if (!program) return program.error();
     g.resolve = std::move(*program);
   }
@@ -353,20 +342,10 @@ Result<void> VolumeRenderer::drawRayBounds(const Scene& scene, const glm::mat4& 
   const bool ortho = scene.camera.projection == Projection::Orthographic;
   gl::Program& program = g.brickPrograms[ortho ? 1 : 0];
   if (!program) {
-    auto vert = shaders::load("bricks.vert");
-    auto frag = shaders::load("bricks.frag");
-    if (!vert) return vert.error();
-    if (!frag) return frag.error();
-    const std::array<gl::SourceFile, 1> vf{gl::SourceFile{vert->name, vert->text}};
-    const std::array<gl::SourceFile, 1> ff{gl::SourceFile{frag->name, frag->text}};
     std::vector<gl::Define> defines;
     if (ortho) defines.push_back({"ORTHOGRAPHIC"});
-    auto vs = gl::compileShader(GL_VERTEX_SHADER, {}, vf);
-    if (!vs) return vs.error();
-    auto fs = gl::compileShader(GL_FRAGMENT_SHADER, defines, ff);
-    if (!fs) return fs.error();
-    const std::array<const gl::Shader*, 2> stages{&*vs, &*fs};
-    auto linked = gl::linkProgram(stages, ortho ? "bricks (orthographic)" : "bricks");
+    auto linked =
+        shaders::buildProgram("bricks.vert", {"bricks.frag"}, defines, ortho ? "bricks (orthographic)" : "bricks");
     if (!linked) return linked.error();
     program = std::move(*linked);
   }

@@ -43,6 +43,10 @@ struct ContextOptions {
 // `base`, with WARPVIS_EGL_DEVICE and WARPVIS_GL_DEBUG applied when set.
 Result<ContextOptions> applyEnvironment(ContextOptions base);
 
+// The options a command-line `--egl-device` value asks for: "auto" leaves the choice to the
+// environment (applyEnvironment), anything else is parsed as a DeviceSelection and wins over it.
+Result<ContextOptions> optionsForDeviceFlag(const std::string& flag);
+
 struct ContextInfo {
   DeviceInfo device;
   std::string platform;  // "device" or "surfaceless"

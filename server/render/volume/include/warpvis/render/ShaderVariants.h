@@ -32,13 +32,6 @@ struct ShaderFeatures {
   bool operator==(const ShaderFeatures&) const = default;
 };
 
-// The fragment and vertex sources of a variant, as compiled (tests read these).
-struct VariantSources {
-  std::vector<gl::SourceFile> vertex, fragment;
-  std::vector<gl::Define> defines;
-};
-Result<VariantSources> variantSources(const ShaderFeatures& features);
-
 class ProgramCache {
  public:
   // The linked program of a variant, compiled on first use.
