@@ -42,6 +42,7 @@ set(WARPVIS_DATA_DEFAULT "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Default for WARPVIS_DATA: folder with the real datasets used by tests and benchmarks")
 
 add_subdirectory(shaders)
+add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(client)
 

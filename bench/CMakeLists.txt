@@ -18,3 +18,6 @@ if(WARPVIS_BUILD_GL_TESTS)
     warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_egl warpvis::warpvis_image)
   target_compile_definitions(warpvis_bench_render PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
 endif()
+
+add_executable(warpvis_bench_encode EncodeBench.cpp)
+target_link_libraries(warpvis_bench_encode PRIVATE warpvis::build_options warpvis::warpvis_encode warpvis::warpvis_image)

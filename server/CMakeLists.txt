@@ -10,10 +10,10 @@ add_subdirectory(render/reference)
 add_subdirectory(service)
 add_subdirectory(dataset)
 add_subdirectory(render/volume)
+add_subdirectory(encode)
+add_subdirectory(catalog)
 
-add_executable(warpvisd daemon/main.cpp)
-target_link_libraries(warpvisd PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
-  warpvis::warpvis_grid warpvis::warpvis_service warpvis::warpvis_web nlohmann_json::nlohmann_json CLI11::CLI11)
+add_subdirectory(daemon)
 
 add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.cpp tool/WarpCommand.cpp
   tool/LoadGrid.cpp tool/CompareCommand.cpp tool/RenderCommand.cpp)
@@ -21,4 +21,4 @@ target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_eg
   warpvis::warpvis_grid warpvis::warpvis_grid_cgns warpvis::warpvis_grid_vtk warpvis::warpvis_dataset
   warpvis::warpvis_warp warpvis::warpvis_image warpvis::warpvis_volume warpvis::warpvis_reference
   nlohmann_json::nlohmann_json CLI11::CLI11)
-install(TARGETS warpvisd warpvis RUNTIME DESTINATION bin)
+install(TARGETS warpvis RUNTIME DESTINATION bin)

@@ -44,6 +44,14 @@ warpvis_add_test(warpvis_image_tests
   SOURCES image/PngTest.cpp image/CompareTest.cpp
   LIBS warpvis::warpvis_image PNG::PNG ZLIB::ZLIB)  # the tests write PNG files with libpng themselves
 
+warpvis_add_test(warpvis_encode_tests
+  SOURCES encode/EncodeTest.cpp encode/EncoderPoolTest.cpp
+  LIBS warpvis::warpvis_encode warpvis::warpvis_image)
+
+warpvis_add_test(warpvis_catalog_tests
+  SOURCES catalog/CatalogTest.cpp catalog/CatalogRealDataTest.cpp
+  LIBS warpvis::warpvis_catalog)
+
 warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp
   LIBS warpvis::warpvis_warp)
@@ -55,6 +63,11 @@ warpvis_add_test(warpvis_scene_tests
 warpvis_add_test(warpvis_reference_tests
   SOURCES render/PointLocatorTest.cpp render/ReferenceRendererTest.cpp
   LIBS warpvis::warpvis_reference)
+
+warpvis_add_test(warpvis_protocol_tests
+  SOURCES protocol/ProtocolTest.cpp
+  LIBS warpvis::warpvis_protocol)
+target_compile_definitions(warpvis_protocol_tests PRIVATE WARPVIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 warpvis_add_test(warpvis_service_tests
   SOURCES service/HttpServerTest.cpp
@@ -70,6 +83,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_volume_tests LABEL gl
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
+  warpvis_add_test(warpvis_daemon_tests LABEL gl
+    SOURCES daemon/DaemonGLTest.cpp
+    LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_grid Boost::headers)
 endif()
 
 # Command-line behaviour of the executables, as a user sees it.

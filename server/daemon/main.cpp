@@ -1,64 +1,69 @@
-// warpvisd: the rendering daemon. Today it opens the EGL context (proving the renderer with the
-// exact self-test), loads a dataset (the generated demo by default) and serves the browser
-// client and its status over HTTP on loopback. Later issues add the WebSocket frame protocol.
+// warpvisd: the rendering daemon. Flags (or a config file with the same names, --config) go
+// into DaemonOptions; the daemon serves the browser client, /healthz, /metrics, /api/status and
+// the WebSocket protocol at /ws until SIGINT or SIGTERM.
 
 #include <warpvis/core/Log.h>
 #include <warpvis/core/Version.h>
-#include <warpvis/egl/EglContext.h>
+#include <warpvis/daemon/Daemon.h>
 #include <warpvis/grid/DemoDataset.h>
-#include <warpvis/grid/RawDataset.h>
-#include <warpvis/selftest/TestPattern.h>
-#include <warpvis/service/HttpServer.h>
-#include <warpvis/web/WebFiles.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <csignal>
-#include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <random>
 
 namespace {
 
 using namespace warpvis;
-using nlohmann::json;
 
 bool isLoopback(const std::string& address) {
-  return address == "127.0.0.1" || address == "::1" || address.rfind("127.", 0) == 0;
+  return address == "::1" || address.rfind("127.", 0) == 0;
 }
 
-json datasetSummary(const grid::RawDataset& ds, const std::vector<grid::Zone>& zones) {
-  json zs = json::array();
-  for (const grid::Zone& z : zones) {
-    const auto& b = z.bounds();
-    zs.push_back({{"name", z.name()},
-                  {"dims", {z.dims().ni, z.dims().nj, z.dims().nk}},
-                  {"lo", {b.lo.x, b.lo.y, b.lo.z}},
-                  {"hi", {b.hi.x, b.hi.y, b.hi.z}}});
-  }
-  json fs = json::array();
-  for (const grid::RawFieldDesc& f : ds.desc().fields) {
-    fs.push_back({{"name", f.name},
-                  {"steps", f.steps.size()},
-                  {"firstTime", f.steps.empty() ? 0.0 : f.steps.front().time},
-                  {"lastTime", f.steps.empty() ? 0.0 : f.steps.back().time}});
-  }
-  return {{"name", ds.desc().name}, {"zones", zs}, {"fields", fs}};
+// 128 random bits as hex: URL-safe, so it can travel as ?token= without escaping.
+std::string randomToken() {
+  std::random_device rd;
+  std::string t;
+  const char* hex = "0123456789abcdef";
+  for (int i = 0; i < 32; ++i) t += hex[rd() % 16];
+  return t;
+}
+
+std::filesystem::path defaultWarpCache() {
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "warpvis" / "warps";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "warpvis" / "warps";
+  return "warpvis-cache";
 }
 
 int run(int argc, char** argv) {
   CLI::App app{"warpvisd: remote volume rendering of time-varying curvilinear grids"};
-  std::string demoDir = "warpvis-demo";
-  std::string datasetPath;
-  service::ServerOptions server;
-  std::string eglDevice = "auto";
-  std::string logLevel;
-  bool glDebug = false;
-  app.add_option("--demo", demoDir, "Folder for the generated demo dataset (written on first start)");
-  app.add_option("--dataset", datasetPath, "A warpvis-raw dataset descriptor (.json) to serve instead of the demo");
-  app.add_option("--bind", server.bindAddress, "Address to listen on (loopback only until token auth lands)");
-  app.add_option("--port", server.port, "TCP port (0 picks a free one)");
+  daemon::DaemonOptions o;
+  std::string dataRoot, datasetFile, demoDir = "warpvis-demo", warpCache, eglDevice = "auto", logLevel;
+  bool insecure = false, glDebug = false;
+  std::size_t gpuMiB = 4096, stepCacheMiB = 1024;
+  int sessionIdle = 3600;
+  app.set_config("--config", "", "Read options from a TOML/INI file (same names as the flags)");
+  app.add_option("--data-root", dataRoot, "Serve every dataset found under this folder");
+  app.add_option("--dataset", datasetFile, "Serve this one dataset file instead (any format warpvis reads)");
+  app.add_option("--demo", demoDir, "Folder for the generated demo dataset (used without --data-root/--dataset)");
+  app.add_option("--bind", o.server.bindAddress, "Address to listen on (default 127.0.0.1)");
+  app.add_option("--port", o.server.port, "TCP port (0 picks a free one)");
+  app.add_option("--token", o.server.token, "Access token (required off loopback; generated when not given)");
+  app.add_flag("--insecure", insecure, "Serve off loopback without a token (only on a trusted network)");
+  app.add_option("--allow-origin", o.server.allowedOrigins, "Extra web origin allowed to open the WebSocket");
+  app.add_option("--warp-cache", warpCache, "Folder for cached warps (default ~/.cache/warpvis/warps; 'none': off)");
+  app.add_option("--warp-voxels", o.store.defaultWarpVoxels, "Default warp voxel budget per zone (128^3)");
+  app.add_option("--max-warp-voxels", o.store.maxWarpVoxels, "Largest warp a client may ask for (256^3)");
+  app.add_option("--gpu-memory-mb", gpuMiB, "GPU memory budget for resident volumes (MiB)");
+  app.add_option("--step-cache-mb", stepCacheMiB, "Memory for cached time steps (MiB)");
+  app.add_option("--max-sessions", o.maxSessions, "Concurrent sessions");
+  app.add_option("--max-message-bytes", o.maxMessageBytes, "Largest request message");
+  app.add_option("--max-width", o.sceneLimits.maxWidth, "Largest frame width");
+  app.add_option("--max-height", o.sceneLimits.maxHeight, "Largest frame height");
+  app.add_option("--session-idle", sessionIdle, "Seconds without a message before a session is closed");
+  app.add_option("--encoder-threads", o.render.encoderThreads, "JPEG encoder threads");
   app.add_option("--egl-device", eglDevice, "EGL device: auto, hardware, software or an index");
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off");
   app.add_flag("--gl-debug", glDebug, "Create a debug GL context and log GL debug messages");
@@ -73,81 +78,41 @@ int run(int argc, char** argv) {
     }
     log::setLevel(l);
   }
-  if (!isLoopback(server.bindAddress)) {
-    std::cerr << "warpvisd: refusing to bind " << server.bindAddress
-              << ": serving beyond loopback requires token authentication, which this version does not have yet\n";
+  if (!dataRoot.empty() && !datasetFile.empty()) {
+    std::cerr << "warpvisd: give --data-root or --dataset, not both\n";
     return 2;
   }
-
-  // Renderer first: a machine that cannot render should say so before anything else.
-  auto selection = egl::DeviceSelection::parse(eglDevice);
-  if (!selection) {
-    std::cerr << "warpvisd: " << selection.error().message << '\n';
+  bool generatedToken = false;
+  if (!isLoopback(o.server.bindAddress) && o.server.token.empty() && !insecure) {
+    o.server.token = randomToken();
+    generatedToken = true;
+  }
+  auto device = egl::optionsForDeviceFlag(eglDevice);
+  if (!device) {
+    std::cerr << "warpvisd: " << device.error().message << '\n';
     return 2;
   }
-  egl::ContextOptions ctxOptions;
-  ctxOptions.device = *selection;
-  ctxOptions.debug = glDebug;
-  if (eglDevice == "auto") {
-    auto withEnv = egl::applyEnvironment(ctxOptions);
-    if (!withEnv) {
-      std::cerr << "warpvisd: " << withEnv.error().message << '\n';
-      return 2;
-    }
-    ctxOptions = *withEnv;
-  }
-  auto context = egl::Context::create(ctxOptions);
-  if (!context) {
-    std::cerr << "warpvisd: " << context.error().message << '\n';
-    return 1;
-  }
-  auto pattern = selftest::renderTestPattern(256, 256);
-  if (!pattern || pattern->mismatches != 0) {
-    std::cerr << "warpvisd: the GL self-test failed: "
-              << (pattern ? std::to_string(pattern->mismatches) + " of 65536 pixels differ" : pattern.error().message)
-              << '\n';
-    return 1;
-  }
+  o.render.context = *device;
+  o.render.context.debug = glDebug;
+  o.render.gpuBudgetBytes = gpuMiB << 20;
+  o.store.stepCacheBytes = stepCacheMiB << 20;
+  o.sessionIdle = std::chrono::seconds(sessionIdle);
+  if (warpCache != "none")
+    o.store.warpCacheDir = warpCache.empty() ? defaultWarpCache() : std::filesystem::path(warpCache);
 
-  std::filesystem::path descriptor = datasetPath;
-  if (descriptor.empty()) {
+  if (!dataRoot.empty()) {
+    o.dataRoot = dataRoot;
+  } else if (!datasetFile.empty()) {
+    o.dataset = datasetFile;
+  } else {
     auto demo = grid::ensureDemoDataset(demoDir);
     if (!demo) {
       std::cerr << "warpvisd: cannot create the demo dataset: " << demo.error().message << '\n';
       return 1;
     }
-    descriptor = *demo;
+    o.dataset = *demo;
+    o.datasetName = "demo";
   }
-  auto dataset = grid::RawDataset::open(descriptor);
-  if (!dataset) {
-    std::cerr << "warpvisd: " << dataset.error().message << '\n';
-    return 1;
-  }
-  std::vector<grid::Zone> zones;
-  for (size_t z = 0; z < dataset->desc().zones.size(); ++z) {
-    auto zone = dataset->readZone(z);
-    if (!zone) {
-      std::cerr << "warpvisd: " << zone.error().message << '\n';
-      return 1;
-    }
-    zones.push_back(std::move(*zone));
-  }
-
-  const egl::ContextInfo& gl = context->info();
-  const std::string status = json{{"version", kVersion},
-                                  {"renderer",
-                                   {{"glRenderer", gl.glRenderer},
-                                    {"glVersion", gl.glVersion},
-                                    {"glVendor", gl.glVendor},
-                                    {"deviceIndex", gl.device.index},
-                                    {"deviceName", gl.device.name},
-                                    {"software", gl.isSoftware()},
-                                    {"selfTest", "exact (256×256 test pattern, 0 pixels differ)"}}},
-                                  {"dataset", datasetSummary(*dataset, zones)}}
-                                 .dump();
-  std::map<std::string, service::Handler> routes;
-  routes["/healthz"] = [] { return service::HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}; };
-  routes["/api/status"] = [status] { return service::HttpResponse{200, "application/json", status}; };
 
   // Block the stop signals before any thread starts, so only sigwait below receives them.
   sigset_t stopSignals;
@@ -156,20 +121,26 @@ int run(int argc, char** argv) {
   sigaddset(&stopSignals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
 
-  auto http = service::HttpServer::start(server, std::move(routes), web::embeddedFiles());
-  if (!http) {
-    std::cerr << "warpvisd: " << http.error().message << '\n';
+  auto d = daemon::Daemon::start(o);
+  if (!d) {
+    std::cerr << "warpvisd: " << d.error().message << '\n';
     return 1;
   }
   const std::string host =
-      server.bindAddress.find(':') != std::string::npos ? "[" + server.bindAddress + "]" : server.bindAddress;
-  std::cout << "warpvisd " << kVersion << " serving '" << dataset->desc().name << "' on " << gl.glRenderer << "\n"
-            << "open http://" << host << ":" << (*http)->port() << "/" << std::endl;
+      o.server.bindAddress.find(':') != std::string::npos ? "[" + o.server.bindAddress + "]" : o.server.bindAddress;
+  const std::string query = o.server.token.empty() ? "" : "?token=" + o.server.token;
+  std::cout << "warpvisd " << kVersion << " serving " << (*d)->catalog().entries().size() << " dataset(s) on "
+            << (*d)->renderer().glRenderer << "\n"
+            << "open http://" << host << ":" << (*d)->port() << "/" << query << std::endl;
+  if (generatedToken) std::cout << "(generated access token; pass --token to choose one)" << std::endl;
+  if (insecure && !isLoopback(o.server.bindAddress)) {
+    std::cout << "warning: --insecure: anyone who can reach " << host << " can use this daemon" << std::endl;
+  }
 
   int sig = 0;
   sigwait(&stopSignals, &sig);
   log::info(std::string("stopping on signal ") + std::to_string(sig));
-  (*http)->stop();
+  (*d)->stop();
   return 0;
 }
 

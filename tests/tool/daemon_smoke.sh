@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job, end to end: warpvisd generates the demo dataset, prints the address, serves the
-# client page, /healthz and /api/status (naming the renderer and the dataset), and stops cleanly
-# on SIGTERM.
+# client page, /healthz, /metrics and /api/status (naming the renderer), answers /ws with 426
+# to a plain HTTP request, and stops cleanly on SIGTERM. Then off loopback: a token is generated
+# and printed, and the API refuses requests without it.
 set -euo pipefail
 warpvisd=$1
 dir=$(mktemp -d)
@@ -22,10 +23,33 @@ cat "$log"
 curl -fsS "$url" | grep -q '<title>warpvis</title>'
 status=$(curl -fsS "${url}api/status")
 echo "$status"
-grep -q '"name":"demo-shell"' <<<"$status"
-grep -q '"dims":\[96,64,48\]' <<<"$status"
+grep -q '"datasets":1' <<<"$status"
 grep -q '"glRenderer":"' <<<"$status"
+curl -fsS "${url}metrics" | grep -q '^warpvis_sessions 0$'
 [ "$(curl -s -o /dev/null -w '%{http_code}' "${url}nope")" = "404" ]
+[ "$(curl -s -o /dev/null -w '%{http_code}' "${url}ws")" = "426" ]
 kill -TERM "$pid"
 wait "$pid"
 echo "ok: warpvisd stopped with status $?"
+
+# Off loopback: a token is generated, printed in the address, and required.
+"$warpvisd" --demo "$dir/demo" --port 0 --bind 0.0.0.0 --warp-cache none >"$log" 2>&1 &
+pid=$!
+url=""
+for _ in $(seq 1 300); do
+  url=$(grep -o 'http://0\.0\.0\.0:[0-9]*/?token=[0-9a-f]*' "$log" || true)
+  [ -n "$url" ] && break
+  kill -0 "$pid" 2>/dev/null || { cat "$log"; echo "warpvisd exited early"; exit 1; }
+  sleep 0.1
+done
+[ -n "$url" ] || { cat "$log"; echo "warpvisd printed no address with a token"; exit 1; }
+port=$(sed -E 's#http://0\.0\.0\.0:([0-9]+)/.*#\1#' <<<"$url")
+token=${url##*token=}
+[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/status")" = "401" ]
+[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/status?token=wrong")" = "401" ]
+[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/status?token=$token")" = "200" ]
+[ "$(curl -s -o /dev/null -w '%{http_code}' -H "Authorization: Bearer $token" "http://127.0.0.1:$port/metrics")" = "200" ]
+[ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/healthz")" = "200" ]
+kill -TERM "$pid"
+wait "$pid"
+echo "ok: off loopback the token is required"

@@ -1,10 +1,13 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/service/HttpServer.h>
 
+#include "WsConnectionImpl.h"
+
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 
 #include <thread>
 #include <vector>
@@ -13,6 +16,7 @@ namespace warpvis::service {
 
 namespace beast = boost::beast;
 namespace http = beast::http;
+namespace websocket = beast::websocket;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
 
@@ -32,8 +36,57 @@ std::string mimeTypeFor(std::string_view path) {
   return "application/octet-stream";
 }
 
+namespace {
+
+// The value of query parameter `name` in a request target ("" when absent). Tokens are
+// URL-safe by construction (the daemon generates hex), so no percent-decoding is needed.
+std::string_view queryParameter(std::string_view target, std::string_view name) {
+  const auto q = target.find('?');
+  if (q == std::string_view::npos) return {};
+  std::string_view rest = target.substr(q + 1);
+  while (!rest.empty()) {
+    const auto amp = rest.find('&');
+    const std::string_view pair = rest.substr(0, amp);
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == name) return eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1);
+    if (amp == std::string_view::npos) break;
+    rest.remove_prefix(amp + 1);
+  }
+  return {};
+}
+
+// Constant time in the length of `expected`, so response timing does not reveal a prefix.
+bool sameSecret(const std::string& expected, std::string_view given) {
+  unsigned diff = expected.size() == given.size() ? 0u : 1u;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const char g = i < given.size() ? given[i] : '\0';
+    diff |= static_cast<unsigned>(static_cast<unsigned char>(expected[i]) ^ static_cast<unsigned char>(g));
+  }
+  return diff == 0;
+}
+
+}  // namespace
+
+bool tokenMatches(const std::string& expected, std::string_view authorization, std::string_view target) {
+  if (expected.empty()) return true;
+  constexpr std::string_view bearer = "Bearer ";
+  if (authorization.substr(0, bearer.size()) == bearer && sameSecret(expected, authorization.substr(bearer.size()))) {
+    return true;
+  }
+  return sameSecret(expected, queryParameter(target, "token"));
+}
+
+bool originAllowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed) {
+  if (origin.empty()) return true;  // not a browser: the token (off loopback) is the guard
+  if (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)) return true;
+  for (const std::string& a : allowed)
+    if (origin == a) return true;
+  return false;
+}
+
 struct HttpServer::Impl {
   ServerOptions options;
+  std::optional<WsEndpoint> webSocket;
   std::map<std::string, Handler> routes;
   std::span<const EmbeddedFile> staticFiles;
   net::io_context ioc;
@@ -83,6 +136,17 @@ class Session : public std::enable_shared_from_this<Session> {
       return send(makeResponse(400, "text/plain; charset=utf-8", "bad request: " + ec.message() + "\n", 11, false));
     }
     const auto& req = mParser->get();
+    const std::string_view target = req.target();
+    const std::string_view path = target.substr(0, target.find('?'));
+    if (mServer.webSocket && path == mServer.webSocket->path) return upgrade();
+    const bool isRoute = mServer.routes.count(std::string(path)) > 0;
+    if (isRoute && path != "/healthz" &&
+        !tokenMatches(mServer.options.token, req[http::field::authorization], target)) {
+      auto res = makeResponse(401, "text/plain; charset=utf-8",
+                              "a token is required (Authorization: Bearer or ?token=)\n", req.version(), false);
+      res.set(http::field::www_authenticate, "Bearer");
+      return send(std::move(res));
+    }
     if (req.method() != http::verb::get && req.method() != http::verb::head) {
       auto res = makeResponse(405, "text/plain; charset=utf-8", "only GET and HEAD are served\n", req.version(), false);
       res.set(http::field::allow, "GET, HEAD");
@@ -96,6 +160,32 @@ class Session : public std::enable_shared_from_this<Session> {
       res.content_length(size);
     }
     send(std::move(res));
+  }
+
+  // The WebSocket endpoint: checks first (a plain HTTP answer while we still speak HTTP), then the
+  // stream moves to a WsConnectionImpl and this HTTP session ends.
+  void upgrade() {
+    auto req = mParser->release();
+    auto refuse = [&](unsigned status, const std::string& why) {
+      log::info("ws " + remote() + ": " + why);
+      send(makeResponse(status, "text/plain; charset=utf-8", why + "\n", req.version(), false));
+    };
+    if (!websocket::is_upgrade(req)) return refuse(426, "this path is the WebSocket endpoint: upgrade required");
+    if (!originAllowed(req[http::field::origin], req[http::field::host], mServer.options.allowedOrigins)) {
+      return refuse(403, "origin '" + std::string(req[http::field::origin]) + "' is not allowed");
+    }
+    if (!tokenMatches(mServer.options.token, req[http::field::authorization], req.target())) {
+      return refuse(401, "a token is required (Authorization: Bearer or ?token=)");
+    }
+    WsRequestInfo info{remote(), std::string(req.target())};
+    auto connection = std::make_shared<detail::WsConnectionImpl>(std::move(mStream), *mServer.webSocket, info.remote);
+    connection->start(std::move(req), std::move(info));
+  }
+
+  std::string remote() const {
+    beast::error_code ec;
+    const auto ep = mStream.socket().remote_endpoint(ec);
+    return ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   }
 
   static http::response<http::string_body> makeResponse(unsigned status, const std::string& type, std::string body,
@@ -148,12 +238,14 @@ HttpServer::HttpServer(std::unique_ptr<Impl> impl) : mImpl(std::move(impl)) {}
 
 Result<std::unique_ptr<HttpServer>> HttpServer::start(const ServerOptions& options,
                                                       std::map<std::string, Handler> routes,
-                                                      std::span<const EmbeddedFile> staticFiles) {
+                                                      std::span<const EmbeddedFile> staticFiles,
+                                                      std::optional<WsEndpoint> webSocket) {
   if (options.ioThreads < 1) return makeError(ErrorCode::InvalidArgument, "ioThreads must be at least 1");
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   impl->routes = std::move(routes);
   impl->staticFiles = staticFiles;
+  impl->webSocket = std::move(webSocket);
 
   beast::error_code ec;
   const auto address = net::ip::make_address(options.bindAddress, ec);

@@ -429,6 +429,12 @@ const char* toString(Method m) {
   return m == Method::Trilinear ? "trilinear" : "tetra";
 }
 
+Result<Method> parseMethod(const std::string& text) {
+  if (text == "trilinear") return Method::Trilinear;
+  if (text == "tetra") return Method::Tetra;
+  return makeError(ErrorCode::InvalidArgument, "warp method '" + text + "' is not trilinear or tetra");
+}
+
 std::string Resolution::toString() const {
   return std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz);
 }

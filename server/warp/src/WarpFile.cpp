@@ -223,8 +223,30 @@ fs::path WarpCache::pathFor(const grid::Zone& zone, const BuildParams& params, S
   return mFolder / name;
 }
 
+Result<Warp> warpFromStored(const StoredWarp& stored) {
+  if (stored.texture.storage != Storage::Float32) {
+    return makeError(ErrorCode::InvalidArgument, "warpFromStored: needs Float32 storage (Unorm16 is quantised)");
+  }
+  Warp w;
+  w.box = stored.box;
+  w.res = stored.texture.res;
+  w.method = stored.method;
+  w.stats = stored.stats;
+  w.cls = stored.cls;
+  const auto n = static_cast<std::size_t>(w.res.voxels());
+  if (stored.texture.rgba32f.size() != 4 * n || stored.cls.size() != n) {
+    return makeError(ErrorCode::BadData, "warpFromStored: texture or classes do not match the resolution");
+  }
+  w.str.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.str[i] = {stored.texture.rgba32f[4 * i], stored.texture.rgba32f[4 * i + 1], stored.texture.rgba32f[4 * i + 2]};
+  }
+  w.cell.assign(n, -1);
+  return w;
+}
+
 Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildParams& params, Storage storage,
-                                         const ErrorParams& error) {
+                                         const ErrorParams& error, const Progress& progress) {
   const fs::path path = pathFor(zone, params, storage);
   if (fs::exists(path)) {
     auto stored = readWarpFile(path);
@@ -236,7 +258,7 @@ Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildPara
     log::warn("warp cache: " + (stored ? path.string() + ": does not match the request" : stored.error().message) +
               "; rebuilding");
   }
-  auto w = buildWarp(zone, params);
+  auto w = buildWarp(zone, params, std::int64_t{8} << 30, progress);
   if (!w) return w.error();
   const WarpTexture texture = pack(*w, storage);
   StoredWarp stored = toStored(zone, *w, texture, ErrorStats{});

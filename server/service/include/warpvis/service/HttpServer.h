@@ -1,18 +1,27 @@
 #pragma once
 // The daemon's HTTP front door (Boost.Beast): GET/HEAD routes by exact path, a static-file
-// fallback, explicit limits on request size and idle time. The WebSocket endpoint joins this
-// server on the same port when the wire protocol lands.
+// fallback, explicit limits on request size and idle time, and the WebSocket endpoint on the
+// same port (WebSocket.h).
+//
+// Access: with a token set, routes (except /healthz) and the WebSocket need it, as
+// "Authorization: Bearer TOKEN" or a "token=TOKEN" query parameter (browsers cannot set headers
+// on a WebSocket); the static client files stay public (they hold no data). A WebSocket upgrade
+// whose Origin header is present must come from the server's own origin (the Host header) or
+// one of allowedOrigins, so another web site open in the user's browser cannot drive the daemon.
 
 #include <warpvis/core/EmbeddedFile.h>
 #include <warpvis/core/Result.h>
+#include <warpvis/service/WebSocket.h>
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace warpvis::service {
 
@@ -29,10 +38,17 @@ struct ServerOptions {
   std::string bindAddress = "127.0.0.1";  // loopback by default: nothing is exposed by accident
   std::uint16_t port = 8080;              // 0 picks a free port (tests)
   int ioThreads = 1;
-  std::size_t headerLimit = 8 * 1024;    // bytes of request line + headers
-  std::size_t bodyLimit = 16 * 1024;     // bytes of a request body (only read to answer 405)
-  std::chrono::seconds idleTimeout{30};  // a silent connection is closed after this
+  std::size_t headerLimit = 8 * 1024;       // bytes of request line + headers
+  std::size_t bodyLimit = 16 * 1024;        // bytes of a request body (only read to answer 405)
+  std::chrono::seconds idleTimeout{30};     // a silent connection is closed after this
+  std::string token;                        // empty: no token needed (loopback only; the daemon checks)
+  std::vector<std::string> allowedOrigins;  // besides the server's own, e.g. "http://viewer.lab:8000"
 };
+
+// The token check: Bearer header or token query parameter, compared in constant time.
+bool tokenMatches(const std::string& expected, std::string_view authorizationHeader, std::string_view target);
+// The origin check for WebSocket upgrades (see above). An empty origin (not a browser) passes.
+bool originAllowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed);
 
 // MIME type for a file name by extension ("text/html; charset=utf-8" for .html, …).
 std::string mimeTypeFor(std::string_view path);
@@ -43,7 +59,8 @@ class HttpServer {
   // address is invalid or the port is taken. `staticFiles` answers paths without a route;
   // "/" maps to index.html.
   static Result<std::unique_ptr<HttpServer>> start(const ServerOptions& options, std::map<std::string, Handler> routes,
-                                                   std::span<const EmbeddedFile> staticFiles);
+                                                   std::span<const EmbeddedFile> staticFiles,
+                                                   std::optional<WsEndpoint> webSocket = std::nullopt);
   ~HttpServer();  // stops and joins
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;

@@ -27,6 +27,7 @@ namespace warpvis::warp {
 
 enum class Method { Trilinear, Tetra };
 const char* toString(Method m);
+Result<Method> parseMethod(const std::string& text);  // "trilinear" or "tetra"
 
 enum class VoxelClass : std::uint8_t { Exterior = 0, Boundary = 1, Interior = 2 };
 

@@ -30,6 +30,11 @@ struct StoredWarp {
   std::vector<float> localError;  // per voxel: the largest error near it (empty: not measured)
 };
 
+// The warp a Float32 stored warp was made from, exactly (the renderer's input): (s,t,r) from the
+// texture, the classes as stored; `cell` is not stored and comes back as -1. InvalidArgument for
+// Unorm16 storage, whose values are quantised.
+Result<Warp> warpFromStored(const StoredWarp& stored);
+
 StoredWarp toStored(const grid::Zone& zone, const Warp& warp, const WarpTexture& texture, const ErrorStats& error,
                     std::vector<float> localError = {});
 
@@ -47,7 +52,7 @@ class WarpCache {
     bool hit = false;  // read from the cache (no build)
   };
   Result<Lookup> get(const grid::Zone& zone, const BuildParams& params, Storage storage,
-                     const ErrorParams& error = {100'000, 1, 0});
+                     const ErrorParams& error = {100'000, 1, 0}, const Progress& progress = {});
 
   std::filesystem::path pathFor(const grid::Zone& zone, const BuildParams& params, Storage storage) const;
 

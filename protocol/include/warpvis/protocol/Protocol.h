@@ -1,0 +1,271 @@
+#pragma once
+// warpvis's wire protocol, version 1: the one definition shared by the daemon, the C++ client
+// library and (through a conformance test) the browser client. PROTOCOL.md documents every
+// message with an example; each example there is parsed by this code in the tests.
+//
+// Transport: one WebSocket per session at /ws. Text messages are JSON objects with a "type" and,
+// for requests, an optional integer "id" that the answer (or error) carries back. Binary
+// messages go from the daemon to the client only: a 64-byte little-endian FrameHeader followed
+// by the encoded image (JPEG or PNG).
+//
+// Parsing is strict: a request with an unknown key, a wrong type or a value out of range is
+// refused with an error that names the key ("open.warp_voxels: expected an integer"), never
+// silently ignored — a typo in a script must not render the wrong picture.
+
+#include <warpvis/core/Result.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace warpvis::protocol {
+
+inline constexpr int kVersion = 1;
+
+// Error codes on the wire ("code" of an `error` message).
+enum class ErrorCode {
+  BadMessage,       // not JSON, not an object, no "type", a field of the wrong type
+  UnknownType,      // "type" names no request of this version
+  InvalidArgument,  // a value out of range or inconsistent
+  NotFound,         // a dataset, field or step that does not exist
+  LimitExceeded,    // a message, image, warp or session limit
+  NotOpen,          // a request that needs an open dataset before `open`
+  Unauthorized,     // token missing or wrong (HTTP 401 before the upgrade)
+  VersionMismatch,  // the client speaks another protocol version
+  Unavailable,      // the renderer or a file cannot be used now
+  Internal,         // a bug; the message says what failed
+};
+const char* toString(ErrorCode code);  // "bad_message", "unknown_type", …
+std::optional<ErrorCode> parseErrorCode(std::string_view text);
+ErrorCode fromCoreError(warpvis::ErrorCode code);
+const std::vector<ErrorCode>& allErrorCodes();
+
+// A protocol error: what the daemon sends as an `error` message.
+struct ProtocolError {
+  ErrorCode code = ErrorCode::Internal;
+  std::string message;
+};
+ProtocolError fromCore(const warpvis::Error& error);
+
+// ---------------------------------------------------------------------------------------------
+// Client → daemon requests.
+
+struct Hello {
+  int version = kVersion;
+  std::string client;  // free text, logged ("warpvis-web 0.1", "warpvis-client")
+};
+
+struct ListDatasets {};
+
+struct Open {
+  std::string dataset;
+  std::optional<std::string> field;        // default: the dataset's first field
+  std::optional<std::int64_t> warpVoxels;  // warp budget; default: the daemon's
+  std::optional<std::string> warpMethod;   // "trilinear" (default) or "tetra"
+};
+
+// How the frame is encoded.
+struct Quality {
+  std::optional<std::string> format;       // "jpeg" (default) or "png" (lossless)
+  std::optional<int> jpegQuality;          // 1..100, default 80
+  std::optional<std::string> subsampling;  // "420" (default), "422", "444", "gray"
+};
+
+// A scene delta: every key present replaces that part of the session's scene; absent keys keep
+// their values. `camera` may itself be partial (ParaView names, see SceneJson.h); `view`
+// [azimuth, elevation] refits the camera to the zone from that direction; `fit` refits it from
+// the current direction.
+struct SceneUpdate {
+  std::optional<std::string> field;
+  std::optional<std::int64_t> zone, step;
+  std::optional<nlohmann::json> camera;
+  std::optional<std::array<double, 2>> view;
+  bool fit = false;
+  std::optional<nlohmann::json> transfer;  // SceneJson's transfer-function object
+  std::optional<std::array<std::int64_t, 2>> size;
+  std::optional<std::string> mode;       // raycast | slice | resampled
+  std::optional<std::string> filter;     // auto | hardware | manual
+  std::optional<double> sampleDistance;  // world units; 0: automatic
+  std::optional<double> opacityUnitDistance;
+  std::optional<std::int64_t> slices, resampled;
+  std::optional<std::array<double, 3>> background;
+  std::optional<Quality> quality;
+};
+
+struct Play {
+  double fps = 10.0;
+  std::optional<std::int64_t> first, last;  // default: every step
+  std::int64_t stride = 1;
+  bool loop = true;
+};
+
+struct Pause {};
+struct StatsRequest {};
+
+struct HistogramRequest {
+  std::optional<std::string> field;  // default: the scene's
+  std::optional<std::int64_t> step;  // default: the scene's
+  std::int64_t bins = 64;
+  bool log = false;  // bins in log10 of the positive values
+};
+
+using RequestBody = std::variant<Hello, ListDatasets, Open, SceneUpdate, Play, Pause, StatsRequest, HistogramRequest>;
+
+struct Request {
+  std::optional<std::int64_t> id;  // echoed in the answer; any integer ≥ 0 the client chooses
+  RequestBody body;
+};
+
+// The request type name of a body ("scene" for SceneUpdate, …).
+const char* typeName(const RequestBody& body);
+const std::vector<std::string>& requestTypes();
+
+// Parses one text message. The error carries the request id when it could be read.
+struct ParseFailure {
+  std::optional<std::int64_t> id;
+  ProtocolError error;
+};
+std::variant<Request, ParseFailure> parseRequest(std::string_view text, std::size_t maxBytes);
+
+nlohmann::json toJson(const Request& request);  // the client library's serialiser
+
+// ---------------------------------------------------------------------------------------------
+// Daemon → client messages (text). Built by the daemon with these functions so each shape is
+// defined once; the C++ client reads them with the matching from-JSON functions.
+
+struct Limits {
+  std::int64_t maxMessageBytes = 0, maxWidth = 0, maxHeight = 0, maxPixels = 0, maxWarpVoxels = 0, maxSessions = 0;
+  double idleSeconds = 0;
+};
+
+struct HelloReply {
+  int version = kVersion;
+  std::string server;                     // "warpvisd 0.1.0"
+  std::vector<std::string> capabilities;  // "raycast", "slice", "resampled", "jpeg", "png", "play", "histogram"
+  Limits limits;
+  std::string renderer;  // GL_RENDERER
+};
+
+struct DatasetSummary {
+  std::string name, description;
+};
+
+struct Progress {
+  std::string stage;  // "reading", "warp", "uploading"
+  double fraction = 0.0;
+  std::string message;
+};
+
+struct ZoneSummary {
+  std::string name;
+  std::array<std::int64_t, 3> dims{};
+  std::array<double, 3> lo{}, hi{};
+};
+
+struct WarpSummary {
+  std::array<std::int64_t, 3> resolution{};
+  std::string method;
+  bool cached = false;      // loaded from the disk cache (no build)
+  double buildSeconds = 0;  // or load time
+  double errorMeanPct = 0;  // §4 error, % of the box diagonal (all points)
+  double errorMaxPct = 0;
+};
+
+struct Opened {
+  std::string dataset;
+  std::vector<std::string> fields;
+  std::vector<double> times;  // one per step
+  std::vector<ZoneSummary> zones;
+  std::vector<WarpSummary> warps;  // one per zone
+  nlohmann::json scene;            // the session's full scene (SceneUpdate keys, all present)
+  std::vector<std::string> notes;
+};
+
+struct PlayState {
+  bool playing = false;
+  double fps = 0;
+  std::int64_t step = 0;
+};
+
+struct Histogram {
+  std::string field;
+  std::int64_t step = 0;
+  double lo = 0, hi = 0;
+  bool log = false;
+  std::vector<std::int64_t> counts;
+  std::int64_t nonFinite = 0;  // NaN and infinities, not binned
+};
+
+nlohmann::json helloJson(std::optional<std::int64_t> id, const HelloReply& reply);
+nlohmann::json datasetsJson(std::optional<std::int64_t> id, const std::vector<DatasetSummary>& datasets);
+nlohmann::json progressJson(std::optional<std::int64_t> id, const Progress& progress);
+nlohmann::json openedJson(std::optional<std::int64_t> id, const Opened& opened);
+nlohmann::json playStateJson(std::optional<std::int64_t> id, const PlayState& state);
+nlohmann::json histogramJson(std::optional<std::int64_t> id, const Histogram& histogram);
+nlohmann::json statsJson(std::optional<std::int64_t> id, const nlohmann::json& stats);
+nlohmann::json errorJson(std::optional<std::int64_t> id, const ProtocolError& error);
+
+const std::vector<std::string>& serverMessageTypes();
+
+// Reading the daemon's messages (the C++ client and the tests).
+Result<HelloReply> helloFromJson(const nlohmann::json& j);
+Result<std::vector<DatasetSummary>> datasetsFromJson(const nlohmann::json& j);
+Result<Progress> progressFromJson(const nlohmann::json& j);
+Result<Opened> openedFromJson(const nlohmann::json& j);
+Result<PlayState> playStateFromJson(const nlohmann::json& j);
+Result<Histogram> histogramFromJson(const nlohmann::json& j);
+Result<ProtocolError> errorFromJson(const nlohmann::json& j);
+
+// ---------------------------------------------------------------------------------------------
+// The binary frame: a 64-byte little-endian header, then `payloadBytes` of JPEG or PNG.
+//
+//  offset size  field
+//       0    4  magic "WVFR"
+//       4    2  version (kVersion)
+//       6    2  header bytes (64)
+//       8    8  request id (int64; -1 when the frame answers no request, e.g. playback)
+//      16    4  time step index (uint32)
+//      20    2  width, 22 2 height (pixels)
+//      24    1  encoding (0 JPEG, 1 PNG), 25 1 flags (bit 0: playing), 26 2 reserved (0)
+//      28    4  frame sequence number of the session (uint32)
+//      32    8  step time (float64)
+//      40    4  queue ms, 44 4 render ms, 48 4 readback ms, 52 4 encode ms (float32)
+//      56    4  warp error in pixels for this view (float32; the warp's largest measured error
+//               projected at the nearest point of the zone's box)
+//      60    4  payload bytes (uint32)
+inline constexpr std::size_t kFrameHeaderBytes = 64;
+inline constexpr std::array<char, 4> kFrameMagic{'W', 'V', 'F', 'R'};
+
+enum class Encoding : std::uint8_t { Jpeg = 0, Png = 1 };
+
+struct FrameHeader {
+  std::int64_t requestId = -1;
+  std::uint32_t step = 0;
+  std::uint16_t width = 0, height = 0;
+  Encoding encoding = Encoding::Jpeg;
+  bool playing = false;
+  std::uint32_t sequence = 0;
+  double time = 0.0;
+  float queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
+  float warpErrorPx = 0;
+  std::uint32_t payloadBytes = 0;
+};
+
+// Header + payload in one buffer, ready to send.
+std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& header, std::span<const std::uint8_t> payload);
+
+// Reads and checks a binary message: magic, version, header size, payload size equal to what
+// follows. The payload is `message.subspan(kFrameHeaderBytes)`.
+Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> message);
+
+// The protocol as data (version, request and message types, error codes, frame header layout):
+// what the browser client's copy is checked against.
+nlohmann::json describe();
+
+}  // namespace warpvis::protocol

@@ -1,0 +1,62 @@
+#pragma once
+// One client's session: reads its protocol requests, keeps its view (dataset, field, scene,
+// encoding) and hands render work to the RenderService. Requests are answered in the order
+// they arrive; a bad request gets an `error` naming what is wrong and changes nothing.
+
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/daemon/RenderService.h>
+#include <warpvis/service/WebSocket.h>
+
+#include <mutex>
+
+namespace warpvis::daemon {
+
+struct SessionContext {
+  DatasetStore& store;
+  RenderService& render;
+  Metrics& metrics;
+  protocol::HelloReply hello;
+  std::size_t maxMessageBytes = 64 * 1024;
+};
+
+class ClientSession : public service::WsSession,
+                      public RenderClient,
+                      public std::enable_shared_from_this<ClientSession> {
+ public:
+  static std::shared_ptr<ClientSession> create(SessionContext& context,
+                                               std::weak_ptr<service::WsConnection> connection);
+  ~ClientSession() override;
+
+  void onMessage(std::string_view data, bool binary) override;
+  void onClose() override;
+
+  void frameReady(std::shared_ptr<const std::vector<std::uint8_t>> message, const FrameReport& report) override;
+  void renderFailed(std::optional<std::int64_t> requestId, const protocol::ProtocolError& error) override;
+  void playStateChanged(std::optional<std::int64_t> requestId, const protocol::PlayState& state) override;
+
+ private:
+  ClientSession(SessionContext& context, std::weak_ptr<service::WsConnection> connection);
+  void send(const nlohmann::json& message);
+  void sendError(std::optional<std::int64_t> id, protocol::ErrorCode code, std::string message);
+  void handle(std::optional<std::int64_t> id, const protocol::Open& open);
+  void handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update);
+  void handle(std::optional<std::int64_t> id, const protocol::Play& play);
+  void handle(std::optional<std::int64_t> id, const protocol::HistogramRequest& request);
+  nlohmann::json statsJson();
+  void opened(std::optional<std::int64_t> id, std::shared_ptr<const OpenedDataset> dataset,
+              std::optional<std::string> field);
+
+  SessionContext& mContext;
+  std::weak_ptr<service::WsConnection> mConnection;
+  std::uint64_t mSlot = 0;
+  bool mClosed = false;
+
+  std::mutex mMutex;  // the view and the counters below (network, builder, render, encoder threads)
+  std::shared_ptr<const OpenedDataset> mDataset;
+  ViewState mView;
+  std::uint64_t mOpenGeneration = 0;  // a later open supersedes an earlier one still building
+  std::uint64_t mFrames = 0, mFrameBytes = 0, mReused = 0, mErrors = 0;
+  double mLastRenderMs = 0, mLastEncodeMs = 0, mLastQueueMs = 0;
+};
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,55 @@
+#pragma once
+// warpvisd as a library: the catalog, the dataset store, the render service and the HTTP +
+// WebSocket server wired together. main() parses flags into DaemonOptions and waits for a
+// signal; tests start a Daemon in-process on a free port.
+
+#include <warpvis/daemon/ClientSession.h>
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/daemon/Metrics.h>
+#include <warpvis/daemon/RenderService.h>
+#include <warpvis/service/HttpServer.h>
+
+#include <memory>
+
+namespace warpvis::daemon {
+
+struct DaemonOptions {
+  service::ServerOptions server;   // bind address, port, token, origins, HTTP limits
+  std::filesystem::path dataRoot;  // datasets found under here (catalog::Catalog::scan)
+  std::filesystem::path dataset;   // or: a single dataset file (tests, the demo)
+  std::string datasetName;         // its name (default: the file's stem)
+  StoreOptions store;
+  RenderServiceOptions render;
+  render::SceneLimits sceneLimits;
+  std::size_t maxMessageBytes = 64 * 1024;
+  std::size_t maxSessions = 64;
+  std::chrono::seconds sessionIdle{3600};
+};
+
+class Daemon {
+ public:
+  static Result<std::unique_ptr<Daemon>> start(const DaemonOptions& options);
+  ~Daemon();  // stop()
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  std::uint16_t port() const;
+  const egl::ContextInfo& renderer() const;
+  const catalog::Catalog& catalog() const { return mStore->catalog(); }
+  Metrics& metrics() { return mMetrics; }
+  // Closes the sessions, stops serving, joins every thread. Idempotent.
+  void stop();
+
+ private:
+  Daemon() = default;
+  DaemonOptions mOptions;
+  Metrics mMetrics;
+  std::unique_ptr<DatasetStore> mStore;
+  std::unique_ptr<RenderService> mRender;
+  std::unique_ptr<SessionContext> mSessionContext;
+  std::mutex mSessionsMutex;
+  std::vector<std::weak_ptr<service::WsConnection>> mConnections;
+  std::unique_ptr<service::HttpServer> mHttp;  // last: stopped and destroyed first
+};
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,135 @@
+#pragma once
+// Datasets the daemon has opened, shared by every session that views them: the files' zones,
+// one warp per zone (from the disk cache or built, with progress), and the scalar time steps
+// (read on a background thread into a byte-budgeted cache, so the render thread never touches
+// the disk).
+
+#include <warpvis/catalog/Catalog.h>
+#include <warpvis/daemon/Metrics.h>
+#include <warpvis/daemon/ViewState.h>
+#include <warpvis/dataset/Dataset.h>
+#include <warpvis/protocol/Protocol.h>
+#include <warpvis/warp/Warp.h>
+
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace warpvis::daemon {
+
+// One background thread running jobs in order. The destructor runs what is queued, then joins.
+class WorkQueue {
+ public:
+  explicit WorkQueue(std::string name);
+  ~WorkQueue();
+  WorkQueue(const WorkQueue&) = delete;
+  WorkQueue& operator=(const WorkQueue&) = delete;
+  void post(std::function<void()> job);
+  std::size_t pending() const;
+
+ private:
+  void run();
+  std::string mName;
+  mutable std::mutex mMutex;
+  std::condition_variable mWake;
+  std::deque<std::function<void()>> mJobs;
+  bool mStopping = false;
+  std::thread mThread;
+};
+
+struct ZoneWarp {
+  std::shared_ptr<const warp::Warp> warp;
+  double maxErrorWorld = 0.0;  // the §4 maximum in world units (0: not measured)
+  protocol::WarpSummary summary;
+};
+
+struct OpenedDataset {
+  std::uint64_t id = 0;  // unique per open (GPU residency and step caching key on it)
+  std::string name;
+  std::shared_ptr<const dataset::Dataset> data;
+  std::vector<std::shared_ptr<const grid::Zone>> zones;
+  std::vector<ZoneWarp> warps;  // one per zone
+  ViewContext context;
+  std::vector<std::string> notes;
+};
+
+struct WarpRequest {
+  std::int64_t voxels = 128 * 128 * 128;
+  warp::Method method = warp::Method::Trilinear;
+};
+
+struct StoreOptions {
+  std::filesystem::path warpCacheDir;  // empty: no disk cache
+  std::int64_t maxWarpVoxels = std::int64_t{256} * 256 * 256;
+  std::int64_t defaultWarpVoxels = 128 * 128 * 128;
+  std::size_t stepCacheBytes = std::size_t{1} << 30;
+  std::size_t openDatasets = 8;  // kept open after their last session closes (LRU)
+  std::int64_t maxFileBytes = std::int64_t{16} << 30;
+};
+
+class DatasetStore {
+ public:
+  DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics);
+  ~DatasetStore();
+
+  const catalog::Catalog& catalog() const { return mCatalog; }
+  const StoreOptions& options() const { return mOptions; }
+
+  using ProgressFn = std::function<void(const protocol::Progress&)>;
+  using OpenedFn = std::function<void(Result<std::shared_ptr<const OpenedDataset>>)>;
+  // Opens on the builder thread (reused when already open with the same warp request); `done`
+  // is called there. Names are checked by the catalog (inside the data root only).
+  void open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
+
+  // A step's scalars for one zone: the cached array, or nullptr after queueing the read (then
+  // `ready` is called on the reader thread when it is in — or has failed: see stepError).
+  using StepKey = std::tuple<std::uint64_t, std::size_t, std::size_t, std::size_t>;  // dataset, field, step, zone
+  std::shared_ptr<const std::vector<float>> step(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
+                                                 std::size_t step, std::size_t zone, std::function<void()> ready);
+  // The error of a failed read (once: taking it clears it, so a later request retries).
+  std::optional<Error> takeStepError(const StepKey& key);
+
+  // Runs `job` on the reader thread (histograms, ranges: work that reads data).
+  void onReader(std::function<void()> job) { mReader.post(std::move(job)); }
+
+  std::size_t cachedStepBytes() const;
+
+ private:
+  Result<std::shared_ptr<const OpenedDataset>> openNow(const std::string& name, const WarpRequest& warp,
+                                                       const ProgressFn& progress);
+
+  catalog::Catalog mCatalog;
+  StoreOptions mOptions;
+  render::SceneLimits mLimits;
+  Metrics& mMetrics;
+
+  std::mutex mOpenMutex;                                                          // the builder thread's own map
+  std::list<std::pair<std::string, std::shared_ptr<const OpenedDataset>>> mOpen;  // most recent first
+  std::uint64_t mNextId = 1;
+
+  mutable std::mutex mStepMutex;
+  struct CachedStep {
+    std::shared_ptr<const std::vector<float>> values;
+    std::list<StepKey>::iterator lru;
+  };
+  std::map<StepKey, CachedStep> mSteps;
+  std::list<StepKey> mStepLru;  // most recent first
+  std::map<StepKey, std::vector<std::function<void()>>> mInFlight;
+  std::map<StepKey, Error> mStepErrors;
+  std::size_t mStepBytes = 0;
+
+  // Last: destroyed (joined) first, while the state above is still alive.
+  WorkQueue mBuilder{"builder"};
+  WorkQueue mReader{"reader"};
+};
+
+// Finite min and max of values (lo == hi widened by 1; no finite value: 0..1).
+std::pair<double, double> finiteRange(const std::vector<float>& values);
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,48 @@
+#pragma once
+// The daemon's counters and latency histograms, exposed at /metrics in Prometheus' text format
+// (version 0.0.4). Lock-free counters; histograms take a short mutex per observation.
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace warpvis::daemon {
+
+class Histogram {
+ public:
+  explicit Histogram(std::vector<double> upperBounds);  // seconds, increasing; +Inf is implied
+  void observe(double seconds);
+  // The Prometheus lines of this histogram named `name` with `help`.
+  std::string text(const std::string& name, const std::string& help) const;
+  std::uint64_t count() const;
+  double quantile(double q) const;  // from the buckets (upper bound of the bucket holding q)
+
+ private:
+  std::vector<double> mBounds;
+  mutable std::mutex mMutex;
+  std::vector<std::uint64_t> mCounts;  // per bucket, +Inf last
+  double mSum = 0.0;
+  std::uint64_t mTotal = 0;
+};
+
+struct Metrics {
+  Metrics();
+  std::atomic<std::uint64_t> framesSent{0};
+  std::atomic<std::uint64_t> framesDropped{0};      // replaced in a slow client's latest-wins slot
+  std::atomic<std::uint64_t> framesReused{0};       // unchanged scene: last frame sent again
+  std::atomic<std::uint64_t> requestsCoalesced{0};  // scene requests superseded before rendering
+  std::atomic<std::uint64_t> bytesSent{0};
+  std::atomic<std::uint64_t> warpCacheHits{0}, warpCacheMisses{0};
+  std::atomic<std::uint64_t> gpuCacheHits{0}, gpuCacheMisses{0}, gpuEvictions{0};
+  std::atomic<std::uint64_t> stepReads{0}, stepReadFailures{0};
+  std::atomic<std::uint64_t> errorsSent{0};
+  std::atomic<std::int64_t> sessions{0};
+  std::atomic<std::uint64_t> sessionsTotal{0};
+  Histogram renderSeconds, encodeSeconds, queueSeconds, requestToFrameSeconds;
+
+  std::string prometheusText() const;
+};
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,329 @@
+#include <warpvis/core/Log.h>
+#include <warpvis/daemon/ClientSession.h>
+
+#include <cmath>
+
+namespace warpvis::daemon {
+
+using nlohmann::json;
+
+std::shared_ptr<ClientSession> ClientSession::create(SessionContext& context,
+                                                     std::weak_ptr<service::WsConnection> connection) {
+  std::shared_ptr<ClientSession> s(new ClientSession(context, std::move(connection)));
+  s->mSlot = context.render.addSession(s);
+  context.metrics.sessions++;
+  context.metrics.sessionsTotal++;
+  return s;
+}
+
+ClientSession::ClientSession(SessionContext& context, std::weak_ptr<service::WsConnection> connection)
+    : mContext(context), mConnection(std::move(connection)) {}
+
+ClientSession::~ClientSession() {
+  if (!mClosed) onClose();
+}
+
+void ClientSession::onClose() {
+  if (mClosed) return;
+  mClosed = true;
+  mContext.render.removeSession(mSlot);
+  mContext.metrics.sessions--;
+}
+
+void ClientSession::send(const json& message) {
+  if (auto c = mConnection.lock()) c->sendText(message.dump());
+}
+
+void ClientSession::sendError(std::optional<std::int64_t> id, protocol::ErrorCode code, std::string message) {
+  mContext.metrics.errorsSent++;
+  {
+    std::lock_guard lock(mMutex);
+    ++mErrors;
+  }
+  send(protocol::errorJson(id, {code, std::move(message)}));
+}
+
+void ClientSession::onMessage(std::string_view data, bool binary) {
+  if (binary) {
+    return sendError(std::nullopt, protocol::ErrorCode::BadMessage,
+                     "binary messages are not requests: send JSON text (protocol version " +
+                         std::to_string(protocol::kVersion) + ")");
+  }
+  auto parsed = protocol::parseRequest(data, mContext.maxMessageBytes);
+  if (auto* failure = std::get_if<protocol::ParseFailure>(&parsed)) {
+    return sendError(failure->id, failure->error.code, failure->error.message);
+  }
+  const protocol::Request& request = std::get<protocol::Request>(parsed);
+  const auto id = request.id;
+  std::visit(
+      [&](const auto& body) {
+        using T = std::decay_t<decltype(body)>;
+        if constexpr (std::is_same_v<T, protocol::Hello>) {
+          if (body.version != protocol::kVersion) {
+            return sendError(id, protocol::ErrorCode::VersionMismatch,
+                             "this daemon speaks protocol version " + std::to_string(protocol::kVersion) +
+                                 ", the client " + std::to_string(body.version));
+          }
+          if (!body.client.empty()) log::debug("session " + std::to_string(mSlot) + ": client " + body.client);
+          send(protocol::helloJson(id, mContext.hello));
+        } else if constexpr (std::is_same_v<T, protocol::ListDatasets>) {
+          std::vector<protocol::DatasetSummary> list;
+          for (const catalog::Entry& e : mContext.store.catalog().entries()) list.push_back({e.name, e.description});
+          send(protocol::datasetsJson(id, list));
+        } else if constexpr (std::is_same_v<T, protocol::Open> || std::is_same_v<T, protocol::SceneUpdate> ||
+                             std::is_same_v<T, protocol::Play> || std::is_same_v<T, protocol::HistogramRequest>) {
+          handle(id, body);
+        } else if constexpr (std::is_same_v<T, protocol::Pause>) {
+          const auto step = mContext.render.pause(mSlot, id);
+          std::lock_guard lock(mMutex);
+          if (step) mView.scene.step = *step;
+          send(protocol::playStateJson(id, {false, 0.0, static_cast<std::int64_t>(mView.scene.step)}));
+        } else if constexpr (std::is_same_v<T, protocol::StatsRequest>) {
+          send(protocol::statsJson(id, statsJson()));
+        }
+      },
+      request.body);
+}
+
+void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open& open) {
+  WarpRequest warp;
+  warp.voxels = open.warpVoxels.value_or(mContext.store.options().defaultWarpVoxels);
+  if (open.warpMethod) {
+    auto m = warp::parseMethod(*open.warpMethod);
+    if (!m) return sendError(id, protocol::ErrorCode::InvalidArgument, "open.warp_method: " + m.error().message);
+    warp.method = *m;
+  }
+  // Checked before queueing, so a bad name is refused at once even while a warp builds.
+  if (auto entry = mContext.store.catalog().find(open.dataset); !entry) {
+    return sendError(id, protocol::fromCoreError(entry.error().code), entry.error().message);
+  }
+  std::uint64_t generation = 0;
+  {
+    std::lock_guard lock(mMutex);
+    generation = ++mOpenGeneration;
+  }
+  std::weak_ptr<ClientSession> weak = weak_from_this();
+  auto field = open.field;
+  mContext.store.open(
+      open.dataset, warp,
+      [weak, id](const protocol::Progress& p) {
+        if (auto self = weak.lock()) self->send(protocol::progressJson(id, p));
+      },
+      [weak, id, generation, field](Result<std::shared_ptr<const OpenedDataset>> ds) {
+        auto self = weak.lock();
+        if (!self) return;
+        {
+          std::lock_guard lock(self->mMutex);
+          if (generation != self->mOpenGeneration) return;  // superseded by a later open
+        }
+        if (!ds) return self->sendError(id, protocol::fromCoreError(ds.error().code), ds.error().message);
+        self->opened(id, std::move(*ds), field);
+      });
+}
+
+// On the builder thread: the dataset is open; make the starting view and tell the client.
+void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const OpenedDataset> ds,
+                           std::optional<std::string> fieldName) {
+  std::size_t field = 0;
+  if (fieldName) {
+    auto f = ds->data->fieldIndex(*fieldName);
+    if (!f) return sendError(id, protocol::ErrorCode::NotFound, "open.field: " + f.error().message);
+    field = *f;
+  }
+  auto values = ds->data->readScalars(field, 0, 0);
+  if (!values) return sendError(id, protocol::fromCoreError(values.error().code), values.error().message);
+  const auto [lo, hi] = finiteRange(*values);
+  ViewState view = defaultView(ds->context, field, lo, hi);
+  // A catalog entry may carry its own starting scene (scene-message keys).
+  if (auto entry = mContext.store.catalog().find(ds->name); entry && (*entry)->defaultScene.is_object()) {
+    json j = (*entry)->defaultScene;
+    j["type"] = "scene";
+    auto parsed = protocol::parseRequest(j.dump(), std::size_t{1} << 20);
+    if (auto* r = std::get_if<protocol::Request>(&parsed)) {
+      auto v = applyUpdate(std::get<protocol::SceneUpdate>(r->body), view, ds->context);
+      if (v) {
+        view = *v;
+      } else {
+        log::warn("catalog entry " + ds->name + ": default scene ignored: " + v.error().message);
+      }
+    } else {
+      log::warn("catalog entry " + ds->name +
+                ": default scene ignored: " + std::get<protocol::ParseFailure>(parsed).error.message);
+    }
+  }
+  protocol::Opened o;
+  o.dataset = ds->name;
+  o.fields = ds->context.fields;
+  for (const auto& s : ds->data->steps()) o.times.push_back(s.time);
+  for (const auto& z : ds->zones) {
+    const auto& b = z->bounds();
+    o.zones.push_back(
+        {z->name(), {z->dims().ni, z->dims().nj, z->dims().nk}, {b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}});
+  }
+  for (const auto& w : ds->warps) o.warps.push_back(w.summary);
+  o.scene = toJson(view, ds->context);
+  o.notes = ds->notes;
+  {
+    std::lock_guard lock(mMutex);
+    mContext.render.pause(mSlot, std::nullopt);  // a new dataset ends playback of the old one
+    mDataset = std::move(ds);
+    mView = view;
+  }
+  send(protocol::openedJson(id, o));
+}
+
+void ClientSession::handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update) {
+  std::shared_ptr<const OpenedDataset> ds;
+  ViewState view;
+  {
+    std::lock_guard lock(mMutex);
+    ds = mDataset;
+    view = mView;
+  }
+  if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "scene: open a dataset first");
+  auto next = applyUpdate(update, view, ds->context);
+  if (!next) return sendError(id, protocol::fromCoreError(next.error().code), next.error().message);
+  {
+    std::lock_guard lock(mMutex);
+    if (mDataset != ds) return;  // another dataset was opened meanwhile
+    mView = *next;
+  }
+  mContext.render.submit(mSlot, ds, *next, id);
+}
+
+void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play& play) {
+  std::shared_ptr<const OpenedDataset> ds;
+  ViewState view;
+  {
+    std::lock_guard lock(mMutex);
+    ds = mDataset;
+    view = mView;
+  }
+  if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "play: open a dataset first");
+  const auto steps = static_cast<std::int64_t>(ds->context.steps);
+  PlayRequest p;
+  p.fps = play.fps;
+  p.first = static_cast<std::size_t>(play.first.value_or(0));
+  p.last = static_cast<std::size_t>(play.last.value_or(steps - 1));
+  p.stride = static_cast<std::size_t>(play.stride);
+  p.loop = play.loop;
+  if (static_cast<std::int64_t>(p.last) >= steps || p.first > p.last) {
+    return sendError(id, protocol::ErrorCode::InvalidArgument,
+                     "play: steps " + std::to_string(p.first) + ".." + std::to_string(p.last) +
+                         " are not a range within 0.." + std::to_string(steps - 1));
+  }
+  mContext.render.play(mSlot, ds, view, p, id);
+  send(protocol::playStateJson(id, {true, p.fps, static_cast<std::int64_t>(view.scene.step)}));
+}
+
+void ClientSession::handle(std::optional<std::int64_t> id, const protocol::HistogramRequest& request) {
+  std::shared_ptr<const OpenedDataset> ds;
+  ViewState view;
+  {
+    std::lock_guard lock(mMutex);
+    ds = mDataset;
+    view = mView;
+  }
+  if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "histogram: open a dataset first");
+  std::size_t field = view.field;
+  if (request.field) {
+    auto f = ds->data->fieldIndex(*request.field);
+    if (!f) return sendError(id, protocol::ErrorCode::NotFound, "histogram.field: " + f.error().message);
+    field = *f;
+  }
+  const std::size_t step = request.step ? static_cast<std::size_t>(*request.step) : view.scene.step;
+  if (step >= ds->context.steps) {
+    return sendError(
+        id, protocol::ErrorCode::NotFound,
+        "histogram.step: " + std::to_string(step) + " is outside 0.." + std::to_string(ds->context.steps - 1));
+  }
+  const std::size_t zone = view.scene.zone;
+  std::weak_ptr<ClientSession> weak = weak_from_this();
+  mContext.store.onReader([weak, ds, field, step, zone, id, request] {
+    auto self = weak.lock();
+    if (!self) return;
+    auto values = ds->data->readScalars(field, step, zone);
+    if (!values) return self->sendError(id, protocol::fromCoreError(values.error().code), values.error().message);
+    protocol::Histogram h;
+    h.field = ds->context.fields[field];
+    h.step = static_cast<std::int64_t>(step);
+    h.log = request.log;
+    double lo = INFINITY, hi = -INFINITY;
+    for (float v : *values) {
+      if (!std::isfinite(v) || (request.log && v <= 0.0f)) continue;
+      const double x = request.log ? std::log10(double(v)) : double(v);
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    if (!(lo <= hi)) lo = 0.0, hi = 1.0;
+    h.lo = request.log ? std::pow(10.0, lo) : lo;
+    h.hi = request.log ? std::pow(10.0, hi) : hi;
+    h.counts.assign(static_cast<std::size_t>(request.bins), 0);
+    const double width = hi > lo ? (hi - lo) / double(request.bins) : 1.0;
+    for (float v : *values) {
+      if (!std::isfinite(v) || (request.log && v <= 0.0f)) {
+        ++h.nonFinite;
+        continue;
+      }
+      const double x = request.log ? std::log10(double(v)) : double(v);
+      auto bin = static_cast<std::int64_t>((x - lo) / width);
+      bin = std::clamp<std::int64_t>(bin, 0, request.bins - 1);
+      ++h.counts[static_cast<std::size_t>(bin)];
+    }
+    self->send(protocol::histogramJson(id, h));
+  });
+}
+
+json ClientSession::statsJson() {
+  const auto c = mContext.render.counters();
+  auto conn = mConnection.lock();
+  std::lock_guard lock(mMutex);
+  return {{"session",
+           {{"frames", mFrames},
+            {"frame_bytes", mFrameBytes},
+            {"reused", mReused},
+            {"errors", mErrors},
+            {"dropped", conn ? conn->droppedFrames() : 0},
+            {"last_render_ms", mLastRenderMs},
+            {"last_encode_ms", mLastEncodeMs},
+            {"last_queue_ms", mLastQueueMs}}},
+          {"daemon",
+           {{"rendered", c.rendered},
+            {"reused", c.reused},
+            {"coalesced", c.coalesced},
+            {"sessions", mContext.metrics.sessions.load()},
+            {"render_p50_ms", mContext.metrics.renderSeconds.quantile(0.5) * 1e3},
+            {"renderer", mContext.hello.renderer}}}};
+}
+
+void ClientSession::frameReady(std::shared_ptr<const std::vector<std::uint8_t>> message, const FrameReport& r) {
+  mContext.metrics.framesSent++;
+  mContext.metrics.bytesSent += message->size();
+  {
+    std::lock_guard lock(mMutex);
+    ++mFrames;
+    mFrameBytes += message->size();
+    if (r.reused) {
+      ++mReused;
+    } else {
+      mLastRenderMs = r.renderSeconds * 1e3;
+      mLastEncodeMs = r.encodeSeconds * 1e3;
+    }
+    mLastQueueMs = r.queueSeconds * 1e3;
+  }
+  if (auto c = mConnection.lock()) c->sendFrame(std::move(message));
+}
+
+void ClientSession::renderFailed(std::optional<std::int64_t> id, const protocol::ProtocolError& error) {
+  sendError(id, error.code, error.message);
+}
+
+void ClientSession::playStateChanged(std::optional<std::int64_t> id, const protocol::PlayState& state) {
+  {
+    std::lock_guard lock(mMutex);
+    mView.scene.step = static_cast<std::size_t>(state.step);
+  }
+  send(protocol::playStateJson(id, state));
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,127 @@
+#include <warpvis/core/Log.h>
+#include <warpvis/core/Version.h>
+#include <warpvis/daemon/Daemon.h>
+#include <warpvis/web/WebFiles.h>
+
+#include <thread>
+
+namespace warpvis::daemon {
+
+using nlohmann::json;
+
+Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
+  std::unique_ptr<Daemon> d(new Daemon());
+  d->mOptions = options;
+
+  auto catalog = !options.dataset.empty() ? catalog::Catalog::single(options.dataset, options.datasetName)
+                                          : catalog::Catalog::scan(options.dataRoot);
+  if (!catalog) return catalog.error();
+  for (const std::string& note : catalog->notes()) log::info("catalog: " + note);
+  if (catalog->entries().empty()) {
+    log::warn("catalog: no datasets found under " + catalog->root().string());
+  }
+  d->mStore = std::make_unique<DatasetStore>(std::move(*catalog), options.store, options.sceneLimits, d->mMetrics);
+
+  // The renderer first: a machine that cannot render says so before anything listens.
+  auto render = RenderService::start(options.render, *d->mStore, d->mMetrics);
+  if (!render) return render.error();
+  d->mRender = std::move(*render);
+
+  const render::SceneLimits& sl = options.sceneLimits;
+  protocol::HelloReply hello;
+  hello.server = std::string("warpvisd ") + kVersion;
+  hello.capabilities = {"raycast", "slice", "resampled", "jpeg", "png", "play", "histogram", "stats"};
+  hello.renderer = d->mRender->contextInfo().glRenderer;
+  hello.limits = {static_cast<std::int64_t>(options.maxMessageBytes),
+                  sl.maxWidth,
+                  sl.maxHeight,
+                  sl.maxPixels,
+                  options.store.maxWarpVoxels,
+                  static_cast<std::int64_t>(options.maxSessions),
+                  static_cast<double>(options.sessionIdle.count())};
+  d->mSessionContext = std::unique_ptr<SessionContext>(
+      new SessionContext{*d->mStore, *d->mRender, d->mMetrics, hello, options.maxMessageBytes});
+
+  Daemon* self = d.get();
+  std::map<std::string, service::Handler> routes;
+  routes["/healthz"] = [] { return service::HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}; };
+  routes["/metrics"] = [self] {
+    return service::HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", self->mMetrics.prometheusText()};
+  };
+  const egl::ContextInfo& gl = d->mRender->contextInfo();
+  const std::string status = json{{"version", kVersion},
+                                  {"protocol", protocol::kVersion},
+                                  {"renderer",
+                                   {{"glRenderer", gl.glRenderer},
+                                    {"glVersion", gl.glVersion},
+                                    {"glVendor", gl.glVendor},
+                                    {"deviceName", gl.device.name},
+                                    {"software", gl.isSoftware()},
+                                    {"selfTest", "exact (256×256 test pattern, 0 pixels differ)"}}},
+                                  {"datasets", d->mStore->catalog().entries().size()}}
+                                 .dump();
+  routes["/api/status"] = [status] { return service::HttpResponse{200, "application/json", status}; };
+
+  service::WsEndpoint ws;
+  ws.path = "/ws";
+  ws.hardMessageLimit = std::max<std::size_t>(options.maxMessageBytes * 16, 1 << 20);
+  ws.idleTimeout = options.sessionIdle;
+  ws.accept = [self](std::shared_ptr<service::WsConnection> connection, const service::WsRequestInfo& info,
+                     std::string& refusal) -> std::shared_ptr<service::WsSession> {
+    if (self->mMetrics.sessions.load() >= static_cast<std::int64_t>(self->mOptions.maxSessions)) {
+      refusal = "the daemon serves at most " + std::to_string(self->mOptions.maxSessions) + " sessions";
+      return nullptr;
+    }
+    log::info("session from " + info.remote);
+    {
+      std::lock_guard lock(self->mSessionsMutex);
+      std::erase_if(self->mConnections, [](const auto& w) { return w.expired(); });
+      self->mConnections.push_back(connection);
+    }
+    return ClientSession::create(*self->mSessionContext, connection);
+  };
+
+  auto http = service::HttpServer::start(options.server, std::move(routes), web::embeddedFiles(), std::move(ws));
+  if (!http) return http.error();
+  d->mHttp = std::move(*http);
+  return d;
+}
+
+Daemon::~Daemon() {
+  stop();
+}
+
+std::uint16_t Daemon::port() const {
+  return mHttp ? mHttp->port() : 0;
+}
+
+const egl::ContextInfo& Daemon::renderer() const {
+  return mRender->contextInfo();
+}
+
+void Daemon::stop() {
+  if (!mHttp) return;
+  // Close the sessions politely, give the close frames a moment, then stop the network.
+  std::vector<std::shared_ptr<service::WsConnection>> open;
+  {
+    std::lock_guard lock(mSessionsMutex);
+    for (auto& w : mConnections)
+      if (auto c = w.lock()) open.push_back(std::move(c));
+    mConnections.clear();
+  }
+  for (auto& c : open) c->close();
+  open.clear();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (mMetrics.sessions.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  mHttp->stop();
+  mHttp.reset();  // destroys the remaining connections and their sessions
+  // The render thread calls the store and the store's reader notifies the render service: stop
+  // the thread, drain the store, then free the service.
+  mRender->stop();
+  mStore.reset();
+  mRender.reset();
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,220 @@
+#include <warpvis/core/Log.h>
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/warp/WarpFile.h>
+
+#include <glm/geometric.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace warpvis::daemon {
+
+WorkQueue::WorkQueue(std::string name) : mName(std::move(name)), mThread([this] { run(); }) {}
+
+WorkQueue::~WorkQueue() {
+  {
+    std::lock_guard lock(mMutex);
+    mStopping = true;
+  }
+  mWake.notify_all();
+  mThread.join();
+}
+
+void WorkQueue::post(std::function<void()> job) {
+  {
+    std::lock_guard lock(mMutex);
+    mJobs.push_back(std::move(job));
+  }
+  mWake.notify_one();
+}
+
+std::size_t WorkQueue::pending() const {
+  std::lock_guard lock(mMutex);
+  return mJobs.size();
+}
+
+void WorkQueue::run() {
+  for (;;) {
+    std::function<void()> job;
+    {
+      std::unique_lock lock(mMutex);
+      mWake.wait(lock, [&] { return mStopping || !mJobs.empty(); });
+      if (mJobs.empty()) return;  // stopping and drained
+      job = std::move(mJobs.front());
+      mJobs.pop_front();
+    }
+    try {
+      job();
+    } catch (const std::exception& e) {
+      log::error(mName + ": job failed: " + e.what());
+    }
+  }
+}
+
+std::pair<double, double> finiteRange(const std::vector<float>& v) {
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (float x : v) {
+    if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
+  }
+  if (lo > hi) return {0.0, 1.0};
+  if (lo == hi) hi = lo + 1.0;
+  return {lo, hi};
+}
+
+DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics)
+    : mCatalog(std::move(catalog)), mOptions(std::move(options)), mLimits(limits), mMetrics(metrics) {}
+
+DatasetStore::~DatasetStore() = default;
+
+void DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done) {
+  mBuilder.post([this, name, warp, progress = std::move(progress), done = std::move(done)] {
+    done(openNow(name, warp, progress));
+  });
+}
+
+Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::string& name, const WarpRequest& warp,
+                                                                   const ProgressFn& progress) {
+  if (warp.voxels > mOptions.maxWarpVoxels) {
+    return makeError(ErrorCode::LimitExceeded, "open.warp_voxels: " + std::to_string(warp.voxels) +
+                                                   " is over the daemon's limit of " +
+                                                   std::to_string(mOptions.maxWarpVoxels));
+  }
+  const std::string key = name + "|" + std::to_string(warp.voxels) + "|" + warp::toString(warp.method);
+  {
+    std::lock_guard lock(mOpenMutex);
+    for (auto it = mOpen.begin(); it != mOpen.end(); ++it) {
+      if (it->first == key) {
+        mOpen.splice(mOpen.begin(), mOpen, it);  // most recently used first
+        return mOpen.front().second;
+      }
+    }
+  }
+  auto entry = mCatalog.find(name);
+  if (!entry) return entry.error();
+  progress({"reading", 0.0, "reading " + (*entry)->path.filename().string()});
+  dataset::OpenOptions openOptions = (*entry)->open;
+  openOptions.maxBytes = mOptions.maxFileBytes;
+  auto data = dataset::openDataset((*entry)->path, openOptions);
+  if (!data) return data.error();
+  if ((*data)->fields().empty() || (*data)->steps().empty() || (*data)->zones().empty()) {
+    return makeError(ErrorCode::BadData, name + ": the dataset has no field, step or zone to show");
+  }
+
+  auto ds = std::make_shared<OpenedDataset>();
+  ds->name = name;
+  ds->notes = (*data)->notes();
+  const auto& zones = (*data)->zones();
+  std::optional<warp::WarpCache> cache;
+  if (!mOptions.warpCacheDir.empty()) cache.emplace(mOptions.warpCacheDir);
+  for (std::size_t z = 0; z < zones.size(); ++z) {
+    auto zone = std::make_shared<const grid::Zone>(zones[z]);
+    warp::BuildParams params;
+    params.resolution = warp::resolutionForBudget(zone->bounds(), warp.voxels);
+    params.method = warp.method;
+    const double zoneShare = 1.0 / double(zones.size());
+    auto report = [&, z](double f) {
+      progress({"warp", (double(z) + f) * zoneShare,
+                "warp " + params.resolution.toString() + " of zone " + std::to_string(z + 1) + "/" +
+                    std::to_string(zones.size())});
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    ZoneWarp zw;
+    if (cache) {
+      auto lookup = cache->get(*zone, params, warp::Storage::Float32, {100'000, 1, 0}, report);
+      if (!lookup) return lookup.error();
+      auto w = warp::warpFromStored(lookup->warp);
+      if (!w) return w.error();
+      zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
+      zw.summary.cached = lookup->hit;
+      zw.summary.errorMeanPct = lookup->warp.error.mean;
+      zw.summary.errorMaxPct = lookup->warp.error.max;
+      (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
+    } else {
+      auto w = warp::buildWarp(*zone, params, std::int64_t{8} << 30, report);
+      if (!w) return w.error();
+      zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
+      mMetrics.warpCacheMisses++;
+    }
+    zw.summary.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
+    zw.summary.method = warp::toString(params.method);
+    zw.maxErrorWorld = zw.summary.errorMaxPct / 100.0 * glm::length(zone->bounds().size());
+    ds->zones.push_back(zone);
+    ds->warps.push_back(std::move(zw));
+    ds->context.zoneBoxes.push_back(zone->bounds());
+  }
+  for (const dataset::FieldInfo& f : (*data)->fields()) ds->context.fields.push_back(f.name);
+  ds->context.steps = (*data)->steps().size();
+  ds->context.limits = mLimits;
+  ds->data = std::shared_ptr<const dataset::Dataset>(std::move(*data));
+  progress({"warp", 1.0, "ready"});
+
+  std::lock_guard lock(mOpenMutex);
+  ds->id = mNextId++;
+  mOpen.emplace_front(key, ds);
+  while (mOpen.size() > mOptions.openDatasets) mOpen.pop_back();  // sessions holding one keep it alive
+  return std::shared_ptr<const OpenedDataset>(ds);
+}
+
+std::shared_ptr<const std::vector<float>> DatasetStore::step(const std::shared_ptr<const OpenedDataset>& ds,
+                                                             std::size_t field, std::size_t stepIndex, std::size_t zone,
+                                                             std::function<void()> ready) {
+  const StepKey key{ds->id, field, stepIndex, zone};
+  {
+    std::lock_guard lock(mStepMutex);
+    if (auto it = mSteps.find(key); it != mSteps.end()) {
+      mStepLru.splice(mStepLru.begin(), mStepLru, it->second.lru);
+      return it->second.values;
+    }
+    auto& waiting = mInFlight[key];
+    const bool first = waiting.empty();
+    if (ready) waiting.push_back(std::move(ready));
+    if (!first) return nullptr;                     // already being read
+    if (waiting.empty()) waiting.push_back([] {});  // mark in flight
+  }
+  mReader.post([this, ds, key, field, stepIndex, zone] {
+    auto values = ds->data->readScalars(field, stepIndex, zone);
+    std::vector<std::function<void()>> callbacks;
+    {
+      std::lock_guard lock(mStepMutex);
+      callbacks = std::move(mInFlight[key]);
+      mInFlight.erase(key);
+      if (values) {
+        mMetrics.stepReads++;
+        auto shared = std::make_shared<const std::vector<float>>(std::move(*values));
+        mStepBytes += shared->size() * sizeof(float);
+        mStepLru.push_front(key);
+        mSteps[key] = CachedStep{shared, mStepLru.begin()};
+        // Evict least recently used steps (renders hold their own reference while they use one).
+        while (mStepBytes > mOptions.stepCacheBytes && mStepLru.size() > 1) {
+          const StepKey old = mStepLru.back();
+          mStepLru.pop_back();
+          mStepBytes -= mSteps[old].values->size() * sizeof(float);
+          mSteps.erase(old);
+        }
+      } else {
+        mMetrics.stepReadFailures++;
+        mStepErrors[key] = values.error();
+      }
+    }
+    for (auto& cb : callbacks) cb();
+  });
+  return nullptr;
+}
+
+std::optional<Error> DatasetStore::takeStepError(const StepKey& key) {
+  std::lock_guard lock(mStepMutex);
+  auto it = mStepErrors.find(key);
+  if (it == mStepErrors.end()) return std::nullopt;
+  Error e = std::move(it->second);
+  mStepErrors.erase(it);
+  return e;
+}
+
+std::size_t DatasetStore::cachedStepBytes() const {
+  std::lock_guard lock(mStepMutex);
+  return mStepBytes;
+}
+
+}  // namespace warpvis::daemon

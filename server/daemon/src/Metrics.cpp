@@ -1,0 +1,105 @@
+#include <warpvis/daemon/Metrics.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace warpvis::daemon {
+
+namespace {
+
+// 0.5 ms to 10 s: frame latencies on llvmpipe span this whole range.
+std::vector<double> latencyBuckets() {
+  return {0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0};
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(9);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+Histogram::Histogram(std::vector<double> upperBounds) : mBounds(std::move(upperBounds)), mCounts(mBounds.size() + 1) {}
+
+void Histogram::observe(double seconds) {
+  std::size_t i = 0;
+  while (i < mBounds.size() && seconds > mBounds[i]) ++i;
+  std::lock_guard lock(mMutex);
+  ++mCounts[i];
+  mSum += seconds;
+  ++mTotal;
+}
+
+std::uint64_t Histogram::count() const {
+  std::lock_guard lock(mMutex);
+  return mTotal;
+}
+
+double Histogram::quantile(double q) const {
+  std::lock_guard lock(mMutex);
+  if (mTotal == 0) return 0.0;
+  const double target = q * double(mTotal);
+  std::uint64_t cumulative = 0;
+  for (std::size_t i = 0; i < mCounts.size(); ++i) {
+    cumulative += mCounts[i];
+    if (double(cumulative) >= target) return i < mBounds.size() ? mBounds[i] : std::numeric_limits<double>::infinity();
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+std::string Histogram::text(const std::string& name, const std::string& help) const {
+  std::lock_guard lock(mMutex);
+  std::ostringstream s;
+  s << "# HELP " << name << ' ' << help << "\n# TYPE " << name << " histogram\n";
+  std::uint64_t cumulative = 0;
+  for (std::size_t i = 0; i < mBounds.size(); ++i) {
+    cumulative += mCounts[i];
+    s << name << "_bucket{le=\"" << number(mBounds[i]) << "\"} " << cumulative << '\n';
+  }
+  s << name << "_bucket{le=\"+Inf\"} " << mTotal << '\n'
+    << name << "_sum " << number(mSum) << '\n'
+    << name << "_count " << mTotal << '\n';
+  return s.str();
+}
+
+Metrics::Metrics()
+    : renderSeconds(latencyBuckets()),
+      encodeSeconds(latencyBuckets()),
+      queueSeconds(latencyBuckets()),
+      requestToFrameSeconds(latencyBuckets()) {}
+
+std::string Metrics::prometheusText() const {
+  std::ostringstream s;
+  auto counter = [&](const char* name, const char* help, std::uint64_t v) {
+    s << "# HELP " << name << ' ' << help << "\n# TYPE " << name << " counter\n" << name << ' ' << v << '\n';
+  };
+  counter("warpvis_frames_sent_total", "Frames sent to clients.", framesSent);
+  counter("warpvis_frames_dropped_total", "Frames replaced by a newer one before a slow client took them.",
+          framesDropped);
+  counter("warpvis_frames_reused_total", "Requests for an unchanged scene answered with the last frame.", framesReused);
+  counter("warpvis_requests_coalesced_total", "Scene requests superseded by a newer one before rendering.",
+          requestsCoalesced);
+  counter("warpvis_bytes_sent_total", "Frame bytes sent (headers included).", bytesSent);
+  counter("warpvis_warp_cache_hits_total", "Warps loaded from the disk cache.", warpCacheHits);
+  counter("warpvis_warp_cache_misses_total", "Warps built.", warpCacheMisses);
+  counter("warpvis_gpu_cache_hits_total", "Frames whose volume was already resident on the GPU.", gpuCacheHits);
+  counter("warpvis_gpu_cache_misses_total", "Volumes uploaded to the GPU.", gpuCacheMisses);
+  counter("warpvis_gpu_evictions_total", "Volumes evicted from the GPU to stay under the memory budget.", gpuEvictions);
+  counter("warpvis_step_reads_total", "Scalar time steps read from disk.", stepReads);
+  counter("warpvis_step_read_failures_total", "Scalar time steps that could not be read.", stepReadFailures);
+  counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
+  counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);
+  s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()
+    << '\n';
+  s << renderSeconds.text("warpvis_render_seconds", "GPU render time per frame (upload, draw, readback).")
+    << encodeSeconds.text("warpvis_encode_seconds", "Image encode time per frame.")
+    << queueSeconds.text("warpvis_queue_seconds", "Time a request waited for the render thread.")
+    << requestToFrameSeconds.text("warpvis_request_to_frame_seconds",
+                                  "From a scene request's arrival to its frame handed to the network.");
+  return s.str();
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,165 @@
+#include <warpvis/daemon/ViewState.h>
+#include <warpvis/render/SceneJson.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace warpvis::daemon {
+
+using nlohmann::json;
+
+namespace {
+
+render::Camera fitted(const grid::Aabb& box, const glm::dvec3& direction, const render::Camera& like, int w, int h) {
+  return render::fitCamera(box, direction, like.viewUp, double(w) / double(h), like.projection, like.viewAngle, 0.95);
+}
+
+}  // namespace
+
+ViewState defaultView(const ViewContext& context, std::size_t field, double lo, double hi, int width, int height) {
+  ViewState v;
+  v.field = field;
+  v.scene.width = width;
+  v.scene.height = height;
+  const grid::Aabb box = context.zoneBoxes.empty() ? grid::Aabb{} : context.zoneBoxes.front();
+  v.scene.camera = render::fitCamera(box, render::orbitDirection(30.0, 20.0), {0.0, 1.0, 0.0},
+                                     double(width) / double(height), render::Projection::Perspective, 30.0, 0.95);
+  if (!(lo < hi)) hi = lo + 1.0;
+  v.scene.transfer = *render::preset("viridis", lo, hi, 0.8);
+  return v;
+}
+
+Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& current, const ViewContext& context) {
+  ViewState v = current;
+  render::Scene& s = v.scene;
+  auto invalid = [](std::string message) { return makeError(ErrorCode::InvalidArgument, std::move(message)); };
+
+  if (u.field) {
+    const auto it = std::find(context.fields.begin(), context.fields.end(), *u.field);
+    if (it == context.fields.end()) {
+      std::string known;
+      for (const std::string& f : context.fields) known += (known.empty() ? "" : ", ") + f;
+      return makeError(ErrorCode::NotFound,
+                       "scene.field: '" + *u.field + "' is not a field of this dataset (" + known + ")");
+    }
+    v.field = static_cast<std::size_t>(it - context.fields.begin());
+  }
+  if (u.zone) s.zone = static_cast<std::size_t>(*u.zone);
+  if (u.step) s.step = static_cast<std::size_t>(*u.step);
+  if (u.size) {
+    s.width = static_cast<int>((*u.size)[0]);
+    s.height = static_cast<int>((*u.size)[1]);
+  }
+  if (s.zone >= context.zoneBoxes.size()) {
+    return invalid("scene.zone: " + std::to_string(s.zone) + " is outside 0.." +
+                   std::to_string(context.zoneBoxes.size() - 1));
+  }
+  const grid::Aabb& box = context.zoneBoxes[s.zone];
+  if (u.mode) {
+    auto m = render::parseRenderMode(*u.mode);
+    if (!m) return m.error();
+    if (*m == render::RenderMode::Reference) {
+      return invalid(
+          "scene.mode: 'reference' is the offline CPU renderer (warpvis render --mode reference), "
+          "not served interactively");
+    }
+    s.mode = *m;
+  }
+  if (u.filter) {
+    auto f = render::parseFilter(*u.filter);
+    if (!f) return f.error();
+    s.filter = *f;
+  }
+  if (u.sampleDistance) {
+    if (*u.sampleDistance < 0.0) return invalid("scene.sample_distance: must be ≥ 0 (0: automatic)");
+    s.sampleDistance = *u.sampleDistance;
+  }
+  if (u.opacityUnitDistance) {
+    if (*u.opacityUnitDistance < 0.0) return invalid("scene.opacity_unit_distance: must be ≥ 0 (0: automatic)");
+    s.opacityUnitDistance = *u.opacityUnitDistance;
+  }
+  if (u.slices) s.slices = static_cast<int>(*u.slices);
+  if (u.resampled) s.resampledResolution = static_cast<int>(*u.resampled);
+  if (u.background) {
+    s.background = {(*u.background)[0], (*u.background)[1], (*u.background)[2], 1.0};
+  }
+  if (u.camera) {
+    auto c = render::cameraFromJson(*u.camera, s.camera);
+    if (!c) return makeError(c.error().code, "scene.camera: " + c.error().message);
+    s.camera = *c;
+  }
+  if (u.view) {
+    s.camera = fitted(box, render::orbitDirection((*u.view)[0], (*u.view)[1]), s.camera, s.width, s.height);
+  } else if (u.fit) {
+    glm::dvec3 dir = s.camera.position - s.camera.focalPoint;
+    if (!(glm::length(dir) > 0.0)) dir = render::orbitDirection(30.0, 20.0);
+    s.camera = fitted(box, dir, s.camera, s.width, s.height);
+  }
+  if (u.transfer) {
+    auto tf = render::transferFunctionFromJson(*u.transfer);
+    if (!tf) return makeError(tf.error().code, "scene.transfer: " + tf.error().message);
+    s.transfer = *tf;
+  }
+  if (u.quality) {
+    const protocol::Quality& q = *u.quality;
+    if (q.format) {
+      if (*q.format == "jpeg") {
+        v.encode.format = encode::Format::Jpeg;
+      } else if (*q.format == "png") {
+        v.encode.format = encode::Format::Png;
+      } else {
+        return invalid("scene.quality.format: '" + *q.format + "' is not jpeg or png");
+      }
+    }
+    if (q.jpegQuality) v.encode.quality = *q.jpegQuality;
+    if (q.subsampling) {
+      auto ss = encode::parseSubsampling(*q.subsampling);
+      if (!ss) return makeError(ss.error().code, "scene.quality.subsampling: " + ss.error().message);
+      v.encode.subsampling = *ss;
+    }
+    if (auto ok = encode::validate(v.encode); !ok) return ok.error();
+  }
+  if (auto ok = render::validateScene(s, context.limits, box, context.zoneBoxes.size(), context.steps); !ok) {
+    return ok.error();
+  }
+  return v;
+}
+
+json toJson(const ViewState& v, const ViewContext& context) {
+  const render::Scene& s = v.scene;
+  return {{"field", v.field < context.fields.size() ? context.fields[v.field] : std::string()},
+          {"zone", s.zone},
+          {"step", s.step},
+          {"camera", render::toJson(s.camera)},
+          {"transfer", render::toJson(s.transfer)},
+          {"size", {s.width, s.height}},
+          {"mode", render::toString(s.mode)},
+          {"filter", render::toString(s.filter)},
+          {"sample_distance", s.sampleDistance},
+          {"opacity_unit_distance", s.opacityUnitDistance},
+          {"slices", s.slices},
+          {"resampled", s.resampledResolution},
+          {"background", {s.background.r, s.background.g, s.background.b}},
+          {"quality",
+           {{"format", encode::toString(v.encode.format)},
+            {"jpeg_quality", v.encode.quality},
+            {"subsampling", encode::toString(v.encode.subsampling)}}}};
+}
+
+double errorInPixels(const render::Scene& scene, const grid::Aabb& box, double worldError) {
+  const render::Camera& c = scene.camera;
+  if (c.projection == render::Projection::Orthographic) {
+    return worldError * double(scene.height) / (2.0 * c.parallelScale);
+  }
+  const glm::dvec3 nearest = glm::clamp(c.position, box.lo, box.hi);
+  const double diagonal = glm::length(box.size());
+  // Inside the box the nearest sample is one step ahead of the camera.
+  const double distance = std::max(glm::length(nearest - c.position), std::max(diagonal / 500.0, 1e-300));
+  const double pixelsPerUnit =
+      double(scene.height) / (2.0 * distance * std::tan((c.viewAngle * 3.14159265358979323846 / 180.0) / 2.0));
+  return worldError * pixelsPerUnit;
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,71 @@
+// The catalog of the real datasets in ../shared/data ($WARPVIS_DATA): the names a user sees,
+// and every listed entry opens.
+
+#include <warpvis/catalog/Catalog.h>
+
+#include "SharedData.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace warpvis::catalog {
+namespace {
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += "  " + x + "\n";
+  return s;
+}
+
+TEST(CatalogRealData, ListsTheDatasetsAndEachOpens) {
+  WARPVIS_SHARED_DATA(root, "");
+  if (!std::filesystem::exists(root / "blunt-fin")) GTEST_SKIP() << "real datasets absent under " << root;
+  auto c = Catalog::scan(root);
+  ASSERT_TRUE(c) << c.error().message;
+  std::vector<std::string> names;
+  for (const Entry& e : c->entries()) names.push_back(e.name);
+  for (const char* expected :
+       {"blunt-fin/bluntfin", "combustor/comb", "lox-post/post", "delta-wing/delta_vertex", "delta-wing/plot3d/delta",
+        "constricting-channel-cgns/sqnz_s.adf", "constricting-channel-cgns/sqnz_s.hdf",
+        "multielement-airfoil-cgns/multi_hdf5", "butterfly-5blocks-cgns/5blocks", "vtk-plot3d-format-tests/multi",
+        "combustor/vts-pieces/multicomb_0", "vtk-plot3d-format-tests/multi-bin"}) {
+    EXPECT_TRUE(std::find(names.begin(), names.end(), expected) != names.end())
+        << expected << " is not listed; listed:\n"
+        << joined(names) << "notes:\n"
+        << joined(c->notes());
+  }
+  // test.p3d names grids of other folders: refused by readMeta, so not listed, with a note.
+  EXPECT_TRUE(std::find(names.begin(), names.end(), "vtk-plot3d-format-tests/test") == names.end());
+
+  // Every entry opens, except the 2D PLOT3D grid, which only the cheap scan cannot tell apart.
+  std::vector<std::string> failed;
+  for (const Entry& e : c->entries()) {
+    auto ds = dataset::openDataset(e.path, e.open);
+    if (!ds) failed.push_back(e.name + ": " + ds.error().message);
+  }
+  ASSERT_LE(failed.size(), 1u) << joined(failed);
+  if (!failed.empty()) {
+    EXPECT_EQ(failed[0].rfind("vtk-plot3d-format-tests/multi-bin-2D:", 0), 0u) << failed[0];
+  }
+}
+
+// With verify, the catalog leaves out what does not open, and what remains opens.
+TEST(CatalogRealData, VerifyLeavesOutWhatDoesNotOpen) {
+  WARPVIS_SHARED_DATA(root, "vtk-plot3d-format-tests");
+  CatalogOptions o;
+  o.verify = true;
+  auto c = Catalog::scan(root, o);
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_GE(c->entries().size(), 4u);
+  for (const Entry& e : c->entries()) {
+    EXPECT_NE(e.name, "multi-bin-2D");
+    EXPECT_TRUE(dataset::openDataset(e.path, e.open)) << e.name;
+  }
+  EXPECT_TRUE(std::any_of(c->notes().begin(), c->notes().end(), [](const std::string& n) {
+    return n.find("multi-bin-2D") != std::string::npos;
+  })) << joined(c->notes());
+}
+
+}  // namespace
+}  // namespace warpvis::catalog

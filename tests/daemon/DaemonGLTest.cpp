@@ -1,0 +1,532 @@
+// The daemon end to end over loopback: a real WebSocket client (client/lib) against a Daemon
+// running in this process on a free port, its render thread on its own EGL context. Frames are
+// compared against direct renders of the same scene on the test's own context.
+
+#include <warpvis/client/Connection.h>
+#include <warpvis/daemon/Daemon.h>
+#include <warpvis/grid/DemoDataset.h>
+#include <warpvis/grid/RawDataset.h>
+#include <warpvis/image/Compare.h>
+#include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/warp/Warp.h>
+
+#include "GlTestContext.h"
+#include "TempDir.h"
+
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <thread>
+
+namespace warpvis::daemon {
+namespace {
+
+using client::Connection;
+using client::Frame;
+using client::Message;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+constexpr std::int64_t kWarpVoxels = 24 * 24 * 24;  // small: the tests build several
+
+// Two small time-varying datasets under one data root.
+struct TestData {
+  test::TempDir dir;
+  std::filesystem::path root() const { return dir.path() / "data"; }
+  TestData() {
+    grid::DemoParams a;
+    a.dims = {24, 20, 16};
+    a.steps = 4;
+    EXPECT_TRUE(grid::ensureDemoDataset(root() / "shell", a));
+    grid::DemoParams b;
+    b.dims = {16, 16, 12};
+    b.steps = 3;
+    b.timeStep = 1.0;
+    EXPECT_TRUE(grid::ensureDemoDataset(root() / "small", b));
+  }
+};
+
+DaemonOptions testOptions(const TestData& data) {
+  DaemonOptions o;
+  o.server.port = 0;
+  o.dataRoot = data.root();
+  o.store.warpCacheDir = data.dir.path() / "cache";
+  o.store.defaultWarpVoxels = kWarpVoxels;
+  o.render.encoderThreads = 2;
+  o.maxMessageBytes = 4096;
+  return o;
+}
+
+std::unique_ptr<Connection> connectTo(const Daemon& d, const std::string& token = {}) {
+  client::Endpoint e;
+  e.port = d.port();
+  e.token = token;
+  auto c = Connection::connect(e);
+  EXPECT_TRUE(c) << (c ? "" : c.error().message);
+  return c ? std::move(*c) : nullptr;
+}
+
+json answerJson(Connection& c, protocol::Request r, std::chrono::milliseconds timeout = 120s) {
+  auto id = c.send(std::move(r));
+  EXPECT_TRUE(id);
+  auto m = c.waitFor(*id, timeout);
+  EXPECT_TRUE(m) << (m ? "" : m.error().message);
+  if (!m) return json();
+  if (const auto* j = std::get_if<json>(&*m)) return *j;
+  ADD_FAILURE() << "expected JSON, got " << client::describe(*m);
+  return json();
+}
+
+Frame answerFrame(Connection& c, protocol::Request r, std::chrono::milliseconds timeout = 60s) {
+  auto id = c.send(std::move(r));
+  EXPECT_TRUE(id);
+  auto m = c.waitFor(*id, timeout);
+  EXPECT_TRUE(m) << (m ? "" : m.error().message);
+  if (m) {
+    if (auto* f = std::get_if<Frame>(&*m)) return std::move(*f);
+    ADD_FAILURE() << "expected a frame, got " << client::describe(*m);
+  }
+  return {};
+}
+
+protocol::SceneUpdate pngScene(int w, int h) {
+  protocol::SceneUpdate u;
+  u.size = std::array<std::int64_t, 2>{w, h};
+  u.quality = protocol::Quality{"png", std::nullopt, std::nullopt};
+  return u;
+}
+
+// The scene message of `opened` back into a render::Scene, the way the daemon reads it.
+ViewState viewFrom(const json& sceneJson, const ViewContext& context) {
+  json j = sceneJson;
+  j["type"] = "scene";
+  auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
+  EXPECT_TRUE(std::holds_alternative<protocol::Request>(parsed));
+  ViewState base = defaultView(context, 0, 0.0, 1.0);
+  auto v = applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body), base, context);
+  EXPECT_TRUE(v) << (v ? "" : v.error().message);
+  return v ? *v : base;
+}
+
+// Renders a dataset's scene on the test's own context, independently of the daemon.
+image::Image directRender(const std::filesystem::path& descriptor, const ViewState& view) {
+  auto ds = dataset::openDataset(descriptor);
+  EXPECT_TRUE(ds);
+  auto zone = std::make_shared<const grid::Zone>((*ds)->zones()[view.scene.zone]);
+  warp::BuildParams p;
+  p.resolution = warp::resolutionForBudget(zone->bounds(), kWarpVoxels);
+  auto w = warp::buildWarp(*zone, p);
+  EXPECT_TRUE(w);
+  auto renderer = render::VolumeRenderer::create();
+  EXPECT_TRUE(renderer);
+  EXPECT_TRUE((*renderer)->setVolume(zone, std::make_shared<const warp::Warp>(std::move(*w))));
+  auto values = (*ds)->readScalars(view.field, view.scene.step, view.scene.zone);
+  EXPECT_TRUE(values);
+  EXPECT_TRUE((*renderer)->setScalars(*values, 1));
+  auto frame = (*renderer)->render(view.scene);
+  EXPECT_TRUE(frame) << (frame ? "" : frame.error().message);
+  return frame ? frame->image : image::Image{};
+}
+
+ViewContext contextOf(const std::filesystem::path& descriptor) {
+  auto ds = dataset::openDataset(descriptor);
+  ViewContext c;
+  for (const auto& z : (*ds)->zones()) c.zoneBoxes.push_back(z.bounds());
+  for (const auto& f : (*ds)->fields()) c.fields.push_back(f.name);
+  c.steps = (*ds)->steps().size();
+  return c;
+}
+
+std::filesystem::path descriptorOf(const TestData& data, const std::string& name) {
+  return data.root() / name / "demo-shell.json";
+}
+
+protocol::Request req(protocol::RequestBody body) {
+  return protocol::Request{std::nullopt, std::move(body)};
+}
+
+class DaemonGLTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WARPVIS_REQUIRE_GL_CONTEXT();
+    data = std::make_unique<TestData>();
+    auto d = Daemon::start(testOptions(*data));
+    ASSERT_TRUE(d) << d.error().message;
+    daemon = std::move(*d);
+  }
+  std::unique_ptr<TestData> data;
+  std::unique_ptr<Daemon> daemon;
+};
+
+TEST_F(DaemonGLTest, HelloListOpenSceneGivesTheFrameOfADirectRender) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  const json hello = answerJson(*c, req(protocol::Hello{protocol::kVersion, "test"}));
+  auto h = protocol::helloFromJson(hello);
+  ASSERT_TRUE(h) << hello.dump();
+  EXPECT_EQ(h->version, protocol::kVersion);
+  EXPECT_EQ(h->limits.maxMessageBytes, 4096);
+
+  auto list = protocol::datasetsFromJson(answerJson(*c, req(protocol::ListDatasets{})));
+  ASSERT_TRUE(list);
+  std::vector<std::string> names;
+  for (const auto& d : *list) names.push_back(d.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"shell/demo-shell", "small/demo-shell"}));
+
+  std::vector<json> progress;
+  auto id = c->send(req(protocol::Open{"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt}));
+  ASSERT_TRUE(id);
+  auto m = c->waitFor(*id, 120s, [&](const Message& other) {
+    if (auto* j = std::get_if<json>(&other)) progress.push_back(*j);
+  });
+  ASSERT_TRUE(m) << m.error().message;
+  auto opened = protocol::openedFromJson(std::get<json>(*m));
+  ASSERT_TRUE(opened) << std::get<json>(*m).dump();
+  EXPECT_EQ(opened->times.size(), 4u);
+  ASSERT_EQ(opened->warps.size(), 1u);
+  EXPECT_FALSE(opened->warps[0].cached);  // first open builds
+  EXPECT_GT(opened->warps[0].errorMaxPct, 0.0);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_EQ(progress.back().value("type", ""), "progress");
+  EXPECT_DOUBLE_EQ(progress.back().value("fraction", 0.0), 1.0);
+
+  protocol::SceneUpdate u = pngScene(96, 72);
+  u.step = 2;
+  Frame f = answerFrame(*c, req(u));
+  EXPECT_EQ(f.header.width, 96);
+  EXPECT_EQ(f.header.height, 72);
+  EXPECT_EQ(f.header.step, 2u);
+  EXPECT_EQ(f.header.encoding, protocol::Encoding::Png);
+  EXPECT_DOUBLE_EQ(f.header.time, 0.5);
+  EXPECT_GT(f.header.warpErrorPx, 0.0f);
+  auto got = f.decode();
+  ASSERT_TRUE(got) << got.error().message;
+
+  // The same scene rendered here: the same pixels (PNG is lossless, both run the same shaders).
+  const ViewContext ctx = contextOf(descriptorOf(*data, "shell"));
+  ViewState view = viewFrom(opened->scene, ctx);
+  view.scene.width = 96;
+  view.scene.height = 72;
+  view.scene.step = 2;
+  const image::Image expected = directRender(descriptorOf(*data, "shell"), view);
+  auto cmp = image::compareImages(*got, expected);
+  ASSERT_TRUE(cmp);
+  EXPECT_EQ(cmp->maxError, 0) << "RMSE " << cmp->rmse;
+  std::int64_t lit = 0;
+  for (std::size_t i = 0; i < got->rgba.size(); i += 4) lit += got->rgba[i] + got->rgba[i + 1] + got->rgba[i + 2] > 0;
+  EXPECT_GT(lit, 300) << "the frame should show the shell";
+
+  // JPEG at quality 95: close to the direct render, not equal.
+  protocol::SceneUpdate j;
+  j.quality = protocol::Quality{"jpeg", 95, "444"};
+  Frame jf = answerFrame(*c, req(j));
+  EXPECT_EQ(jf.header.encoding, protocol::Encoding::Jpeg);
+  auto jpeg = jf.decode();
+  ASSERT_TRUE(jpeg);
+  auto jcmp = image::compareImages(*jpeg, expected);
+  ASSERT_TRUE(jcmp);
+  EXPECT_GT(jcmp->psnr, 35.0);
+  EXPECT_LT(jf.payload.size(), f.payload.size());
+}
+
+TEST_F(DaemonGLTest, SecondOpenOfADatasetUsesTheWarpCache) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  auto first = protocol::openedFromJson(answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}})));
+  ASSERT_TRUE(first);
+  EXPECT_FALSE(first->warps[0].cached);
+  daemon.reset();  // a new daemon: only the disk cache remains
+  auto d = Daemon::start(testOptions(*data));
+  ASSERT_TRUE(d);
+  daemon = std::move(*d);
+  auto c2 = connectTo(*daemon);
+  auto second = protocol::openedFromJson(answerJson(*c2, req(protocol::Open{"small/demo-shell", {}, {}, {}})));
+  ASSERT_TRUE(second);
+  EXPECT_TRUE(second->warps[0].cached);
+  EXPECT_EQ(second->warps[0].errorMaxPct, first->warps[0].errorMaxPct);
+  EXPECT_EQ(daemon->metrics().warpCacheHits.load(), 1u);
+}
+
+TEST_F(DaemonGLTest, ConcurrentSessionsWithDifferentDatasetsGetTheirOwnFrames) {
+  constexpr int kClients = 4;
+  std::vector<image::Image> images(kClients);
+  std::vector<std::string> failures(kClients);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kClients; ++i) {
+    threads.emplace_back([&, i] {
+      client::Endpoint e;
+      e.port = daemon->port();
+      auto c = Connection::connect(e);
+      if (!c) return void(failures[i] = c.error().message);
+      const std::string name = i % 2 == 0 ? "shell/demo-shell" : "small/demo-shell";
+      auto id = (*c)->send(req(protocol::Open{name, {}, {}, {}}));
+      auto o = (*c)->waitFor(*id, 120s);
+      if (!o || client::isError(*o)) return void(failures[i] = o ? client::describe(*o) : o.error().message);
+      for (int k = 0; k < 3; ++k) {
+        protocol::SceneUpdate u = pngScene(64, 48);
+        u.view = std::array<double, 2>{30.0 * k, 10.0};
+        auto fid = (*c)->send(req(u));
+        auto m = (*c)->waitFor(*fid, 60s);
+        if (!m || !std::holds_alternative<Frame>(*m)) {
+          return void(failures[i] = m ? client::describe(*m) : m.error().message);
+        }
+        if (k == 2) images[i] = *std::get<Frame>(*m).decode();
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int i = 0; i < kClients; ++i) EXPECT_EQ(failures[i], "") << "client " << i;
+  // Same dataset and view: identical; different datasets: different.
+  EXPECT_EQ(images[0].rgba, images[2].rgba);
+  EXPECT_EQ(images[1].rgba, images[3].rgba);
+  EXPECT_NE(images[0].rgba, images[1].rgba);
+}
+
+TEST_F(DaemonGLTest, ABurstOfCameraUpdatesCoalescesToTheLastCamera) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  ASSERT_FALSE(client::isError(Message(answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}})))));
+  constexpr int kUpdates = 100;
+  std::int64_t lastId = 0;
+  for (int i = 0; i < kUpdates; ++i) {
+    protocol::SceneUpdate u = pngScene(160, 120);
+    u.view = std::array<double, 2>{3.6 * i, 15.0};
+    auto id = c->send(req(u));
+    ASSERT_TRUE(id);
+    lastId = *id;
+  }
+  int frames = 0;
+  auto last = c->waitFor(lastId, 120s, [&](const Message& m) { frames += std::holds_alternative<Frame>(m); });
+  ASSERT_TRUE(last) << last.error().message;
+  ASSERT_TRUE(std::holds_alternative<Frame>(*last)) << client::describe(*last);
+  ++frames;
+  EXPECT_LT(frames, 20) << "latest wins: a burst must not render every update";
+  EXPECT_GE(daemon->metrics().requestsCoalesced.load(), std::uint64_t(kUpdates - 20));
+
+  // The last frame is the last camera: equal to a fresh request of that view on a new session.
+  auto c2 = connectTo(*daemon);
+  answerJson(*c2, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  protocol::SceneUpdate u = pngScene(160, 120);
+  u.view = std::array<double, 2>{3.6 * (kUpdates - 1), 15.0};
+  Frame fresh = answerFrame(*c2, req(u));
+  EXPECT_EQ(std::get<Frame>(*last).decode()->rgba, fresh.decode()->rgba);
+}
+
+TEST_F(DaemonGLTest, AnUnchangedSceneIsNotRenderedAgain) {
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  Frame a = answerFrame(*c, req(pngScene(80, 60)));
+  const auto rendered = daemon->metrics().renderSeconds.count();
+  Frame b = answerFrame(*c, req(protocol::SceneUpdate{}));
+  EXPECT_EQ(daemon->metrics().renderSeconds.count(), rendered);
+  EXPECT_EQ(daemon->metrics().framesReused.load(), 1u);
+  EXPECT_EQ(a.payload, b.payload);
+  EXPECT_EQ(b.header.renderMs, 0.0f);
+  EXPECT_GT(b.header.sequence, a.header.sequence);
+}
+
+TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
+  auto c = connectTo(*daemon);
+  auto expectError = [&](const std::string& text, const std::string& code, const std::string& words) {
+    ASSERT_TRUE(c->sendText(text));
+    auto m = c->read(30s);
+    ASSERT_TRUE(m) << m.error().message;
+    ASSERT_TRUE(client::isError(*m)) << client::describe(*m);
+    const json& j = std::get<json>(*m);
+    EXPECT_EQ(j["code"], code) << j.dump();
+    EXPECT_NE(j["message"].get<std::string>().find(words), std::string::npos) << j.dump();
+  };
+  expectError("{not json", "bad_message", "not valid JSON");
+  expectError("[1,2]", "bad_message", "not a JSON object");
+  expectError(R"({"type":"fly","id":3})", "unknown_type", "fly");
+  expectError(R"({"type":"open","id":4,"dataset":"small/demo-shell","warp_voxel":9})", "bad_message", "warp_voxel");
+  expectError(R"({"type":"scene","id":5})", "not_open", "open a dataset first");
+  expectError(R"({"type":"open","id":6,"dataset":"../../etc/passwd"})", "invalid_argument", "..");
+  expectError(R"({"type":"open","id":7,"dataset":"/etc/passwd"})", "invalid_argument", "");
+  expectError(R"({"type":"open","id":8,"dataset":"nope"})", "not_found", "nope");
+  expectError(R"({"type":"hello","id":9,"padding":")" + std::string(5000, 'x') + "\"}", "limit_exceeded",
+              "over the limit");
+  expectError(R"({"type":"hello","id":10,"version":99})", "version_mismatch", "99");
+  ASSERT_TRUE(c->sendBinary({1, 2, 3}));
+  auto bin = c->read(30s);
+  ASSERT_TRUE(bin);
+  EXPECT_TRUE(client::isError(*bin));
+
+  // Still usable: open, then a bad scene (named key), then a good one.
+  answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  expectError(R"({"type":"scene","id":20,"size":[0,10]})", "bad_message", "scene.size");
+  expectError(R"({"type":"scene","id":21,"step":99})", "not_found", "scene.step: 99 is outside 0..2");
+  expectError(R"({"type":"scene","id":22,"size":[9000,10]})", "limit_exceeded", "scene.width: 9000");
+  expectError(R"({"type":"scene","id":23,"mode":"reference"})", "invalid_argument", "reference");
+  expectError(R"({"type":"scene","id":24,"quality":{"jpeg_quality":0}})", "bad_message", "jpeg_quality");
+  Frame f = answerFrame(*c, req(pngScene(40, 30)));
+  EXPECT_EQ(f.header.width, 40);
+}
+
+TEST_F(DaemonGLTest, AMessageOverTheHardLimitClosesOnlyThatConnection) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c->sendText(std::string(2 << 20, ' ')));
+  auto m = c->read(30s);
+  EXPECT_FALSE(m);  // closed by the daemon (1009)
+  auto c2 = connectTo(*daemon);
+  EXPECT_TRUE(protocol::helloFromJson(answerJson(*c2, req(protocol::Hello{}))));
+}
+
+TEST_F(DaemonGLTest, AClientThatDisconnectsMidRenderLeavesTheDaemonServing) {
+  for (int i = 0; i < 3; ++i) {
+    auto c = connectTo(*daemon);
+    answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+    protocol::SceneUpdate u = pngScene(320, 240);
+    u.view = std::array<double, 2>{10.0 * i, 0.0};
+    ASSERT_TRUE(c->send(req(u)));
+    c.reset();  // gone before its frame
+  }
+  for (int i = 0; i < 200 && daemon->metrics().sessions.load() > 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(daemon->metrics().sessions.load(), 0);
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  Frame f = answerFrame(*c, req(pngScene(64, 48)));
+  EXPECT_EQ(f.header.width, 64);
+}
+
+TEST_F(DaemonGLTest, PlaybackSendsEveryStepInOrderThenStops) {
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  answerFrame(*c, req(pngScene(48, 36)));
+  protocol::Play p;
+  p.fps = 50;
+  p.loop = false;
+  auto id = c->send(req(p));
+  ASSERT_TRUE(id);
+  std::vector<std::uint32_t> steps;
+  bool stopped = false;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!stopped && std::chrono::steady_clock::now() < deadline) {
+    auto m = c->read(30s);
+    ASSERT_TRUE(m) << m.error().message;
+    if (auto* f = std::get_if<Frame>(&*m)) {
+      EXPECT_TRUE(f->header.playing);
+      EXPECT_EQ(f->header.requestId, *id);
+      steps.push_back(f->header.step);
+    } else {
+      const json& j = std::get<json>(*m);
+      ASSERT_EQ(j["type"], "play_state") << j.dump();
+      stopped = !j["playing"].get<bool>();
+      if (stopped) {
+        EXPECT_EQ(j["step"], 3);
+      }
+    }
+  }
+  EXPECT_TRUE(stopped);
+  EXPECT_EQ(steps, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+}
+
+TEST_F(DaemonGLTest, AMissingStepFileIsAnErrorForThatStepOnly) {
+  // Remove step 1's file of the small dataset (files named by step in the descriptor).
+  std::ifstream in(descriptorOf(*data, "small"));
+  const json d = json::parse(in);
+  const std::string file = d["fields"][0]["steps"][1]["files"][0].get<std::string>();
+  std::filesystem::remove(data->root() / "small" / file);
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  protocol::SceneUpdate u = pngScene(32, 24);
+  u.step = 1;
+  auto id = c->send(req(u));
+  auto m = c->waitFor(*id, 60s);
+  ASSERT_TRUE(m);
+  ASSERT_TRUE(client::isError(*m)) << client::describe(*m);
+  EXPECT_NE(std::get<json>(*m)["message"].get<std::string>().find("step 1"), std::string::npos);
+  u.step = 2;
+  Frame f = answerFrame(*c, req(u));
+  EXPECT_EQ(f.header.step, 2u);
+}
+
+TEST_F(DaemonGLTest, HistogramCountsEveryFiniteNode) {
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  protocol::HistogramRequest h;
+  h.bins = 16;
+  auto hist = protocol::histogramFromJson(answerJson(*c, req(h)));
+  ASSERT_TRUE(hist);
+  ASSERT_EQ(hist->counts.size(), 16u);
+  std::int64_t total = hist->nonFinite;
+  for (auto n : hist->counts) total += n;
+  EXPECT_EQ(total, 16 * 16 * 12);
+  EXPECT_LT(hist->lo, hist->hi);
+}
+
+TEST_F(DaemonGLTest, MetricsReportFramesAndLatencies) {
+  auto c = connectTo(*daemon);
+  answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  answerFrame(*c, req(pngScene(32, 24)));
+  namespace beast = boost::beast;
+  boost::asio::io_context ioc;
+  beast::tcp_stream s(ioc);
+  s.connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), daemon->port()));
+  beast::http::request<beast::http::string_body> r{beast::http::verb::get, "/metrics", 11};
+  r.set(beast::http::field::host, "127.0.0.1");
+  beast::http::write(s, r);
+  beast::flat_buffer b;
+  beast::http::response<beast::http::string_body> res;
+  beast::http::read(s, b, res);
+  EXPECT_EQ(res.result_int(), 200u);
+  EXPECT_NE(res.body().find("warpvis_frames_sent_total 1\n"), std::string::npos) << res.body();
+  EXPECT_NE(res.body().find("warpvis_render_seconds_count 1\n"), std::string::npos);
+  EXPECT_NE(res.body().find("warpvis_sessions 1\n"), std::string::npos);
+}
+
+TEST_F(DaemonGLTest, ShutdownWithSessionsOpenClosesThemCleanly) {
+  auto a = connectTo(*daemon);
+  auto b = connectTo(*daemon);
+  answerJson(*a, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  ASSERT_TRUE(a->send(req(pngScene(200, 150))));
+  const auto t0 = std::chrono::steady_clock::now();
+  daemon->stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  // Both clients see the connection end (after whatever was already on its way).
+  for (auto* c : {a.get(), b.get()}) {
+    Result<Message> m = c->read(10s);
+    while (m) m = c->read(10s);
+    EXPECT_NE(m.error().message.find("connection"), std::string::npos) << m.error().message;
+  }
+}
+
+class DaemonTokenGLTest : public ::testing::Test {};
+
+TEST_F(DaemonTokenGLTest, ATokenIsRequiredWhenSetAndTheOriginIsChecked) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  TestData data;
+  DaemonOptions o = testOptions(data);
+  o.server.token = "0123456789abcdef";
+  auto d = Daemon::start(o);
+  ASSERT_TRUE(d) << d.error().message;
+  client::Endpoint e;
+  e.port = (*d)->port();
+  auto none = Connection::connect(e);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("401"), std::string::npos) << none.error().message;
+  e.token = "0123456789abcdeX";
+  EXPECT_FALSE(Connection::connect(e));
+  e.token = "0123456789abcdef";
+  auto ok = Connection::connect(e);
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_TRUE(protocol::helloFromJson(answerJson(**ok, req(protocol::Hello{}))));
+  // The browser form: ?token= in the URL.
+  auto url = client::parseUrl("ws://127.0.0.1:" + std::to_string((*d)->port()) + "/ws?token=0123456789abcdef");
+  ASSERT_TRUE(url);
+  EXPECT_TRUE(Connection::connect(*url));
+  // Another web site's page in the user's browser is refused, the daemon's own origin is not.
+  e.origin = "http://evil.example";
+  auto evil = Connection::connect(e);
+  ASSERT_FALSE(evil);
+  EXPECT_NE(evil.error().message.find("403"), std::string::npos) << evil.error().message;
+  e.origin = "http://127.0.0.1:" + std::to_string((*d)->port());
+  EXPECT_TRUE(Connection::connect(e));
+}
+
+}  // namespace
+}  // namespace warpvis::daemon

@@ -1,0 +1,204 @@
+#include <warpvis/protocol/Protocol.h>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace warpvis::protocol {
+namespace {
+
+using nlohmann::json;
+
+Request parseOk(const std::string& text) {
+  auto r = parseRequest(text, 1 << 16);
+  if (auto* f = std::get_if<ParseFailure>(&r)) {
+    ADD_FAILURE() << text << ": " << f->error.message;
+    return {};
+  }
+  return std::get<Request>(r);
+}
+
+ParseFailure parseBad(const std::string& text, std::size_t limit = 1 << 16) {
+  auto r = parseRequest(text, limit);
+  if (auto* f = std::get_if<ParseFailure>(&r)) return *f;
+  ADD_FAILURE() << text << " was accepted";
+  return {};
+}
+
+TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
+  SceneUpdate s;
+  s.field = "density";
+  s.step = 3;
+  s.camera = json{{"position", {1, 2, 3}}};
+  s.view = std::array<double, 2>{30, 20};
+  s.fit = true;
+  s.size = std::array<std::int64_t, 2>{640, 480};
+  s.mode = "slice";
+  s.slices = 200;
+  s.background = std::array<double, 3>{0.1, 0.2, 0.3};
+  s.quality = Quality{"jpeg", 90, "444"};
+  Play p;
+  p.fps = 24;
+  p.first = 2;
+  p.loop = false;
+  const std::vector<RequestBody> bodies = {Hello{1, "t"}, ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},   s, p,
+                                           Pause{},       StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
+  for (const RequestBody& body : bodies) {
+    Request r{7, body};
+    const std::string text = toJson(r).dump();
+    Request back = parseOk(text);
+    EXPECT_EQ(back.id, 7);
+    EXPECT_EQ(back.body.index(), body.index()) << text;
+    EXPECT_EQ(toJson(back), toJson(r)) << text;
+  }
+}
+
+TEST(ProtocolTest, MalformedRequestsAreRefusedNamingWhatIsWrong) {
+  EXPECT_EQ(parseBad("nope").error.code, ErrorCode::BadMessage);
+  EXPECT_EQ(parseBad("3").error.message, "message is not a JSON object");
+  EXPECT_EQ(parseBad(R"({"id":1})").id, 1);
+  EXPECT_EQ(parseBad(R"({"type":"zoom","id":2})").error.code, ErrorCode::UnknownType);
+  auto f = parseBad(R"({"type":"open","id":3,"dataset":"x","colour":1})");
+  EXPECT_EQ(f.id, 3);
+  EXPECT_EQ(f.error.message, "open.colour: unknown key");
+  EXPECT_EQ(parseBad(R"({"type":"open","dataset":""})").error.message, "open.dataset: required: the dataset's name");
+  EXPECT_EQ(parseBad(R"({"type":"scene","size":[640]})").error.message, "scene.size: expected 2 integers");
+  EXPECT_EQ(parseBad(R"({"type":"scene","step":1.5})").error.message, "scene.step: expected an integer");
+  EXPECT_EQ(parseBad(R"({"type":"scene","step":-1})").error.message, "scene.step: -1 is outside 0..2147483648");
+  EXPECT_EQ(parseBad(R"({"type":"scene","quality":{"jpeg_quality":101}})").error.message,
+            "scene.quality.jpeg_quality: 101 is outside 1..100");
+  EXPECT_EQ(parseBad(R"({"type":"play","fps":0})").error.message, "play.fps: 0.000000 is outside (0, 240]");
+  EXPECT_EQ(parseBad(R"({"type":"hello","id":-4})").error.message, "message.id: -4 is outside 0..9007199254740991");
+  EXPECT_EQ(parseBad(std::string(100, ' '), 50).error.code, ErrorCode::LimitExceeded);
+  // Integral floats are integers (JavaScript has no other kind).
+  EXPECT_EQ(std::get<SceneUpdate>(parseOk(R"({"type":"scene","step":2.0})").body).step, 2);
+}
+
+TEST(ProtocolTest, FrameHeaderRoundTripsAndRefusesDamage) {
+  FrameHeader h;
+  h.requestId = 1234567890123;
+  h.step = 77;
+  h.width = 640;
+  h.height = 480;
+  h.encoding = Encoding::Png;
+  h.playing = true;
+  h.sequence = 9;
+  h.time = 1.25;
+  h.queueMs = 1.5f;
+  h.renderMs = 20.25f;
+  h.readbackMs = 0.75f;
+  h.encodeMs = 3.0f;
+  h.warpErrorPx = 0.125f;
+  const std::vector<std::uint8_t> payload = {1, 2, 3, 4, 5};
+  auto m = makeFrameMessage(h, payload);
+  ASSERT_EQ(m.size(), kFrameHeaderBytes + 5);
+  EXPECT_EQ(std::string(m.begin(), m.begin() + 4), "WVFR");
+  EXPECT_EQ(m[20] | (m[21] << 8), 640);  // little-endian at the documented offset
+  auto back = readFrameHeader(m);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->requestId, h.requestId);
+  EXPECT_EQ(back->step, 77u);
+  EXPECT_EQ(back->height, 480);
+  EXPECT_EQ(back->encoding, Encoding::Png);
+  EXPECT_TRUE(back->playing);
+  EXPECT_EQ(back->sequence, 9u);
+  EXPECT_EQ(back->time, 1.25);
+  EXPECT_EQ(back->renderMs, 20.25f);
+  EXPECT_EQ(back->warpErrorPx, 0.125f);
+  EXPECT_EQ(back->payloadBytes, 5u);
+
+  auto truncated = m;
+  truncated.pop_back();
+  EXPECT_FALSE(readFrameHeader(truncated));
+  auto badMagic = m;
+  badMagic[0] = 'X';
+  EXPECT_FALSE(readFrameHeader(badMagic));
+  EXPECT_FALSE(readFrameHeader(std::span(m).first(10)));
+}
+
+TEST(ProtocolTest, ServerMessagesReadBackThroughTheClientParsers) {
+  HelloReply h;
+  h.server = "warpvisd x";
+  h.capabilities = {"raycast"};
+  h.limits.maxWidth = 8192;
+  auto hb = helloFromJson(helloJson(1, h));
+  ASSERT_TRUE(hb) << hb.error().message;
+  EXPECT_EQ(hb->limits.maxWidth, 8192);
+  Opened o;
+  o.dataset = "d";
+  o.fields = {"f"};
+  o.times = {0.0, 1.0};
+  o.zones = {{"z", {2, 3, 4}, {0, 0, 0}, {1, 1, 1}}};
+  o.warps = {{{8, 8, 8}, "trilinear", true, 0.5, 0.01, 0.2}};
+  o.scene = json{{"step", 0}};
+  auto ob = openedFromJson(openedJson(2, o));
+  ASSERT_TRUE(ob) << ob.error().message;
+  EXPECT_EQ(ob->zones[0].dims[2], 4);
+  EXPECT_TRUE(ob->warps[0].cached);
+  auto eb = errorFromJson(errorJson(3, {ErrorCode::NotOpen, "open first"}));
+  ASSERT_TRUE(eb);
+  EXPECT_EQ(eb->code, ErrorCode::NotOpen);
+  EXPECT_FALSE(errorFromJson(json{{"type", "error"}, {"code", "weird"}, {"message", "m"}}));
+  EXPECT_FALSE(helloFromJson(json{{"type", "hello"}, {"version", 1}, {"server", "s"}, {"extra", 1}}));
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every ```json example in PROTOCOL.md is a message of this version: requests parse, daemon
+// messages read back through their parsers, and every request and message type has an example.
+TEST(ProtocolConformanceTest, EveryExampleInProtocolMdIsValid) {
+  const std::string md = readFile(std::string(WARPVIS_SOURCE_DIR) + "/protocol/PROTOCOL.md");
+  ASSERT_FALSE(md.empty());
+  const std::regex block("```json\\n([\\s\\S]*?)```");
+  std::set<std::string> requests, messages;
+  int examples = 0;
+  for (std::sregex_iterator it(md.begin(), md.end(), block), end; it != end; ++it) {
+    const std::string text = (*it)[1].str();
+    json j = json::parse(text, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << text;
+    ++examples;
+    const std::string type = j.value("type", "");
+    const std::string direction = j.contains("id") && j["id"].is_null() ? "daemon" : "";
+    auto r = parseRequest(text, 1 << 20);
+    const bool isRequest = std::holds_alternative<Request>(r);
+    bool isMessage = false;
+    if (type == "hello" && j.contains("server")) isMessage = bool(helloFromJson(j));
+    if (type == "datasets") isMessage = bool(datasetsFromJson(j));
+    if (type == "progress") isMessage = bool(progressFromJson(j));
+    if (type == "opened") isMessage = bool(openedFromJson(j));
+    if (type == "play_state") isMessage = bool(playStateFromJson(j));
+    if (type == "histogram" && j.contains("counts")) isMessage = bool(histogramFromJson(j));
+    if (type == "stats" && j.contains("stats")) isMessage = true;
+    if (type == "error") isMessage = bool(errorFromJson(j));
+    EXPECT_TRUE(isRequest || isMessage) << "PROTOCOL.md example is neither a valid request nor message:\n" << text;
+    (isMessage ? messages : requests).insert(type);
+    static_cast<void>(direction);
+  }
+  EXPECT_GE(examples, 16);
+  for (const std::string& t : requestTypes()) EXPECT_TRUE(requests.count(t)) << "no request example of " << t;
+  for (const std::string& t : serverMessageTypes()) EXPECT_TRUE(messages.count(t)) << "no message example of " << t;
+}
+
+// The browser client's protocol constants (client/web/protocol.js) equal describe().
+TEST(ProtocolConformanceTest, TheBrowserClientsCopyMatchesTheDefinition) {
+  const std::string js = readFile(std::string(WARPVIS_SOURCE_DIR) + "/client/web/protocol.js");
+  const auto begin = js.find("/* BEGIN PROTOCOL */");
+  const auto end = js.find("/* END PROTOCOL */");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const std::string body = js.substr(begin + 20, end - begin - 20);
+  json copy = json::parse(body, nullptr, false);
+  ASSERT_FALSE(copy.is_discarded()) << "the block between the markers must be plain JSON:\n" << body;
+  EXPECT_EQ(copy, describe()) << "client/web/protocol.js is out of date; put this between its markers:\n"
+                              << describe().dump(2);
+}
+
+}  // namespace
+}  // namespace warpvis::protocol
