@@ -19,5 +19,11 @@ if(WARPVIS_BUILD_GL_TESTS)
   target_compile_definitions(warpvis_bench_render PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
 endif()
 
+if(WARPVIS_BUILD_GL_TESTS)
+  add_executable(warpvis_bench_daemon DaemonBench.cpp)
+  target_link_libraries(warpvis_bench_daemon PRIVATE warpvis::build_options warpvis::warpvis_daemon
+    warpvis::warpvis_client warpvis::warpvis_grid)
+endif()
+
 add_executable(warpvis_bench_encode EncodeBench.cpp)
 target_link_libraries(warpvis_bench_encode PRIVATE warpvis::build_options warpvis::warpvis_encode warpvis::warpvis_image)

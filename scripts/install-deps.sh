@@ -38,6 +38,7 @@ packages=(
   libcgns-dev libhdf5-dev libpugixml-dev zlib1g-dev libpng-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
+  chromium                  # the web client's browser tests (tests/browser, playwright-core)
 )
 if [ "$peers" -eq 1 ]; then
   packages+=(

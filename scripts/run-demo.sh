@@ -8,4 +8,4 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)" --target warpvisd
-exec build/release/server/warpvisd --demo build/demo-data "$@"
+exec build/release/server/daemon/warpvisd --demo build/demo-data "$@"

@@ -70,8 +70,8 @@ warpvis_add_test(warpvis_protocol_tests
 target_compile_definitions(warpvis_protocol_tests PRIVATE WARPVIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 warpvis_add_test(warpvis_service_tests
-  SOURCES service/HttpServerTest.cpp
-  LIBS warpvis::warpvis_service Boost::headers)
+  SOURCES service/HttpServerTest.cpp service/WebSocketTest.cpp
+  LIBS warpvis::warpvis_service warpvis::warpvis_client Boost::headers)
 
 if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_egl_tests LABEL gl
@@ -103,6 +103,8 @@ set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
+  add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
+  set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest PROPERTIES LABELS "gl")
 endif()

@@ -2,8 +2,19 @@
 # into warpvis_web so the daemon serves them from any folder.
 set(WARPVIS_WEB_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/index.html
-  ${CMAKE_CURRENT_SOURCE_DIR}/status.js
-  ${CMAKE_CURRENT_SOURCE_DIR}/style.css)
+  ${CMAKE_CURRENT_SOURCE_DIR}/style.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/app.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/camera.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/colormaps.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/connection.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/display.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/interaction.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/keyboard.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/protocol.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/stats.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/timeline.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/transfer.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/urlstate.js)
 add_library(warpvis_web STATIC src/WebFiles.cpp)
 add_library(warpvis::warpvis_web ALIAS warpvis_web)
 target_include_directories(warpvis_web PUBLIC include)

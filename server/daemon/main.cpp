@@ -50,6 +50,7 @@ int run(int argc, char** argv) {
   app.add_option("--demo", demoDir, "Folder for the generated demo dataset (used without --data-root/--dataset)");
   app.add_option("--bind", o.server.bindAddress, "Address to listen on (default 127.0.0.1)");
   app.add_option("--port", o.server.port, "TCP port (0 picks a free one)");
+  app.add_option("--io-threads", o.server.ioThreads, "Network threads");
   app.add_option("--token", o.server.token, "Access token (required off loopback; generated when not given)");
   app.add_flag("--insecure", insecure, "Serve off loopback without a token (only on a trusted network)");
   app.add_option("--allow-origin", o.server.allowedOrigins, "Extra web origin allowed to open the WebSocket");

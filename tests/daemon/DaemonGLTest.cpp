@@ -348,6 +348,10 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
   expectError(R"({"type":"open","id":6,"dataset":"../../etc/passwd"})", "invalid_argument", "..");
   expectError(R"({"type":"open","id":7,"dataset":"/etc/passwd"})", "invalid_argument", "");
   expectError(R"({"type":"open","id":8,"dataset":"nope"})", "not_found", "nope");
+  expectError(R"({"type":"open","id":11,"dataset":"small/demo-shell","warp_voxels":1000000000})", "limit_exceeded",
+              "warp_voxels");
+  expectError(R"({"type":"open","id":12,"dataset":"small/demo-shell","warp_method":"spline"})", "invalid_argument",
+              "spline");
   expectError(R"({"type":"hello","id":9,"padding":")" + std::string(5000, 'x') + "\"}", "limit_exceeded",
               "over the limit");
   expectError(R"({"type":"hello","id":10,"version":99})", "version_mismatch", "99");
@@ -493,6 +497,60 @@ TEST_F(DaemonGLTest, ShutdownWithSessionsOpenClosesThemCleanly) {
     while (m) m = c->read(10s);
     EXPECT_NE(m.error().message.find("connection"), std::string::npos) << m.error().message;
   }
+}
+
+TEST_F(DaemonGLTest, VolumesOverTheGpuBudgetAreEvictedAndUploadedAgain) {
+  daemon.reset();
+  DaemonOptions o = testOptions(*data);
+  o.render.gpuBudgetBytes = 1;  // every volume is over it: only the last one used stays
+  auto d = Daemon::start(o);
+  ASSERT_TRUE(d);
+  daemon = std::move(*d);
+  auto a = connectTo(*daemon);
+  auto b = connectTo(*daemon);
+  answerJson(*a, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  answerJson(*b, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  std::vector<std::uint8_t> first;
+  for (int round = 0; round < 2; ++round) {
+    protocol::SceneUpdate u = pngScene(48, 36);
+    u.view = std::array<double, 2>{10.0 + round, 5.0};  // a new camera: rendered, not reused
+    Frame fa = answerFrame(*a, req(u));
+    answerFrame(*b, req(u));
+    if (round == 0) first = fa.payload;
+  }
+  EXPECT_EQ(daemon->metrics().gpuCacheMisses.load(), 4u);  // each volume uploaded twice
+  EXPECT_EQ(daemon->metrics().gpuEvictions.load(), 3u);
+  // The re-uploaded volume renders as before: the first view again gives the first frame.
+  protocol::SceneUpdate u = pngScene(48, 36);
+  u.view = std::array<double, 2>{10.0, 5.0};
+  EXPECT_EQ(answerFrame(*a, req(u)).payload, first);
+}
+
+TEST_F(DaemonGLTest, ASessionOverTheLimitIsRefusedAndAnIdleOneIsClosed) {
+  daemon.reset();
+  DaemonOptions o = testOptions(*data);
+  o.maxSessions = 1;
+  o.sessionIdle = std::chrono::seconds(1);
+  auto d = Daemon::start(o);
+  ASSERT_TRUE(d);
+  daemon = std::move(*d);
+  auto a = connectTo(*daemon);
+  ASSERT_TRUE(protocol::helloFromJson(answerJson(*a, req(protocol::Hello{}))));
+  client::Endpoint e;
+  e.port = daemon->port();
+  auto b = Connection::connect(e);
+  ASSERT_TRUE(b);  // the upgrade succeeds, then the daemon closes with "try again later"
+  auto m = (*b)->read(10s);
+  ASSERT_FALSE(m);
+  EXPECT_NE(m.error().message.find("at most 1 sessions"), std::string::npos) << m.error().message;
+  // `a` says nothing for over a second: closed.
+  std::this_thread::sleep_for(2500ms);
+  auto late = a->read(5s);
+  EXPECT_FALSE(late);
+  for (int i = 0; i < 200 && daemon->metrics().sessions.load() > 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(daemon->metrics().sessions.load(), 0);
+  auto c = connectTo(*daemon);  // room again
+  EXPECT_TRUE(protocol::helloFromJson(answerJson(*c, req(protocol::Hello{}))));
 }
 
 class DaemonTokenGLTest : public ::testing::Test {};

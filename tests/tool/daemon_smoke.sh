@@ -20,7 +20,7 @@ done
 [ -n "$url" ] || { cat "$log"; echo "warpvisd printed no address"; exit 1; }
 cat "$log"
 [ "$(curl -fsS "${url}healthz")" = "ok" ]
-curl -fsS "$url" | grep -q '<title>warpvis</title>'
+grep -q '<title>warpvis</title>' <<<"$(curl -fsS "$url")"  # not a pipe: grep -q would cut curl short
 status=$(curl -fsS "${url}api/status")
 echo "$status"
 grep -q '"datasets":1' <<<"$status"

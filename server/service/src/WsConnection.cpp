@@ -19,6 +19,10 @@ void WsConnectionImpl::start(beast::http::request<beast::http::string_body> requ
   mInfo = std::move(info);
   // The HTTP timeout no longer applies: the WebSocket has its own (handshake, idle).
   beast::get_lowest_layer(mWs).expires_never();
+  // A small kernel send buffer keeps latest-wins meaningful: frames that cannot leave wait in
+  // our one-frame slot (where a newer one replaces them), not by the megabyte in the kernel.
+  beast::error_code ignored;
+  beast::get_lowest_layer(mWs).socket().set_option(net::socket_base::send_buffer_size(256 * 1024), ignored);
   websocket::stream_base::timeout timeouts = websocket::stream_base::timeout::suggested(beast::role_type::server);
   timeouts.idle_timeout = mEndpoint.idleTimeout;
   timeouts.keep_alive_pings = false;  // idle means "the client sent nothing", not "the TCP peer is alive"

@@ -1,0 +1,588 @@
+// The viewer: wires the connection, the canvas, the controls and the URL together and keeps the
+// view the user wants (`view` + the transfer editor's state), which it sends as whole scenes and
+// restores after a reconnect.
+import { Connection, socketUrl } from './connection.js';
+import { Display } from './display.js';
+import { Interaction } from './interaction.js';
+import { Timeline } from './timeline.js';
+import { TransferEditor, formatNumber } from './transfer.js';
+import { Stats } from './stats.js';
+import { SHORTCUTS, bindKeyboard } from './keyboard.js';
+import { readHash, writeHash } from './urlstate.js';
+import * as cam from './camera.js';
+
+const $ = (id) => document.getElementById(id);
+
+// While the hand moves: at most half the width and height, less where renders are slow (the scale
+// aims at TARGET_MS per frame from the measured cost per pixel, down to MIN_SCALE).
+const INTERACTIVE = { maxScale: 0.5, minScale: 0.2, targetMs: 60, jpeg: 50, samplesAlongDiagonal: 150 };
+const STILL_JPEG = 85;
+const SCENE_TIMEOUT_MS = 4000;
+
+// What the user wants to see. `camera` null: take the daemon's default on open.
+const view = {
+  dataset: null, field: null, step: 0, camera: null,
+  mode: 'raycast', samples: 0, warpVoxels: 0, warpMethod: 'trilinear',
+};
+let haveRange = false; // the editor's range is chosen (from the URL or the user), keep it on open
+let info = null; // the `opened` message of the dataset shown
+let box = null;
+let limits = { max_width: 8192, max_height: 8192, max_pixels: 33554432, max_warp_voxels: 16777216 };
+let playing = false;
+let interacting = false;
+let opening = null; // a token while an open is under way
+let inflight = null; // {id, at}: the scene request not yet answered
+let dirty = false; // the view changed since the last scene was sent
+let reconnects = 0;
+// The daemon's render + readback + encode per pixel, smoothed, of reduced (drag) frames and of
+// stills (which sample the rays about 3× as densely).
+const msPerPixel = { drag: 0, still: 0 };
+let dragScale = INTERACTIVE.maxScale;
+let sessions = 0;
+
+const conn = new Connection(socketUrl(location));
+const display = new Display($('view'));
+const stats = new Stats($('stats'));
+const timeline = new Timeline({ slider: $('time'), play: $('play'), speed: $('speed'), prev: $('prev'), next: $('next'), label: $('time-label') });
+const editor = new TransferEditor({
+  preset: $('preset'), lo: $('range-lo'), hi: $('range-hi'), dataRange: $('data-range'), log: $('log'),
+  curve: $('curve'), colorbar: $('colorbar'), histNote: $('hist-note'),
+});
+
+// --- messages to the user -----------------------------------------------------------------
+
+const CODE_WORDS = {
+  not_found: 'Not found',
+  invalid_argument: 'Not accepted',
+  bad_message: 'The daemon did not understand a request',
+  limit_exceeded: 'Over a limit of the daemon',
+  not_open: 'No dataset is open',
+  unauthorized: 'Not allowed (check the ?token= in the address)',
+  version_mismatch: 'This page and the daemon speak different protocol versions',
+  unavailable: 'Not available right now',
+  internal: 'The daemon hit an internal error',
+};
+
+function showError(text) {
+  $('error-text').textContent = text;
+  $('error').hidden = false;
+  window.warpvis.errors.push(text);
+}
+
+function errorText(err, what) {
+  const words = CODE_WORDS[err.code];
+  return `${what}: ${err.message}${words && !err.message.toLowerCase().startsWith(words.toLowerCase()) ? ` (${words.toLowerCase()})` : ''}`;
+}
+
+$('error-close').addEventListener('click', () => ($('error').hidden = true));
+
+function showProgress(text, fraction) {
+  $('progress').hidden = false;
+  $('progress-label').textContent = text;
+  const bar = $('progress-bar');
+  if (fraction === undefined) bar.removeAttribute('value');
+  else bar.value = fraction;
+}
+
+// --- the scene ----------------------------------------------------------------------------
+
+function diagonal() {
+  if (!box) return 1;
+  return Math.hypot(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]) || 1;
+}
+
+// The frame size: the canvas in device pixels, within the daemon's limits; halved while dragging.
+function frameSize(reduced) {
+  let [w, h] = display.deviceSize();
+  const k = Math.min(1, limits.max_width / w, limits.max_height / h, Math.sqrt(limits.max_pixels / (w * h)));
+  w *= k;
+  h *= k;
+  if (reduced) {
+    w *= dragScale;
+    h *= dragScale;
+  }
+  return [Math.max(16, Math.floor(w)), Math.max(16, Math.floor(h))];
+}
+
+function aspect() {
+  const [w, h] = frameSize(false);
+  return w / h;
+}
+
+function buildScene() {
+  const reduced = interacting;
+  const scene = { type: 'scene', size: frameSize(reduced), mode: view.mode };
+  if (view.field) scene.field = view.field;
+  if (view.camera) scene.camera = view.camera;
+  if (!playing) scene.step = view.step;
+  const still = view.samples > 0 ? diagonal() / view.samples : 0;
+  scene.sample_distance = reduced ? Math.max(still, diagonal() / INTERACTIVE.samplesAlongDiagonal) : still;
+  scene.quality = { format: 'jpeg', jpeg_quality: reduced ? INTERACTIVE.jpeg : STILL_JPEG, subsampling: '420' };
+  const problem = editor.problem();
+  $('hist-note').classList.toggle('bad', Boolean(problem));
+  if (problem) $('hist-note').textContent = `Not sent: ${problem}.`;
+  else scene.transfer = editor.toScene();
+  return scene;
+}
+
+// Asks for a frame of the current view. One request is in flight at a time; changes made meanwhile
+// are sent (as one) when its frame arrives, so a slow render never builds a queue.
+function requestFrame() {
+  dirty = true;
+  flush();
+}
+
+function flush() {
+  if (!dirty || opening || !info || !conn.isOpen) return;
+  if (inflight && performance.now() - inflight.at < SCENE_TIMEOUT_MS) return;
+  dirty = false;
+  const id = conn.send(buildScene());
+  inflight = id === null ? null : { id, at: performance.now() };
+  if (id !== null) window.warpvis.lastSceneId = id;
+  saveHashSoon();
+}
+
+function answered(id) {
+  if (inflight && (id === null || id >= inflight.id)) {
+    inflight = null;
+    flush();
+  }
+}
+
+function setCamera(camera, still = true) {
+  view.camera = camera;
+  if (still) interacting = false;
+  requestFrame();
+}
+
+function defaultCamera() {
+  return cam.fit(box, cam.orbitDirection(30, 20), { ...view.camera, view_up: [0, 1, 0], view_angle: 30 }, aspect());
+}
+
+// --- opening a dataset --------------------------------------------------------------------
+
+function firstLastValues(transfer) {
+  const pts = transfer?.color ?? [];
+  return pts.length ? [pts[0][0], pts[pts.length - 1][0]] : null;
+}
+
+async function histogram(log) {
+  const h = await conn.request({ type: 'histogram', field: view.field, step: view.step, bins: 64, log }, 'histogram');
+  return h;
+}
+
+// Fetches the field's histograms: the linear one gives the data range, the log one the smallest
+// positive value; the one matching the mapping is drawn.
+async function refreshHistogram() {
+  if (!info) return;
+  try {
+    const lin = await histogram(false);
+    editor.setDataRange({ lo: lin.lo, hi: lin.hi });
+    let shown = lin;
+    if (editor.getState().mapping === 'log') {
+      const lg = await histogram(true);
+      editor.setDataRange({ positiveLo: lg.lo });
+      shown = lg;
+    }
+    editor.setHistogram(shown);
+  } catch (err) {
+    if (err.code !== 'disconnected') showError(errorText(err, 'The histogram could not be computed'));
+  }
+}
+
+// Opens `name`. restore: keep the view (a reconnect, a new warp, a link); reset: a different
+// dataset, so the field, step, camera and range start afresh. A failed open keeps the old view.
+async function openDataset(name, { restore = false, reset = false } = {}) {
+  const previous = { ...view };
+  const previousRange = haveRange;
+  if (reset) {
+    Object.assign(view, { field: null, step: 0, camera: null });
+    haveRange = false;
+  }
+  const token = {};
+  opening = token;
+  inflight = null;
+  view.dataset = name;
+  $('dataset').value = name;
+  showProgress(`Opening ${name}…`);
+  const request = { type: 'open', dataset: name };
+  if (restore && view.field) request.field = view.field;
+  if (view.warpVoxels > 0) request.warp_voxels = Math.min(view.warpVoxels, limits.max_warp_voxels);
+  if (view.warpMethod !== 'trilinear') request.warp_method = view.warpMethod;
+  let opened;
+  try {
+    opened = await conn.request(request, 'opened', (m) => {
+      if (m.type === 'progress' && opening === token) {
+        const stage = m.stage === 'warp' ? 'Building the warp' : m.stage === 'reading' ? 'Reading' : m.stage;
+        showProgress(`${stage}: ${m.message} — ${Math.round(100 * m.fraction)} %`, m.fraction);
+      }
+    });
+  } catch (err) {
+    if (opening !== token) return;
+    opening = null;
+    $('progress').hidden = true;
+    if (err.code === 'disconnected') return; // the reconnect opens it again
+    if (request.field && err.code === 'not_found' && /field/.test(err.message)) {
+      view.field = null; // a field of the link that this dataset lacks: open its first one
+      return openDataset(name, { restore });
+    }
+    showError(errorText(err, `Could not open the dataset “${name}”`));
+    window.warpvis.openFailed = name;
+    if (info) {
+      Object.assign(view, previous, { dataset: info.dataset }); // still showing the previous one
+      haveRange = previousRange;
+      $('dataset').value = info.dataset;
+      saveHashSoon();
+    } else if (window.warpvis.datasets?.length && !window.warpvis.datasets.includes(name)) {
+      // Nothing is shown yet: show the first dataset rather than an empty view.
+      return openDataset(window.warpvis.datasets[0], { reset: true });
+    }
+    return;
+  }
+  if (opening !== token) return;
+  info = opened;
+  box = cam.boxOfZones(opened.zones);
+  view.dataset = opened.dataset;
+  view.field = opened.scene.field;
+  $('field').replaceChildren(...opened.fields.map((f) => new Option(f, f)));
+  $('field').value = view.field;
+  timeline.setTimes(opened.times);
+  view.step = Math.min(view.step, opened.times.length - 1);
+  timeline.setStep(view.step);
+  if (!view.camera) view.camera = cam.copyCamera(opened.scene.camera);
+  const w = opened.warps?.[0];
+  $('warp-note').textContent = w
+    ? `warp ${w.resolution.join('×')} ${w.method}, ${w.cached ? 'from the cache' : `built in ${w.build_seconds.toFixed(1)} s`}, error ≤ ${formatNumber(w.error_max_pct)} % of a cell`
+    : '';
+  if (!haveRange) {
+    const r = firstLastValues(opened.scene.transfer);
+    if (r && r[0] < r[1]) editor.setState({ range: r, mapping: 'linear' });
+    haveRange = true;
+  }
+  opening = null;
+  $('progress').hidden = true;
+  for (const note of opened.notes ?? []) showError(`Note from the daemon: ${note}`);
+  requestFrame();
+  refreshHistogram();
+  if (restore && window.warpvis.wasPlaying) startPlay(timeline.fps);
+  window.warpvis.opened = opened.dataset;
+}
+
+// --- the session --------------------------------------------------------------------------
+
+async function startSession() {
+  sessions += 1;
+  if (sessions > 1) reconnects += 1;
+  display.resetSequence();
+  inflight = null;
+  try {
+    const hello = await conn.request({ type: 'hello', version: 1, client: 'warpvis-web 0.1' }, 'hello');
+    limits = { ...limits, ...hello.limits };
+    $('connection').textContent = `connected · ${hello.server}`;
+    $('connection').title = `renderer: ${hello.renderer}`;
+    const list = await conn.request({ type: 'list_datasets' }, 'datasets');
+    const names = list.datasets.map((d) => d.name);
+    window.warpvis.datasets = names;
+    $('dataset').replaceChildren(...list.datasets.map((d) => new Option(d.description ? `${d.name} — ${d.description}` : d.name, d.name)));
+    let name = view.dataset ?? names[0];
+    if (!name) {
+      showError('The daemon serves no datasets (start it with --demo, --dataset or --data-root).');
+      return;
+    }
+    if (!names.includes(name)) {
+      // Keep an unknown name selectable so the error below says which one it was.
+      $('dataset').append(new Option(`${name} (unknown)`, name));
+    }
+    await openDataset(name, { restore: true });
+  } catch (err) {
+    if (err.code !== 'disconnected') showError(errorText(err, 'The daemon refused the session'));
+  }
+}
+
+conn.addEventListener('open', () => startSession());
+conn.addEventListener('state', (e) => {
+  const { state, retryInMs, reason, attempt } = e.detail;
+  const el = $('connection');
+  el.className = `state ${state}`;
+  $('retry').hidden = state !== 'waiting';
+  window.warpvis.connection = state;
+  if (state === 'connecting') el.textContent = attempt ? `reconnecting (attempt ${attempt})…` : 'connecting…';
+  else if (state === 'waiting') {
+    window.warpvis.wasPlaying = playing || window.warpvis.wasPlaying;
+    playing = false;
+    timeline.setPlaying(false);
+    el.textContent = `connection lost: ${reason}; retrying in ${(retryInMs / 1000).toFixed(1)} s`;
+  } else if (state === 'closed') el.textContent = 'disconnected';
+});
+$('retry').addEventListener('click', () => conn.retryNow());
+
+conn.addEventListener('frame', async (e) => {
+  const { header } = e.detail;
+  stats.record(e.detail);
+  const cost = header.render_ms + header.readback_ms + header.encode_ms;
+  if (!header.playing && header.render_ms > 0) {
+    const perPixel = cost / (header.width * header.height);
+    const kind = header.width < 0.75 * display.canvas.width ? 'drag' : 'still';
+    msPerPixel[kind] = msPerPixel[kind] > 0 ? 0.7 * msPerPixel[kind] + 0.3 * perPixel : perPixel;
+  }
+  if (header.playing) {
+    view.step = header.step;
+    timeline.setStep(header.step);
+    saveHashSoon();
+  }
+  answered(header.playing ? null : header.request_id);
+  const drawn = await display.show(header);
+  if (drawn) {
+    window.warpvis.lastDrawnAt = performance.now();
+    window.warpvis.lastFrame = { ...header, payload: undefined, latency: e.detail.sentAt === undefined ? undefined : e.detail.receivedAt - e.detail.sentAt };
+  }
+});
+
+conn.addEventListener('message', (e) => {
+  const m = e.detail;
+  if (m.type === 'error') {
+    if (inflight && m.id === inflight.id) {
+      showError(errorText(m, 'The daemon refused the view'));
+      inflight = null;
+      flush();
+    } else if (m.id === null) showError(errorText(m, 'The daemon reported a problem'));
+  } else if (m.type === 'play_state') {
+    playing = m.playing;
+    timeline.setPlaying(m.playing);
+    if (!m.playing) {
+      view.step = m.step;
+      timeline.setStep(m.step);
+      window.warpvis.wasPlaying = false;
+      saveHashSoon();
+    }
+  }
+});
+
+display.addEventListener('error', (e) => showError(e.detail));
+
+// --- controls -----------------------------------------------------------------------------
+
+function startPlay(fps) {
+  if (!info) return;
+  playing = true;
+  timeline.setPlaying(true);
+  conn.request({ type: 'play', fps, loop: true }, 'play_state').catch((err) => {
+    if (err.code !== 'disconnected') showError(errorText(err, 'Playback could not start'));
+    playing = false;
+    timeline.setPlaying(false);
+  });
+}
+
+function pause() {
+  window.warpvis.wasPlaying = false;
+  conn.send({ type: 'pause' });
+}
+
+timeline.addEventListener('play', (e) => startPlay(e.detail.fps));
+timeline.addEventListener('pause', () => {
+  playing = false;
+  pause();
+});
+timeline.addEventListener('step', (e) => {
+  view.step = e.detail.step;
+  requestFrame();
+  clearTimeout(timeline.histTimer);
+  timeline.histTimer = setTimeout(refreshHistogram, 400);
+});
+
+editor.addEventListener('change', (e) => {
+  haveRange = true;
+  if (e.detail.interactive && !interacting) chooseDragScale();
+  interacting = e.detail.interactive;
+  requestFrame();
+});
+editor.addEventListener('mapping', () => refreshHistogram());
+
+function chooseDragScale() {
+  const [w, h] = frameSize(false);
+  const { maxScale, minScale, targetMs } = INTERACTIVE;
+  const perPixel = msPerPixel.drag || msPerPixel.still / 3;
+  dragScale = perPixel > 0 ? Math.min(maxScale, Math.max(minScale, Math.sqrt(targetMs / (perPixel * w * h)))) : maxScale;
+}
+
+new Interaction($('view'), {
+  start: () => {
+    chooseDragScale();
+    interacting = true;
+  },
+  change: (transform) => {
+    if (!view.camera) return;
+    view.camera = transform(view.camera);
+    requestFrame();
+  },
+  end: () => {
+    interacting = false;
+    requestFrame(); // the full-quality still
+  },
+});
+
+$('reset').addEventListener('click', () => box && setCamera(defaultCamera()));
+$('fit').addEventListener('click', () => box && view.camera && setCamera(cam.refit(view.camera, box, aspect())));
+for (const b of document.querySelectorAll('[data-axis]')) {
+  b.addEventListener('click', () => box && view.camera && setCamera(cam.axisView(b.dataset.axis, box, view.camera, aspect())));
+}
+
+function saveImage() {
+  const name = `warpvis-${(view.dataset ?? 'view').replace(/[^\w.-]+/g, '-')}-${view.field ?? ''}-step${view.step}`;
+  if (!display.save(name)) showError('There is no image to save yet.');
+}
+$('save').addEventListener('click', saveImage);
+
+function toggleStats() {
+  stats.toggle();
+  $('stats-toggle').setAttribute('aria-pressed', String(stats.visible));
+}
+$('stats-toggle').addEventListener('click', toggleStats);
+
+$('dataset').addEventListener('change', () => {
+  const name = $('dataset').value;
+  if (name === view.dataset && info?.dataset === name) return;
+  playing = false;
+  timeline.setPlaying(false);
+  openDataset(name, { reset: true });
+});
+
+$('field').addEventListener('change', async () => {
+  view.field = $('field').value;
+  // A new field has its own range: take it from its histogram before the frame is asked for.
+  try {
+    const h = await histogram(false);
+    let mapping = editor.getState().mapping;
+    if (mapping === 'log' && !(h.hi > 0)) mapping = 'linear';
+    editor.setState({ range: h.lo < h.hi ? [h.lo, h.hi] : [h.lo, h.lo + 1], mapping });
+    if (mapping === 'log') editor.resetRange();
+  } catch (err) {
+    if (err.code !== 'disconnected') showError(errorText(err, `The range of “${view.field}” is unknown`));
+  }
+  requestFrame();
+  refreshHistogram();
+});
+
+$('mode').addEventListener('change', () => {
+  view.mode = $('mode').value;
+  requestFrame();
+});
+$('samples').addEventListener('change', () => {
+  view.samples = Number($('samples').value);
+  requestFrame();
+});
+// A new warp is a new `open` of the same dataset, keeping the view.
+for (const id of ['warp-voxels', 'warp-method']) {
+  $(id).addEventListener('change', () => {
+    view.warpVoxels = Number($('warp-voxels').value);
+    view.warpMethod = $('warp-method').value;
+    if (view.dataset) openDataset(view.dataset, { restore: true });
+  });
+}
+
+// Re-requests the frame at the new size once the canvas stops changing.
+let resizeTimer = null;
+new ResizeObserver(() => {
+  display.fitToScreen();
+  clearTimeout(resizeTimer);
+  resizeTimer = setTimeout(requestFrame, 120);
+}).observe($('view'));
+
+bindKeyboard({
+  orbit: (dAz, dEl) => view.camera && setCamera(cam.orbit(view.camera, dAz, dEl)),
+  pan: (dx, dy) => view.camera && setCamera(cam.pan(view.camera, dx, dy, $('view').getBoundingClientRect().height)),
+  zoom: (f) => view.camera && setCamera(cam.zoom(view.camera, f)),
+  reset: () => $('reset').click(),
+  fit: () => $('fit').click(),
+  axis: (name) => document.querySelector(`[data-axis="${name}"]`).click(),
+  play: () => timeline.toggle(),
+  step: (d) => timeline.stepBy(d),
+  save: saveImage,
+  stats: toggleStats,
+  help: () => ($('help').open = !$('help').open),
+});
+$('keys').replaceChildren(
+  ...SHORTCUTS.flatMap(([keys, what]) => {
+    const dt = document.createElement('dt');
+    dt.textContent = keys;
+    const dd = document.createElement('dd');
+    dd.textContent = what;
+    return [dt, dd];
+  }),
+);
+
+// --- the view in the URL --------------------------------------------------------------------
+
+let hashTimer = null;
+let lastHash = '';
+function saveHashSoon() {
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(() => {
+    if (!view.dataset) return;
+    const tf = editor.getState();
+    lastHash = writeHash({
+      ...view, preset: tf.preset, range: haveRange ? tf.range : undefined, mapping: tf.mapping, points: tf.points,
+    });
+    if (lastHash !== location.hash) history.replaceState(null, '', lastHash);
+  }, 250);
+}
+
+function applyHash(h) {
+  if (h.mode) view.mode = ['raycast', 'slice', 'resampled'].includes(h.mode) ? h.mode : 'raycast';
+  if (h.samples !== undefined) view.samples = h.samples;
+  if (h.warpVoxels !== undefined) view.warpVoxels = h.warpVoxels;
+  if (h.warpMethod) view.warpMethod = h.warpMethod === 'tetra' ? 'tetra' : 'trilinear';
+  if (h.field) view.field = h.field;
+  if (h.step !== undefined) view.step = h.step;
+  if (h.camera) view.camera = h.camera;
+  const tf = {};
+  for (const k of ['preset', 'range', 'mapping', 'points']) if (h[k] !== undefined) tf[k] = h[k];
+  editor.setState(tf);
+  if (h.range) haveRange = true;
+  $('mode').value = view.mode;
+  $('samples').value = String(view.samples);
+  $('warp-voxels').value = String(view.warpVoxels);
+  $('warp-method').value = view.warpMethod;
+}
+
+window.addEventListener('hashchange', () => {
+  if (location.hash === lastHash) return;
+  const h = readHash();
+  const other = h.dataset && h.dataset !== view.dataset;
+  if (other) {
+    // A link to another dataset: its view only (applyHash below), not this one's.
+    openDataset(h.dataset, { reset: true });
+    applyHash(h);
+    return;
+  }
+  applyHash(h);
+  if (!info) openDataset(h.dataset ?? view.dataset, { restore: true });
+  else {
+    timeline.setStep(view.step);
+    requestFrame();
+  }
+});
+
+// --- start ----------------------------------------------------------------------------------
+
+// For tests and the console: the viewer's state, read-only by convention.
+window.warpvis = {
+  errors: [],
+  lastSceneId: 0,
+  connection: 'connecting',
+  get framesDrawn() { return display.framesDrawn; },
+  get reconnects() { return reconnects; },
+  get view() { return JSON.parse(JSON.stringify(view)); },
+  get transfer() { return editor.getState(); },
+  get stats() { return stats.summary(); },
+  get playing() { return playing; },
+  get busy() { return Boolean(opening || inflight || dirty); },
+  conn,
+};
+
+const initial = readHash();
+if (initial.dataset) view.dataset = initial.dataset;
+applyHash(initial);
+display.fitToScreen();
+stats.toggle(true);
+conn.connect();

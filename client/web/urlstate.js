@@ -1,0 +1,50 @@
+// The whole view in the URL's hash, so a link reopens the same view:
+//   #dataset=demo&field=density&step=3&camera=px,py,pz,fx,fy,fz,ux,uy,uz
+//    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500
+//    &warp=2097152&method=trilinear
+// Only what differs from the defaults needs to be there; unknown keys are ignored.
+import { cameraFromText, cameraToText } from './camera.js';
+
+export function readHash(hash = location.hash) {
+  const p = new URLSearchParams(hash.replace(/^#/, ''));
+  const num = (k) => (p.has(k) && p.get(k) !== '' && Number.isFinite(Number(p.get(k))) ? Number(p.get(k)) : undefined);
+  const out = {};
+  if (p.get('dataset')) out.dataset = p.get('dataset');
+  if (p.get('field')) out.field = p.get('field');
+  if (num('step') !== undefined) out.step = Math.max(0, Math.round(num('step')));
+  if (p.get('camera')) out.camera = cameraFromText(p.get('camera')) ?? undefined;
+  if (p.get('tf')) out.preset = p.get('tf');
+  if (p.get('range')) {
+    const r = p.get('range').split(',').map(Number);
+    if (r.length === 2 && r.every(Number.isFinite)) out.range = r;
+  }
+  if (p.get('mapping')) out.mapping = p.get('mapping') === 'log' ? 'log' : 'linear';
+  if (p.get('opacity')) {
+    const pts = p.get('opacity').split(',').map((s) => s.split(':').map(Number));
+    if (pts.length >= 2 && pts.every((q) => q.length === 2 && q.every(Number.isFinite))) out.points = pts;
+  }
+  if (p.get('mode')) out.mode = p.get('mode');
+  if (num('samples') !== undefined) out.samples = num('samples');
+  if (num('warp') !== undefined) out.warpVoxels = num('warp');
+  if (p.get('method')) out.warpMethod = p.get('method');
+  return out;
+}
+
+export function writeHash(v) {
+  const p = new URLSearchParams();
+  const r = (x) => Number(Number(x).toPrecision(6));
+  if (v.dataset) p.set('dataset', v.dataset);
+  if (v.field) p.set('field', v.field);
+  if (v.step !== undefined) p.set('step', String(v.step));
+  if (v.camera) p.set('camera', cameraToText(v.camera));
+  if (v.preset) p.set('tf', v.preset);
+  if (v.range) p.set('range', v.range.map(r).join(','));
+  if (v.mapping === 'log') p.set('mapping', 'log');
+  if (v.points) p.set('opacity', v.points.map(([t, a]) => `${r(t.toFixed(4))}:${r(a.toFixed(3))}`).join(','));
+  if (v.mode && v.mode !== 'raycast') p.set('mode', v.mode);
+  if (v.samples) p.set('samples', String(v.samples));
+  if (v.warpVoxels) p.set('warp', String(v.warpVoxels));
+  if (v.warpMethod && v.warpMethod !== 'trilinear') p.set('method', v.warpMethod);
+  // URLSearchParams escapes ',' and ':'; they are safe in a fragment and keep the link readable.
+  return '#' + p.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%2F/g, '/');
+}

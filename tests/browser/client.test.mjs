@@ -1,0 +1,129 @@
+// The web client in a real browser (Debian's chromium, headless, through playwright-core),
+// against the warpvisd that run.sh started with the generated demo dataset. The tests share one
+// page and run in order: each starts from the view the previous one left.
+import { after, before, test } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  difference, drag, killDaemon, launch, openViewer, screenshot, settled, signature, startDaemon, URL_,
+} from './harness.mjs';
+
+let browser;
+let page;
+
+before(async () => {
+  assert.ok(URL_, 'WARPVIS_URL is not set: run the tests through tests/browser/run.sh');
+  browser = await launch();
+  page = await openViewer(browser);
+});
+
+after(async () => {
+  if (page) await screenshot(page, 'last').catch(() => {});
+  await browser?.close();
+});
+
+test('the page loads and shows a frame', async () => {
+  // The first open builds the demo's warp (a few seconds on two cores): progress shows meanwhile.
+  await settled(page, { timeout: 90000 });
+  await screenshot(page, '1-first-frame');
+  assert.equal(await page.title(), 'warpvis');
+  const s = await signature(page);
+  assert.ok(s.litFraction > 0.01, `only ${(100 * s.litFraction).toFixed(2)} % of the canvas differs from the background`);
+  const state = await page.evaluate(() => ({ view: window.warpvis.view, connection: window.warpvis.connection, problems: window.warpvis.errors }));
+  assert.equal(state.view.dataset, 'demo');
+  assert.equal(state.view.field, 'density');
+  assert.equal(state.connection, 'open');
+  assert.deepEqual(state.problems, []);
+  assert.match(await page.locator('#connection').textContent(), /connected/);
+  assert.deepEqual(page.problems, []);
+});
+
+test('a drag changes the frame, with reduced frames while dragging and a full still after', async () => {
+  const before_ = await signature(page);
+  const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  const sizes = [];
+  await page.exposeFunction('noteSize', (w, h) => sizes.push([w, h]));
+  await page.evaluate(() => {
+    window.warpvis.conn.addEventListener('frame', (e) => window.noteSize(e.detail.header.width, e.detail.header.height));
+  });
+  await drag(page, { dx: 140, dy: 30 });
+  await settled(page, { after: frames0 });
+  await screenshot(page, '2-after-drag');
+  const after_ = await signature(page);
+  const d = difference(before_, after_);
+  assert.ok(d > 1, `the frame hardly changed (mean difference ${d.toFixed(2)})`);
+  const last = await page.evaluate(() => window.warpvis.lastFrame);
+  const canvas = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+  assert.deepEqual([last.width, last.height], canvas, 'the still after the drag is at full size');
+  assert.ok(sizes.some(([w]) => w < canvas[0]), `no reduced frame while dragging (sizes ${JSON.stringify(sizes)})`);
+});
+
+test('a colour-map preset changes the colours', async () => {
+  const before_ = await signature(page);
+  const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.selectOption('#preset', 'grey');
+  await settled(page, { after: frames0 });
+  await screenshot(page, '3-grey');
+  const grey = await signature(page);
+  assert.ok(difference(before_, grey) > 0.5, 'the frame did not change');
+  assert.ok(grey.chromaLit < before_.chromaLit / 2, `grey is not greyer: chroma ${grey.chromaLit.toFixed(1)} vs viridis ${before_.chromaLit.toFixed(1)}`);
+  const frames1 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.selectOption('#preset', 'hue');
+  await settled(page, { after: frames1 });
+  const hue = await signature(page);
+  assert.ok(hue.chromaLit > grey.chromaLit * 2, 'hue is not colourful');
+  assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
+});
+
+test('the time slider changes the frame', async () => {
+  const before_ = await signature(page);
+  const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#time').fill('12');
+  await settled(page, { after: frames0 });
+  await screenshot(page, '4-step-12');
+  const last = await page.evaluate(() => window.warpvis.lastFrame);
+  assert.equal(last.step, 12);
+  assert.match(await page.locator('#time-label').textContent(), /step 13 of 24/);
+  const d = difference(before_, await signature(page));
+  assert.ok(d > 0.5, `step 12 looks like step 0 (mean difference ${d.toFixed(2)})`);
+  // The URL holds the view.
+  await page.waitForFunction(() => location.hash.includes('step=12') && location.hash.includes('tf=hue'));
+});
+
+test('killing and restarting the daemon reconnects and restores the view', async () => {
+  const before_ = await signature(page);
+  const view = await page.evaluate(() => window.warpvis.view);
+  const port = new URL(URL_).port;
+  await killDaemon();
+  await page.waitForFunction(() => window.warpvis.connection === 'waiting', null, { timeout: 10000 });
+  assert.match(await page.locator('#connection').textContent(), /connection lost/);
+  await screenshot(page, '5-disconnected');
+  await startDaemon(port);
+  await page.waitForFunction(() => window.warpvis.reconnects >= 1 && window.warpvis.connection === 'open', null, { timeout: 30000 });
+  await settled(page, { timeout: 60000 });
+  await page.waitForFunction(() => window.warpvis.lastFrame.sequence >= 0 && !window.warpvis.busy);
+  await screenshot(page, '5-reconnected');
+  const restored = await page.evaluate(() => window.warpvis.view);
+  assert.deepEqual(restored, view);
+  assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
+  assert.equal((await page.evaluate(() => window.warpvis.lastFrame)).step, 12);
+  const d = difference(before_, await signature(page));
+  assert.ok(d < 3, `the restored frame differs from the one before (mean difference ${d.toFixed(2)})`);
+});
+
+test('opening an unknown dataset shows an error in plain words', async () => {
+  await page.evaluate(() => {
+    location.hash = '#dataset=no-such-dataset';
+  });
+  await page.waitForSelector('#error:not([hidden])', { timeout: 10000 });
+  const text = await page.locator('#error-text').textContent();
+  await screenshot(page, '6-unknown-dataset');
+  assert.match(text, /no-such-dataset/);
+  assert.match(text, /Could not open/);
+  // The previous dataset stays open and selected.
+  assert.equal(await page.locator('#dataset').inputValue(), 'demo');
+  // A fresh page opened on such a link says so too.
+  const other = await openViewer(browser, { hash: '#dataset=missing/one' });
+  await other.waitForSelector('#error:not([hidden])', { timeout: 30000 });
+  assert.match(await other.locator('#error-text').textContent(), /missing\/one/);
+  await other.close();
+});
