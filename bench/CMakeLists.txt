@@ -17,6 +17,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   target_link_libraries(warpvis_bench_render PRIVATE warpvis::build_options warpvis::warpvis_volume
     warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_egl warpvis::warpvis_image)
   target_compile_definitions(warpvis_bench_render PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
+  add_executable(warpvis_bench_playback PlaybackBench.cpp)
+  target_link_libraries(warpvis_bench_playback PRIVATE warpvis::build_options warpvis::warpvis_playback
+    warpvis::warpvis_egl)
 endif()
 
 if(WARPVIS_BUILD_GL_TESTS)

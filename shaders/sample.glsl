@@ -11,6 +11,10 @@
 //   STENCIL          the stencil test (only grids whose box has exterior voxels need it)
 //   MANUAL_FILTER    trilinear weights in fp32 from 8 texelFetch (GPUs filter with 8-bit weights)
 //   SCALAR_UNORM16   scalar texels are 16-bit unorm, decoded before the log10 of LOG_MAPPING
+//   SCALAR_UNORM8    the same for 8-bit texels (the paper's quantisation)
+//   SCALAR_MISSING   unorm code 0 marks NaN: the 8 texels of the trilinear footprint are fetched
+//                    and a code-0 texel among them makes the sample missing (a NaN texel makes a
+//                    float texture's filtered value NaN; this gives unorm texels the same rule)
 //   LOG_MAPPING      transfer function indexed by log10(value)
 //
 // Decodes that are affine are folded into the constants instead of compiled in: a 16-bit warp
@@ -29,7 +33,7 @@ uniform vec3 uWarpLo, uWarpHi;  // the valid (s,t,r) range [0, dims - 1] in warp
 uniform vec3 uScalarScale, uScalarBias;  // scalar texture coordinate = w * scale + bias
 uniform vec2 uTableMapping;  // u = (m(value) - x) * y, m = identity or log10
 uniform vec2 uTableTexture;  // texture coordinate = u * x + y (the table's texel centres)
-#ifdef SCALAR_UNORM16
+#if defined(SCALAR_UNORM16) || defined(SCALAR_UNORM8)
 uniform vec2 uScalarDecode;  // value = x * texel + y
 #endif
 #ifdef STENCIL
@@ -37,6 +41,8 @@ uniform float uStencilCut;  // 0: the paper's rule, stencil exactly 0 is outside
 #endif
 #ifdef MANUAL_FILTER
 uniform ivec3 uWarpTexels;    // texel counts of uWarp
+#endif
+#if defined(MANUAL_FILTER) || defined(SCALAR_MISSING)
 uniform ivec3 uScalarTexels;  // texel counts of uScalar
 uniform vec3 uWarpScale, uWarpBias;  // (s,t,r) = bias + scale * w, the lattice coordinates of uScalar
 #endif
@@ -57,6 +63,29 @@ vec4 fetchTrilinear(sampler3D tex, ivec3 texels, vec3 u) {
   const vec4 c111 = texelFetch(tex, i1, 0);
   return mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
              f.z);
+}
+#endif
+
+#ifdef SCALAR_MISSING
+// The scalar at lattice coordinates u from the 8 texels a trilinear fetch weighs (fp32 weights),
+// or false when one of them holds code 0 (NaN).
+bool fetchScalarOrMissing(vec3 u, out float value) {
+  const ivec3 i0 = clamp(ivec3(floor(u)), ivec3(0), max(uScalarTexels - 2, ivec3(0)));
+  const vec3 f = clamp(u - vec3(i0), 0.0, 1.0);
+  const ivec3 i1 = min(i0 + 1, uScalarTexels - 1);
+  const float c000 = texelFetch(uScalar, i0, 0).r;
+  const float c100 = texelFetch(uScalar, ivec3(i1.x, i0.y, i0.z), 0).r;
+  const float c010 = texelFetch(uScalar, ivec3(i0.x, i1.y, i0.z), 0).r;
+  const float c110 = texelFetch(uScalar, ivec3(i1.x, i1.y, i0.z), 0).r;
+  const float c001 = texelFetch(uScalar, ivec3(i0.x, i0.y, i1.z), 0).r;
+  const float c101 = texelFetch(uScalar, ivec3(i1.x, i0.y, i1.z), 0).r;
+  const float c011 = texelFetch(uScalar, ivec3(i0.x, i1.y, i1.z), 0).r;
+  const float c111 = texelFetch(uScalar, i1, 0).r;
+  const float lowest = min(min(min(c000, c100), min(c010, c110)), min(min(c001, c101), min(c011, c111)));
+  if (lowest == 0.0) return false;
+  value = mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
+              f.z);
+  return true;
 }
 #endif
 
@@ -98,12 +127,15 @@ bool sampleVolume(vec3 tc, out vec4 rgba) {
   if (w.a <= uStencilCut) return false;
 #endif
   if (any(lessThan(w.xyz, uWarpLo)) || any(greaterThan(w.xyz, uWarpHi))) return false;
-#ifdef MANUAL_FILTER
+#if defined(SCALAR_MISSING)
+  float value;
+  if (!fetchScalarOrMissing(uWarpBias + uWarpScale * w.xyz, value)) return false;
+#elif defined(MANUAL_FILTER)
   float value = fetchTrilinear(uScalar, uScalarTexels, uWarpBias + uWarpScale * w.xyz).r;
 #else
   float value = texture(uScalar, w.xyz * uScalarScale + uScalarBias).r;
 #endif
-#ifdef SCALAR_UNORM16
+#if defined(SCALAR_UNORM16) || defined(SCALAR_UNORM8)
   value = uScalarDecode.x * value + uScalarDecode.y;
 #endif
 #endif

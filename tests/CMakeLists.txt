@@ -64,6 +64,10 @@ warpvis_add_test(warpvis_reference_tests
   SOURCES render/PointLocatorTest.cpp render/ReferenceRendererTest.cpp
   LIBS warpvis::warpvis_reference)
 
+warpvis_add_test(warpvis_stream_tests
+  SOURCES stream/StepSourceTest.cpp stream/QuantizeTest.cpp stream/PrefetcherTest.cpp stream/StreamTestData.cpp
+  LIBS warpvis::warpvis_stream)
+
 warpvis_add_test(warpvis_protocol_tests
   SOURCES protocol/ProtocolTest.cpp
   LIBS warpvis::warpvis_protocol)
@@ -80,6 +84,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_gl_tests LABEL gl
     SOURCES render/GlObjectsGLTest.cpp render/ShaderBuildGLTest.cpp render/TestPatternGLTest.cpp
     LIBS warpvis::warpvis_gl warpvis::warpvis_shaders warpvis::warpvis_selftest)
+  warpvis_add_test(warpvis_stream_gl_tests LABEL gl
+    SOURCES stream/PlaybackGLTest.cpp render/VolumeTestScenes.cpp
+    LIBS warpvis::warpvis_playback warpvis::warpvis_reference warpvis::warpvis_image)
   warpvis_add_test(warpvis_volume_tests LABEL gl
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
@@ -106,6 +113,8 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
   set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
+  add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)
+  set_tests_properties(tool.play_command_GLTest PROPERTIES LABELS "gl")
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest PROPERTIES LABELS "gl")
 endif()
 
@@ -124,6 +133,9 @@ set(WARPVIS_SHADER_CASES
   "raycast.frag.minimal|-|sample.glsl:raycast.frag"
   "raycast.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES,RAY_BOUNDS|sample.glsl:raycast.frag"
   "raycast.frag.resampled|RESAMPLED,LOG_MAPPING|sample.glsl:raycast.frag"
+  "raycast.frag.unorm8_missing|STENCIL,SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:raycast.frag"
+  "raycast.frag.missing_manual|SCALAR_MISSING,MANUAL_FILTER|sample.glsl:raycast.frag"
+  "slice.frag.unorm8_missing|SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:slice.frag"
   "slice.frag.minimal|-|sample.glsl:slice.frag"
   "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag")
 find_program(GLSLANG_VALIDATOR glslangValidator)

@@ -15,5 +15,6 @@ Runner addMakeGridCommand(CLI::App& app);
 Runner addWarpCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
 Runner addCompareCommand(CLI::App& app);
+Runner addPlayCommand(CLI::App& app);
 
 }  // namespace warpvis::tool

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   const auto warp = warpvis::tool::addWarpCommand(app);
   const auto compare = warpvis::tool::addCompareCommand(app);
   const auto render = warpvis::tool::addRenderCommand(app);
+  const auto play = warpvis::tool::addPlayCommand(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("info")) return info();
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("warp")) return warp();
     if (app.got_subcommand("compare")) return compare();
     if (app.got_subcommand("render")) return render();
+    if (app.got_subcommand("play")) return play();
   } catch (const std::exception& e) {
     std::cerr << "warpvis: unexpected error: " << e.what() << '\n';
     return 1;

@@ -3,6 +3,15 @@
 
 namespace warpvis::render {
 
+const char* toString(ScalarFormat f) {
+  switch (f) {
+    case ScalarFormat::Unorm8: return "unorm8";
+    case ScalarFormat::Unorm16: return "unorm16";
+    case ScalarFormat::Float32: return "float32";
+  }
+  return "?";
+}
+
 const char* toString(Pass p) {
   switch (p) {
     case Pass::Raycast: return "raycast";
@@ -19,7 +28,12 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (stencil && pass != Pass::Resampled) d.push_back({"STENCIL"});
   if (manualFilter) d.push_back({"MANUAL_FILTER"});
   // A 16-bit scalar's affine decode folds into a linear mapping; only log10 needs it decoded.
-  if (scalarUnorm16 && logMapping && pass != Pass::Resampled) d.push_back({"SCALAR_UNORM16"});
+  if (scalarFormat != ScalarFormat::Float32 && logMapping && pass != Pass::Resampled) {
+    d.push_back({scalarFormat == ScalarFormat::Unorm8 ? "SCALAR_UNORM8" : "SCALAR_UNORM16"});
+  }
+  if (scalarMissing && scalarFormat != ScalarFormat::Float32 && pass != Pass::Resampled) {
+    d.push_back({"SCALAR_MISSING"});
+  }
   if (logMapping) d.push_back({"LOG_MAPPING"});
   if (orthographic) d.push_back({"ORTHOGRAPHIC"});
   if (countSamples && pass != Pass::Slice) d.push_back({"COUNT_SAMPLES"});

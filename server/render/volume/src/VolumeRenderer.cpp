@@ -73,9 +73,13 @@ struct VolumeRenderer::Gpu {
   std::optional<Precision> warpPrecision;
   glm::vec3 warpScale{1.0f}, warpBias{0.0f};
   gl::Texture scalar{gl::NoCreate};
-  std::optional<Precision> scalarPrecision;
-  std::optional<std::uint64_t> scalarStep;  // the step the scalar texture holds
-  glm::vec2 scalarDecode{1.0f, 0.0f};
+  std::optional<ScalarFormat> scalarFormat;  // the scalar texture's storage
+  std::optional<std::uint64_t> scalarStep;   // the step the scalar texture holds
+  glm::dvec2 scalarDecode{1.0, 0.0};         // value = x · texel + y
+  bool scalarMissing = false;                // unorm code 0 marks NaN
+  // Pixel-unpack buffers for scalar uploads, used in turn.
+  std::array<gl::Buffer, 2> unpack{gl::Buffer(gl::NoCreate), gl::Buffer(gl::NoCreate)};
+  int unpackNext = 0;
   gl::Texture resampled{gl::NoCreate};
   std::optional<std::uint64_t> resampledStep;
   int resampledSide = 0;
@@ -136,16 +140,22 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
     return makeError(ErrorCode::InvalidArgument,
                      "setVolume: the warp was not built for zone '" + zone->name() + "' (its box differs)");
   }
+  // A moving grid keeps its dims from step to step: the scalar texture's storage stays.
+  const bool sameDims = mZone && mZone->dims() == zone->dims();
   mZone = std::move(zone);
   mWarp = std::move(warp);
   mScalars.clear();
   mStep.reset();
+  mUploaded = false;
   mLattice.reset();
   mGpu->warp = gl::Texture(gl::NoCreate);
   mGpu->warpPrecision.reset();
-  mGpu->scalar = gl::Texture(gl::NoCreate);
-  mGpu->scalarPrecision.reset();
+  if (!sameDims) {
+    mGpu->scalar = gl::Texture(gl::NoCreate);
+    mGpu->scalarFormat.reset();
+  }
   mGpu->scalarStep.reset();
+  mGpu->scalarMissing = false;
   mGpu->resampled = gl::Texture(gl::NoCreate);
   mGpu->resampledStep.reset();
   mGpu->bricks = detail::occupiedBricks(*mWarp);
@@ -160,9 +170,77 @@ Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint
                                                      mZone->name() + "' of " + std::to_string(mZone->dims().nodes()) +
                                                      " nodes");
   }
-  if (mStep == step) return {};
+  if (!mUploaded && mStep == step) return {};
   mScalars.assign(values.begin(), values.end());
   mStep = step;
+  mUploaded = false;
+  mGpu->scalarStep.reset();
+  return {};
+}
+
+Result<void> VolumeRenderer::setScalars(const ScalarUpload& upload) {
+  if (!mZone) return makeError(ErrorCode::InvalidArgument, "setScalars before setVolume");
+  const std::size_t perValue =
+      upload.format == ScalarFormat::Unorm8 ? 1 : (upload.format == ScalarFormat::Unorm16 ? 2 : 4);
+  const auto nodes = static_cast<std::size_t>(mZone->dims().nodes());
+  if (upload.texels.size() != nodes * perValue) {
+    return makeError(ErrorCode::InvalidArgument, std::string("setScalars: ") + std::to_string(upload.texels.size()) +
+                                                     " bytes of " + toString(upload.format) + " for zone '" +
+                                                     mZone->name() + "' of " + std::to_string(nodes) + " nodes (" +
+                                                     std::to_string(nodes * perValue) + " bytes expected)");
+  }
+  if (!std::isfinite(upload.decodeScale) || !std::isfinite(upload.decodeBias)) {
+    return makeError(ErrorCode::InvalidArgument, "setScalars: the decode is not finite");
+  }
+  if (mUploaded && mStep == upload.step && mGpu->scalarFormat == upload.format) return {};
+  if (auto ok = uploadScalarTexels(upload.format, upload.texels.data(), upload.texels.size()); !ok) return ok;
+  mScalars.clear();
+  mUploaded = true;
+  mStep = upload.step;
+  mGpu->scalarStep = upload.step;
+  mGpu->scalarDecode =
+      upload.format == ScalarFormat::Float32 ? glm::dvec2(1.0, 0.0) : glm::dvec2(upload.decodeScale, upload.decodeBias);
+  mGpu->scalarMissing = upload.missingCode && upload.format != ScalarFormat::Float32;
+  return {};
+}
+
+Result<void> VolumeRenderer::uploadScalarTexels(ScalarFormat format, const void* texels, std::size_t bytes) {
+  const auto t0 = Clock::now();
+  Gpu& g = *mGpu;
+  const grid::Dims& d = mZone->dims();
+  const auto ni = static_cast<GLsizei>(d.ni), nj = static_cast<GLsizei>(d.nj), nk = static_cast<GLsizei>(d.nk);
+  if (g.scalarFormat != format || !g.scalar) {
+    // Storage once per zone dims and format; each later step only replaces the texels.
+    g.scalar = gl::Texture(GL_TEXTURE_3D);
+    const GLenum internal =
+        format == ScalarFormat::Unorm8 ? GL_R8 : (format == ScalarFormat::Unorm16 ? GL_R16 : GL_R32F);
+    glTextureStorage3D(g.scalar.id(), 1, internal, ni, nj, nk);
+    setLinearClamp(g.scalar.id());
+    g.scalarFormat = format;
+  }
+  // Orphaning (glNamedBufferData with no data) lets the driver hand out fresh memory while an
+  // earlier upload may still read the old block; two buffers in turn keep that from piling up.
+  gl::Buffer& buffer = g.unpack[static_cast<std::size_t>(g.unpackNext)];
+  g.unpackNext ^= 1;
+  if (!buffer) buffer = gl::Buffer();
+  glNamedBufferData(buffer.id(), static_cast<GLsizeiptr>(bytes), nullptr, GL_STREAM_DRAW);
+  void* mapped = glMapNamedBufferRange(buffer.id(), 0, static_cast<GLsizeiptr>(bytes),
+                                       GL_MAP_WRITE_BIT | GL_MAP_INVALIDATE_BUFFER_BIT);
+  if (mapped == nullptr) return makeError(ErrorCode::Internal, "mapping the scalar upload buffer failed");
+  std::memcpy(mapped, texels, bytes);
+  glUnmapNamedBuffer(buffer.id());
+  const GLenum type = format == ScalarFormat::Unorm8 ? GL_UNSIGNED_BYTE
+                                                     : (format == ScalarFormat::Unorm16 ? GL_UNSIGNED_SHORT : GL_FLOAT);
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, buffer.id());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(g.scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, type, nullptr);
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+  if (auto ok = gl::checkError("uploading the scalar texture"); !ok) return ok.error();
+  const double seconds = secondsSince(t0);
+  ++mCounters.scalarUploads;
+  mCounters.scalarBytes += bytes;
+  mCounters.scalarSeconds += seconds;
+  g.uploadSeconds += seconds;
   return {};
 }
 
@@ -186,32 +264,27 @@ Result<void> VolumeRenderer::ensureWarp(Precision precision) {
   mGpu->warpPrecision = precision;
   mGpu->warpScale = packed.scale;
   mGpu->warpBias = packed.bias;
-  mGpu->uploadSeconds += secondsSince(t0);
+  const double seconds = secondsSince(t0);
+  ++mCounters.warpUploads;
+  mCounters.warpBytes += static_cast<std::uint64_t>(r.voxels()) * (precision == Precision::Unorm16 ? 8u : 16u);
+  mCounters.warpSeconds += seconds;
+  mGpu->uploadSeconds += seconds;
   return {};
 }
 
 Result<void> VolumeRenderer::ensureScalars(Precision precision) {
   if (!mStep) return makeError(ErrorCode::InvalidArgument, "render: no scalar values set (setScalars)");
-  if (mGpu->scalarPrecision == precision && mGpu->scalarStep == mStep) return {};
-  const auto t0 = Clock::now();
-  const grid::Dims& d = mZone->dims();
-  const auto ni = static_cast<GLsizei>(d.ni), nj = static_cast<GLsizei>(d.nj), nk = static_cast<GLsizei>(d.nk);
-  if (mGpu->scalarPrecision != precision) {
-    // Storage once per zone and precision; each later step only replaces the texels.
-    mGpu->scalar = gl::Texture(GL_TEXTURE_3D);
-    glTextureStorage3D(mGpu->scalar.id(), 1, precision == Precision::Unorm16 ? GL_R16 : GL_R32F, ni, nj, nk);
-    setLinearClamp(mGpu->scalar.id());
-    mGpu->scalarPrecision = precision;
-  }
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (precision == Precision::Float32) {
-    glTextureSubImage3D(mGpu->scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, GL_FLOAT, mScalars.data());
-    mGpu->scalarDecode = {1.0f, 0.0f};
+  if (mUploaded) return {};  // setScalars(ScalarUpload) put the step in the texture already
+  const ScalarFormat format = precision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32;
+  if (mGpu->scalarFormat == format && mGpu->scalarStep == mStep) return {};
+  if (format == ScalarFormat::Float32) {
+    if (auto ok = uploadScalarTexels(format, mScalars.data(), mScalars.size() * sizeof(float)); !ok) return ok;
+    mGpu->scalarDecode = {1.0, 0.0};
   } else {
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
     for (float v : mScalars) {
       if (!std::isfinite(v)) {
-        // 16 bits have no code for "missing": the node would render as the field's minimum.
+        // This path has no code for "missing" (the stream's prepared steps do: code 0).
         return makeError(ErrorCode::InvalidArgument,
                          "scalar precision unorm16 cannot hold the step's NaN or infinite values; use float32");
       }
@@ -225,17 +298,20 @@ Result<void> VolumeRenderer::ensureScalars(Precision precision) {
       const float v = (mScalars[i] - lo) / range;
       q[i] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
     }
-    glTextureSubImage3D(mGpu->scalar.id(), 0, 0, 0, 0, ni, nj, nk, GL_RED, GL_UNSIGNED_SHORT, q.data());
-    mGpu->scalarDecode = {range, lo};
+    if (auto ok = uploadScalarTexels(format, q.data(), q.size() * sizeof(std::uint16_t)); !ok) return ok;
+    mGpu->scalarDecode = {double(range), double(lo)};
   }
-  if (auto ok = gl::checkError("uploading the scalar texture"); !ok) return ok.error();
+  mGpu->scalarMissing = false;
   mGpu->scalarStep = mStep;
-  mGpu->uploadSeconds += secondsSince(t0);
   return {};
 }
 
 Result<void> VolumeRenderer::ensureResampled(int longestSide) {
   if (!mStep) return makeError(ErrorCode::InvalidArgument, "render: no scalar values set (setScalars)");
+  if (mUploaded) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "resampled mode resamples the step's float values: use setScalars(values), not a ScalarUpload");
+  }
   if (!mLattice || mGpu->resampledSide != longestSide) {
     auto lattice = ResampledLattice::build(*mZone, *mWarp, longestSide, mOptions.threads);
     if (!lattice) return lattice.error();
@@ -258,7 +334,11 @@ Result<void> VolumeRenderer::ensureResampled(int longestSide) {
   glTextureSubImage3D(mGpu->resampled.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RG, GL_FLOAT, rg->data());
   if (auto ok = gl::checkError("uploading the resampled grid " + r.toString()); !ok) return ok.error();
   mGpu->resampledStep = mStep;
-  mGpu->uploadSeconds += secondsSince(t0);
+  const double seconds = secondsSince(t0);
+  ++mCounters.resampledUploads;
+  mCounters.resampledBytes += rg->size() * sizeof(float);
+  mCounters.resampledSeconds += seconds;
+  mGpu->uploadSeconds += seconds;
   return {};
 }
 
@@ -375,7 +455,11 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
                                            : (scene.mode == RenderMode::Resampled ? Pass::Resampled : Pass::Raycast);
   // The stencil only matters where exterior voxels (whose warp values are meaningless) exist.
   f.stencil = mWarp && mWarp->stats.exterior > 0 && !mOptions.withoutStencil;
-  f.scalarUnorm16 = scene.scalarPrecision == Precision::Unorm16;
+  // A prepared upload brings its own format; otherwise the scene's precision decides.
+  f.scalarFormat = mUploaded
+                       ? mGpu->scalarFormat.value_or(ScalarFormat::Float32)
+                       : (scene.scalarPrecision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32);
+  f.scalarMissing = mUploaded && mGpu->scalarMissing;
   f.manualFilter = effectiveFilter(scene) == Filter::Manual;
   f.logMapping = scene.transfer.mapping == Mapping::Log;
   f.orthographic = scene.camera.projection == Projection::Orthographic;
@@ -457,10 +541,10 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   u.set("uWarpTexels", glm::ivec3(lattice.nx, lattice.ny, lattice.nz));
   u.set("uWarpScale", g.warpScale);
   u.set("uWarpBias", g.warpBias);
-  u.set("uScalarDecode", g.scalarDecode);
+  u.set("uScalarDecode", glm::vec2(g.scalarDecode));
   u.set("uStencilCut", 0.0f);
   TableMapping tm = tableMapping(scene.transfer);
-  if (!resampled && scene.scalarPrecision == Precision::Unorm16 && !tm.log) {
+  if (!resampled && features.scalarFormat != ScalarFormat::Float32 && !tm.log) {
     // value = a · texel + b folded into u = (value - offset) · scale.
     const double a = g.scalarDecode.x, b = g.scalarDecode.y;
     tm = {(tm.offset - b) / a, tm.scale * a, false};

@@ -6,6 +6,7 @@
 
 #include <warpvis/gl/Objects.h>
 #include <warpvis/gl/ShaderBuild.h>
+#include <warpvis/render/ScalarUpload.h>
 
 #include <map>
 #include <memory>
@@ -19,9 +20,12 @@ const char* toString(Pass p);
 
 struct ShaderFeatures {
   Pass pass = Pass::Raycast;
-  bool stencil = false;        // the grid's box has exterior voxels
-  bool manualFilter = false;   // fp32 trilinear weights from 8 texelFetch
-  bool scalarUnorm16 = false;  // 16-bit scalar texels (decoded in the shader only for log mapping)
+  bool stencil = false;       // the grid's box has exterior voxels
+  bool manualFilter = false;  // fp32 trilinear weights from 8 texelFetch
+  // The scalar texels' format: a unorm decode is folded into the table mapping, and only log
+  // mapping compiles it in (SCALAR_UNORM8 / SCALAR_UNORM16).
+  ScalarFormat scalarFormat = ScalarFormat::Float32;
+  bool scalarMissing = false;  // unorm code 0 marks NaN: SCALAR_MISSING
   bool logMapping = false;     // transfer function indexed by log10(value)
   bool orthographic = false;
   bool countSamples = false;  // benchmark counter of sample() calls

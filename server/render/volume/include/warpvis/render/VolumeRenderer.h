@@ -10,6 +10,7 @@
 
 #include <warpvis/image/Image.h>
 #include <warpvis/render/Resampler.h>
+#include <warpvis/render/ScalarUpload.h>
 #include <warpvis/render/Scene.h>
 #include <warpvis/render/ShaderVariants.h>
 #include <warpvis/warp/WarpTexture.h>
@@ -61,8 +62,21 @@ class VolumeRenderer {
   Result<void> setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp);
 
   // One time step's node scalars (one per node, i fastest); `step` identifies it so the same
-  // step is not uploaded twice. NaN values render transparent (float32 scalar storage).
+  // step is not uploaded twice. NaN values render transparent (float32 scalar storage). The
+  // scene's scalarPrecision picks the texture format; the upload happens at render().
   Result<void> setScalars(std::span<const float> values, std::uint64_t step);
+
+  // A prepared step (playback): uploaded now, through a pixel-unpack buffer (a ring of two,
+  // orphaned per upload so the copy does not wait for the previous upload) with glTexSubImage3D
+  // into the scalar texture, whose storage (R8, R16 or R32F) is kept while format and dims stay.
+  // Its format overrides the scene's scalarPrecision. Raycast and slice modes only: resampled
+  // mode resamples float values on the CPU and needs setScalars(values).
+  Result<void> setScalars(const ScalarUpload& upload);
+
+  // Uploads since creation or the last resetCounters(): a playback of N steps of a fixed grid
+  // shows one warp upload and N scalar uploads.
+  const UploadCounters& counters() const { return mCounters; }
+  void resetCounters() { mCounters = {}; }
 
   // Renders a scene (raycast, slice or resampled; reference is the CPU renderer's job). The scene
   // is resolved against the zone's box and validated against `limits` first.
@@ -77,6 +91,7 @@ class VolumeRenderer {
   struct Gpu;
   Result<void> ensureWarp(Precision precision);
   Result<void> ensureScalars(Precision precision);
+  Result<void> uploadScalarTexels(ScalarFormat format, const void* texels, std::size_t bytes);
   Result<void> ensureResampled(int longestSide);
   Result<void> ensureTable(const Scene& scene, bool precorrected);
   Result<void> ensureTargets(int width, int height, bool accumulation);
@@ -88,6 +103,8 @@ class VolumeRenderer {
   std::shared_ptr<const warp::Warp> mWarp;
   std::vector<float> mScalars;  // the current step, kept for precision changes and resampling
   std::optional<std::uint64_t> mStep;
+  bool mUploaded = false;  // the scalar texture holds a ScalarUpload (mScalars is empty)
+  UploadCounters mCounters;
   std::unique_ptr<Gpu> mGpu;
   ProgramCache mPrograms;
   std::optional<ResampledLattice> mLattice;

@@ -1,0 +1,13 @@
+# Time-varying playback: where steps come from (StepSource), how they are turned into upload
+# buffers (Quantize) and the background read-ahead (Prefetcher). No GL here: the renderer takes
+# the prepared bytes through render::ScalarUpload (RenderUpload.h, header-only, for callers that
+# link the renderer anyway).
+find_package(Threads REQUIRED)
+warpvis_add_library(warpvis_stream
+  SOURCES src/StepSource.cpp src/MovingShell.cpp src/Quantize.cpp src/Prefetcher.cpp
+  PUBLIC_DEPS warpvis::warpvis_dataset warpvis::warpvis_grid Threads::Threads)
+
+# Playback through the GPU renderer (the `play` command, benchmarks, GL tests).
+warpvis_add_library(warpvis_playback
+  SOURCES src/Playback.cpp
+  PUBLIC_DEPS warpvis::warpvis_stream warpvis::warpvis_volume warpvis::warpvis_warp)

@@ -1,0 +1,124 @@
+#pragma once
+// The time steps of one scalar field, from wherever they come: a dataset of the grid layer (a
+// series of PLOT3D files, a .pvd collection, CGNS solutions, warpvis-raw step files) or memory
+// (tests, in-situ publishers). Steps can be read in any order (scrubbing) and from any thread.
+//
+// The base class holds the checks every source needs, so a reader cannot forget them: indices
+// in range, a step's value count equal to the grid's node count (a step file of the wrong size
+// is refused), and for moving grids a step's grid of the same dims as step 0's (a series whose
+// grid changes dimensions is refused: the scalar texture and the upload buffers are sized once).
+
+#include <warpvis/core/Result.h>
+#include <warpvis/grid/CurvilinearGrid.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+namespace warpvis::dataset {
+class Dataset;
+}
+
+namespace warpvis::stream {
+
+class StepSource {
+ public:
+  virtual ~StepSource();
+  StepSource(const StepSource&) = delete;
+  StepSource& operator=(const StepSource&) = delete;
+
+  virtual std::string name() const = 0;
+  virtual std::size_t zoneCount() const = 0;
+  virtual grid::Dims dims(std::size_t zone) const = 0;  // the same for every step
+  std::int64_t nodeCount(std::size_t zone) const { return dims(zone).nodes(); }
+  virtual std::size_t stepCount() const = 0;
+  virtual double stepTime(std::size_t step) const = 0;
+  std::vector<double> stepTimes() const;
+
+  // Lagrangian data: the coordinates change between steps (readGrid gives each step's grid).
+  virtual bool movingGrid() const { return false; }
+
+  // One value per node of `zone` at `step`, i fastest. Thread-safe. Errors name the step.
+  Result<std::vector<float>> read(std::size_t step, std::size_t zone) const;
+  // The grid of `zone` at `step` (for fixed grids the same for every step). Thread-safe.
+  Result<grid::Zone> readGrid(std::size_t step, std::size_t zone) const;
+
+ protected:
+  StepSource() = default;
+  // Implementations: indices are checked before these are called; sizes are checked after.
+  virtual Result<std::vector<float>> readValues(std::size_t step, std::size_t zone) const = 0;
+  virtual Result<grid::Zone> readZone(std::size_t step, std::size_t zone) const = 0;
+
+ private:
+  Result<void> checkIndices(std::size_t step, std::size_t zone) const;
+};
+
+// A field of a dataset. The dataset's readers re-read the step's file per call and keep no
+// cache, which is what makes this thread-safe; its grid is fixed (the dataset layer refuses
+// moving-grid descriptors and .pvd series whose pieces change dims).
+class DatasetStepSource final : public StepSource {
+ public:
+  static Result<std::unique_ptr<DatasetStepSource>> create(std::shared_ptr<const dataset::Dataset> data,
+                                                           std::size_t field);
+  std::string name() const override;
+  std::size_t zoneCount() const override;
+  grid::Dims dims(std::size_t zone) const override;
+  std::size_t stepCount() const override;
+  double stepTime(std::size_t step) const override;
+
+ protected:
+  Result<std::vector<float>> readValues(std::size_t step, std::size_t zone) const override;
+  Result<grid::Zone> readZone(std::size_t step, std::size_t zone) const override;
+
+ private:
+  DatasetStepSource(std::shared_ptr<const dataset::Dataset> data, std::size_t field);
+  std::shared_ptr<const dataset::Dataset> mData;
+  std::size_t mField;
+};
+
+// Steps held in memory, appended while others read (in-situ publishers, tests). A step holds
+// its values per zone and, for a moving grid, its own zones. Readers get copies; publishing
+// and reading may run on different threads.
+class MemoryStepSource final : public StepSource {
+ public:
+  // `zones` fixes the zone count and dims (and is the grid of steps published without one).
+  MemoryStepSource(std::string name, std::vector<grid::Zone> zones);
+
+  // Appends a step; its time must exceed the last one's and every zone's value count must match.
+  // Returns the new step's index.
+  Result<std::size_t> publish(double time, std::vector<std::vector<float>> valuesPerZone);
+  // The same with the step's own grid (Lagrangian); its zones must have the dims of the first.
+  Result<std::size_t> publish(double time, std::vector<std::vector<float>> valuesPerZone,
+                              std::vector<grid::Zone> grids);
+
+  std::string name() const override { return mName; }
+  std::size_t zoneCount() const override { return mZones.size(); }
+  grid::Dims dims(std::size_t zone) const override;
+  std::size_t stepCount() const override;
+  double stepTime(std::size_t step) const override;
+  bool movingGrid() const override;
+
+ protected:
+  Result<std::vector<float>> readValues(std::size_t step, std::size_t zone) const override;
+  Result<grid::Zone> readZone(std::size_t step, std::size_t zone) const override;
+
+ private:
+  struct Step {
+    double time = 0.0;
+    std::vector<std::shared_ptr<const std::vector<float>>> values;
+    std::vector<std::shared_ptr<const grid::Zone>> grids;  // empty: the fixed zones
+  };
+  Result<std::size_t> append(double time, std::vector<std::vector<float>> values, std::vector<grid::Zone> grids);
+
+  std::string mName;
+  std::vector<grid::Zone> mZones;
+  mutable std::shared_mutex mMutex;
+  std::vector<Step> mSteps;
+  bool mMoving = false;
+};
+
+}  // namespace warpvis::stream
