@@ -14,6 +14,7 @@
 
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/grid/Synthetic.h>
+#include <warpvis/stream/MovingShell.h>
 #include <warpvis/stream/Playback.h>
 
 #include <algorithm>
@@ -177,6 +178,58 @@ void runCase(const Case& c, const warp::BuildParams& warpParams) {
   std::fflush(stdout);
 }
 
+// Lagrangian playback: a moving grid brings new coordinates every step, so every step builds a
+// warp and uploads it with the scalars. The table gives that rebuild cost per step.
+void runMoving(bool quick) {
+  stream::MovingShellParams mp;
+  mp.shell.dims = quick ? grid::Dims{48, 48, 16} : grid::Dims{96, 96, 32};
+  mp.steps = quick ? 4 : 13;
+  auto source = std::make_shared<const stream::MovingShellSource>(mp);
+  std::printf("\n### Lagrangian: moving shell %s (rotating, breathing), %zu steps\n\n",
+              mp.shell.dims.toString().c_str(), mp.steps);
+  std::printf(
+      "| warp | frame s (median) | warp build s per step | bytes uploaded per step (warp + scalars) | warp uploads | "
+      "warp builds |\n| --- | --- | --- | --- | --- | --- |\n");
+  for (int side : quick ? std::vector<int>{32} : std::vector<int>{64, 128}) {
+    auto r = render::VolumeRenderer::create();
+    if (!r) std::abort();
+    stream::PlaybackOptions o;
+    o.prefetch.memoryBudget = std::size_t{256} << 20;
+    o.warp.resolution = {side, side, side};
+    o.warpCacheSteps = 1;  // no reuse: each step's grid is new
+    auto play = stream::Playback::create(source, **r, o);
+    if (!play) {
+      std::fprintf(stderr, "%s\n", play.error().message.c_str());
+      std::abort();
+    }
+    Case c{"moving shell", nullptr, mp.steps};
+    auto first = source->read(0, 0);
+    if (!first) std::abort();
+    const auto [lo, hi] = std::minmax_element(first->begin(), first->end());
+    c.lo = double(*lo);
+    c.hi = double(*hi) > c.lo ? double(*hi) : c.lo + 1.0;
+    auto grid0 = source->readGrid(0, 0);  // a moving grid has no zone before its first step
+    if (!grid0) std::abort();
+    const render::Scene scene = sceneFor(*grid0, c);
+    if (!(*play)->renderStep(0, scene)) std::abort();  // compile and first upload are not playback
+    (*r)->resetCounters();
+    const std::size_t builds0 = (*play)->stats().warpBuilds;
+    const double buildSeconds0 = (*play)->stats().warpBuildSeconds;
+    std::vector<double> frames;
+    for (std::size_t step = 1; step < mp.steps; ++step) {
+      const auto f0 = Clock::now();
+      if (!(*play)->renderStep(step, scene)) std::abort();
+      frames.push_back(since(f0));
+    }
+    const double n = double(frames.size());
+    const std::size_t builds = (*play)->stats().warpBuilds - builds0;
+    std::printf("| %dx%dx%d | %.3f | %.3f | %.0f | %zu | %zu |\n", side, side, side, median(frames),
+                ((*play)->stats().warpBuildSeconds - buildSeconds0) / double(std::max<std::size_t>(builds, 1)),
+                double((*r)->counters().bytes()) / n, std::size_t((*r)->counters().warpUploads), builds);
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -219,5 +272,6 @@ int main(int argc, char** argv) {
   warp::BuildParams shellWarp;
   shellWarp.resolution = quick ? warp::Resolution{64, 64, 128} : warp::Resolution{128, 128, 256};
   runCase(sh, shellWarp);
+  runMoving(quick);
   return 0;
 }
