@@ -68,6 +68,10 @@ warpvis_add_test(warpvis_stream_tests
   SOURCES stream/StepSourceTest.cpp stream/QuantizeTest.cpp stream/PrefetcherTest.cpp stream/StreamTestData.cpp
   LIBS warpvis::warpvis_stream)
 
+warpvis_add_test(warpvis_report_tests
+  SOURCES report/ReportOutputTest.cpp
+  LIBS warpvis::warpvis_report)
+
 warpvis_add_test(warpvis_protocol_tests
   SOURCES protocol/ProtocolTest.cpp
   LIBS warpvis::warpvis_protocol)
@@ -90,6 +94,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_volume_tests LABEL gl
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
+  warpvis_add_test(warpvis_warp_probe_tests LABEL gl
+    SOURCES render/WarpProbeGLTest.cpp
+    LIBS warpvis::warpvis_volume warpvis::warpvis_grid)
   warpvis_add_test(warpvis_daemon_tests LABEL gl
     SOURCES daemon/DaemonGLTest.cpp
     LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_grid Boost::headers)
@@ -115,6 +122,8 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
   add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.play_command_GLTest PROPERTIES LABELS "gl")
+  add_test(NAME tool.report_quick_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/report_quick.sh $<TARGET_FILE:warpvis>)
+  set_tests_properties(tool.report_quick_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest PROPERTIES LABELS "gl")
 endif()
 
@@ -137,7 +146,9 @@ set(WARPVIS_SHADER_CASES
   "raycast.frag.missing_manual|SCALAR_MISSING,MANUAL_FILTER|sample.glsl:raycast.frag"
   "slice.frag.unorm8_missing|SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:slice.frag"
   "slice.frag.minimal|-|sample.glsl:slice.frag"
-  "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag")
+  "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag"
+  "warp_probe.frag|-|sample.glsl:warp_probe.frag"
+  "warp_probe.frag.manual|MANUAL_FILTER|sample.glsl:warp_probe.frag")
 find_program(GLSLANG_VALIDATOR glslangValidator)
 if(GLSLANG_VALIDATOR)
   foreach(case IN LISTS WARPVIS_SHADER_CASES)
@@ -163,3 +174,4 @@ if(CLANG_FORMAT)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(lint.clang_format PROPERTIES LABELS "unit")
 endif()
+

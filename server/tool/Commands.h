@@ -16,5 +16,6 @@ Runner addWarpCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
 Runner addCompareCommand(CLI::App& app);
 Runner addPlayCommand(CLI::App& app);
+Runner addReportCommand(CLI::App& app);
 
 }  // namespace warpvis::tool

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   const auto compare = warpvis::tool::addCompareCommand(app);
   const auto render = warpvis::tool::addRenderCommand(app);
   const auto play = warpvis::tool::addPlayCommand(app);
+  const auto report = warpvis::tool::addReportCommand(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (app.got_subcommand("info")) return info();
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("compare")) return compare();
     if (app.got_subcommand("render")) return render();
     if (app.got_subcommand("play")) return play();
+    if (app.got_subcommand("report")) return report();
   } catch (const std::exception& e) {
     std::cerr << "warpvis: unexpected error: " << e.what() << '\n';
     return 1;

@@ -1,0 +1,102 @@
+#include <warpvis/core/Environment.h>
+#include <warpvis/dataset/Dataset.h>
+#include <warpvis/grid/Synthetic.h>
+#include <warpvis/report/Volumes.h>
+
+namespace warpvis::report {
+
+namespace {
+
+std::vector<warp::Resolution> resolutions(std::initializer_list<const char*> texts) {
+  std::vector<warp::Resolution> out;
+  for (const char* t : texts) out.push_back(*warp::Resolution::parse(t));
+  return out;
+}
+
+}  // namespace
+
+Result<std::optional<Volume>> builtinVolume(const std::string& name, std::string& skipped) {
+  if (name == "shell") {
+    auto z = grid::makeShellSector({});
+    if (!z) return z.error();
+    auto zone = std::make_shared<const grid::Zone>(std::move(*z));
+    return std::optional<Volume>(
+        Volume{"shell 192x192x64", "KDPhrd", zone,
+               [zone](int step) { return grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step); },
+               resolutions({"128x128x256", "256x128x256", "256x256x256"})});
+  }
+  if (name == "cylinder") {
+    auto z = grid::makeTaperedCylinder({});
+    if (!z) return z.error();
+    auto zone = std::make_shared<const grid::Zone>(std::move(*z));
+    return std::optional<Volume>(Volume{"tapered cylinder 64x64x32", "Cylinder", zone,
+                                        [zone](int step) { return grid::TravellingWake{}.sample(*zone, 0.25 * step); },
+                                        resolutions({"128x128x64", "128x128x128", "256x256x128"})});
+  }
+  if (name == "bluntfin") {
+    const auto root = env::dataRoot(WARPVIS_DATA_DEFAULT);
+    const auto xyz = root / "blunt-fin" / "bluntfinxyz.bin";
+    std::error_code ec;
+    if (!std::filesystem::exists(xyz, ec)) {
+      skipped = "Blunt Fin skipped: " + xyz.string() + " is absent (set WARPVIS_DATA)";
+      return std::optional<Volume>();
+    }
+    auto v = datasetVolume(xyz.string(), (root / "blunt-fin" / "bluntfinq.bin").string(), "density");
+    if (!v) {
+      skipped = "Blunt Fin skipped: " + v.error().message;
+      return std::optional<Volume>();
+    }
+    v->name = "Blunt Fin " + v->zone->dims().toString();
+    v->paperModel = "BluntFin";
+    v->warpResolutions = resolutions({"64x64x64", "128x128x128", "256x128x128"});
+    return std::optional<Volume>(std::move(*v));
+  }
+  return makeError(ErrorCode::InvalidArgument,
+                   "unknown built-in volume '" + name + "' (shell, cylinder, bluntfin, or a dataset file)");
+}
+
+Result<Volume> quickVolume() {
+  grid::ShellSectorParams p;
+  p.dims = {48, 40, 16};
+  auto z = grid::makeShellSector(p);
+  if (!z) return z.error();
+  auto zone = std::make_shared<const grid::Zone>(std::move(*z));
+  return Volume{"shell 48x40x16 (quick)", "", zone,
+                [zone](int step) { return grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step); },
+                resolutions({"32x32x32"})};
+}
+
+Result<Volume> datasetVolume(const std::string& path, const std::string& q, const std::string& field) {
+  dataset::OpenOptions o;
+  if (!q.empty()) o.q = q;
+  auto ds = dataset::openDataset(path, o);
+  if (!ds) return ds.error();
+  std::shared_ptr<const dataset::Dataset> data(std::move(*ds));
+  std::size_t f = 0;
+  if (!field.empty()) {
+    auto fi = data->fieldIndex(field);
+    if (!fi) return fi.error();
+    f = *fi;
+  }
+  if (data->zones().empty()) return makeError(ErrorCode::InvalidArgument, path + ": no zones");
+  auto zone = std::make_shared<const grid::Zone>(data->zones()[0]);
+  const std::size_t steps = data->steps().size();
+  // Steps are read up front (a failed read is reported here, not in the middle of a timing).
+  std::vector<std::vector<float>> values;
+  for (std::size_t s = 0; s < std::min<std::size_t>(steps, 3); ++s) {
+    auto v = data->readScalars(f, s, 0);
+    if (!v) return v.error();
+    values.push_back(std::move(*v));
+  }
+  if (values.empty()) return makeError(ErrorCode::InvalidArgument, path + ": no time steps");
+  auto held = std::make_shared<const std::vector<std::vector<float>>>(std::move(values));
+  Volume v;
+  v.name = zone->name() + " " + zone->dims().toString();
+  v.zone = zone;
+  v.field = [held](int step) { return (*held)[static_cast<std::size_t>(step) % held->size()]; };
+  v.warpResolutions = {warp::resolutionForBudget(zone->bounds(), 64 * 64 * 64),
+                       warp::resolutionForBudget(zone->bounds(), 128 * 128 * 128)};
+  return v;
+}
+
+}  // namespace warpvis::report
