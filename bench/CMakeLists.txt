@@ -30,3 +30,9 @@ endif()
 
 add_executable(warpvis_bench_encode EncodeBench.cpp)
 target_link_libraries(warpvis_bench_encode PRIVATE warpvis::build_options warpvis::warpvis_encode warpvis::warpvis_image)
+
+if(WARPVIS_BUILD_GL_TESTS)
+  add_executable(warpvis_bench_insitu InsituBench.cpp)
+  target_link_libraries(warpvis_bench_insitu PRIVATE warpvis::build_options warpvis::warpvis_daemon
+    warpvis::warpvis_client warpvis::warpvis_insitu warpvis::warpvis_insitu_example benchmark::benchmark)
+endif()

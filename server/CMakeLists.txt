@@ -22,5 +22,5 @@ add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.c
 target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
   warpvis::warpvis_grid warpvis::warpvis_grid_cgns warpvis::warpvis_grid_vtk warpvis::warpvis_dataset
   warpvis::warpvis_warp warpvis::warpvis_image warpvis::warpvis_volume warpvis::warpvis_playback warpvis::warpvis_reference
-  warpvis::warpvis_report nlohmann_json::nlohmann_json CLI11::CLI11)
+  warpvis::warpvis_report warpvis::warpvis_encode nlohmann_json::nlohmann_json CLI11::CLI11)
 install(TARGETS warpvis RUNTIME DESTINATION bin)

@@ -175,3 +175,19 @@ if(CLANG_FORMAT)
   set_tests_properties(lint.clang_format PROPERTIES LABELS "unit")
 endif()
 
+# The scripted client (warpvis-client) and in-situ publishing, end to end over loopback.
+if(WARPVIS_BUILD_GL_TESTS)
+  warpvis_add_test(warpvis_client_cli_tests LABEL gl
+    SOURCES client/ClientCliGLTest.cpp
+    LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_grid
+         warpvis::warpvis_image)
+  target_compile_definitions(warpvis_client_cli_tests PRIVATE WARPVIS_CLIENT_BIN="$<TARGET_FILE:warpvis-client>")
+  add_dependencies(warpvis_client_cli_tests warpvis-client)
+  warpvis_add_test(warpvis_insitu_tests LABEL gl
+    SOURCES insitu/InsituGLTest.cpp
+    LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_insitu warpvis::warpvis_insitu_example
+         warpvis::warpvis_volume warpvis::warpvis_image Boost::headers
+         warpvis::warpvis_grid)
+  target_compile_definitions(warpvis_insitu_tests PRIVATE WARPVIS_DAEMON_BIN="$<TARGET_FILE:warpvisd>")
+  add_dependencies(warpvis_insitu_tests warpvisd)
+endif()

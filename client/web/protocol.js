@@ -143,8 +143,45 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
     "play_state",
     "histogram",
     "stats",
-    "error"
+    "error",
+    "published"
   ],
+  "publish": {
+    "fields": [
+      {
+        "name": "magic",
+        "offset": 0,
+        "size": 4,
+        "type": "ascii"
+      },
+      {
+        "name": "version",
+        "offset": 4,
+        "size": 2,
+        "type": "uint16"
+      },
+      {
+        "name": "header_bytes",
+        "offset": 6,
+        "size": 2,
+        "type": "uint16"
+      },
+      {
+        "name": "request_id",
+        "offset": 8,
+        "size": 8,
+        "type": "int64"
+      },
+      {
+        "name": "payload_bytes",
+        "offset": 16,
+        "size": 8,
+        "type": "uint64"
+      }
+    ],
+    "header_bytes": 24,
+    "magic": "WVPD"
+  },
   "requests": [
     "hello",
     "list_datasets",
@@ -153,7 +190,9 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
     "play",
     "pause",
     "stats",
-    "histogram"
+    "histogram",
+    "publish_grid",
+    "publish_step"
   ],
   "version": 1
 } /* END PROTOCOL */;

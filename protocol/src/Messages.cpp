@@ -27,8 +27,8 @@ const CodeName kCodes[] = {
     {ErrorCode::Unavailable, "unavailable"},          {ErrorCode::Internal, "internal"},
 };
 
-const char* const kServerTypes[] = {"hello",      "datasets",  "progress", "opened",
-                                    "play_state", "histogram", "stats",    "error"};
+const char* const kServerTypes[] = {"hello",     "datasets", "progress", "opened",   "play_state",
+                                    "histogram", "stats",    "error",    "published"};
 
 json withId(json j, const char* type, std::optional<std::int64_t> id) {
   j["type"] = type;
@@ -136,8 +136,19 @@ json helloJson(std::optional<std::int64_t> id, const HelloReply& h) {
                    {"max_pixels", l.maxPixels},
                    {"max_warp_voxels", l.maxWarpVoxels},
                    {"max_sessions", l.maxSessions},
-                   {"idle_seconds", l.idleSeconds}}}},
+                   {"idle_seconds", l.idleSeconds},
+                   {"max_publish_bytes", l.maxPublishBytes}}}},
                 "hello", id);
+}
+
+json publishedJson(std::optional<std::int64_t> id, const Published& p) {
+  return withId({{"dataset", p.dataset},
+                 {"what", p.what},
+                 {"step", p.step ? json(*p.step) : json(nullptr)},
+                 {"time", p.time},
+                 {"generation", p.generation},
+                 {"unchanged", p.unchanged}},
+                "published", id);
 }
 
 json datasetsJson(std::optional<std::int64_t> id, const std::vector<DatasetSummary>& datasets) {
@@ -214,6 +225,7 @@ Result<HelloReply> helloFromJson(const json& j) {
       h.limits.maxWarpVoxels = lr.integer("max_warp_voxels").value_or(0);
       h.limits.maxSessions = lr.integer("max_sessions").value_or(0);
       h.limits.idleSeconds = lr.number("idle_seconds").value_or(0.0);
+      h.limits.maxPublishBytes = lr.integer("max_publish_bytes").value_or(0);
       lr.finish();
     }
     return h;
@@ -315,6 +327,20 @@ Result<ProtocolError> errorFromJson(const json& j) {
     auto c = parseErrorCode(code);
     if (!c) ObjectReader::fail("error.code", "unknown code '" + code + "'");
     return ProtocolError{*c, requiredString(r, "message")};
+  });
+}
+
+Result<Published> publishedFromJson(const json& j) {
+  return readMessage(j, "published", [](ObjectReader& r) {
+    Published p;
+    p.dataset = requiredString(r, "dataset");
+    p.what = requiredString(r, "what");
+    if (p.what != "grid" && p.what != "step") ObjectReader::fail("published.what", "expected \"grid\" or \"step\"");
+    p.step = r.integer("step", 0);
+    p.time = r.number("time").value_or(0.0);
+    p.generation = r.integer("generation", 0).value_or(0);
+    p.unchanged = r.boolean("unchanged").value_or(false);
+    return p;
   });
 }
 
@@ -421,6 +447,44 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   return h;
 }
 
+std::array<std::uint8_t, kPublishHeaderBytes> makePublishHeader(const PublishHeader& h) {
+  std::array<std::uint8_t, kPublishHeaderBytes> out{};
+  std::memcpy(out.data(), kPublishMagic.data(), 4);
+  putLE<std::uint16_t>(out.data() + 4, static_cast<std::uint16_t>(kVersion));
+  putLE<std::uint16_t>(out.data() + 6, static_cast<std::uint16_t>(kPublishHeaderBytes));
+  putLE<std::int64_t>(out.data() + 8, h.requestId);
+  putLE<std::uint64_t>(out.data() + 16, h.payloadBytes);
+  return out;
+}
+
+Result<PublishHeader> readPublishHeader(std::span<const std::uint8_t> m) {
+  using warpvis::ErrorCode;
+  if (m.size() < kPublishHeaderBytes) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "publish data: " + std::to_string(m.size()) + " bytes is shorter than the 24-byte header");
+  }
+  const std::uint8_t* p = m.data();
+  if (std::memcmp(p, kPublishMagic.data(), 4) != 0) {
+    return makeError(ErrorCode::InvalidArgument, "publish data: magic is not WVPD");
+  }
+  if (const auto v = getLE<std::uint16_t>(p + 4); v != kVersion) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "publish data: version " + std::to_string(v) + ", expected " + std::to_string(kVersion));
+  }
+  if (getLE<std::uint16_t>(p + 6) != kPublishHeaderBytes) {
+    return makeError(ErrorCode::InvalidArgument, "publish data: header size is not 24");
+  }
+  PublishHeader h;
+  h.requestId = getLE<std::int64_t>(p + 8);
+  h.payloadBytes = getLE<std::uint64_t>(p + 16);
+  if (h.payloadBytes != m.size() - kPublishHeaderBytes) {
+    return makeError(ErrorCode::InvalidArgument, "publish data: header says " + std::to_string(h.payloadBytes) +
+                                                     " payload bytes, message has " +
+                                                     std::to_string(m.size() - kPublishHeaderBytes));
+  }
+  return h;
+}
+
 json describe() {
   json fields = json::array();
   for (const HeaderField& f : kHeaderFields) {
@@ -437,7 +501,16 @@ json describe() {
             {"header_bytes", kFrameHeaderBytes},
             {"encodings", {"jpeg", "png"}},
             {"flags", {{"playing", 1}}},
-            {"fields", fields}}}};
+            {"fields", fields}}},
+          {"publish",
+           {{"magic", std::string(kPublishMagic.begin(), kPublishMagic.end())},
+            {"header_bytes", kPublishHeaderBytes},
+            {"fields",
+             {{{"name", "magic"}, {"offset", 0}, {"size", 4}, {"type", "ascii"}},
+              {{"name", "version"}, {"offset", 4}, {"size", 2}, {"type", "uint16"}},
+              {{"name", "header_bytes"}, {"offset", 6}, {"size", 2}, {"type", "uint16"}},
+              {{"name", "request_id"}, {"offset", 8}, {"size", 8}, {"type", "int64"}},
+              {{"name", "payload_bytes"}, {"offset", 16}, {"size", 8}, {"type", "uint64"}}}}}}};
 }
 
 }  // namespace warpvis::protocol

@@ -67,6 +67,58 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   s.resampled = r.integer("resampled", 2, 1 << 14);
   s.background = r.numbers<3>("background");
   if (auto q = r.object("quality")) s.quality = readQuality(*q);
+  s.follow = r.boolean("follow");
+  return s;
+}
+
+// A live dataset's name: what follows "live/", one path segment of [A-Za-z0-9._-].
+std::string readLiveName(ObjectReader& r) {
+  auto name = r.string("dataset");
+  if (!name || name->empty()) ObjectReader::fail(r.path("dataset"), "required: the live dataset's name");
+  if (name->size() > 128) ObjectReader::fail(r.path("dataset"), "longer than 128 characters");
+  for (char c : *name) {
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+    if (!ok) ObjectReader::fail(r.path("dataset"), "'" + *name + "': use letters, digits, '.', '_' and '-' only");
+  }
+  if (*name == "." || *name == "..") ObjectReader::fail(r.path("dataset"), "'" + *name + "' is not a name");
+  return *name;
+}
+
+PublishGrid readBody(ObjectReader& r, TypeTag<PublishGrid>) {
+  PublishGrid g;
+  g.dataset = readLiveName(r);
+  const json* zones = r.raw("zones");
+  if (!zones || !zones->is_array() || zones->empty() || zones->size() > 4096) {
+    ObjectReader::fail(r.path("zones"), "required: an array of 1..4096 zones");
+  }
+  for (const json& z : *zones) {
+    ObjectReader zr(z, r.path("zones") + "[]");
+    PublishZone pz;
+    pz.name = zr.string("name").value_or("zone" + std::to_string(g.zones.size() + 1));
+    auto dims = zr.integers<3>("dims", 2, std::int64_t{1} << 20);
+    if (!dims) ObjectReader::fail(zr.path("dims"), "required: [ni, nj, nk], each at least 2");
+    pz.dims = *dims;
+    zr.finish();
+    g.zones.push_back(std::move(pz));
+  }
+  if (auto c = r.string("coords")) {
+    if (*c != "float64" && *c != "float32")
+      ObjectReader::fail(r.path("coords"), "'" + *c + "' is not float64 or float32");
+    g.coords = *c;
+  }
+  return g;
+}
+
+PublishStep readBody(ObjectReader& r, TypeTag<PublishStep>) {
+  PublishStep s;
+  s.dataset = readLiveName(r);
+  auto t = r.number("time");
+  if (!t) ObjectReader::fail(r.path("time"), "required: the step's time");
+  s.time = *t;
+  auto f = r.string("field");
+  if (!f || f->empty()) ObjectReader::fail(r.path("field"), "required: the field's name");
+  s.field = *f;
   return s;
 }
 
@@ -111,10 +163,16 @@ RequestBody readAs(ObjectReader& r) {
 
 // The order matches RequestBody's alternatives, so typeName() can index by variant index.
 const TypeEntry kTypes[] = {
-    {"hello", readAs<Hello>},        {"list_datasets", readAs<ListDatasets>},
-    {"open", readAs<Open>},          {"scene", readAs<SceneUpdate>},
-    {"play", readAs<Play>},          {"pause", readAs<Pause>},
-    {"stats", readAs<StatsRequest>}, {"histogram", readAs<HistogramRequest>},
+    {"hello", readAs<Hello>},
+    {"list_datasets", readAs<ListDatasets>},
+    {"open", readAs<Open>},
+    {"scene", readAs<SceneUpdate>},
+    {"play", readAs<Play>},
+    {"pause", readAs<Pause>},
+    {"stats", readAs<StatsRequest>},
+    {"histogram", readAs<HistogramRequest>},
+    {"publish_grid", readAs<PublishGrid>},
+    {"publish_step", readAs<PublishStep>},
 };
 static_assert(std::size(kTypes) == std::variant_size_v<RequestBody>);
 
@@ -217,6 +275,7 @@ json bodyJson(const SceneUpdate& s) {
     put(q, "subsampling", s.quality->subsampling);
     j["quality"] = q;
   }
+  put(j, "follow", s.follow);
   return j;
 }
 json bodyJson(const Play& p) {
@@ -238,7 +297,32 @@ json bodyJson(const HistogramRequest& h) {
   return j;
 }
 
+json bodyJson(const PublishGrid& g) {
+  json zones = json::array();
+  for (const PublishZone& z : g.zones) zones.push_back({{"name", z.name}, {"dims", z.dims}});
+  return {{"dataset", g.dataset}, {"zones", zones}, {"coords", g.coords}};
+}
+json bodyJson(const PublishStep& s) {
+  return {{"dataset", s.dataset}, {"time", s.time}, {"field", s.field}};
+}
+
 }  // namespace
+
+std::uint64_t publishPayloadBytes(const PublishGrid& grid) {
+  std::uint64_t nodes = 0;
+  for (const PublishZone& z : grid.zones)
+    nodes += static_cast<std::uint64_t>(z.dims[0]) * static_cast<std::uint64_t>(z.dims[1]) *
+             static_cast<std::uint64_t>(z.dims[2]);
+  return nodes * 3 * (grid.coords == "float32" ? 4 : 8);
+}
+
+std::uint64_t publishPayloadBytes(const PublishStep&, const std::vector<PublishZone>& zones) {
+  std::uint64_t nodes = 0;
+  for (const PublishZone& z : zones)
+    nodes += static_cast<std::uint64_t>(z.dims[0]) * static_cast<std::uint64_t>(z.dims[1]) *
+             static_cast<std::uint64_t>(z.dims[2]);
+  return nodes * 4;
+}
 
 json toJson(const Request& request) {
   json j = std::visit([](const auto& b) { return bodyJson(b); }, request.body);

@@ -5,6 +5,7 @@
 
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/egl/EglContext.h>
+#include <warpvis/encode/Encode.h>
 #include <warpvis/image/Png.h>
 #include <warpvis/stream/Playback.h>
 
@@ -14,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -75,13 +77,9 @@ Result<StepRange> parseSteps(const std::string& text, std::size_t count) {
 // The output pattern must hold exactly one integer conversion (%d, %05d, …) for the step.
 Result<void> checkPattern(const std::string& pattern) {
   if (pattern.empty()) return {};
-  const std::string ext = pattern.size() > 4 ? pattern.substr(pattern.size() - 4) : "";
-  if (ext == ".jpg" || pattern.ends_with(".jpeg")) {
-    return makeError(ErrorCode::InvalidArgument,
-                     "-o: JPEG frames need the encoder module, which this build does not have; use a .png pattern");
+  if (!pattern.ends_with(".png") && !pattern.ends_with(".jpg") && !pattern.ends_with(".jpeg")) {
+    return makeError(ErrorCode::InvalidArgument, "-o: end the pattern in .png (lossless) or .jpg (JPEG quality 90)");
   }
-  if (ext != ".png")
-    return makeError(ErrorCode::InvalidArgument, "-o: frames are written as PNG: end the pattern in .png");
   int conversions = 0;
   for (std::size_t i = 0; i < pattern.size(); ++i) {
     if (pattern[i] != '%') continue;
@@ -102,6 +100,17 @@ Result<void> checkPattern(const std::string& pattern) {
     return makeError(ErrorCode::InvalidArgument,
                      "-o: the pattern needs one %d for the step number, e.g. frames/%05d.png");
   }
+  return {};
+}
+
+// PNG, or JPEG (quality 90, 4:4:4: frames for movies and reports) by the name's extension.
+Result<void> writeFrame(const std::string& name, const image::Image& frame) {
+  if (name.ends_with(".png")) return image::writePng(name, frame);
+  auto jpeg = encode::encode(frame, {encode::Format::Jpeg, 90, encode::Subsampling::S444});
+  if (!jpeg) return jpeg.error();
+  std::ofstream out(name, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(jpeg->bytes.data()), static_cast<std::streamsize>(jpeg->bytes.size()));
+  if (!out) return makeError(ErrorCode::Unavailable, "cannot write " + name);
   return {};
 }
 
@@ -281,7 +290,7 @@ int run(const PlayOptions& o) {
       }
       if (!o.output.empty()) {
         const std::string name = frameName(o.output, s);
-        if (auto ok = image::writePng(name, frame->image); !ok) return fail(1, ok.error().message);
+        if (auto ok = writeFrame(name, frame->image); !ok) return fail(1, ok.error().message);
       }
     }
     if (tty) progress(done + 1, total, elapsed());
@@ -327,8 +336,7 @@ Runner addPlayCommand(CLI::App& app) {
   cmd->add_option("--fps", o->fps, "Pace playback to N frames per second (default 0: as fast as possible)");
   cmd->add_option("--orbit", o->orbit, "Turn the camera by DEG degrees of azimuth per step (default 0: fixed)");
   cmd->add_option("-o,--output", o->output,
-                  "PNG frame pattern with one %d for the step, e.g. frames/%05d.png (PNG only: JPEG needs the "
-                  "encoder module, not in this build)");
+                  "Frame pattern with one %d for the step: frames/%05d.png (lossless) or frames/%05d.jpg (JPEG q90)");
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid");
   cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
   cmd->add_option("--field", o->field, "Scalar field (default: the first)");

@@ -177,6 +177,7 @@ TEST(ProtocolConformanceTest, EveryExampleInProtocolMdIsValid) {
     if (type == "histogram" && j.contains("counts")) isMessage = bool(histogramFromJson(j));
     if (type == "stats" && j.contains("stats")) isMessage = true;
     if (type == "error") isMessage = bool(errorFromJson(j));
+    if (type == "published") isMessage = bool(publishedFromJson(j));
     EXPECT_TRUE(isRequest || isMessage) << "PROTOCOL.md example is neither a valid request nor message:\n" << text;
     (isMessage ? messages : requests).insert(type);
     static_cast<void>(direction);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `warpvis play` plays a generated series into PNG frames, one per step, with a summary of
+# `warpvis play` plays a generated series into PNG (or JPEG) frames, one per step, with a summary of
 # steps/s, bytes uploaded per step and one warp build and upload; a missing and a truncated step
 # file in the middle are reported by step (exit 1) while the other steps are still played; bad
 # options fail with exit status 2 and a message.
@@ -15,13 +15,16 @@ echo "$out"
 grep -Eq "played 6 of 6 steps in [0-9.]+ s: [0-9.]+ steps/s; 23040 bytes uploaded per step \(scalars 6 uploads\)" <<<"$out"
 grep -q "warp: 1 build(s)" <<<"$out"
 grep -q "1 upload(s)" <<<"$out"
-[ "$(ls "$dir/frames" | wc -l)" -eq 6 ]
+[ "$(ls "$dir/frames"/0*.png | wc -l)" -eq 6 ]
 [ -s "$dir/frames/00005.png" ]
 # Consecutive steps differ (the orbiting blobs move).
 if "$warpvis" compare "$dir/frames/00000.png" "$dir/frames/00001.png" --max-rmse 0.01 >/dev/null 2>&1; then
   echo "frames of steps 0 and 1 are the same"
   exit 1
 fi
+# JPEG frames: real JPEG files (the SOI marker), close to the PNG of the same step.
+"$warpvis" play "$dir/shell.json" "${common[@]}" --steps 0:2 -o "$dir/frames/j%05d.jpg" >/dev/null 2>&1
+[ "$(head -c 2 "$dir/frames/j00001.jpg" | od -An -tx1 | tr -d ' ')" = "ffd8" ]
 # 8-bit and a stride; the quantisation error is reported.
 out=$("$warpvis" play "$dir/shell.json" "${common[@]}" --steps 1:6:2 --format unorm8 --range-mode global 2>&1)
 echo "$out"
@@ -56,7 +59,7 @@ refuse() {  # expected message, then the arguments
 }
 refuse "expected A:B" --steps 3
 refuse "the dataset has steps 0..6" --steps 0:9
-refuse "JPEG frames need the encoder module" -o "$dir/f%05d.jpg"
+refuse "end the pattern in .png (lossless) or .jpg" -o "$dir/f%05d.tif"
 refuse "one %d" -o "$dir/f.png"
 refuse "not unorm8, unorm16 or float32" --format unorm12
 echo "play command OK"

@@ -150,6 +150,20 @@ Result<void> Connection::sendBinary(const std::vector<std::uint8_t>& bytes) {
   return {};
 }
 
+Result<void> Connection::sendBinary(std::span<const std::uint8_t> head, std::span<const std::uint8_t> payload) {
+  if (!mImpl->open) return makeError(ErrorCode::Unavailable, "connection is closed");
+  beast::error_code ec;
+  mImpl->ws.binary(true);
+  const std::array<net::const_buffer, 2> parts{net::buffer(head.data(), head.size()),
+                                               net::buffer(payload.data(), payload.size())};
+  mImpl->ws.write(parts, ec);
+  if (ec) {
+    mImpl->open = false;
+    return makeError(ErrorCode::Unavailable, "send failed: " + ec.message());
+  }
+  return {};
+}
+
 Result<Message> Connection::read(std::chrono::milliseconds timeout) {
   if (!mImpl->open) return makeError(ErrorCode::Unavailable, "connection is closed");
   beast::error_code ec;

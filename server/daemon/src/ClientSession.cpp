@@ -26,6 +26,7 @@ ClientSession::~ClientSession() {
 void ClientSession::onClose() {
   if (mClosed) return;
   mClosed = true;
+  if (mLiveToken) mContext.store.live().unsubscribe(mLiveToken);
   mContext.render.removeSession(mSlot);
   mContext.metrics.sessions--;
 }
@@ -45,9 +46,22 @@ void ClientSession::sendError(std::optional<std::int64_t> id, protocol::ErrorCod
 
 void ClientSession::onMessage(std::string_view data, bool binary) {
   if (binary) {
-    return sendError(std::nullopt, protocol::ErrorCode::BadMessage,
-                     "binary messages are not requests: send JSON text (protocol version " +
-                         std::to_string(protocol::kVersion) + ")");
+    if (!mPending) {
+      return sendError(std::nullopt, protocol::ErrorCode::BadMessage,
+                       "binary messages are not requests: send JSON text (protocol version " +
+                           std::to_string(protocol::kVersion) +
+                           "); binary data follows only a publish_grid or publish_step request");
+    }
+    return onPublishData({reinterpret_cast<const std::uint8_t*>(data.data()), data.size()});
+  }
+  if (mPending) {
+    auto pending = std::move(*mPending);
+    mPending.reset();
+    if (!pending.refused) {
+      sendError(pending.id, protocol::ErrorCode::BadMessage,
+                std::string(protocol::typeName(pending.request)) +
+                    ": its binary data must follow it at once (a text message came first)");
+    }
   }
   auto parsed = protocol::parseRequest(data, mContext.maxMessageBytes);
   if (auto* failure = std::get_if<protocol::ParseFailure>(&parsed)) {
@@ -69,6 +83,7 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
         } else if constexpr (std::is_same_v<T, protocol::ListDatasets>) {
           std::vector<protocol::DatasetSummary> list;
           for (const catalog::Entry& e : mContext.store.catalog().entries()) list.push_back({e.name, e.description});
+          for (auto& e : mContext.store.live().list()) list.push_back(std::move(e));
           send(protocol::datasetsJson(id, list));
         } else if constexpr (std::is_same_v<T, protocol::Open> || std::is_same_v<T, protocol::SceneUpdate> ||
                              std::is_same_v<T, protocol::Play> || std::is_same_v<T, protocol::HistogramRequest>) {
@@ -80,6 +95,8 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
           send(protocol::playStateJson(id, {false, 0.0, static_cast<std::int64_t>(mView.scene.step)}));
         } else if constexpr (std::is_same_v<T, protocol::StatsRequest>) {
           send(protocol::statsJson(id, statsJson()));
+        } else if constexpr (std::is_same_v<T, protocol::PublishGrid> || std::is_same_v<T, protocol::PublishStep>) {
+          handlePublish(id, body);
         }
       },
       request.body);
@@ -94,7 +111,12 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open&
     warp.method = *m;
   }
   // Checked before queueing, so a bad name is refused at once even while a warp builds.
-  if (auto entry = mContext.store.catalog().find(open.dataset); !entry) {
+  if (LiveRegistry::isLive(open.dataset)) {
+    if (!mContext.store.live().exists(open.dataset)) {
+      return sendError(id, protocol::ErrorCode::NotFound,
+                       "no live dataset '" + open.dataset + "' (nothing was published under that name)");
+    }
+  } else if (auto entry = mContext.store.catalog().find(open.dataset); !entry) {
     return sendError(id, protocol::fromCoreError(entry.error().code), entry.error().message);
   }
   std::uint64_t generation = 0;
@@ -130,12 +152,17 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
     if (!f) return sendError(id, protocol::ErrorCode::NotFound, "open.field: " + f.error().message);
     field = *f;
   }
-  auto values = ds->data->readScalars(field, 0, 0);
+  // A live dataset starts at its newest step (older ones may have left its ring).
+  const std::size_t firstStep = ds->live ? ds->context.steps - 1 : 0;
+  auto values = ds->data->readScalars(field, firstStep, 0);
   if (!values) return sendError(id, protocol::fromCoreError(values.error().code), values.error().message);
   const auto [lo, hi] = finiteRange(*values);
   ViewState view = defaultView(ds->context, field, lo, hi);
+  view.scene.step = firstStep;
   // A catalog entry may carry its own starting scene (scene-message keys).
-  if (auto entry = mContext.store.catalog().find(ds->name); entry && (*entry)->defaultScene.is_object()) {
+  if (auto entry = ds->live ? Result<const catalog::Entry*>(makeError(ErrorCode::NotFound, ""))
+                            : mContext.store.catalog().find(ds->name);
+      entry && (*entry)->defaultScene.is_object()) {
     json j = (*entry)->defaultScene;
     j["type"] = "scene";
     auto parsed = protocol::parseRequest(j.dump(), std::size_t{1} << 20);
@@ -163,13 +190,94 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   for (const auto& w : ds->warps) o.warps.push_back(w.summary);
   o.scene = toJson(view, ds->context);
   o.notes = ds->notes;
+  std::uint64_t oldToken = 0, newToken = 0;
+  if (ds->live) {
+    std::weak_ptr<ClientSession> weak = weak_from_this();
+    newToken = mContext.store.live().subscribe(ds->name, [weak](const std::shared_ptr<const OpenedDataset>& snap) {
+      if (auto self = weak.lock()) self->liveUpdated(snap);
+    });
+  }
   {
     std::lock_guard lock(mMutex);
     mContext.render.pause(mSlot, std::nullopt);  // a new dataset ends playback of the old one
     mDataset = std::move(ds);
     mView = view;
+    mFollowId.reset();
+    oldToken = mLiveToken;
+    mLiveToken = newToken;
   }
+  if (oldToken) mContext.store.live().unsubscribe(oldToken);
   send(protocol::openedJson(id, o));
+}
+
+void ClientSession::liveUpdated(const std::shared_ptr<const OpenedDataset>& snap) {
+  ViewState view;
+  std::optional<std::int64_t> followId;
+  {
+    std::lock_guard lock(mMutex);
+    if (!mDataset || mDataset->name != snap->name || mDataset->liveVersion >= snap->liveVersion) return;
+    mDataset = snap;
+    if (!mView.follow) return;
+    mView.scene.step = snap->context.steps - 1;
+    view = mView;
+    followId = mFollowId;
+  }
+  mContext.render.submit(mSlot, snap, view, followId);
+}
+
+void ClientSession::handlePublish(std::optional<std::int64_t> id, protocol::RequestBody request) {
+  PendingPublish pending{id, request, 0, false};
+  auto refuse = [&](protocol::ErrorCode code, std::string message) {
+    pending.refused = true;
+    mPending = std::move(pending);
+    sendError(id, code, std::move(message));
+  };
+  const std::string type = protocol::typeName(request);
+  if (mContext.maxPublishBytes == 0) {
+    return refuse(protocol::ErrorCode::Unavailable,
+                  type + ": publishing is off on this daemon (start warpvisd with --max-publish-bytes)");
+  }
+  if (const auto* grid = std::get_if<protocol::PublishGrid>(&request)) {
+    pending.bytes = protocol::publishPayloadBytes(*grid);
+  } else {
+    const auto& step = std::get<protocol::PublishStep>(request);
+    auto zones = mContext.store.live().zonesOf(step.dataset);
+    if (!zones) return refuse(protocol::fromCoreError(zones.error().code), zones.error().message);
+    pending.bytes = protocol::publishPayloadBytes(step, *zones);
+  }
+  if (pending.bytes > mContext.maxPublishBytes) {
+    return refuse(protocol::ErrorCode::LimitExceeded,
+                  type + ": " + std::to_string(pending.bytes) + " bytes of data are over the daemon's limit of " +
+                      std::to_string(mContext.maxPublishBytes) + " (--max-publish-bytes)");
+  }
+  mPending = std::move(pending);
+}
+
+void ClientSession::onPublishData(std::span<const std::uint8_t> data) {
+  PendingPublish pending = std::move(*mPending);
+  mPending.reset();
+  if (pending.refused) return;
+  const std::string type = protocol::typeName(pending.request);
+  auto header = protocol::readPublishHeader(data);
+  if (!header) return sendError(pending.id, protocol::ErrorCode::BadMessage, type + ": " + header.error().message);
+  if (header->requestId != pending.id.value_or(-1)) {
+    return sendError(pending.id, protocol::ErrorCode::BadMessage,
+                     type + ": the data is for request " + std::to_string(header->requestId) + ", not " +
+                         std::to_string(pending.id.value_or(-1)));
+  }
+  if (header->payloadBytes != pending.bytes) {
+    return sendError(pending.id, protocol::ErrorCode::InvalidArgument,
+                     type + ": " + std::to_string(header->payloadBytes) + " bytes of data, the request needs " +
+                         std::to_string(pending.bytes));
+  }
+  const auto payload = data.subspan(protocol::kPublishHeaderBytes);
+  auto published = std::holds_alternative<protocol::PublishGrid>(pending.request)
+                       ? mContext.store.live().publishGrid(std::get<protocol::PublishGrid>(pending.request), payload)
+                       : mContext.store.live().publishStep(std::get<protocol::PublishStep>(pending.request), payload);
+  if (!published) {
+    return sendError(pending.id, protocol::fromCoreError(published.error().code), published.error().message);
+  }
+  send(protocol::publishedJson(pending.id, *published));
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update) {
@@ -185,8 +293,14 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Scene
   if (!next) return sendError(id, protocol::fromCoreError(next.error().code), next.error().message);
   {
     std::lock_guard lock(mMutex);
-    if (mDataset != ds) return;  // another dataset was opened meanwhile
+    if (!mDataset || mDataset->name != ds->name || (!ds->live && mDataset != ds)) return;  // another was opened
+    if (mDataset->live) {
+      // A live step may have arrived meanwhile: steps only grow, so the delta holds for it.
+      ds = mDataset;
+      if (next->follow) next->scene.step = ds->context.steps - 1;
+    }
     mView = *next;
+    if (update.follow || update.step) mFollowId = next->follow ? id : std::nullopt;
   }
   mContext.render.submit(mSlot, ds, *next, id);
 }

@@ -30,7 +30,8 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   const render::SceneLimits& sl = options.sceneLimits;
   protocol::HelloReply hello;
   hello.server = std::string("warpvisd ") + kVersion;
-  hello.capabilities = {"raycast", "slice", "resampled", "jpeg", "png", "play", "histogram", "stats"};
+  hello.capabilities = {"raycast", "slice", "resampled", "jpeg", "png", "play", "histogram", "stats", "follow"};
+  if (options.maxPublishBytes > 0) hello.capabilities.push_back("publish");
   hello.renderer = d->mRender->contextInfo().glRenderer;
   hello.limits = {static_cast<std::int64_t>(options.maxMessageBytes),
                   sl.maxWidth,
@@ -38,9 +39,10 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
                   sl.maxPixels,
                   options.store.maxWarpVoxels,
                   static_cast<std::int64_t>(options.maxSessions),
-                  static_cast<double>(options.sessionIdle.count())};
-  d->mSessionContext = std::unique_ptr<SessionContext>(
-      new SessionContext{*d->mStore, *d->mRender, d->mMetrics, hello, options.maxMessageBytes});
+                  static_cast<double>(options.sessionIdle.count()),
+                  static_cast<std::int64_t>(options.maxPublishBytes)};
+  d->mSessionContext = std::unique_ptr<SessionContext>(new SessionContext{
+      *d->mStore, *d->mRender, d->mMetrics, hello, options.maxMessageBytes, options.maxPublishBytes});
 
   Daemon* self = d.get();
   std::map<std::string, service::Handler> routes;
@@ -65,6 +67,10 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   service::WsEndpoint ws;
   ws.path = "/ws";
   ws.hardMessageLimit = std::max<std::size_t>(options.maxMessageBytes * 16, 1 << 20);
+  // Publish data are binary messages of their own limit (checked exactly by the session).
+  if (options.maxPublishBytes > 0) {
+    ws.hardMessageLimit = std::max(ws.hardMessageLimit, options.maxPublishBytes + protocol::kPublishHeaderBytes);
+  }
   ws.idleTimeout = options.sessionIdle;
   ws.accept = [self](std::shared_ptr<service::WsConnection> connection, const service::WsRequestInfo& info,
                      std::string& refusal) -> std::shared_ptr<service::WsSession> {

@@ -63,11 +63,30 @@ std::pair<double, double> finiteRange(const std::vector<float>& v) {
 }
 
 DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics)
-    : mCatalog(std::move(catalog)), mOptions(std::move(options)), mLimits(limits), mMetrics(metrics) {}
+    : mCatalog(std::move(catalog)),
+      mOptions(std::move(options)),
+      mLimits(limits),
+      mMetrics(metrics),
+      mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {}
 
 DatasetStore::~DatasetStore() = default;
 
 void DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done) {
+  if (LiveRegistry::isLive(name)) {
+    // After the warps queued before it: a grid published just now is ready by then.
+    mBuilder.post([this, name, progress = std::move(progress), done = std::move(done)] {
+      auto snapshot = mLive.current(name);
+      if (!snapshot) {
+        const bool known = mLive.exists(name);
+        return done(makeError(ErrorCode::NotFound,
+                              known ? name + ": no step published yet (or its warp failed)"
+                                    : "no live dataset '" + name + "' (nothing was published under that name)"));
+      }
+      progress({"warp", 1.0, "ready"});
+      done(std::move(snapshot));
+    });
+    return;
+  }
   mBuilder.post([this, name, warp, progress = std::move(progress), done = std::move(done)] {
     done(openNow(name, warp, progress));
   });

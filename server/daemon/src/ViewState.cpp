@@ -48,6 +48,13 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   }
   if (u.zone) s.zone = static_cast<std::size_t>(*u.zone);
   if (u.step) s.step = static_cast<std::size_t>(*u.step);
+  // An explicit step stops following unless the same delta asks to follow.
+  if (u.follow) {
+    v.follow = *u.follow;
+  } else if (u.step) {
+    v.follow = false;
+  }
+  if (v.follow && context.steps > 0) s.step = context.steps - 1;
   if (u.size) {
     s.width = static_cast<int>((*u.size)[0]);
     s.height = static_cast<int>((*u.size)[1]);
@@ -145,7 +152,8 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"quality",
            {{"format", encode::toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},
-            {"subsampling", encode::toString(v.encode.subsampling)}}}};
+            {"subsampling", encode::toString(v.encode.subsampling)}}},
+          {"follow", v.follow}};
 }
 
 double errorInPixels(const render::Scene& scene, const grid::Aabb& box, double worldError) {

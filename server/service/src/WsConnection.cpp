@@ -50,6 +50,7 @@ void WsConnectionImpl::onAccept(beast::error_code ec) {
   }
   mOpen = true;
   doRead();
+  pump();  // anything the session queued while it was being created
 }
 
 void WsConnectionImpl::doRead() {

@@ -96,6 +96,9 @@ struct SceneUpdate {
   std::optional<std::int64_t> slices, resampled;
   std::optional<std::array<double, 3>> background;
   std::optional<Quality> quality;
+  // Follow the newest step of a live dataset: the session re-renders whenever a step arrives
+  // (frames carry the step). Any other dataset: the session shows its last step.
+  std::optional<bool> follow;
 };
 
 struct Play {
@@ -115,7 +118,33 @@ struct HistogramRequest {
   bool log = false;  // bins in log10 of the positive values
 };
 
-using RequestBody = std::variant<Hello, ListDatasets, Open, SceneUpdate, Play, Pause, StatsRequest, HistogramRequest>;
+// Publishing (in situ): each of these requests is followed by one binary client → daemon
+// message, a PublishHeader carrying the request's id and then the raw little-endian payload.
+// The daemon answers `published` (or `error`) once it has both.
+struct PublishZone {
+  std::string name;
+  std::array<std::int64_t, 3> dims{};
+};
+
+// The grid of live dataset "live/DATASET": per zone, x y z interleaved per node (i fastest), as
+// float64 (default) or float32 ("coords"). Again with other coordinates: a moving grid (the same
+// zones and dims); the daemon builds the new warp and switches to it when it is ready.
+struct PublishGrid {
+  std::string dataset;  // without the "live/" prefix
+  std::vector<PublishZone> zones;
+  std::string coords = "float64";  // "float64" or "float32"
+};
+
+// One field at one time: float32 values of every zone in order (the grid's node counts). A
+// time later than the last step's starts a new step; the last step's time adds a field to it.
+struct PublishStep {
+  std::string dataset;
+  double time = 0.0;
+  std::string field;
+};
+
+using RequestBody = std::variant<Hello, ListDatasets, Open, SceneUpdate, Play, Pause, StatsRequest, HistogramRequest,
+                                 PublishGrid, PublishStep>;
 
 struct Request {
   std::optional<std::int64_t> id;  // echoed in the answer; any integer ≥ 0 the client chooses
@@ -142,6 +171,7 @@ nlohmann::json toJson(const Request& request);  // the client library's serialis
 struct Limits {
   std::int64_t maxMessageBytes = 0, maxWidth = 0, maxHeight = 0, maxPixels = 0, maxWarpVoxels = 0, maxSessions = 0;
   double idleSeconds = 0;
+  std::int64_t maxPublishBytes = 0;  // the largest publish payload (0: publishing is off)
 };
 
 struct HelloReply {
@@ -202,7 +232,18 @@ struct Histogram {
   std::int64_t nonFinite = 0;  // NaN and infinities, not binned
 };
 
+// The answer to publish_grid / publish_step.
+struct Published {
+  std::string dataset;               // "live/NAME"
+  std::string what;                  // "grid" or "step"
+  std::optional<std::int64_t> step;  // the step's index (publish_step)
+  double time = 0.0;
+  std::int64_t generation = 0;  // grid generation: 1 for the first grid, +1 per moved grid
+  bool unchanged = false;       // a grid equal to the current one (a reconnecting publisher)
+};
+
 nlohmann::json helloJson(std::optional<std::int64_t> id, const HelloReply& reply);
+nlohmann::json publishedJson(std::optional<std::int64_t> id, const Published& published);
 nlohmann::json datasetsJson(std::optional<std::int64_t> id, const std::vector<DatasetSummary>& datasets);
 nlohmann::json progressJson(std::optional<std::int64_t> id, const Progress& progress);
 nlohmann::json openedJson(std::optional<std::int64_t> id, const Opened& opened);
@@ -221,6 +262,7 @@ Result<Opened> openedFromJson(const nlohmann::json& j);
 Result<PlayState> playStateFromJson(const nlohmann::json& j);
 Result<Histogram> histogramFromJson(const nlohmann::json& j);
 Result<ProtocolError> errorFromJson(const nlohmann::json& j);
+Result<Published> publishedFromJson(const nlohmann::json& j);
 
 // ---------------------------------------------------------------------------------------------
 // The binary frame: a 64-byte little-endian header, then `payloadBytes` of JPEG or PNG.
@@ -263,6 +305,30 @@ std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& header, std::span<
 // Reads and checks a binary message: magic, version, header size, payload size equal to what
 // follows. The payload is `message.subspan(kFrameHeaderBytes)`.
 Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> message);
+
+// The binary client → daemon message after publish_grid / publish_step: a 24-byte
+// little-endian header, then `payloadBytes` of raw little-endian numbers.
+//
+//  offset size  field
+//       0    4  magic "WVPD"
+//       4    2  version (kVersion), 6 2 header bytes (24)
+//       8    8  request id (int64): the id of the publish request it belongs to
+//      16    8  payload bytes (uint64)
+inline constexpr std::size_t kPublishHeaderBytes = 24;
+inline constexpr std::array<char, 4> kPublishMagic{'W', 'V', 'P', 'D'};
+
+struct PublishHeader {
+  std::int64_t requestId = -1;
+  std::uint64_t payloadBytes = 0;
+};
+std::array<std::uint8_t, kPublishHeaderBytes> makePublishHeader(const PublishHeader& header);
+// Checks magic, version, header size and that the payload size equals what follows.
+Result<PublishHeader> readPublishHeader(std::span<const std::uint8_t> message);
+
+// The payload size a publish request announces: coordinates of every zone (3 numbers per node,
+// 8 or 4 bytes each), or float32 values of every zone.
+std::uint64_t publishPayloadBytes(const PublishGrid& grid);
+std::uint64_t publishPayloadBytes(const PublishStep& step, const std::vector<PublishZone>& zones);
 
 // The protocol as data (version, request and message types, error codes, frame header layout):
 // what the browser client's copy is checked against.

@@ -9,7 +9,9 @@
 #include <warpvis/protocol/Protocol.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -48,6 +50,8 @@ class Connection {
   Result<std::int64_t> send(protocol::Request request);
   Result<void> sendText(const std::string& text);  // raw text (tests of malformed messages)
   Result<void> sendBinary(const std::vector<std::uint8_t>& bytes);
+  // One binary message of two parts (a header and a payload) without joining them first.
+  Result<void> sendBinary(std::span<const std::uint8_t> head, std::span<const std::uint8_t> payload);
 
   // The next message, or a timeout / connection error.
   Result<Message> read(std::chrono::milliseconds timeout = std::chrono::seconds(30));

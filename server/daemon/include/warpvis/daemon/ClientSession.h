@@ -8,6 +8,7 @@
 #include <warpvis/service/WebSocket.h>
 
 #include <mutex>
+#include <span>
 
 namespace warpvis::daemon {
 
@@ -17,6 +18,7 @@ struct SessionContext {
   Metrics& metrics;
   protocol::HelloReply hello;
   std::size_t maxMessageBytes = 64 * 1024;
+  std::size_t maxPublishBytes = 0;  // 0: publishing is off
 };
 
 class ClientSession : public service::WsSession,
@@ -42,6 +44,10 @@ class ClientSession : public service::WsSession,
   void handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update);
   void handle(std::optional<std::int64_t> id, const protocol::Play& play);
   void handle(std::optional<std::int64_t> id, const protocol::HistogramRequest& request);
+  void handlePublish(std::optional<std::int64_t> id, protocol::RequestBody request);
+  void onPublishData(std::span<const std::uint8_t> data);
+  // A new snapshot of the live dataset this session shows (any thread).
+  void liveUpdated(const std::shared_ptr<const OpenedDataset>& snapshot);
   nlohmann::json statsJson();
   void opened(std::optional<std::int64_t> id, std::shared_ptr<const OpenedDataset> dataset,
               std::optional<std::string> field);
@@ -57,6 +63,17 @@ class ClientSession : public service::WsSession,
   std::uint64_t mOpenGeneration = 0;  // a later open supersedes an earlier one still building
   std::uint64_t mFrames = 0, mFrameBytes = 0, mReused = 0, mErrors = 0;
   double mLastRenderMs = 0, mLastEncodeMs = 0, mLastQueueMs = 0;
+  std::uint64_t mLiveToken = 0;           // subscription to the open live dataset (0: none)
+  std::optional<std::int64_t> mFollowId;  // the scene request that asked to follow
+
+  // A publish request waiting for its binary data (network thread only).
+  struct PendingPublish {
+    std::optional<std::int64_t> id;
+    protocol::RequestBody request;
+    std::uint64_t bytes = 0;
+    bool refused = false;  // already answered with an error: swallow its data
+  };
+  std::optional<PendingPublish> mPending;
 };
 
 }  // namespace warpvis::daemon

@@ -22,6 +22,9 @@ struct DaemonOptions {
   RenderServiceOptions render;
   render::SceneLimits sceneLimits;
   std::size_t maxMessageBytes = 64 * 1024;
+  // The largest publish_grid / publish_step payload (in-situ publishing); 0: publishing is off.
+  // warpvisd's --max-publish-bytes defaults to 256 MiB (a 192×192×64 grid as float64 is 56 MB).
+  std::size_t maxPublishBytes = 0;
   std::size_t maxSessions = 64;
   std::chrono::seconds sessionIdle{3600};
 };
@@ -36,6 +39,7 @@ class Daemon {
   std::uint16_t port() const;
   const egl::ContextInfo& renderer() const;
   const catalog::Catalog& catalog() const { return mStore->catalog(); }
+  LiveRegistry& live() { return mStore->live(); }
   Metrics& metrics() { return mMetrics; }
   // Closes the sessions, stops serving, joins every thread. Idempotent.
   void stop();

@@ -5,6 +5,7 @@
 // the disk).
 
 #include <warpvis/catalog/Catalog.h>
+#include <warpvis/daemon/LiveDatasets.h>
 #include <warpvis/daemon/Metrics.h>
 #include <warpvis/daemon/ViewState.h>
 #include <warpvis/dataset/Dataset.h>
@@ -57,6 +58,8 @@ struct OpenedDataset {
   std::vector<ZoneWarp> warps;  // one per zone
   ViewContext context;
   std::vector<std::string> notes;
+  bool live = false;              // a snapshot of a live dataset (LiveDatasets.h)
+  std::uint64_t liveVersion = 0;  // increasing per snapshot of one live dataset
 };
 
 struct WarpRequest {
@@ -71,6 +74,7 @@ struct StoreOptions {
   std::size_t stepCacheBytes = std::size_t{1} << 30;
   std::size_t openDatasets = 8;  // kept open after their last session closes (LRU)
   std::int64_t maxFileBytes = std::int64_t{16} << 30;
+  LiveOptions live;  // published (in-situ) datasets
 };
 
 class DatasetStore {
@@ -84,7 +88,8 @@ class DatasetStore {
   using ProgressFn = std::function<void(const protocol::Progress&)>;
   using OpenedFn = std::function<void(Result<std::shared_ptr<const OpenedDataset>>)>;
   // Opens on the builder thread (reused when already open with the same warp request); `done`
-  // is called there. Names are checked by the catalog (inside the data root only).
+  // is called there. Names are checked by the catalog (inside the data root only); "live/…"
+  // names are the live registry's (its newest snapshot, after any warp still being built).
   void open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
 
   // A step's scalars for one zone: the cached array, or nullptr after queueing the read (then
@@ -99,6 +104,9 @@ class DatasetStore {
   void onReader(std::function<void()> job) { mReader.post(std::move(job)); }
 
   std::size_t cachedStepBytes() const;
+
+  LiveRegistry& live() { return mLive; }
+  const LiveRegistry& live() const { return mLive; }
 
  private:
   Result<std::shared_ptr<const OpenedDataset>> openNow(const std::string& name, const WarpRequest& warp,
@@ -123,6 +131,8 @@ class DatasetStore {
   std::map<StepKey, std::vector<std::function<void()>>> mInFlight;
   std::map<StepKey, Error> mStepErrors;
   std::size_t mStepBytes = 0;
+
+  LiveRegistry mLive;  // builds on mBuilder: declared before it, so it outlives the thread
 
   // Last: destroyed (joined) first, while the state above is still alive.
   WorkQueue mBuilder{"builder"};

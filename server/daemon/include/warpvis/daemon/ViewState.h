@@ -17,6 +17,7 @@ struct ViewState {
   render::Scene scene;
   std::size_t field = 0;
   encode::EncodeOptions encode;
+  bool follow = false;  // re-render at the newest step of a live dataset as steps arrive
 };
 
 // What a delta is checked against: the open dataset's shape and the daemon's limits.

@@ -1,0 +1,87 @@
+#pragma once
+// The convenience layer of the C++ client: one call per protocol exchange (hello, list, open
+// with progress, scene → frame, play, publishing), answers read back through the protocol's
+// parsers and `error` answers turned into errors. Client is synchronous and, like Connection,
+// used from one thread; AsyncClient runs a Client on its own thread and returns futures.
+
+#include <warpvis/client/Connection.h>
+
+#include <condition_variable>
+#include <deque>
+#include <future>
+#include <mutex>
+#include <thread>
+
+namespace warpvis::client {
+
+// An `error` message as an Error: "[code] message", the core code closest to the wire code.
+Error errorOf(const nlohmann::json& message);
+
+class Client {
+ public:
+  static Result<std::unique_ptr<Client>> connect(const Endpoint& endpoint,
+                                                 std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  // "ws://HOST:PORT[/ws][?token=T]"; a token given here wins over the URL's.
+  static Result<std::unique_ptr<Client>> connect(const std::string& url, const std::string& token = {});
+
+  // The wait for any one answer (a warp build can take minutes on a big grid).
+  void setTimeout(std::chrono::milliseconds timeout) { mTimeout = timeout; }
+
+  Result<protocol::HelloReply> hello(const std::string& clientName = "warpvis-client");
+  Result<std::vector<protocol::DatasetSummary>> list();
+  using ProgressFn = std::function<void(const protocol::Progress&)>;
+  Result<protocol::Opened> open(const protocol::Open& request, const ProgressFn& progress = {});
+  // The frame answering this scene delta (JPEG/PNG bytes and metadata; Frame::decode for pixels).
+  Result<Frame> scene(const protocol::SceneUpdate& update);
+  // Plays and calls onFrame per played frame until playback ends or onFrame returns false
+  // (then pauses). Returns the number of frames.
+  Result<std::size_t> play(const protocol::Play& request, const std::function<bool(const Frame&)>& onFrame);
+  Result<protocol::PlayState> pause();
+  // The next frame of any request (a following session's frames of new steps).
+  Result<Frame> nextFrame(std::chrono::milliseconds timeout);
+
+  // In-situ publishing: the request, then its binary data; waits for `published`.
+  Result<protocol::Published> publishGrid(const protocol::PublishGrid& request, std::span<const std::uint8_t> payload);
+  Result<protocol::Published> publishStep(const protocol::PublishStep& request, std::span<const float> values);
+
+  Connection& connection() { return *mConnection; }
+
+ private:
+  explicit Client(std::unique_ptr<Connection> connection) : mConnection(std::move(connection)) {}
+  Result<nlohmann::json> answerJson(protocol::RequestBody body, const std::function<void(const Message&)>& other = {});
+  Result<protocol::Published> publish(protocol::RequestBody body, std::span<const std::uint8_t> payload);
+  std::unique_ptr<Connection> mConnection;
+  std::chrono::milliseconds mTimeout{std::chrono::minutes(10)};
+};
+
+// A Client on a background thread: every call queues and returns a future; calls run in order.
+// Progress callbacks run on that thread.
+class AsyncClient {
+ public:
+  static Result<std::unique_ptr<AsyncClient>> connect(const Endpoint& endpoint);
+  ~AsyncClient();  // finishes queued calls, then closes
+  AsyncClient(const AsyncClient&) = delete;
+  AsyncClient& operator=(const AsyncClient&) = delete;
+
+  std::future<Result<protocol::HelloReply>> hello();
+  std::future<Result<std::vector<protocol::DatasetSummary>>> list();
+  std::future<Result<protocol::Opened>> open(protocol::Open request, Client::ProgressFn progress = {});
+  std::future<Result<Frame>> scene(protocol::SceneUpdate update);
+  std::future<Result<std::size_t>> play(protocol::Play request, std::function<bool(const Frame&)> onFrame);
+  std::future<Result<protocol::Published>> publishStep(protocol::PublishStep request, std::vector<float> values);
+
+ private:
+  explicit AsyncClient(std::unique_ptr<Client> client);
+  template <class T>
+  std::future<T> enqueue(std::function<T(Client&)> call);
+  void run();
+
+  std::unique_ptr<Client> mClient;
+  std::mutex mMutex;
+  std::condition_variable mWake;
+  std::deque<std::function<void()>> mCalls;
+  bool mStopping = false;
+  std::thread mThread;
+};
+
+}  // namespace warpvis::client

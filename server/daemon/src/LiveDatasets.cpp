@@ -1,0 +1,340 @@
+#include <warpvis/core/Log.h>
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/daemon/LiveDatasets.h>
+#include <warpvis/warp/Warp.h>
+
+#include <glm/geometric.hpp>
+
+#include <cstring>
+
+namespace warpvis::daemon {
+
+namespace {
+
+// Live datasets' ids are apart from the catalog's (DatasetStore counts from 1).
+constexpr std::uint64_t kLiveIdBase = std::uint64_t{1} << 62;
+
+std::int64_t nodesOf(const protocol::PublishZone& z) {
+  return z.dims[0] * z.dims[1] * z.dims[2];
+}
+
+}  // namespace
+
+// The newest steps of one live dataset; shared by its snapshots (which read from it).
+struct Ring {
+  mutable std::mutex mutex;
+  std::size_t capacity = 16;
+  // step index → field index → values per zone
+  std::map<std::size_t, std::map<std::size_t, std::vector<std::shared_ptr<const std::vector<float>>>>> steps;
+};
+
+// One snapshot's view of a live dataset as a dataset::Dataset. Its zones are not held here (the
+// OpenedDataset has them, shared between snapshots): readScalars checks the indices itself.
+class LiveSnapshot final : public dataset::Dataset {
+ public:
+  LiveSnapshot(const std::string& name, std::vector<std::string> fields, const std::vector<double>& times,
+               std::size_t zones, std::shared_ptr<const Ring> ring)
+      : Dataset(contents(name, std::move(fields), times)), mZones(zones), mRing(std::move(ring)) {}
+
+  Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const override {
+    if (field >= fields().size() || step >= steps().size() || zone >= mZones) {
+      return makeError(ErrorCode::InvalidArgument, name() + ": field " + std::to_string(field) + ", step " +
+                                                       std::to_string(step) + ", zone " + std::to_string(zone) +
+                                                       " is out of range");
+    }
+    std::lock_guard lock(mRing->mutex);
+    auto s = mRing->steps.find(step);
+    if (s == mRing->steps.end()) {
+      return makeError(ErrorCode::Unavailable, name() + ": step " + std::to_string(step) +
+                                                   " is no longer kept (the newest " + std::to_string(mRing->capacity) +
+                                                   " steps are)");
+    }
+    auto f = s->second.find(field);
+    if (f == s->second.end()) {
+      return makeError(ErrorCode::NotFound, name() + ": field '" + fields()[field].name +
+                                                "' was not published at step " + std::to_string(step));
+    }
+    return *f->second[zone];
+  }
+
+ private:
+  static Contents contents(const std::string& name, std::vector<std::string> fields, const std::vector<double>& times) {
+    Contents c;
+    c.name = name;
+    c.format = dataset::GridFormat::Raw;
+    for (auto& f : fields) c.fields.push_back({std::move(f)});
+    for (double t : times) c.steps.push_back({t});
+    return c;
+  }
+  std::size_t mZones;
+  std::shared_ptr<const Ring> mRing;
+};
+
+struct LiveRegistry::Live {
+  std::string name;  // "live/NAME"
+  std::vector<protocol::PublishZone> zones;
+  std::vector<std::shared_ptr<const grid::Zone>> latestGrid;  // the last published coordinates
+  std::uint64_t generation = 0;                               // of latestGrid
+  // The grid generation with a warp: what snapshots render with.
+  std::uint64_t readyGeneration = 0, readyId = 0;
+  std::vector<std::shared_ptr<const grid::Zone>> readyZones;
+  std::vector<ZoneWarp> readyWarps;
+
+  std::vector<std::string> fields;
+  std::vector<double> times;  // every step published
+  std::shared_ptr<Ring> ring = std::make_shared<Ring>();
+  std::shared_ptr<const OpenedDataset> snapshot;
+  std::uint64_t version = 0;
+};
+
+LiveRegistry::LiveRegistry(LiveOptions options, render::SceneLimits limits, Metrics& metrics, Post post)
+    : mOptions(options), mLimits(limits), mMetrics(metrics), mPost(std::move(post)) {}
+
+LiveRegistry::~LiveRegistry() = default;
+
+bool LiveRegistry::isLive(const std::string& name) {
+  return name.rfind(kPrefix, 0) == 0;
+}
+
+Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGrid& request,
+                                                      std::span<const std::uint8_t> payload) {
+  const std::string full = kPrefix + request.dataset;
+  const bool f32 = request.coords == "float32";
+  // The zones from the payload (x y z per node, i fastest).
+  std::vector<std::shared_ptr<const grid::Zone>> zones;
+  std::size_t offset = 0;
+  for (const protocol::PublishZone& z : request.zones) {
+    const grid::Dims dims{z.dims[0], z.dims[1], z.dims[2]};
+    if (auto ok = grid::validateDims(dims, 24, std::int64_t{1} << 40, full + " zone '" + z.name + "'"); !ok) {
+      return ok.error();
+    }
+    std::vector<glm::dvec3> coords(static_cast<std::size_t>(dims.nodes()));
+    const std::uint8_t* p = payload.data() + offset;
+    if (f32) {
+      for (std::size_t n = 0; n < coords.size(); ++n) {
+        float xyz[3];
+        std::memcpy(xyz, p + n * 12, 12);
+        coords[n] = {xyz[0], xyz[1], xyz[2]};
+      }
+      offset += coords.size() * 12;
+    } else {
+      std::memcpy(coords.data(), p, coords.size() * 24);  // glm::dvec3 is three packed doubles
+      offset += coords.size() * 24;
+    }
+    auto zone = grid::Zone::create(z.name, dims, std::move(coords));
+    if (!zone) return makeError(ErrorCode::InvalidArgument, "publish_grid: " + zone.error().message);
+    zones.push_back(std::make_shared<const grid::Zone>(std::move(*zone)));
+  }
+
+  std::shared_ptr<Live> live;
+  std::uint64_t generation = 0;
+  {
+    std::lock_guard lock(mMutex);
+    auto it = mLive.find(full);
+    if (it == mLive.end()) {
+      if (mLive.size() >= mOptions.maxDatasets) {
+        return makeError(ErrorCode::LimitExceeded, "publish_grid: the daemon holds at most " +
+                                                       std::to_string(mOptions.maxDatasets) + " live datasets");
+      }
+      live = std::make_shared<Live>();
+      live->name = full;
+      live->zones = request.zones;
+      live->ring->capacity = mOptions.ringSteps;
+      mLive[full] = live;
+    } else {
+      live = it->second;
+      bool same = live->zones.size() == request.zones.size();
+      for (std::size_t z = 0; same && z < request.zones.size(); ++z)
+        same = live->zones[z].dims == request.zones[z].dims;
+      if (!same) {
+        return makeError(
+            ErrorCode::InvalidArgument,
+            "publish_grid: " + full + " has other zones or dims; a moved grid keeps them (publish under a new name)");
+      }
+      bool unchanged = true;
+      for (std::size_t z = 0; unchanged && z < zones.size(); ++z) {
+        unchanged = zones[z]->coords() == live->latestGrid[z]->coords();
+      }
+      if (unchanged) {
+        protocol::Published p{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(live->generation), true};
+        return p;
+      }
+    }
+    live->latestGrid = zones;
+    generation = ++live->generation;
+  }
+  mPost([this, live, generation, zones] { buildWarps(live, generation, zones); });
+  return protocol::Published{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(generation), false};
+}
+
+void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t generation,
+                              std::vector<std::shared_ptr<const grid::Zone>> zones) {
+  {
+    std::lock_guard lock(mMutex);
+    if (generation != live->generation) return;  // a newer grid is already published
+  }
+  std::vector<ZoneWarp> warps;
+  for (const auto& zone : zones) {
+    warp::BuildParams params;
+    params.resolution = warp::resolutionForBudget(zone->bounds(), mOptions.warpVoxels);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto w = warp::buildWarp(*zone, params);
+    if (!w) {
+      log::error(live->name + ": warp of the published grid failed: " + w.error().message);
+      return;
+    }
+    ZoneWarp zw;
+    zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
+    zw.summary.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
+    zw.summary.method = warp::toString(params.method);
+    warps.push_back(std::move(zw));
+    mMetrics.warpCacheMisses++;
+  }
+  std::vector<Listener> listeners;
+  std::shared_ptr<const OpenedDataset> snapshot;
+  {
+    std::lock_guard lock(mMutex);
+    if (generation <= live->readyGeneration) return;
+    live->readyGeneration = generation;
+    live->readyId = kLiveIdBase + mNextId++;
+    live->readyZones = std::move(zones);
+    live->readyWarps = std::move(warps);
+    listeners = refresh(*live);
+    snapshot = live->snapshot;
+  }
+  log::info(live->name + ": grid generation " + std::to_string(generation) + " ready");
+  notify(listeners, snapshot);
+}
+
+Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishStep& request,
+                                                      std::span<const std::uint8_t> payload) {
+  const std::string full = kPrefix + request.dataset;
+  std::vector<Listener> listeners;
+  std::shared_ptr<const OpenedDataset> snapshot;
+  protocol::Published published{full, "step", std::nullopt, request.time, 0, false};
+  {
+    std::lock_guard lock(mMutex);
+    auto it = mLive.find(full);
+    if (it == mLive.end()) {
+      return makeError(ErrorCode::NotFound, "publish_step: " + full + " has no grid: send publish_grid first");
+    }
+    Live& live = *it->second;
+    std::vector<std::shared_ptr<const std::vector<float>>> values;
+    std::size_t offset = 0;
+    for (const protocol::PublishZone& z : live.zones) {
+      auto v = std::make_shared<std::vector<float>>(static_cast<std::size_t>(nodesOf(z)));
+      std::memcpy(v->data(), payload.data() + offset, v->size() * sizeof(float));
+      offset += v->size() * sizeof(float);
+      values.push_back(std::move(v));
+    }
+    std::size_t step = 0;
+    if (live.times.empty() || request.time > live.times.back()) {
+      step = live.times.size();
+      live.times.push_back(request.time);
+    } else if (request.time == live.times.back()) {
+      step = live.times.size() - 1;
+    } else {
+      return makeError(ErrorCode::InvalidArgument, "publish_step.time: " + std::to_string(request.time) +
+                                                       " is before the last step's time " +
+                                                       std::to_string(live.times.back()));
+    }
+    auto f = std::find(live.fields.begin(), live.fields.end(), request.field);
+    const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
+    {
+      std::lock_guard ringLock(live.ring->mutex);
+      auto& fields = live.ring->steps[step];
+      if (fields.count(field)) {
+        return makeError(ErrorCode::InvalidArgument, "publish_step: field '" + request.field +
+                                                         "' was already published at time " +
+                                                         std::to_string(request.time));
+      }
+      fields[field] = std::move(values);
+      while (live.ring->steps.size() > live.ring->capacity) live.ring->steps.erase(live.ring->steps.begin());
+    }
+    if (f == live.fields.end()) live.fields.push_back(request.field);
+    published.step = static_cast<std::int64_t>(step);
+    published.generation = static_cast<std::int64_t>(live.generation);
+    listeners = refresh(live);
+    snapshot = live.snapshot;
+  }
+  notify(listeners, snapshot);
+  return published;
+}
+
+std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
+  if (live.readyGeneration == 0 || live.times.empty() || live.fields.empty()) return {};
+  auto ds = std::make_shared<OpenedDataset>();
+  ds->id = live.readyId;
+  ds->name = live.name;
+  ds->live = true;
+  ds->liveVersion = ++live.version;
+  ds->zones = live.readyZones;
+  ds->warps = live.readyWarps;
+  ds->data =
+      std::make_shared<const LiveSnapshot>(live.name, live.fields, live.times, live.readyZones.size(), live.ring);
+  ds->context.fields = live.fields;
+  for (const auto& z : live.readyZones) ds->context.zoneBoxes.push_back(z->bounds());
+  ds->context.steps = live.times.size();
+  ds->context.limits = mLimits;
+  ds->notes.push_back("live dataset: the newest " + std::to_string(live.ring->capacity) + " steps are kept");
+  live.snapshot = ds;
+  std::vector<Listener> out;
+  for (const auto& [token, entry] : mListeners)
+    if (entry.first == live.name) out.push_back(entry.second);
+  return out;
+}
+
+void LiveRegistry::notify(const std::vector<Listener>& listeners,
+                          const std::shared_ptr<const OpenedDataset>& snapshot) {
+  if (!snapshot) return;
+  for (const Listener& l : listeners) l(snapshot);
+}
+
+Result<std::vector<protocol::PublishZone>> LiveRegistry::zonesOf(const std::string& shortName) const {
+  std::lock_guard lock(mMutex);
+  auto it = mLive.find(kPrefix + shortName);
+  if (it == mLive.end()) {
+    return makeError(ErrorCode::NotFound,
+                     "publish_step: " + std::string(kPrefix) + shortName + " has no grid: send publish_grid first");
+  }
+  return it->second->zones;
+}
+
+bool LiveRegistry::exists(const std::string& fullName) const {
+  std::lock_guard lock(mMutex);
+  return mLive.count(fullName) != 0;
+}
+
+std::shared_ptr<const OpenedDataset> LiveRegistry::current(const std::string& fullName) const {
+  std::lock_guard lock(mMutex);
+  auto it = mLive.find(fullName);
+  return it == mLive.end() ? nullptr : it->second->snapshot;
+}
+
+std::vector<protocol::DatasetSummary> LiveRegistry::list() const {
+  std::lock_guard lock(mMutex);
+  std::vector<protocol::DatasetSummary> out;
+  for (const auto& [name, live] : mLive) {
+    std::string fields;
+    for (const auto& f : live->fields) fields += (fields.empty() ? "" : ", ") + f;
+    out.push_back({name, "live: " + std::to_string(live->times.size()) + " steps" +
+                             (fields.empty() ? "" : " of " + fields) +
+                             (live->readyGeneration ? "" : " (warp building)")});
+  }
+  return out;
+}
+
+std::uint64_t LiveRegistry::subscribe(const std::string& fullName, Listener listener) {
+  std::lock_guard lock(mMutex);
+  const std::uint64_t token = mNextToken++;
+  mListeners[token] = {fullName, std::move(listener)};
+  return token;
+}
+
+void LiveRegistry::unsubscribe(std::uint64_t token) {
+  std::lock_guard lock(mMutex);
+  mListeners.erase(token);
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,210 @@
+// warpvis-client end to end over loopback: the CLI (a separate process) against a Daemon in this
+// process. PNG frames written by the CLI must hold exactly the pixels of direct renders of the
+// same scenes on the test's own context; a rerun skips what is there; bad jobs fail clearly.
+
+#include <warpvis/client/Client.h>
+#include <warpvis/daemon/Daemon.h>
+#include <warpvis/grid/DemoDataset.h>
+#include <warpvis/image/Compare.h>
+#include <warpvis/image/Png.h>
+#include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/warp/Warp.h>
+
+#include "GlTestContext.h"
+#include "TempDir.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sys/wait.h>
+
+namespace warpvis {
+namespace {
+
+using nlohmann::json;
+constexpr std::int64_t kWarpVoxels = 20 * 20 * 20;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun runCli(const std::filesystem::path& dir, const std::string& args) {
+  const auto out = dir / "cli.out", err = dir / "cli.err";
+  const std::string cmd = std::string(WARPVIS_CLIENT_BIN) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+class ClientCliGLTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WARPVIS_REQUIRE_GL_CONTEXT();
+    grid::DemoParams a;
+    a.dims = {20, 18, 14};
+    a.steps = 4;
+    ASSERT_TRUE(grid::ensureDemoDataset(dir.path() / "data" / "shell", a));
+    daemon::DaemonOptions o;
+    o.server.port = 0;
+    o.dataRoot = dir.path() / "data";
+    o.store.defaultWarpVoxels = kWarpVoxels;  // no warp cache: the daemon builds as the test does
+    auto d = daemon::Daemon::start(o);
+    ASSERT_TRUE(d) << d.error().message;
+    daemon = std::move(*d);
+    url = "ws://127.0.0.1:" + std::to_string(daemon->port());
+  }
+  std::filesystem::path descriptor() const { return dir.path() / "data" / "shell" / "demo-shell.json"; }
+
+  test::TempDir dir;
+  std::unique_ptr<daemon::Daemon> daemon;
+  std::string url;
+};
+
+// The scene the CLI asked for, built as the daemon builds it: the opened scene with the delta.
+daemon::ViewState viewOf(const protocol::Opened& opened, const daemon::ViewContext& ctx,
+                         const protocol::SceneUpdate& delta) {
+  json j = opened.scene;
+  j["type"] = "scene";
+  auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
+  auto base = daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
+                                  daemon::defaultView(ctx, 0, 0.0, 1.0), ctx);
+  EXPECT_TRUE(base);
+  auto v = daemon::applyUpdate(delta, *base, ctx);
+  EXPECT_TRUE(v) << (v ? "" : v.error().message);
+  return *v;
+}
+
+image::Image directRender(const dataset::Dataset& ds, const daemon::ViewState& view) {
+  auto zone = std::make_shared<const grid::Zone>(ds.zones()[0]);
+  warp::BuildParams p;
+  p.resolution = warp::resolutionForBudget(zone->bounds(), kWarpVoxels);
+  auto w = warp::buildWarp(*zone, p);
+  EXPECT_TRUE(w);
+  auto r = render::VolumeRenderer::create();
+  EXPECT_TRUE(r);
+  EXPECT_TRUE((*r)->setVolume(zone, std::make_shared<const warp::Warp>(std::move(*w))));
+  auto values = ds.readScalars(view.field, view.scene.step, 0);
+  EXPECT_TRUE(values);
+  EXPECT_TRUE((*r)->setScalars(*values, 1));
+  auto frame = (*r)->render(view.scene);
+  EXPECT_TRUE(frame) << (frame ? "" : frame.error().message);
+  return frame ? frame->image : image::Image{};
+}
+
+TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
+  const auto out = dir.path() / "out";
+  const std::string args = "frames --url " + url +
+                           " --dataset shell/demo-shell --steps 1:3 --orbit 90 --size 64x48 --format png -o " +
+                           (out / "f%03d.png").string();
+  CliRun r = runCli(dir.path(), args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 frames written, 0 already there"), std::string::npos) << r.err;
+
+  // The opened scene (as the CLI got it) to rebuild each frame's scene.
+  auto c = client::Client::connect(url);
+  ASSERT_TRUE(c);
+  auto opened = (*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt});
+  ASSERT_TRUE(opened) << opened.error().message;
+  auto ds = dataset::openDataset(descriptor());
+  ASSERT_TRUE(ds);
+  daemon::ViewContext ctx;
+  ctx.zoneBoxes.push_back((*ds)->zones()[0].bounds());
+  for (const auto& f : (*ds)->fields()) ctx.fields.push_back(f.name);
+  ctx.steps = (*ds)->steps().size();
+  for (int i = 0; i < 3; ++i) {
+    const auto file = out / ("f00" + std::to_string(i) + ".png");
+    const std::string bytes = slurp(file);
+    ASSERT_FALSE(bytes.empty()) << file;
+    auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), file.string());
+    ASSERT_TRUE(got) << got.error().message;
+    protocol::SceneUpdate u;
+    u.step = 1 + i;
+    u.view = std::array<double, 2>{30.0 + 90.0 * i / 3.0, 20.0};
+    u.size = std::array<std::int64_t, 2>{64, 48};
+    const image::Image expected = directRender(**ds, viewOf(*opened, ctx, u));
+    auto cmp = image::compareImages(*got, expected);
+    ASSERT_TRUE(cmp);
+    EXPECT_EQ(cmp->maxError, 0) << "frame " << i << " RMSE " << cmp->rmse;
+    std::int64_t lit = 0;
+    for (std::size_t p = 0; p < got->rgba.size(); p += 4) lit += got->rgba[p] + got->rgba[p + 1] + got->rgba[p + 2] > 0;
+    EXPECT_GT(lit, 100) << "frame " << i << " should show the shell";
+  }
+  // Frames that differ by orbit and step are different pictures.
+  EXPECT_NE(slurp(out / "f000.png"), slurp(out / "f002.png"));
+
+  // Resume: a missing frame is rendered again, the others are left alone.
+  const auto kept = std::filesystem::last_write_time(out / "f000.png");
+  std::filesystem::remove(out / "f001.png");
+  r = runCli(dir.path(), args + " --no-progress");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 frames written, 2 already there"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "f001.png"));
+  EXPECT_EQ(std::filesystem::last_write_time(out / "f000.png"), kept);
+}
+
+TEST_F(ClientCliGLTest, ABatchRunsItsJobsAndABadSceneFailsWithAClearMessage) {
+  const auto good = dir.path() / "good.json";
+  std::ofstream(good) << json{{"url", url},
+                              {"jobs",
+                               {{{"dataset", "shell/demo-shell"},
+                                 {"steps", "0:1"},
+                                 {"size", "40x30"},
+                                 {"scene", {{"transfer", {{"preset", "viridis"}, {"range", {0.0, 1.0}}}}}},
+                                 {"output", (dir.path() / "batch" / "%02d.png").string()}}}}}
+                             .dump();
+  CliRun r = runCli(dir.path(), "batch " + good.string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "batch" / "00.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "batch" / "01.png"));
+
+  // A value the daemon refuses: exit 1, the job, frame and the daemon's reason.
+  const auto bad = dir.path() / "bad.json";
+  std::ofstream(bad) << json{{"url", url},
+                             {"jobs",
+                              {{{"dataset", "shell/demo-shell"},
+                                {"steps", "0"},
+                                {"scene", {{"mode", "hologram"}}},
+                                {"output", (dir.path() / "bad" / "x.png").string()}}}}}
+                            .dump();
+  r = runCli(dir.path(), "batch " + bad.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("job 1, frame 0 (step 0)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hologram"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad" / "x.png"));
+
+  // A key the protocol does not know: refused before connecting, exit 2, naming the key.
+  const auto typo = dir.path() / "typo.json";
+  std::ofstream(typo)
+      << json{{"url", "ws://127.0.0.1:1"},
+              {"jobs",
+               {{{"dataset", "shell/demo-shell"}, {"scene", {{"backgroud", {0, 0, 0}}}}, {"output", "t%d.png"}}}}}
+             .dump();
+  r = runCli(dir.path(), "batch " + typo.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("scene.backgroud: unknown key"), std::string::npos) << r.err;
+
+  // A step outside the dataset: exit 1 naming the range.
+  r = runCli(dir.path(),
+             "frames --url " + url + " --dataset shell/demo-shell --steps 2:9 -o " + (dir.path() / "r%d.png").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("steps 0..3"), std::string::npos) << r.err;
+
+  // No daemon there: exit 1.
+  r = runCli(dir.path(), "frames --url ws://127.0.0.1:1 --dataset x -o y%d.png");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot connect"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace warpvis
