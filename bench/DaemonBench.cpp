@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   // draw and readback of every frame (the frame header's render_ms + readback_ms), which is the
   // renderer alone on the daemon's own context and scene.
   auto c = openClient(port);
-  std::vector<double> latency, renderReadback, encode, overhead, bytes;
+  std::vector<double> latency, renderReadback, encode, overhead, bytes, queue;
   const int frames = quick ? 8 : 40;
   for (int i = 0; i < frames + 2; ++i) {
     auto t0 = Clock::now();
@@ -127,16 +127,19 @@ int main(int argc, char** argv) {
     const auto& h = std::get<client::Frame>(*m).header;
     latency.push_back(t * 1e3);
     renderReadback.push_back(double(h.renderMs) + double(h.readbackMs));
+    queue.push_back(double(h.queueMs));
     encode.push_back(double(h.encodeMs));
     overhead.push_back(t * 1e3 - double(h.renderMs) - double(h.readbackMs) - double(h.encodeMs));
     bytes.push_back(double(std::get<client::Frame>(*m).payload.size()));
   }
   const double renderOnlyFps = 1e3 / median(renderReadback);
   std::printf("## Request-to-frame latency, one client, one request at a time (median of %d)\n\n", frames);
-  std::printf("| request→frame ms | render+readback ms | JPEG encode ms | daemon+network overhead ms | JPEG bytes |\n");
-  std::printf("|---|---|---|---|---|\n");
-  std::printf("| %.2f | %.2f | %.2f | %.2f | %.0f |\n\n", median(latency), median(renderReadback), median(encode),
-              median(overhead), median(bytes));
+  std::printf(
+      "| request→frame ms | queue ms | render+readback ms | JPEG encode ms | daemon+network overhead ms | JPEG bytes "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| %.2f | %.2f | %.2f | %.2f | %.2f | %.0f |\n\n", median(latency), median(queue), median(renderReadback),
+              median(encode), median(overhead), median(bytes));
 
   std::printf("## Delivered frames/s with concurrent clients (%.0f s each, a new camera per frame)\n\n", seconds);
   std::printf("| clients | delivered frames/s | fraction of render-only (%.2f frames/s) | median request→frame ms |\n",

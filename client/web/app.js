@@ -29,6 +29,7 @@ let info = null; // the `opened` message of the dataset shown
 let box = null;
 let limits = { max_width: 8192, max_height: 8192, max_pixels: 33554432, max_warp_voxels: 16777216 };
 let playing = false;
+let following = false;  // "Follow latest": the newest step of a live dataset
 let interacting = false;
 let opening = null; // a token while an open is under way
 let inflight = null; // {id, at}: the scene request not yet answered
@@ -114,7 +115,10 @@ function buildScene() {
   const scene = { type: 'scene', size: frameSize(reduced), mode: view.mode };
   if (view.field) scene.field = view.field;
   if (view.camera) scene.camera = view.camera;
-  if (!playing) scene.step = view.step;
+  // Following a live dataset: the daemon picks the newest step and renders again when one
+  // arrives; an explicit step would stop that.
+  if (following) scene.follow = true;
+  else if (!playing) scene.step = view.step;
   const still = view.samples > 0 ? diagonal() / view.samples : 0;
   scene.sample_distance = reduced ? Math.max(still, diagonal() / INTERACTIVE.samplesAlongDiagonal) : still;
   scene.quality = { format: 'jpeg', jpeg_quality: reduced ? INTERACTIVE.jpeg : STILL_JPEG, subsampling: '420' };
@@ -325,7 +329,13 @@ conn.addEventListener('frame', async (e) => {
     const kind = header.width < 0.75 * display.canvas.width ? 'drag' : 'still';
     msPerPixel[kind] = msPerPixel[kind] > 0 ? 0.7 * msPerPixel[kind] + 0.3 * perPixel : perPixel;
   }
-  if (header.playing) {
+  if (header.playing || following) {
+    if (header.step >= timeline.count) {
+      // A live dataset has grown: extend the time axis up to this step.
+      const times = [...timeline.times];
+      while (times.length <= header.step) times.push(header.time);
+      timeline.setTimes(times);
+    }
     view.step = header.step;
     timeline.setStep(header.step);
     saveHashSoon();
@@ -364,6 +374,10 @@ display.addEventListener('error', (e) => showError(e.detail));
 
 function startPlay(fps) {
   if (!info) return;
+  if (following) {
+    following = false;
+    $('follow').checked = false;
+  }
   playing = true;
   timeline.setPlaying(true);
   conn.request({ type: 'play', fps, loop: true }, 'play_state').catch((err) => {
@@ -383,7 +397,20 @@ timeline.addEventListener('pause', () => {
   playing = false;
   pause();
 });
+$('follow').addEventListener('change', () => {
+  following = $('follow').checked;
+  if (following && playing) {
+    playing = false;
+    timeline.setPlaying(false);
+    pause();
+  }
+  requestFrame();
+});
 timeline.addEventListener('step', (e) => {
+  if (following) {
+    following = false;  // choosing a step by hand stops following
+    $('follow').checked = false;
+  }
   view.step = e.detail.step;
   requestFrame();
   clearTimeout(timeline.histTimer);

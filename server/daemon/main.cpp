@@ -61,9 +61,9 @@ int run(int argc, char** argv) {
   app.add_option("--step-cache-mb", stepCacheMiB, "Memory for cached time steps (MiB)");
   app.add_option("--max-sessions", o.maxSessions, "Concurrent sessions");
   app.add_option("--max-message-bytes", o.maxMessageBytes, "Largest request message");
-  o.maxPublishBytes = std::size_t{256} << 20;
+  o.maxPublishBytes = std::size_t{64} << 20;  // a 192x192x64 grid in float32 is 28 MiB
   app.add_option("--max-publish-bytes", o.maxPublishBytes,
-                 "Largest in-situ publish payload (grid or step; 0: publishing off; default 256 MiB)");
+                 "Largest in-situ publish payload (grid or step; 0: publishing off; default 64 MiB)");
   app.add_option("--live-steps", o.store.live.ringSteps, "Newest steps kept per live dataset (16)");
   app.add_option("--live-warp-voxels", o.store.live.warpVoxels, "Warp voxel budget for live grids (128^3)");
   app.add_option("--max-width", o.sceneLimits.maxWidth, "Largest frame width");

@@ -89,6 +89,21 @@ test('the time slider changes the frame', async () => {
   await page.waitForFunction(() => location.hash.includes('step=12') && location.hash.includes('tf=hue'));
 });
 
+test('follow latest shows the newest step, and choosing a step by hand stops following', async () => {
+  let frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#follow').check();
+  await settled(page, { after: frames0 });
+  let last = await page.evaluate(() => window.warpvis.lastFrame);
+  assert.equal(last.step, 23, 'following shows the dataset\'s newest step');
+  assert.match(await page.locator('#time-label').textContent(), /step 24 of 24/);
+  frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#time').fill('12');
+  await settled(page, { after: frames0 });
+  last = await page.evaluate(() => window.warpvis.lastFrame);
+  assert.equal(last.step, 12);
+  assert.equal(await page.locator('#follow').isChecked(), false);
+});
+
 test('killing and restarting the daemon reconnects and restores the view', async () => {
   const before_ = await signature(page);
   const view = await page.evaluate(() => window.warpvis.view);

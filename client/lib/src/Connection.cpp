@@ -89,6 +89,7 @@ Result<std::unique_ptr<Connection>> Connection::connect(const Endpoint& e, std::
   tcpStream.connect(results, ec);
   if (ec) return makeError(ErrorCode::Unavailable, "cannot connect to " + where + ": " + ec.message());
   tcpStream.expires_never();
+  tcpStream.socket().set_option(tcp::no_delay(true), ec);  // requests leave at once (no Nagle wait)
   impl->ws.set_option(websocket::stream_base::decorator([e](websocket::request_type& req) {
     if (!e.token.empty()) req.set(beast::http::field::authorization, "Bearer " + e.token);
     if (!e.origin.empty()) req.set(beast::http::field::origin, e.origin);

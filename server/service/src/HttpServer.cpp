@@ -227,7 +227,13 @@ class Session : public std::enable_shared_from_this<Session> {
 void doAccept(HttpServer::Impl& impl) {
   impl.acceptor.async_accept(net::make_strand(impl.ioc), [&impl](beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted) return;  // stopping
-    if (!ec) std::make_shared<Session>(std::move(socket), impl)->run();
+    if (!ec) {
+      // Frames and answers are single writes that must leave at once: without TCP_NODELAY a
+      // write after an unacknowledged one waits for the peer's delayed ACK (40 ms on Linux).
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
+      std::make_shared<Session>(std::move(socket), impl)->run();
+    }
     doAccept(impl);
   });
 }
