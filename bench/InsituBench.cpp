@@ -14,8 +14,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -55,10 +58,18 @@ void BM_SolverStep(benchmark::State& state) {
 void BM_PublishStep(benchmark::State& state) {
   const auto params = paramsOf(state);
   insitu::example::AnnulusAdvectionDiffusion sim(params);
-  // The solver's step time, for the percentage.
+  // The solver's step time, for the percentage: the median of warm steps (a few cold ones first,
+  // then at least 20 steps and 0.2 s), as BM_SolverStep measures it.
+  for (int i = 0; i < 3; ++i) sim.step();
+  std::vector<double> steps;
   const auto s0 = Clock::now();
-  for (int i = 0; i < 5; ++i) sim.step();
-  const double stepSeconds = std::chrono::duration<double>(Clock::now() - s0).count() / 5.0;
+  while (steps.size() < 20 || std::chrono::duration<double>(Clock::now() - s0).count() < 0.2) {
+    const auto t0 = Clock::now();
+    sim.step();
+    steps.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  const double stepSeconds = steps[steps.size() / 2];
   insitu::PublisherOptions o;
   o.url = "ws://127.0.0.1:" + std::to_string(sharedDaemon().port());
   o.dataset = "bench-" + params.dims.toString();

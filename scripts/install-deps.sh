@@ -54,6 +54,12 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# Node.js and npm run the browser tests (playwright-core needs Node >= 18; Debian 12 has 18.20).
+# Checked by command, not package: a Node.js installed some other way (e.g. NodeSource's
+# package, which bundles npm) is used as it is.
+if ! command -v node >/dev/null 2>&1; then missing+=(nodejs); fi
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages are installed"
   exit 0

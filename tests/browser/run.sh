@@ -68,7 +68,7 @@ export WARPVIS_ARTIFACTS=$artifacts CHROMIUM=$chromium
 cd "$here"
 for t in "${tests[@]}"; do
   case "$t" in
-    *.test.mjs) node --test --test-concurrency=1 --test-reporter=spec "$t" ;;
+    *.test.mjs) node --test --test-reporter=spec "$t" ;;
     *) node "$t" ;;  # e.g. measure.mjs
   esac
 done
