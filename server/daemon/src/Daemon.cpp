@@ -121,11 +121,13 @@ void Daemon::stop() {
   while (mMetrics.sessions.load() > 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Every thread that can hold a connection (network, render, encoders, builder, reader) stops
+  // before the network's io_context is destroyed: a connection released last on another
+  // thread after that would destroy its WebSocket stream against a dead io_context service.
   mHttp->stop();
-  mHttp.reset();  // destroys the remaining connections and their sessions
-  // The render thread calls the store and the store's reader notifies the render service: stop
-  // the thread, drain the store, then free the service.
   mRender->stop();
+  mStore->stop();
+  mHttp.reset();  // destroys the remaining connections and their sessions (they use the store)
   mStore.reset();
   mRender.reset();
 }

@@ -13,17 +13,22 @@ namespace warpvis::daemon {
 WorkQueue::WorkQueue(std::string name) : mName(std::move(name)), mThread([this] { run(); }) {}
 
 WorkQueue::~WorkQueue() {
+  stop();
+}
+
+void WorkQueue::stop() {
   {
     std::lock_guard lock(mMutex);
     mStopping = true;
   }
   mWake.notify_all();
-  mThread.join();
+  if (mThread.joinable()) mThread.join();
 }
 
 void WorkQueue::post(std::function<void()> job) {
   {
     std::lock_guard lock(mMutex);
+    if (mStopping) return;  // stopped: nothing runs any more
     mJobs.push_back(std::move(job));
   }
   mWake.notify_one();
@@ -70,6 +75,11 @@ DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, rende
       mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {}
 
 DatasetStore::~DatasetStore() = default;
+
+void DatasetStore::stop() {
+  mBuilder.stop();
+  mReader.stop();
+}
 
 void DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done) {
   if (LiveRegistry::isLive(name)) {

@@ -33,6 +33,8 @@ class WorkQueue {
   WorkQueue& operator=(const WorkQueue&) = delete;
   void post(std::function<void()> job);
   std::size_t pending() const;
+  // Runs what is queued, then joins; later posts are dropped. Idempotent.
+  void stop();
 
  private:
   void run();
@@ -83,6 +85,9 @@ class DatasetStore {
   ~DatasetStore();
 
   const catalog::Catalog& catalog() const { return mCatalog; }
+  // Finishes the queued jobs and joins the builder and reader threads; the store stays valid
+  // for the sessions that are still being destroyed. Idempotent.
+  void stop();
   const StoreOptions& options() const { return mOptions; }
 
   using ProgressFn = std::function<void(const protocol::Progress&)>;
