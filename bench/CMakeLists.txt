@@ -36,3 +36,10 @@ if(WARPVIS_BUILD_GL_TESTS)
   target_link_libraries(warpvis_bench_insitu PRIVATE warpvis::build_options warpvis::warpvis_daemon
     warpvis::warpvis_client warpvis::warpvis_insitu warpvis::warpvis_insitu_example benchmark::benchmark)
 endif()
+
+if(WARPVIS_BUILD_GL_TESTS)
+  add_executable(warpvis_bench_multizone MultiZoneBench.cpp)
+  target_link_libraries(warpvis_bench_multizone PRIVATE warpvis::build_options warpvis::warpvis_pipeline
+    warpvis::warpvis_egl)
+  target_compile_definitions(warpvis_bench_multizone PRIVATE WARPVIS_DATA_DEFAULT="${WARPVIS_DATA_DEFAULT}")
+endif()

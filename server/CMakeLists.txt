@@ -10,6 +10,7 @@ add_subdirectory(render/reference)
 add_subdirectory(service)
 add_subdirectory(dataset)
 add_subdirectory(render/volume)
+add_subdirectory(pipeline)
 add_subdirectory(stream)
 add_subdirectory(encode)
 add_subdirectory(catalog)
@@ -22,5 +23,5 @@ add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.c
 target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
   warpvis::warpvis_grid warpvis::warpvis_grid_cgns warpvis::warpvis_grid_vtk warpvis::warpvis_dataset
   warpvis::warpvis_warp warpvis::warpvis_image warpvis::warpvis_volume warpvis::warpvis_playback warpvis::warpvis_reference
-  warpvis::warpvis_report warpvis::warpvis_encode nlohmann_json::nlohmann_json CLI11::CLI11)
+  warpvis::warpvis_report warpvis::warpvis_encode warpvis::warpvis_pipeline nlohmann_json::nlohmann_json CLI11::CLI11)
 install(TARGETS warpvis RUNTIME DESTINATION bin)

@@ -9,6 +9,7 @@
 //                  exit from an occupied brick (bricks.vert), widened by one step; the samples
 //                  kept are the same t_k, and those skipped lie where no voxel is inside, so the
 //                  image is the same bit for bit
+//   MULTI_ZONE     samples go to sampleZones (sample.glsl) in box-relative space
 
 layout(location = 0) out vec4 outColor;
 
@@ -58,15 +59,25 @@ void main() {
   // ray that misses has tNear = +inf or, past the bricks, 3e38). Scenes allow far fewer samples.
   const int first = int(clamp(ceil(tNear / uStep - 0.5), 0.0, 16777216.0));
   const int end = int(clamp(ceil(tFar / uStep - 0.5), 0.0, 16777216.0));
+#ifdef MULTI_ZONE
+  // Samples at t_k = (k + 0.5) h in box-relative space: each zone maps them into its own warp.
+  const vec3 stepP = uStep * dir;
+  const vec3 firstP = origin + (float(first) + 0.5) * stepP;
+#else
   // Samples at t_k = (k + 0.5) h, stepped in texture space (latticeCoord is affine).
   const vec3 originTc = latticeCoord(origin), dirTc = uStep * dir * uLatticeScale * uTexelSize;
   // From the first sample on, k - first stays small, so float(k - first) is exact even where the
   // camera is far and k itself is large.
   const vec3 firstTc = originTc + (float(first) + 0.5) * dirTc;
+#endif
   int k = first;
   for (; k < end && alpha < kEarlyTerminationAlpha; ++k) {
     vec4 s;
+#ifdef MULTI_ZONE
+    if (sampleZones(firstP + float(k - first) * stepP, s)) {
+#else
     if (sampleVolume(firstTc + float(k - first) * dirTc, s)) {
+#endif
       // The table holds alpha already corrected for the step h (the step is fixed per frame).
       const float w = (1.0 - alpha) * s.a;
       color += w * s.rgb;

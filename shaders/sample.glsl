@@ -16,6 +16,12 @@
 //                    and a code-0 texel among them makes the sample missing (a NaN texel makes a
 //                    float texture's filtered value NaN; this gives unorm texels the same rule)
 //   LOG_MAPPING      transfer function indexed by log10(value)
+//   MULTI_ZONE       several zones in one pass (sampleZones): every zone's warp in one atlas
+//                    texture (uWarp) and its scalars in another (uScalar), each at its own texel
+//                    offset; a lookup grid over the dataset's box lists the zones that can hold
+//                    a point; the first zone (ascending) that holds the sample gives its scalar
+//   OVERLAP          MULTI_ZONE where zones overlap in volume: every listed zone is tested and
+//                    the lowest cell rank wins (warp/ZoneRule.h; ties to the lower zone index)
 //
 // Decodes that are affine are folded into the constants instead of compiled in: a 16-bit warp
 // texel w stands for (s,t,r) = bias + scale · w, so the range test compares w itself against
@@ -43,7 +49,7 @@ uniform float uStencilCut;  // 0: the paper's rule, stencil exactly 0 is outside
 uniform ivec3 uWarpTexels;    // texel counts of uWarp
 #endif
 #if defined(MANUAL_FILTER) || defined(SCALAR_MISSING)
-uniform ivec3 uScalarTexels;  // texel counts of uScalar
+uniform ivec3 uScalarTexels;  // texel counts of uScalar (MULTI_ZONE: of the atlas)
 uniform vec3 uWarpScale, uWarpBias;  // (s,t,r) = bias + scale * w, the lattice coordinates of uScalar
 #endif
 
@@ -143,3 +149,76 @@ bool sampleVolume(vec3 tc, out vec4 rgba) {
   rgba = classify(value);
   return true;
 }
+
+#ifdef MULTI_ZONE
+// One zone's constants (server/render/volume ZoneParamsGpu), positions relative to the dataset
+// box's lo corner; (s,t,r) decodes folded as in sampleVolume.
+struct ZoneParams {
+  vec4 lo, hi;                 // the zone's box
+  vec4 tcScale, tcBias;        // warp atlas texture coordinate = p * scale + bias
+  vec4 tcMin, tcMax;           // the zone's first and last texel centres in the atlas
+  vec4 warpLo, warpHi;         // the valid (s,t,r) range in warp texel units
+  vec4 scalarScale, scalarBias;  // scalar atlas texture coordinate = w * scale + bias
+  vec4 strScale, strBias;      // (s,t,r) = bias + scale * w
+  ivec4 cellOffset, cellMax;   // OVERLAP: rank texel = offset + clamp(floor(s,t,r), 0, max)
+};
+layout(std430, binding = 1) readonly buffer ZoneParamsBuffer { ZoneParams uZones[]; };
+layout(std430, binding = 2) readonly buffer ZoneListBuffer { uint uZoneList[]; };
+layout(binding = 4) uniform usampler3D uZoneLookup;  // per lookup cell: (first, count) in uZoneList
+#ifdef OVERLAP
+layout(binding = 5) uniform sampler3D uCellRank;     // per cell of every zone, the scalar atlas layout
+#endif
+uniform vec3 uLookupScale;  // lookup cells per world unit
+uniform ivec3 uLookupMax;   // lookup cells - 1
+
+float fetchScalarAt(vec3 tc) {
+#ifdef MANUAL_FILTER
+  return fetchTrilinear(uScalar, uScalarTexels, tc * vec3(uScalarTexels) - 0.5).r;
+#else
+  return texture(uScalar, tc).r;
+#endif
+}
+
+// sampleVolume for a dataset of several zones; p relative to the dataset box's lo corner. The
+// clamp keeps the warp's trilinear footprint inside the zone's texels of the atlas (the lattice
+// spans the zone's box, so inside the box it changes nothing but rounding).
+bool sampleZones(vec3 p, out vec4 rgba) {
+  const uvec2 list = texelFetch(uZoneLookup, clamp(ivec3(p * uLookupScale), ivec3(0), uLookupMax), 0).rg;
+  bool found = false;
+  float value = 0.0;
+#ifdef OVERLAP
+  float best = 3.0e38;
+#endif
+  for (uint n = 0u; n < list.y; ++n) {
+    const uint z = uZoneList[list.x + n];
+    if (any(lessThan(p, uZones[z].lo.xyz)) || any(greaterThan(p, uZones[z].hi.xyz))) continue;
+    const vec3 tc = clamp(p * uZones[z].tcScale.xyz + uZones[z].tcBias.xyz, uZones[z].tcMin.xyz, uZones[z].tcMax.xyz);
+    const vec4 w = fetchLattice(tc);
+#ifdef STENCIL
+    if (w.a <= uStencilCut) continue;
+#endif
+    if (any(lessThan(w.xyz, uZones[z].warpLo.xyz)) || any(greaterThan(w.xyz, uZones[z].warpHi.xyz))) continue;
+#ifdef OVERLAP
+    const ivec3 cell = uZones[z].cellOffset.xyz +
+                       clamp(ivec3(floor(uZones[z].strBias.xyz + uZones[z].strScale.xyz * w.xyz)), ivec3(0),
+                             uZones[z].cellMax.xyz);
+    const float rank = texelFetch(uCellRank, cell, 0).r;
+    if (rank >= best) continue;
+    best = rank;
+    value = fetchScalarAt(w.xyz * uZones[z].scalarScale.xyz + uZones[z].scalarBias.xyz);
+    found = true;
+#else
+    value = fetchScalarAt(w.xyz * uZones[z].scalarScale.xyz + uZones[z].scalarBias.xyz);
+    found = true;
+    break;
+#endif
+  }
+  if (!found) return false;
+#if defined(SCALAR_UNORM16) || defined(SCALAR_UNORM8)
+  value = uScalarDecode.x * value + uScalarDecode.y;
+#endif
+  if (isnan(value)) return false;
+  rgba = classify(value);
+  return true;
+}
+#endif

@@ -34,7 +34,11 @@ void main() {
   const vec3 p = origin + t * dir;
   if (any(lessThan(p, vec3(0.0))) || any(greaterThan(p, uBoxSize))) discard;
   vec4 s;
+#ifdef MULTI_ZONE
+  if (!sampleZones(p, s)) discard;
+#else
   if (!sampleVolume(latticeCoord(p), s)) discard;
+#endif
   // The segment this slice stands for along the ray is spacing / cos.
   const float alpha = s.a >= 1.0 ? 1.0 : 1.0 - pow(1.0 - s.a, uSliceSpacing / (cosine * uUnitDistance));
   outColor = vec4(alpha * s.rgb, alpha);

@@ -56,6 +56,10 @@ warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp
   LIBS warpvis::warpvis_warp)
 
+warpvis_add_test(warpvis_zones_tests
+  SOURCES render/ZoneLayoutTest.cpp
+  LIBS warpvis::warpvis_volume warpvis::warpvis_pipeline warpvis::warpvis_reference)
+
 warpvis_add_test(warpvis_scene_tests
   SOURCES render/SceneTest.cpp render/CameraTest.cpp render/TransferFunctionTest.cpp render/SceneJsonTest.cpp
   LIBS warpvis::warpvis_scene)
@@ -94,6 +98,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_volume_tests LABEL gl
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
+  warpvis_add_test(warpvis_multizone_tests LABEL gl
+    SOURCES render/MultiZoneGLTest.cpp render/VolumeTestScenes.cpp
+    LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_pipeline warpvis::warpvis_image)
   warpvis_add_test(warpvis_warp_probe_tests LABEL gl
     SOURCES render/WarpProbeGLTest.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_grid)
@@ -146,6 +153,9 @@ set(WARPVIS_SHADER_CASES
   "raycast.frag.missing_manual|SCALAR_MISSING,MANUAL_FILTER|sample.glsl:raycast.frag"
   "slice.frag.unorm8_missing|SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:slice.frag"
   "slice.frag.minimal|-|sample.glsl:slice.frag"
+  "raycast.frag.multi_zone|MULTI_ZONE,STENCIL,RAY_BOUNDS|sample.glsl:raycast.frag"
+  "raycast.frag.multi_zone_all|MULTI_ZONE,OVERLAP,STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES,RAY_BOUNDS|sample.glsl:raycast.frag"
+  "slice.frag.multi_zone|MULTI_ZONE,OVERLAP,STENCIL|sample.glsl:slice.frag"
   "slice.frag.all|STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:slice.frag"
   "warp_probe.frag|-|sample.glsl:warp_probe.frag"
   "warp_probe.frag.manual|MANUAL_FILTER|sample.glsl:warp_probe.frag")

@@ -6,6 +6,7 @@
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/image/Png.h>
+#include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/render/SceneJson.h>
 #include <warpvis/render/VolumeRenderer.h>
@@ -16,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,7 +32,9 @@ namespace {
 struct RenderOptions {
   std::string data, q, function;
   std::string field;
-  std::size_t step = 0, zone = 0;
+  std::size_t step = 0;
+  std::string zones = "all";
+  bool keepSeams = false;
   std::string camera, view = "30,20", projection = "perspective";
   double viewAngle = 30.0;
   std::string tf = "viridis";
@@ -88,19 +92,20 @@ Result<std::vector<double>> numbers(const std::string& text, std::size_t count, 
   return out;
 }
 
-// Finite min and max of a field.
-std::pair<double, double> finiteRange(const std::vector<float>& v) {
+// Finite min and max of a field over every zone shown.
+std::pair<double, double> finiteRange(const std::vector<std::vector<float>>& zones) {
   double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-  for (float x : v)
-    if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
+  for (const std::vector<float>& v : zones)
+    for (float x : v)
+      if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
   if (lo > hi) lo = hi = 0.0;
   if (lo == hi) hi = lo + 1.0;
   return {lo, hi};
 }
 
-Result<render::Scene> buildScene(const RenderOptions& o, const grid::Zone& zone, const std::vector<float>& values) {
+Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
+                                 const std::vector<std::vector<float>>& values) {
   render::Scene s;
-  s.zone = o.zone;
   s.step = o.step;
   int w = 0, h = 0;
   char x = 0;
@@ -140,7 +145,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Zone& zone,
   }
   auto view = numbers(o.view, 2, "--view");
   if (!view) return view.error();
-  s.camera = render::fitCamera(zone.bounds(), render::orbitDirection((*view)[0], (*view)[1]), {0.0, 1.0, 0.0},
+  s.camera = render::fitCamera(box, render::orbitDirection((*view)[0], (*view)[1]), {0.0, 1.0, 0.0},
                                double(std::max(w, 1)) / std::max(h, 1), projection, o.viewAngle, 0.95);
   if (!o.camera.empty()) {
     auto j = jsonArgument(o.camera, "--camera");
@@ -208,9 +213,9 @@ int run(const RenderOptions& o) {
     return 1;
   }
   const dataset::Dataset& data = **ds;
-  if (o.zone >= data.zones().size()) {
-    std::cerr << cmd << ": --zone " << o.zone << " is out of range: the dataset has " << data.zones().size()
-              << " zone(s)\n";
+  auto zoneList = pipeline::parseZoneList(o.zones, data.zones().size());
+  if (!zoneList) {
+    std::cerr << cmd << ": " << zoneList.error().message << '\n';
     return 2;
   }
   std::size_t field = 0;
@@ -227,27 +232,7 @@ int run(const RenderOptions& o) {
               << " step(s)\n";
     return 2;
   }
-  auto values = data.readScalars(field, o.step, o.zone);
-  if (!values) {
-    std::cerr << cmd << ": " << values.error().message << '\n';
-    return 1;
-  }
-  auto zone = std::make_shared<const grid::Zone>(data.zones()[o.zone]);
-  auto sceneOr = buildScene(o, *zone, *values);
-  if (!sceneOr) {
-    std::cerr << cmd << ": " << sceneOr.error().message << '\n';
-    return 2;
-  }
-  render::Scene scene = *sceneOr;
-  if (auto ok = render::validateScene(scene, {}, zone->bounds(), data.zones().size(), data.steps().size()); !ok) {
-    std::cerr << cmd << ": " << ok.error().message << '\n';
-    return 2;
-  }
-  scene = render::resolveScene(scene, zone->bounds());
-  std::printf("%s: zone '%s' %s, field '%s', step %zu (t = %g)\n", data.name().c_str(), zone->name().c_str(),
-              zone->dims().toString().c_str(), data.fields()[field].name.c_str(), o.step, data.steps()[o.step].time);
-
-  if (o.compareReference && scene.mode == render::RenderMode::Reference) {
+  if (o.compareReference && o.mode == "reference") {
     std::cerr << cmd << ": --compare-reference compares a GPU mode with the reference; --mode is already reference\n";
     return 2;
   }
@@ -255,37 +240,80 @@ int run(const RenderOptions& o) {
     std::cerr << cmd << ": --diff needs --compare-reference\n";
     return 2;
   }
-  const bool needWarp = scene.mode != render::RenderMode::Reference;
-  std::shared_ptr<const warp::Warp> warp;
-  std::optional<warp::WarpError> warpError;
-  if (needWarp) {
-    warp::BuildParams params;
-    params.threads = o.threads;
-    if (!o.warpRes.empty()) {
-      auto r = warp::Resolution::parse(o.warpRes);
-      if (!r) {
-        std::cerr << cmd << ": --warp-res: " << r.error().message << '\n';
-        return 2;
-      }
-      params.resolution = *r;
-    } else {
-      params.resolution = warp::resolutionForBudget(zone->bounds(), o.warpVoxels);
+  // The zones shown, split at their seams, with warps from one shared budget.
+  pipeline::ZoneSetOptions zo;
+  zo.zones = *zoneList;
+  zo.splitSeams = !o.keepSeams;
+  zo.warpVoxels = o.warpVoxels;
+  zo.threads = o.threads;
+  zo.buildWarps = o.mode != "reference";
+  if (!o.warpRes.empty()) {
+    auto r = warp::Resolution::parse(o.warpRes);
+    if (!r) {
+      std::cerr << cmd << ": --warp-res: " << r.error().message << '\n';
+      return 2;
     }
-    auto w = warp::buildWarp(*zone, params);
-    if (!w) {
-      std::cerr << cmd << ": " << w.error().message << '\n';
-      return 1;
+    zo.resolution = *r;
+  }
+  const auto tWarp = std::chrono::steady_clock::now();
+  auto setOr = pipeline::prepareZoneSet(data.zones(), zo);
+  if (!setOr) {
+    std::cerr << cmd << ": " << setOr.error().message << '\n';
+    return 1;
+  }
+  const pipeline::ZoneSet& set = *setOr;
+  auto valuesOr = pipeline::readPieceScalars(data, field, o.step, set);
+  if (!valuesOr) {
+    std::cerr << cmd << ": " << valuesOr.error().message << '\n';
+    return 1;
+  }
+  const std::vector<std::vector<float>>& values = *valuesOr;
+  auto sceneOr = buildScene(o, set.box, values);
+  if (!sceneOr) {
+    std::cerr << cmd << ": " << sceneOr.error().message << '\n';
+    return 2;
+  }
+  render::Scene scene = *sceneOr;
+  if (auto ok = render::validateScene(scene, {}, set.box, 1, data.steps().size()); !ok) {
+    std::cerr << cmd << ": " << ok.error().message << '\n';
+    return 2;
+  }
+  scene = render::resolveScene(scene, set.box);
+  const std::size_t datasetZones = zoneList->empty() ? data.zones().size() : zoneList->size();
+  std::printf("%s: %zu of %zu zone(s) as %zu piece(s), field '%s', step %zu (t = %g)\n", data.name().c_str(),
+              datasetZones, data.zones().size(), set.pieces.size(), data.fields()[field].name.c_str(), o.step,
+              data.steps()[o.step].time);
+  for (std::size_t n = 0; n < set.datasetZones.size(); ++n) {
+    if (set.seamCrossings[n] == 0) continue;
+    const std::size_t zone = set.datasetZones[n];
+    const auto pieces = std::count_if(set.pieces.begin(), set.pieces.end(),
+                                      [&](const pipeline::ZonePiece& p) { return p.datasetZone == zone; });
+    std::printf("  zone %zu '%s' closes on itself (%lld seam crossings): split into %lld pieces\n", zone,
+                data.zones()[zone].name().c_str(), static_cast<long long>(set.seamCrossings[n]),
+                static_cast<long long>(pieces));
+  }
+  if (zo.buildWarps) {
+    std::int64_t voxels = 0, interior = 0, boundary = 0, exterior = 0;
+    for (const pipeline::ZonePiece& p : set.pieces) {
+      voxels += p.warp->res.voxels();
+      interior += p.warp->stats.interior;
+      boundary += p.warp->stats.boundary;
+      exterior += p.warp->stats.exterior;
     }
-    warp = std::make_shared<const warp::Warp>(std::move(*w));
-    std::printf("  warp %s built in %.3f s (%lld interior, %lld boundary, %lld exterior voxels)\n",
-                params.resolution.toString().c_str(), warp->stats.seconds, static_cast<long long>(warp->stats.interior),
-                static_cast<long long>(warp->stats.boundary), static_cast<long long>(warp->stats.exterior));
+    std::printf("  warps of %lld voxels built in %.3f s (%lld interior, %lld boundary, %lld exterior)\n",
+                static_cast<long long>(voxels), since(tWarp), static_cast<long long>(interior),
+                static_cast<long long>(boundary), static_cast<long long>(exterior));
   }
 
   image::Image out;
   if (scene.mode == render::RenderMode::Reference) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto ref = render::renderReference(scene, *zone, *values, {o.threads, nullptr});
+    auto reference = pipeline::ZoneReference::build(set, values, {false, warp::Storage::Unorm16, 0, o.threads});
+    if (!reference) {
+      std::cerr << cmd << ": " << reference.error().message << '\n';
+      return 1;
+    }
+    auto ref = reference->render(scene, o.threads);
     if (!ref) {
       std::cerr << cmd << ": " << ref.error().message << '\n';
       return 1;
@@ -312,11 +340,7 @@ int run(const RenderOptions& o) {
       return 1;
     }
     render::VolumeRenderer& r = **renderer;
-    if (auto ok = r.setVolume(zone, warp); !ok) {
-      std::cerr << cmd << ": " << ok.error().message << '\n';
-      return 1;
-    }
-    if (auto ok = r.setScalars(*values, o.step); !ok) {
+    if (auto ok = pipeline::loadZoneSet(r, set, values, o.step); !ok) {
       std::cerr << cmd << ": " << ok.error().message << '\n';
       return 1;
     }
@@ -340,28 +364,36 @@ int run(const RenderOptions& o) {
   }
 
   if (o.compareReference && scene.mode != render::RenderMode::Reference) {
-    const warp::WarpTexture texture = warp::pack(
-        *warp, scene.warpPrecision == render::Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32);
-    const warp::WarpError e = warp::measureError(*zone, *warp, texture, {200'000, 1, o.threads});
-    render::WarpErrorField errorField{warp->box, warp->res.nx, warp->res.ny, warp->res.nz, e.localMax};
     const auto t0 = std::chrono::steady_clock::now();
-    auto ref = render::renderReference(scene, *zone, *values, {o.threads, &errorField});
+    const warp::Storage storage =
+        scene.warpPrecision == render::Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32;
+    auto reference = pipeline::ZoneReference::build(set, values, {true, storage, 200'000, o.threads});
+    if (!reference) {
+      std::cerr << cmd << ": " << reference.error().message << '\n';
+      return 1;
+    }
+    auto ref = reference->render(scene, o.threads);
     if (!ref) {
       std::cerr << cmd << ": " << ref.error().message << '\n';
       return 1;
     }
+    // The §4 mean error over the pieces, weighted by their Monte Carlo samples.
+    double meanError = 0.0, weight = 0.0;
+    for (const warp::WarpError& e : reference->errors()) {
+      meanError += e.all.mean * double(e.all.samples);
+      weight += double(e.all.samples);
+    }
+    meanError = weight > 0.0 ? meanError / weight : 0.0;
     auto c = image::compareImages(out, ref->image);
     if (!c) {
       std::cerr << cmd << ": " << c.error().message << '\n';
       return 1;
     }
-    double boundSq = 0.0;
-    for (float b : ref->bound) boundSq += double(b) * double(b);
-    const double predicted = 255.0 * std::sqrt(boundSq / double(std::max<std::size_t>(ref->bound.size(), 1)));
+    const double predicted = pipeline::predictedRmse(*ref);
     std::printf(
         "  against the reference (%.2f s): rmse %.3f, psnr %.2f dB, max %d; predicted rmse from the warp error "
         "%.3f (warp mean error %.5f %% of the diagonal)\n",
-        since(t0), c->rmse, c->psnr, c->maxError, predicted, e.all.mean);
+        since(t0), c->rmse, c->psnr, c->maxError, predicted, meanError);
     if (!o.diff.empty()) {
       if (auto ok = image::writePng(o.diff, image::differenceImage(out, ref->image, 8.0)); !ok) {
         std::cerr << cmd << ": " << ok.error().message << '\n';
@@ -388,7 +420,9 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
   cmd->add_option("--field", o->field, "Scalar field (default: the first)");
   cmd->add_option("--step", o->step, "Time step index (default 0)");
-  cmd->add_option("--zone", o->zone, "Zone index (default 0)");
+  cmd->add_option("--zones", o->zones, "Zones to show: all (default) or a list such as 0,2,5-7");
+  cmd->add_flag("--keep-seams", o->keepSeams,
+                "Do not split zones that close on themselves (O- and C-grids) at their seams (diagnostics)");
   cmd->add_option("--camera", o->camera,
                   "Camera JSON or file: {position, focal_point, view_up, view_angle, projection, parallel_scale}");
   cmd->add_option("--view", o->view, "AZIMUTH,ELEVATION in degrees of a camera fitted to the box (default 30,20)");
@@ -401,8 +435,9 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_flag("--log", o->log, "Logarithmic mapping for a preset");
   cmd->add_option("--size", o->size, "WIDTHxHEIGHT (default 640x480)");
   cmd->add_option("--mode", o->mode, "raycast (default), slice, resampled or reference (CPU, exact)");
-  cmd->add_option("--warp-res", o->warpRes, "Warp resolution NXxNYxNZ or N");
-  cmd->add_option("--warp-voxels", o->warpVoxels, "Warp voxel budget (default 128^3), per-axis by the box's aspect");
+  cmd->add_option("--warp-res", o->warpRes, "Warp resolution NXxNYxNZ or N of every zone (instead of a budget)");
+  cmd->add_option("--warp-voxels", o->warpVoxels,
+                  "Warp voxel budget shared by the zones (default 128^3), the same voxel spacing in each");
   cmd->add_option("--warp-precision", o->warpPrecision, "unorm16 (default) or float32");
   cmd->add_option("--scalar-precision", o->scalarPrecision, "float32 (default) or unorm16");
   cmd->add_option("--filter", o->filter, "auto (default), hardware or manual warp filtering");

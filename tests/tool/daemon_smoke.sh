@@ -25,7 +25,7 @@ status=$(curl -fsS "${url}api/status")
 echo "$status"
 grep -q '"datasets":1' <<<"$status"
 grep -q '"glRenderer":"' <<<"$status"
-curl -fsS "${url}metrics" | grep -q '^warpvis_sessions 0$'
+grep -q '^warpvis_sessions 0$' <<<"$(curl -fsS "${url}metrics")"  # not a pipe: grep -q would cut curl short
 [ "$(curl -s -o /dev/null -w '%{http_code}' "${url}nope")" = "404" ]
 [ "$(curl -s -o /dev/null -w '%{http_code}' "${url}ws")" = "426" ]
 kill -TERM "$pid"

@@ -2,6 +2,7 @@
 #include <warpvis/core/Parallel.h>
 #include <warpvis/grid/CellQuality.h>
 #include <warpvis/warp/CellInverse.h>
+#include <warpvis/warp/Seams.h>
 #include <warpvis/warp/Warp.h>
 
 #include <glm/common.hpp>
@@ -373,25 +374,8 @@ struct Builder {
   }
 
   void countSeamCrossings() {
-    const double half[3] = {0.5 * double(d.ni - 1), 0.5 * double(d.nj - 1), 0.5 * double(d.nk - 1)};
-    for (int z = 0; z < warp.res.nz; ++z)
-      for (int y = 0; y < warp.res.ny; ++y)
-        for (int x = 0; x < warp.res.nx; ++x) {
-          const std::size_t v = warp.index(x, y, z);
-          if (warp.cls[v] != VoxelClass::Interior) continue;
-          const int next[3][3] = {{x + 1, y, z}, {x, y + 1, z}, {x, y, z + 1}};
-          for (const auto& q : next) {
-            if (q[0] >= warp.res.nx || q[1] >= warp.res.ny || q[2] >= warp.res.nz) continue;
-            const std::size_t n = warp.index(q[0], q[1], q[2]);
-            if (warp.cls[n] != VoxelClass::Interior) continue;
-            for (int a = 0; a < 3; ++a) {
-              if (std::abs(static_cast<double>(warp.str[n][a] - warp.str[v][a])) > half[a] && half[a] >= 1.0) {
-                ++warp.stats.seamCrossings;
-                break;
-              }
-            }
-          }
-        }
+    const auto byAxis = seamCrossingsByAxis(warp, zone);
+    warp.stats.seamCrossings = byAxis[0] + byAxis[1] + byAxis[2];
   }
 
   void extrapolateBoundary() {
@@ -513,7 +497,7 @@ Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::i
   warp.stats.newtonNotConverged = b.notConverged;
   warp.stats.extrapolationsClamped = b.clamped;
   warp.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (warp.stats.seamCrossings > 0) {
+  if (warp.stats.seamCrossings > 0 && params.warnSeams) {
     log::warn("warp of zone '" + zone.name() + "': " + std::to_string(warp.stats.seamCrossings) +
               " voxel pairs straddle a seam where the zone closes on itself (paper §5.3); split the zone there");
   }

@@ -3,6 +3,7 @@
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/warp/CellInverse.h>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
@@ -130,14 +131,32 @@ double correctOpacityDerivative(double a, double h, double unitDistance) {
   return r * std::pow(1.0 - std::max(a, 0.0), r - 1.0);
 }
 
-Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& locator, std::span<const float> scalars,
+Result<ReferenceImage> renderReference(const Scene& scene, std::span<const ReferenceZone> zones,
                                        const ReferenceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const grid::Zone& zone = locator.zone();
-  const grid::Dims& dims = zone.dims();
-  if (scalars.size() != static_cast<std::size_t>(dims.nodes())) {
-    return invalid("reference renderer: " + std::to_string(scalars.size()) + " scalar values for zone '" + zone.name() +
-                   "' of " + dims.toString() + " = " + std::to_string(dims.nodes()) + " nodes");
+  if (zones.empty()) return invalid("reference renderer: no zones");
+  grid::Aabb box{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  bool withBound = true;
+  for (std::size_t z = 0; z < zones.size(); ++z) {
+    const ReferenceZone& rz = zones[z];
+    if (rz.locator == nullptr) return invalid("reference renderer: zone " + std::to_string(z) + " has no locator");
+    const grid::Zone& zone = rz.locator->zone();
+    const grid::Dims& dims = zone.dims();
+    if (rz.scalars.size() != static_cast<std::size_t>(dims.nodes())) {
+      return invalid("reference renderer: " + std::to_string(rz.scalars.size()) + " scalar values for zone '" +
+                     zone.name() + "' of " + dims.toString() + " = " + std::to_string(dims.nodes()) + " nodes");
+    }
+    if (zones.size() > 1 && rz.ranks.size() != static_cast<std::size_t>(dims.cells())) {
+      return invalid("reference renderer: " + std::to_string(rz.ranks.size()) + " cell ranks for zone '" +
+                     zone.name() + "' of " + std::to_string(dims.cells()) + " cells");
+    }
+    if (rz.warpError) {
+      if (auto ok = checkErrorField(*rz.warpError); !ok) return ok.error();
+    } else {
+      withBound = false;
+    }
+    box.lo = glm::min(box.lo, zone.bounds().lo);
+    box.hi = glm::max(box.hi, zone.bounds().hi);
   }
   if (scene.width < 1 || scene.height < 1) {
     return invalid("scene.width × scene.height: " + std::to_string(scene.width) + "×" + std::to_string(scene.height) +
@@ -153,22 +172,18 @@ Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& l
     return invalid("scene.opacity_unit_distance: " + std::to_string(unit) +
                    " is not a positive distance (resolve the scene first: resolveScene)");
   }
-  // The rest as every renderer checks it (this renderer draws the zone it is given: no indices).
+  // The rest as every renderer checks it (this renderer draws the zones it is given: no indices).
   Scene checked = scene;
   checked.zone = 0;
+  checked.zones.clear();
   checked.step = 0;
-  if (auto ok = validateScene(checked, SceneLimits{}, zone.bounds(), 1, 1); !ok) return ok.error();
-  const WarpErrorField* field = options.warpError;
-  if (field) {
-    if (auto ok = checkErrorField(*field); !ok) return ok.error();
-  }
+  if (auto ok = validateScene(checked, SceneLimits{}, box, 1, 1); !ok) return ok.error();
 
   const int width = scene.width, height = scene.height;
   ReferenceImage out;
   out.image = image::Image::blank(width, height);
-  if (field) out.bound.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
+  if (withBound) out.bound.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
   const RayFrame frame = makeRayFrame(scene.camera, width, height);
-  const grid::Aabb box = zone.bounds();
   const TransferFunction& tf = scene.transfer;
   const glm::dvec4 background = scene.background;
   std::vector<RowStats> rows(static_cast<std::size_t>(height));
@@ -176,6 +191,7 @@ Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& l
   parallelFor(height, options.threads, [&](std::int64_t row) {
     const int y = static_cast<int>(row);
     RowStats& st = rows[static_cast<std::size_t>(row)];
+    std::vector<PointLocator::Hint> hints(zones.size());
     for (int x = 0; x < width; ++x) {
       const Ray ray = pixelRay(frame, x, y);
       Accumulator acc;
@@ -183,40 +199,66 @@ Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& l
       double tNear = 0.0, tFar = 0.0;
       if (intersectBox(ray, box, tNear, tFar)) {
         const SampleRange range = samplesOnRay(tNear, tFar, h);
-        PointLocator::Hint hint;
+        std::fill(hints.begin(), hints.end(), PointLocator::Hint{});
         bool prevInside = false;  // the sample before `first` lies beyond the box
-        double prevEdge = 0.0;    // the previous inside sample's boundary term
+        std::size_t prevZone = 0;
+        double prevEdge = 0.0;  // the previous inside sample's boundary term
         std::int64_t k = range.first;
         bool terminated = false;
         for (; k < range.end; ++k) {
           const double t = (static_cast<double>(k) + 0.5) * h;
           const glm::dvec3 p = ray.origin + t * ray.dir;
           ++st.samples;
-          const PointLocator::Hit hit = locator.locate(p, hint);
-          st.walk += hit.walked;
-          st.buckets += hit.searchedBuckets;
+          // The zone that holds p by the overlap rule.
+          PointLocator::Hit hit;
+          std::size_t zone = 0;
+          float bestRank = std::numeric_limits<float>::infinity();
+          for (std::size_t z = 0; z < zones.size(); ++z) {
+            const PointLocator::Hit h2 = zones[z].locator->locate(p, hints[z]);
+            st.walk += h2.walked;
+            st.buckets += h2.searchedBuckets;
+            if (!h2.inside) continue;
+            if (zones.size() == 1) {
+              hit = h2;
+              break;
+            }
+            const grid::Dims& d = zones[z].locator->zone().dims();
+            const float rank = zones[z].ranks[static_cast<std::size_t>(h2.i + (d.ni - 1) * (h2.j + (d.nj - 1) * h2.k))];
+            if (rank < bestRank) {
+              bestRank = rank;
+              hit = h2;
+              zone = z;
+            }
+          }
           if (!hit.inside) {
-            if (field && prevInside) bound += prevEdge;  // inside → outside
+            if (withBound && prevInside) bound += prevEdge;  // inside → outside
             prevInside = false;
             continue;
           }
           ++st.inside;
-          const double value = grid::interpolateScalar(dims, scalars.data(), hit.str);
+          const ReferenceZone& rz = zones[zone];
+          const grid::Zone& g = rz.locator->zone();
+          const double value = grid::interpolateScalar(g.dims(), rz.scalars.data(), hit.str);
           const glm::dvec4 c = evaluate(tf, value);
           const double alpha = correctOpacity(c.a, h, unit);
-          if (field) {
-            const double e = field->at(p);
+          if (withBound) {
+            const double e = rz.warpError->at(p);
             const double T = 1.0 - acc.alpha;
             const double edge = T * alpha * std::min(1.0, e / h);
-            if (!prevInside) bound += edge;  // outside → inside, or the first sample in the box
+            if (!prevInside) {
+              bound += edge;  // outside → inside, or the first sample in the box
+            } else if (prevZone != zone) {
+              bound += prevEdge + edge;  // a zone interface: either side may flip
+            }
             prevEdge = edge;
-            const double dv = glm::length(scalarGradient(zone, scalars, hit.i, hit.j, hit.k, hit.uvw)) * e;
+            const double dv = glm::length(scalarGradient(g, rz.scalars, hit.i, hit.j, hit.k, hit.uvw)) * e;
             const TransferSlopes s = transferSlopes(tf, value);
             const double da = s.alpha * dv;  // 0 × ∞ must not turn a flat opacity into NaN below
             const double dAlpha = da > 0.0 ? std::min(1.0, correctOpacityDerivative(c.a, h, unit) * da) : 0.0;
             bound += T * (dAlpha + alpha * s.color * dv);
           }
           prevInside = true;
+          prevZone = zone;
           acc.add(glm::dvec3(c), alpha);
           if (acc.done()) {
             terminated = true;
@@ -224,12 +266,12 @@ Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& l
           }
         }
         // The last sample looked at was inside and its successor lies beyond the box.
-        if (field && prevInside && (!terminated || k + 1 == range.end)) bound += prevEdge;
+        if (withBound && prevInside && (!terminated || k + 1 == range.end)) bound += prevEdge;
       }
       const glm::dvec4 px = acc.over(background);
       std::uint8_t* dst = out.image.pixel(x, y);
       for (int ch = 0; ch < 4; ++ch) dst[ch] = image::toUnorm8(px[ch]);
-      if (field) {
+      if (withBound) {
         out.bound[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] =
             static_cast<float>(bound);
       }
@@ -244,6 +286,12 @@ Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& l
   }
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& locator, std::span<const float> scalars,
+                                       const ReferenceOptions& options) {
+  const ReferenceZone zone{&locator, scalars, {}, options.warpError};
+  return renderReference(scene, std::span<const ReferenceZone>(&zone, 1), options);
 }
 
 Result<ReferenceImage> renderReference(const Scene& scene, const grid::Zone& zone, std::span<const float> scalars,

@@ -93,6 +93,14 @@ Result<Precision> parsePrecision(const std::string& text) {
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
                            std::size_t steps) {
   if (auto r = checkIndex("zone", scene.zone, zones, "zone"); !r) return r;
+  for (std::size_t n = 0; n < scene.zones.size(); ++n) {
+    if (auto r = checkIndex("zones", scene.zones[n], zones, "zone"); !r) return r;
+    if (n > 0 && scene.zones[n] <= scene.zones[n - 1]) {
+      return makeError(ErrorCode::InvalidArgument, "scene.zones: " + std::to_string(scene.zones[n]) + " after " +
+                                                       std::to_string(scene.zones[n - 1]) +
+                                                       " (the list must be ascending, each zone once)");
+    }
+  }
   if (auto r = checkIndex("step", scene.step, steps, "time step"); !r) return r;
   if (auto r = checkRange("width", scene.width, 1, limits.maxWidth); !r) return r;
   if (auto r = checkRange("height", scene.height, 1, limits.maxHeight); !r) return r;

@@ -38,6 +38,8 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (orthographic) d.push_back({"ORTHOGRAPHIC"});
   if (countSamples && pass != Pass::Slice) d.push_back({"COUNT_SAMPLES"});
   if (rayBounds && pass == Pass::Raycast) d.push_back({"RAY_BOUNDS"});
+  if (multiZone && pass != Pass::Resampled) d.push_back({"MULTI_ZONE"});
+  if (multiZone && overlap && pass != Pass::Resampled) d.push_back({"OVERLAP"});
   return d;
 }
 

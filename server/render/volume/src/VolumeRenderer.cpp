@@ -4,6 +4,7 @@
 #include <warpvis/shaders/Program.h>
 
 #include "EmptySpace.h"
+#include "RendererGpu.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -18,39 +19,9 @@
 
 namespace warpvis::render {
 
+using namespace detail;
+
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-glm::vec3 toVec3(const glm::dvec3& v) {
-  return glm::vec3(v);
-}
-
-void setLinearClamp(GLuint tex) {
-  glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(tex, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(tex, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(tex, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
-}
-
-// Program uniforms by name; absent ones (compiled out of this variant) are skipped by GL (-1).
-struct Uniforms {
-  GLuint program;
-  GLint at(const char* name) const { return glGetUniformLocation(program, name); }
-  void set(const char* name, float v) const { glProgramUniform1f(program, at(name), v); }
-  void set(const char* name, const glm::vec2& v) const { glProgramUniform2f(program, at(name), v.x, v.y); }
-  void set(const char* name, const glm::vec3& v) const { glProgramUniform3f(program, at(name), v.x, v.y, v.z); }
-  void set(const char* name, const glm::vec4& v) const { glProgramUniform4f(program, at(name), v.x, v.y, v.z, v.w); }
-  void set(const char* name, const glm::ivec3& v) const { glProgramUniform3i(program, at(name), v.x, v.y, v.z); }
-  void set(const char* name, const glm::mat4& m) const {
-    glProgramUniformMatrix4fv(program, at(name), 1, GL_FALSE, glm::value_ptr(m));
-  }
-};
 
 // Range of the box's corners along `forward`, measured from `eye`.
 void depthRange(const grid::Aabb& box, const glm::dvec3& eye, const glm::dvec3& forward, double& dmin, double& dmax) {
@@ -67,41 +38,6 @@ void depthRange(const grid::Aabb& box, const glm::dvec3& eye, const glm::dvec3& 
 
 }  // namespace
 
-struct VolumeRenderer::Gpu {
-  gl::VertexArray vao;
-  gl::Texture warp{gl::NoCreate};
-  std::optional<Precision> warpPrecision;
-  glm::vec3 warpScale{1.0f}, warpBias{0.0f};
-  gl::Texture scalar{gl::NoCreate};
-  std::optional<ScalarFormat> scalarFormat;  // the scalar texture's storage
-  std::optional<std::uint64_t> scalarStep;   // the step the scalar texture holds
-  glm::dvec2 scalarDecode{1.0, 0.0};         // value = x · texel + y
-  bool scalarMissing = false;                // unorm code 0 marks NaN
-  // Pixel-unpack buffers for scalar uploads, used in turn.
-  std::array<gl::Buffer, 2> unpack{gl::Buffer(gl::NoCreate), gl::Buffer(gl::NoCreate)};
-  int unpackNext = 0;
-  gl::Texture resampled{gl::NoCreate};
-  std::optional<std::uint64_t> resampledStep;
-  int resampledSide = 0;
-  gl::Texture table{gl::Texture(GL_TEXTURE_1D)};
-  std::vector<double> tableKey;
-  gl::Renderbuffer color{gl::NoCreate};
-  gl::Texture accumulation{gl::NoCreate};
-  gl::Framebuffer fbo{gl::NoCreate}, accumulationFbo{gl::NoCreate};
-  gl::Buffer pbo{gl::NoCreate};
-  gl::Buffer counter{gl::NoCreate};
-  gl::Program resolve{gl::NoCreate};
-  // Empty-space skipping: occupied bricks (per zone), their instance buffer, the per-pixel
-  // (entry, -exit) target and the programs that draw it (perspective, orthographic).
-  std::optional<detail::Bricks> bricks;
-  gl::Buffer brickBuffer{gl::NoCreate};
-  gl::VertexArray brickVao{gl::NoCreate};
-  gl::Texture bounds{gl::NoCreate};
-  gl::Framebuffer boundsFbo{gl::NoCreate};
-  std::array<gl::Program, 2> brickPrograms{gl::Program(gl::NoCreate), gl::Program(gl::NoCreate)};
-  int width = 0, height = 0;
-  double uploadSeconds = 0.0;
-};
 
 VolumeRenderer::~VolumeRenderer() = default;
 
@@ -140,6 +76,7 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
     return makeError(ErrorCode::InvalidArgument,
                      "setVolume: the warp was not built for zone '" + zone->name() + "' (its box differs)");
   }
+  mMulti.reset();
   // A moving grid keeps its dims from step to step: the scalar texture's storage stays.
   const bool sameDims = mZone && mZone->dims() == zone->dims();
   mZone = std::move(zone);
@@ -164,6 +101,10 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
 }
 
 Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint64_t step) {
+  if (mMulti) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "setScalars: a volume of " + std::to_string(mMulti->zones.size()) + " zones takes its values per zone");
+  }
   if (!mZone) return makeError(ErrorCode::InvalidArgument, "setScalars before setVolume");
   if (static_cast<std::int64_t>(values.size()) != mZone->dims().nodes()) {
     return makeError(ErrorCode::InvalidArgument, "setScalars: " + std::to_string(values.size()) + " values for zone '" +
@@ -179,6 +120,11 @@ Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint
 }
 
 Result<void> VolumeRenderer::setScalars(const ScalarUpload& upload) {
+  if (mMulti) {
+    return makeError(ErrorCode::InvalidArgument, "setScalars: prepared uploads are for one-zone volumes; a volume of " +
+                                                     std::to_string(mMulti->zones.size()) +
+                                                     " zones takes float values per zone");
+  }
   if (!mZone) return makeError(ErrorCode::InvalidArgument, "setScalars before setVolume");
   const std::size_t perValue =
       upload.format == ScalarFormat::Unorm8 ? 1 : (upload.format == ScalarFormat::Unorm16 ? 2 : 4);
@@ -454,7 +400,10 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.pass = scene.mode == RenderMode::Slice ? Pass::Slice
                                            : (scene.mode == RenderMode::Resampled ? Pass::Resampled : Pass::Raycast);
   // The stencil only matters where exterior voxels (whose warp values are meaningless) exist.
-  f.stencil = mWarp && mWarp->stats.exterior > 0 && !mOptions.withoutStencil;
+  const bool exterior = mMulti ? mMulti->exterior : (mWarp && mWarp->stats.exterior > 0);
+  f.stencil = exterior && !mOptions.withoutStencil;
+  f.multiZone = mMulti != nullptr;
+  f.overlap = mMulti && mMulti->overlap;
   // A prepared upload brings its own format; otherwise the scene's precision decides.
   f.scalarFormat = mUploaded
                        ? mGpu->scalarFormat.value_or(ScalarFormat::Float32)
@@ -468,11 +417,12 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   // outside every occupied brick (a ray starting inside one would skip to its first exit).
   // Bricks of exterior voxels are empty only because the stencil cuts them: without the stencil
   // (a diagnostic) their warp values would show, so they must be marched.
-  if (f.pass == Pass::Raycast && f.stencil && mOptions.skipEmptySpace && mWarp && mGpu->bricks &&
+  if (f.pass == Pass::Raycast && f.stencil && mOptions.skipEmptySpace && (mWarp || mMulti) && mGpu->bricks &&
       mGpu->bricks->occupied() > 0 && mGpu->bricks->occupied() < mGpu->bricks->total) {
-    const Scene resolved = resolveScene(scene, mWarp->box);
-    const glm::dvec3 eye = scene.camera.position - mWarp->box.lo;
-    const double margin = 2.0 * resolved.sampleDistance + 1e-5 * mWarp->box.diagonal();
+    const grid::Aabb& box = mMulti ? mMulti->box : mWarp->box;
+    const Scene resolved = resolveScene(scene, box);
+    const glm::dvec3 eye = scene.camera.position - box.lo;
+    const double margin = 2.0 * resolved.sampleDistance + 1e-5 * box.diagonal();
     // Orthographic rays start on the image plane: every occupied brick must lie in front of it.
     f.rayBounds = f.orthographic
                       ? detail::nearestBrickDepth(
@@ -483,15 +433,31 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
 }
 
 Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& limits) {
-  if (!mZone) return makeError(ErrorCode::InvalidArgument, "render before setVolume");
+  if (!mZone && !mMulti) return makeError(ErrorCode::InvalidArgument, "render before setVolume");
   if (sceneIn.mode == RenderMode::Reference) {
     return makeError(ErrorCode::InvalidArgument, "mode 'reference' is the CPU reference renderer, not the GPU's");
   }
-  const grid::Aabb& box = mWarp->box;
-  if (auto ok = validateScene(sceneIn, limits, box, sceneIn.zone + 1, sceneIn.step + 1); !ok) return ok.error();
+  const grid::Aabb& box = mMulti ? mMulti->box : mWarp->box;
+  // One zone: scene.zone names the dataset's zone this volume is; several: scene.zones picks.
+  const std::size_t zones = mMulti ? mMulti->zones.size() : std::max(sceneIn.zone + 1, sceneIn.zones.size());
+  if (!mMulti && !sceneIn.zones.empty() && sceneIn.zones != std::vector<std::size_t>{sceneIn.zone}) {
+    return makeError(ErrorCode::InvalidArgument, "scene.zones: this volume holds one zone (" +
+                                                     std::to_string(sceneIn.zone) + ")");
+  }
+  Scene checked = sceneIn;
+  if (mMulti) checked.zone = 0;
+  if (auto ok = validateScene(checked, limits, box, zones, sceneIn.step + 1); !ok) return ok.error();
   const Scene scene = resolveScene(sceneIn, box);
   Gpu& g = *mGpu;
   g.uploadSeconds = 0.0;
+  if (mMulti) {
+    if (scene.mode == RenderMode::Resampled) {
+      return makeError(ErrorCode::InvalidArgument,
+                       "mode 'resampled' renders one zone; a volume of " + std::to_string(mMulti->zones.size()) +
+                           " zones renders by raycast or slice");
+    }
+    if (auto ok = prepareZones(scene); !ok) return ok.error();
+  }
 
   const ShaderFeatures features = featuresFor(scene);
   const int compilesBefore = mPrograms.compiles();
@@ -500,7 +466,9 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
 
   const bool resampled = features.pass == Pass::Resampled;
   const bool slice = features.pass == Pass::Slice;
-  if (resampled) {
+  if (mMulti) {
+    if (auto ok = ensureZoneTextures(scene, features); !ok) return ok.error();
+  } else if (resampled) {
     if (auto ok = ensureResampled(scene.resampledResolution); !ok) return ok.error();
   } else {
     if (auto ok = ensureWarp(scene.warpPrecision); !ok) return ok.error();
@@ -514,7 +482,6 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   const RayFrame frame = makeRayFrame(scene.camera, scene.width, scene.height);
   const glm::dvec3 eye = frame.origin - box.lo;
   const Uniforms u{(*program)->id()};
-  const grid::Dims& dims = mZone->dims();
   const glm::dvec3 size = box.size();
   u.set("uBoxSize", toVec3(size));
   u.set("uOrigin", toVec3(eye));
@@ -524,23 +491,26 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   u.set("uViewport", glm::vec2(float(scene.width), float(scene.height)));
   u.set("uStep", static_cast<float>(scene.sampleDistance));
   u.set("uBackground", glm::vec4(scene.background));
-  // The warp's decode str = bias + scale · w folded into the range test and the scalar texture
-  // coordinate (str + 0.5) / dims (sample.glsl); double here, one rounding to float.
-  const glm::dvec3 gridMax(double(dims.ni - 1), double(dims.nj - 1), double(dims.nk - 1));
-  const glm::dvec3 warpScale(g.warpScale), warpBias(g.warpBias);
-  const glm::dvec3 gridDims = gridMax + 1.0;
-  u.set("uWarpLo", toVec3((0.0 - warpBias) / warpScale));
-  u.set("uWarpHi", toVec3((gridMax - warpBias) / warpScale));
-  u.set("uScalarScale", toVec3(warpScale / gridDims));
-  u.set("uScalarBias", toVec3((warpBias + 0.5) / gridDims));
-  u.set("uScalarTexels", glm::ivec3(int(dims.ni), int(dims.nj), int(dims.nk)));
-  const warp::Resolution lattice = resampled ? mLattice->resolution() : mWarp->res;
-  const glm::dvec3 n(lattice.nx, lattice.ny, lattice.nz);
-  u.set("uLatticeScale", toVec3((n - 1.0) / size));
-  u.set("uTexelSize", toVec3(1.0 / n));
-  u.set("uWarpTexels", glm::ivec3(lattice.nx, lattice.ny, lattice.nz));
-  u.set("uWarpScale", g.warpScale);
-  u.set("uWarpBias", g.warpBias);
+  if (!mMulti) {
+    // The warp's decode str = bias + scale · w folded into the range test and the scalar texture
+    // coordinate (str + 0.5) / dims (sample.glsl); double here, one rounding to float.
+    const grid::Dims& dims = mZone->dims();
+    const glm::dvec3 gridMax(double(dims.ni - 1), double(dims.nj - 1), double(dims.nk - 1));
+    const glm::dvec3 warpScale(g.warpScale), warpBias(g.warpBias);
+    const glm::dvec3 gridDims = gridMax + 1.0;
+    u.set("uWarpLo", toVec3((0.0 - warpBias) / warpScale));
+    u.set("uWarpHi", toVec3((gridMax - warpBias) / warpScale));
+    u.set("uScalarScale", toVec3(warpScale / gridDims));
+    u.set("uScalarBias", toVec3((warpBias + 0.5) / gridDims));
+    u.set("uScalarTexels", glm::ivec3(int(dims.ni), int(dims.nj), int(dims.nk)));
+    const warp::Resolution lattice = resampled ? mLattice->resolution() : mWarp->res;
+    const glm::dvec3 n(lattice.nx, lattice.ny, lattice.nz);
+    u.set("uLatticeScale", toVec3((n - 1.0) / size));
+    u.set("uTexelSize", toVec3(1.0 / n));
+    u.set("uWarpTexels", glm::ivec3(lattice.nx, lattice.ny, lattice.nz));
+    u.set("uWarpScale", g.warpScale);
+    u.set("uWarpBias", g.warpBias);
+  }
   u.set("uScalarDecode", glm::vec2(g.scalarDecode));
   u.set("uStencilCut", 0.0f);
   TableMapping tm = tableMapping(scene.transfer);
@@ -613,6 +583,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   glBindTextureUnit(1, resampled ? 0 : g.scalar.id());
   glBindTextureUnit(2, g.table.id());
   glBindTextureUnit(3, features.rayBounds ? g.bounds.id() : 0);
+  if (mMulti) setZoneUniforms((*program)->id());
   glUseProgram((*program)->id());
   glBindVertexArray(g.vao.id());
   if (visible) glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instances);

@@ -47,6 +47,7 @@ struct BuildParams {
   Resolution resolution{64, 64, 64};
   Method method = Method::Trilinear;
   int threads = 0;  // 0: all hardware threads
+  bool warnSeams = true;  // log a warning when the zone closes on itself (probes that split it: false)
 };
 
 // Called with the fraction done (0..1), from the building threads, one call at a time.
@@ -59,7 +60,8 @@ struct BuildStats {
   std::int64_t invertedCells = 0;          // cells folded against the zone's orientation: skipped
   std::int64_t degenerateCells = 0;        // cells with a collapsed edge or face
   std::int64_t blankedCells = 0;           // cells with an iblank = 0 (hole) node: skipped
-  // Pairs of axis-adjacent interior voxels whose grid coordinates jump by over half the zone:
+  // Axis-adjacent interior voxel pairs whose grid coordinates jump by over half the zone with
+  // the midpoint mapping to elsewhere (per jumping axis, warp/Seams.h seamCrossingsByAxis):
   // the zone closes on itself there (an O-grid seam, paper §5.3) and interpolating across the
   // jump maps to the wrong side of the grid. Non-zero means: split the zone at the seam.
   std::int64_t seamCrossings = 0;

@@ -99,6 +99,22 @@ Result<ReferenceImage> renderReference(const Scene& scene, const grid::Zone& zon
 Result<ReferenceImage> renderReference(const Scene& scene, const PointLocator& locator, std::span<const float> scalars,
                                        const ReferenceOptions& options = {});
 
+// One zone of a multi-zone render. Where several zones hold a sample the overlap rule of
+// warp/ZoneRule.h picks one (lowest cell rank, ties to the earlier zone); where a ray passes
+// from one zone into another, both sides' samples get the boundary term (each renderer may put
+// the interface within e of where the other does).
+struct ReferenceZone {
+  const PointLocator* locator = nullptr;
+  std::span<const float> scalars;             // one per node of the locator's zone
+  std::span<const float> ranks;               // warp::cellRanks(zone, dataset diagonal); unused for one zone
+  const WarpErrorField* warpError = nullptr;  // the bound is computed when every zone has one
+};
+
+// The zones together, in the box of all of them; `options.warpError` is not used (each zone
+// brings its own). The first overload's zone list of one is the same image as the one-zone calls.
+Result<ReferenceImage> renderReference(const Scene& scene, std::span<const ReferenceZone> zones,
+                                       const ReferenceOptions& options = {});
+
 // Pieces of the bound, exposed for tests.
 
 // The physical-space gradient of the trilinear scalar in cell (i, j, k) at local uvw:

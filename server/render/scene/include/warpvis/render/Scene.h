@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace warpvis::render {
 
@@ -36,7 +37,9 @@ const char* toString(Precision p);
 Result<Precision> parsePrecision(const std::string& text);
 
 struct Scene {
-  std::size_t zone = 0;
+  std::size_t zone = 0;  // one-zone pipelines: the dataset zone they render
+  // Multi-zone volumes: the visible zones, ascending and distinct; empty: all of them.
+  std::vector<std::size_t> zones;
   std::size_t step = 0;  // time step index
   Camera camera;
   TransferFunction transfer;
@@ -63,7 +66,8 @@ struct SceneLimits {
 
 // Fails with a message naming the field and the allowed range: sizes < 1 or over the limits, a
 // bad camera or transfer function, a non-finite or negative distance, too many samples per ray,
-// background components outside [0, 1], a zone or step index the dataset does not have.
+// background components outside [0, 1], a zone or step index the dataset does not have, a zone
+// list that is not ascending and distinct.
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
                            std::size_t steps);
 

@@ -30,6 +30,9 @@ struct ShaderFeatures {
   bool orthographic = false;
   bool countSamples = false;  // benchmark counter of sample() calls
   bool rayBounds = false;     // raycast: march only between the first and last occupied brick
+  // Several zones in one pass: each sample tests the zones a lookup grid lists for it.
+  bool multiZone = false;
+  bool overlap = false;  // multiZone with zones overlapping in volume: the overlap rule ranks them
 
   std::vector<gl::Define> defines() const;
   std::string key() const;  // e.g. "raycast+STENCIL+RAY_BOUNDS"

@@ -49,6 +49,22 @@ struct RendererOptions {
   bool skipEmptySpace = true;
 };
 
+// One zone of a multi-zone volume: its geometry and the warp built for it.
+struct ZoneVolume {
+  std::shared_ptr<const grid::Zone> zone;
+  std::shared_ptr<const warp::Warp> warp;
+};
+
+// GPU memory a zone holds in the atlases (texels of its own box; the atlases' packing slack is
+// in the totals only).
+struct ZoneGpuBytes {
+  std::size_t warp = 0, scalar = 0, rank = 0;
+};
+struct GpuMemory {
+  std::vector<ZoneGpuBytes> zones;
+  std::size_t warpAtlas = 0, scalarAtlas = 0, rankAtlas = 0, lookup = 0;  // bytes allocated
+};
+
 class VolumeRenderer {
  public:
   // Needs a current GL 4.5 context.
@@ -60,6 +76,21 @@ class VolumeRenderer {
   // The zone and its warp; replaces textures of a previous zone. The warp must have been built
   // for this zone.
   Result<void> setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp);
+
+  // Several zones rendered together in one pass (MULTI_ZONE): each zone's warp and scalars in
+  // texture atlases, a lookup grid of the zones each part of the dataset box can hold, and the
+  // overlap rule of warp/ZoneRule.h where zones overlap. One zone is setVolume(zone, warp).
+  // The scene's `zones` picks the visible ones (empty: all); the camera and the automatic
+  // distances follow the box of all zones. Fails naming the zone whose warp does not match it,
+  // a zone with a flat box, and zones that do not fit the GPU's largest 3D texture.
+  Result<void> setVolumes(std::vector<ZoneVolume> zones);
+  std::size_t zoneCount() const;
+
+  // One time step's node scalars of zone `zone` (of setVolumes); each visible zone needs its
+  // values before render(). float32 or unorm16 (one range over the visible zones).
+  Result<void> setScalars(std::size_t zone, std::span<const float> values, std::uint64_t step);
+
+  GpuMemory gpuMemory() const;
 
   // One time step's node scalars (one per node, i fastest); `step` identifies it so the same
   // step is not uploaded twice. NaN values render transparent (float32 scalar storage). The
@@ -95,6 +126,10 @@ class VolumeRenderer {
   Result<void> ensureResampled(int longestSide);
   Result<void> ensureTable(const Scene& scene, bool precorrected);
   Result<void> ensureTargets(int width, int height, bool accumulation);
+  struct MultiZone;
+  Result<void> prepareZones(const Scene& scene);
+  Result<void> ensureZoneTextures(const Scene& scene, const ShaderFeatures& features);
+  void setZoneUniforms(GLuint program) const;
   Result<void> drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
                              const glm::vec3& forward);
 
@@ -108,6 +143,7 @@ class VolumeRenderer {
   std::unique_ptr<Gpu> mGpu;
   ProgramCache mPrograms;
   std::optional<ResampledLattice> mLattice;
+  std::unique_ptr<MultiZone> mMulti;  // set by setVolumes with more than one zone
 };
 
 }  // namespace warpvis::render
