@@ -68,7 +68,8 @@ TEST(SeamsTest, AnOGridIsSplitIntoPiecesWithoutSeamsAndAShellIsLeftWhole) {
   for (const grid::NodeRange& r : split->pieces) {
     auto piece = grid::subZone(*cylinder, r, "piece");
     ASSERT_TRUE(piece);
-    auto w = warp::buildWarp(*piece, {warp::resolutionForBudget(piece->bounds(), 48 * 48 * 48), warp::Method::Trilinear, 2});
+    auto w =
+        warp::buildWarp(*piece, {warp::resolutionForBudget(piece->bounds(), 48 * 48 * 48), warp::Method::Trilinear, 2});
     ASSERT_TRUE(w);
     EXPECT_EQ(w->stats.seamCrossings, 0) << "piece i " << r.lo[0] << ".." << r.hi[0];
     EXPECT_EQ(r.lo[1], 0);  // split around the cylinder (i), not outward or along it
@@ -127,8 +128,8 @@ TEST(ZoneLayoutTest, AtlasBoxesDoNotOverlapAndStayInside) {
     used += std::int64_t{boxes[a].x} * boxes[a].y * boxes[a].z;
     for (std::size_t b = 0; b < a; ++b) {
       const glm::ivec3 lo2 = plan->offsets[b], hi2 = lo2 + boxes[b];
-      const bool apart = hi.x <= lo2.x || hi2.x <= lo.x || hi.y <= lo2.y || hi2.y <= lo.y || hi.z <= lo2.z ||
-                         hi2.z <= lo.z;
+      const bool apart =
+          hi.x <= lo2.x || hi2.x <= lo.x || hi.y <= lo2.y || hi2.y <= lo.y || hi.z <= lo2.z || hi2.z <= lo.z;
       EXPECT_TRUE(apart) << "boxes " << a << " and " << b << " overlap";
     }
   }
@@ -167,7 +168,8 @@ TEST(ZoneLayoutTest, AbuttingZonesDoNotOverlapAndNestedOnesDo) {
   for (const grid::NodeRange& r : grid::cutRange(grid::NodeRange::whole(z.dims()), {2, 2, 1})) {
     auto piece = grid::subZone(z, r, "piece");
     ASSERT_TRUE(piece);
-    auto w = warp::buildWarp(*piece, {warp::resolutionForBudget(piece->bounds(), 40 * 40 * 40), warp::Method::Trilinear, 2});
+    auto w =
+        warp::buildWarp(*piece, {warp::resolutionForBudget(piece->bounds(), 40 * 40 * 40), warp::Method::Trilinear, 2});
     ASSERT_TRUE(w);
     warps.push_back(std::move(*w));
   }

@@ -19,7 +19,8 @@ std::vector<float> cellRanks(const grid::Zone& zone, double scale) {
         double rank = std::cbrt(volume) / scale;
         if (iblank) {
           for (int c = 0; c < 8; ++c) {
-            const std::int32_t b = (*iblank)[static_cast<std::size_t>(d.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)))];
+            const std::int32_t b =
+                (*iblank)[static_cast<std::size_t>(d.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)))];
             if (b != 0 && b != 1) {
               rank += double(kFringeRank);
               break;

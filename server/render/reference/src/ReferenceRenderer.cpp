@@ -147,8 +147,8 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
                      zone.name() + "' of " + dims.toString() + " = " + std::to_string(dims.nodes()) + " nodes");
     }
     if (zones.size() > 1 && rz.ranks.size() != static_cast<std::size_t>(dims.cells())) {
-      return invalid("reference renderer: " + std::to_string(rz.ranks.size()) + " cell ranks for zone '" +
-                     zone.name() + "' of " + std::to_string(dims.cells()) + " cells");
+      return invalid("reference renderer: " + std::to_string(rz.ranks.size()) + " cell ranks for zone '" + zone.name() +
+                     "' of " + std::to_string(dims.cells()) + " cells");
     }
     if (rz.warpError) {
       if (auto ok = checkErrorField(*rz.warpError); !ok) return ok.error();

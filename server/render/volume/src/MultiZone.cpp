@@ -48,7 +48,6 @@ glm::ivec3 resOf(const warp::Resolution& r) {
 
 }  // namespace
 
-
 Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
   if (zones.empty()) return makeError(ErrorCode::InvalidArgument, "setVolumes: no zones");
   if (zones.size() == 1) {
@@ -122,9 +121,9 @@ std::size_t VolumeRenderer::zoneCount() const {
 Result<void> VolumeRenderer::setScalars(std::size_t zone, std::span<const float> values, std::uint64_t step) {
   if (!mMulti) {
     if (zone != 0) {
-      return makeError(ErrorCode::InvalidArgument,
-                       "setScalars: zone " + std::to_string(zone) + " of a volume of " +
-                           std::to_string(zoneCount()) + " zone" + (zoneCount() == 1 ? "" : "s"));
+      return makeError(ErrorCode::InvalidArgument, "setScalars: zone " + std::to_string(zone) + " of a volume of " +
+                                                       std::to_string(zoneCount()) + " zone" +
+                                                       (zoneCount() == 1 ? "" : "s"));
     }
     return setScalars(values, step);
   }
@@ -160,8 +159,8 @@ Result<void> VolumeRenderer::prepareZones(const Scene& scene) {
   bool fringe = false, exterior = false;
   for (std::size_t z : visible) {
     if (z >= m.zones.size()) {
-      return makeError(ErrorCode::NotFound, "scene.zones: " + std::to_string(z) + " is outside 0.." +
-                                                std::to_string(m.zones.size() - 1));
+      return makeError(ErrorCode::NotFound,
+                       "scene.zones: " + std::to_string(z) + " is outside 0.." + std::to_string(m.zones.size() - 1));
     }
     const ZoneVolume& v = m.zones[z];
     warps.push_back(v.warp.get());
@@ -178,8 +177,8 @@ Result<void> VolumeRenderer::prepareZones(const Scene& scene) {
   }
   m.overlap = fringe || zonesOverlap(warps);
   m.exterior = exterior;
-  const auto cells = std::clamp<std::int64_t>(kLookupCellsPerZone * static_cast<std::int64_t>(m.zones.size()), 512,
-                                              kMaxLookupCells);
+  const auto cells =
+      std::clamp<std::int64_t>(kLookupCellsPerZone * static_cast<std::int64_t>(m.zones.size()), 512, kMaxLookupCells);
   m.lookup = buildZoneLookup(m.box.size(), regions, cells);
   m.lookupTexture = gl::Texture(gl::NoCreate);
   m.lookupList = gl::Buffer(gl::NoCreate);
@@ -265,11 +264,12 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
   }
 
   // Scalars of the visible zones, into their atlas regions.
-  const ScalarFormat format = scene.scalarPrecision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32;
+  const ScalarFormat format =
+      scene.scalarPrecision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32;
   for (std::size_t z : visible) {
     if (!m.steps[z]) {
-      return makeError(ErrorCode::InvalidArgument, "render: no scalar values set for zone " + std::to_string(z) +
-                                                       " '" + m.zones[z].zone->name() + "' (setScalars)");
+      return makeError(ErrorCode::InvalidArgument, "render: no scalar values set for zone " + std::to_string(z) + " '" +
+                                                       m.zones[z].zone->name() + "' (setScalars)");
     }
   }
   if (m.scalarFormat != format) {
@@ -390,7 +390,8 @@ GpuMemory VolumeRenderer::gpuMemory() const {
       b.warp = std::size_t(mWarp->res.voxels()) * (*mGpu->warpPrecision == Precision::Unorm16 ? 8 : 16);
     }
     if (mGpu->scalarFormat) {
-      const std::size_t per = *mGpu->scalarFormat == ScalarFormat::Float32 ? 4 : (*mGpu->scalarFormat == ScalarFormat::Unorm16 ? 2 : 1);
+      const std::size_t per =
+          *mGpu->scalarFormat == ScalarFormat::Float32 ? 4 : (*mGpu->scalarFormat == ScalarFormat::Unorm16 ? 2 : 1);
       b.scalar = std::size_t(mZone->dims().nodes()) * per;
     }
     out.zones.push_back(b);

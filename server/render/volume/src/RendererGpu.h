@@ -4,7 +4,6 @@
 
 #include <warpvis/gl/Gl.h>
 #include <warpvis/render/VolumeRenderer.h>
-
 #include <warpvis/render/ZoneLayout.h>
 
 #include "EmptySpace.h"
@@ -94,7 +93,7 @@ struct VolumeRenderer::Gpu {
 struct VolumeRenderer::MultiZone {
   std::vector<ZoneVolume> zones;
   grid::Aabb box;                                   // of all zones: the camera's and the distances' box
-  std::vector<detail::Bricks> bricks;                    // per zone, relative to its own box
+  std::vector<detail::Bricks> bricks;               // per zone, relative to its own box
   std::vector<std::vector<float>> values;           // per zone: the step set by setScalars
   std::vector<std::optional<std::uint64_t>> steps;  // per zone: that step's id
   AtlasPlan warpPlan, scalarPlan;                   // scalarPlan also lays out the cell ranks

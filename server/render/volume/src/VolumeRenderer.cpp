@@ -38,7 +38,6 @@ void depthRange(const grid::Aabb& box, const glm::dvec3& eye, const glm::dvec3& 
 
 }  // namespace
 
-
 VolumeRenderer::~VolumeRenderer() = default;
 
 Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const RendererOptions& options) {
@@ -102,8 +101,8 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
 
 Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint64_t step) {
   if (mMulti) {
-    return makeError(ErrorCode::InvalidArgument,
-                     "setScalars: a volume of " + std::to_string(mMulti->zones.size()) + " zones takes its values per zone");
+    return makeError(ErrorCode::InvalidArgument, "setScalars: a volume of " + std::to_string(mMulti->zones.size()) +
+                                                     " zones takes its values per zone");
   }
   if (!mZone) return makeError(ErrorCode::InvalidArgument, "setScalars before setVolume");
   if (static_cast<std::int64_t>(values.size()) != mZone->dims().nodes()) {
@@ -441,8 +440,8 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   // One zone: scene.zone names the dataset's zone this volume is; several: scene.zones picks.
   const std::size_t zones = mMulti ? mMulti->zones.size() : std::max(sceneIn.zone + 1, sceneIn.zones.size());
   if (!mMulti && !sceneIn.zones.empty() && sceneIn.zones != std::vector<std::size_t>{sceneIn.zone}) {
-    return makeError(ErrorCode::InvalidArgument, "scene.zones: this volume holds one zone (" +
-                                                     std::to_string(sceneIn.zone) + ")");
+    return makeError(ErrorCode::InvalidArgument,
+                     "scene.zones: this volume holds one zone (" + std::to_string(sceneIn.zone) + ")");
   }
   Scene checked = sceneIn;
   if (mMulti) checked.zone = 0;
@@ -452,9 +451,9 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   g.uploadSeconds = 0.0;
   if (mMulti) {
     if (scene.mode == RenderMode::Resampled) {
-      return makeError(ErrorCode::InvalidArgument,
-                       "mode 'resampled' renders one zone; a volume of " + std::to_string(mMulti->zones.size()) +
-                           " zones renders by raycast or slice");
+      return makeError(ErrorCode::InvalidArgument, "mode 'resampled' renders one zone; a volume of " +
+                                                       std::to_string(mMulti->zones.size()) +
+                                                       " zones renders by raycast or slice");
     }
     if (auto ok = prepareZones(scene); !ok) return ok.error();
   }

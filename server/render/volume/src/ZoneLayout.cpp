@@ -60,7 +60,8 @@ Result<AtlasPlan> packAtlas(const std::vector<glm::ivec3>& boxes, int maxSide) {
   if (plan.size.z > maxSide) {
     return makeError(ErrorCode::LimitExceeded, "atlas: " + std::to_string(boxes.size()) + " boxes need " +
                                                    std::to_string(plan.size.z) + " texel layers, over the side limit " +
-                                                   std::to_string(maxSide) + " (lower the warp budget or show fewer zones)");
+                                                   std::to_string(maxSide) +
+                                                   " (lower the warp budget or show fewer zones)");
   }
   return plan;
 }
@@ -90,9 +91,10 @@ ZoneLookup buildZoneLookup(const glm::dvec3& size, const std::vector<ZoneRegion>
       for (int z = lo.z; z <= hi.z; ++z)
         for (int y = lo.y; y <= hi.y; ++y)
           for (int x = lo.x; x <= hi.x; ++x) {
-            auto& list = lists[static_cast<std::size_t>(x) +
-                               static_cast<std::size_t>(out.cells.x) *
-                                   (static_cast<std::size_t>(y) + static_cast<std::size_t>(out.cells.y) * std::size_t(z))];
+            auto& list =
+                lists[static_cast<std::size_t>(x) +
+                      static_cast<std::size_t>(out.cells.x) *
+                          (static_cast<std::size_t>(y) + static_cast<std::size_t>(out.cells.y) * std::size_t(z))];
             if (list.empty() || list.back() != r.zone) list.push_back(r.zone);
           }
     }

@@ -46,7 +46,7 @@ Resolution resolutionForBudget(const grid::Aabb& box, std::int64_t voxels);
 struct BuildParams {
   Resolution resolution{64, 64, 64};
   Method method = Method::Trilinear;
-  int threads = 0;  // 0: all hardware threads
+  int threads = 0;        // 0: all hardware threads
   bool warnSeams = true;  // log a warning when the zone closes on itself (probes that split it: false)
 };
 

@@ -33,9 +33,9 @@ Result<AtlasPlan> packAtlas(const std::vector<glm::ivec3>& boxes, int maxSide);
 
 struct ZoneLookup {
   glm::ivec3 cells{1};
-  glm::dvec3 cellsPerUnit{0.0};        // lookup cells per world unit along each axis
-  std::vector<glm::uvec2> ranges;      // per cell (x fastest): (first, count) into `zones`
-  std::vector<std::uint32_t> zones;    // zone indices, ascending within a cell
+  glm::dvec3 cellsPerUnit{0.0};      // lookup cells per world unit along each axis
+  std::vector<glm::uvec2> ranges;    // per cell (x fastest): (first, count) into `zones`
+  std::vector<std::uint32_t> zones;  // zone indices, ascending within a cell
   std::size_t maxPerCell = 0;
 };
 
