@@ -127,11 +127,12 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
   set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
+  add_test(NAME tool.render_zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_zones.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
   add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.play_command_GLTest PROPERTIES LABELS "gl")
   add_test(NAME tool.report_quick_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/report_quick.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.report_quick_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
-  set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest PROPERTIES LABELS "gl")
+  set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest tool.render_zones_GLTest PROPERTIES LABELS "gl")
 endif()
 
 # Offline GLSL validation of every shader stage as the runtime composes it (glslangValidator,

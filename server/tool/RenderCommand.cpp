@@ -291,6 +291,13 @@ int run(const RenderOptions& o) {
     std::printf("  zone %zu '%s' closes on itself (%lld seam crossings): split into %lld pieces\n", zone,
                 data.zones()[zone].name().c_str(), static_cast<long long>(set.seamCrossings[n]),
                 static_cast<long long>(pieces));
+    for (const pipeline::ZonePiece& p : set.pieces) {
+      if (p.datasetZone != zone) continue;
+      std::printf("    nodes i %lld..%lld, j %lld..%lld, k %lld..%lld\n", static_cast<long long>(p.range.lo[0]),
+                  static_cast<long long>(p.range.hi[0]), static_cast<long long>(p.range.lo[1]),
+                  static_cast<long long>(p.range.hi[1]), static_cast<long long>(p.range.lo[2]),
+                  static_cast<long long>(p.range.hi[2]));
+    }
   }
   if (zo.buildWarps) {
     std::int64_t voxels = 0, interior = 0, boundary = 0, exterior = 0;
