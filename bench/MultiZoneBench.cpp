@@ -126,10 +126,12 @@ void shellCuts() {
   const std::int64_t voxels = 128 * 128 * 128;
   std::printf("## Shell %s cut into abutting zones, 640x480, warp budget 128^3 shared\n\n",
               whole->dims().toString().c_str());
-  std::printf("| zones | variant | frame s | vs uncut | GPU MiB (warp + scalar atlases) |\n");
-  std::printf("|---|---|---|---|---|\n");
+  std::printf(
+      "| zones | variant | frame s | vs uncut | samples per frame | ns per sample | GPU MiB (warp + scalar atlases) "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   double uncut = 0.0;
-  for (const std::array<int, 3> parts : {std::array<int, 3>{1, 1, 1}, {2, 2, 2}, {5, 5, 5}}) {
+  for (const std::array<int, 3> parts : {std::array<int, 3>{1, 1, 1}, {2, 1, 1}, {2, 2, 2}, {5, 5, 5}}) {
     std::vector<std::shared_ptr<const grid::Zone>> zones;
     std::vector<std::vector<float>> pieceValues;
     for (const grid::NodeRange& r : grid::cutRange(grid::NodeRange::whole(whole->dims()), parts)) {
@@ -143,8 +145,15 @@ void shellCuts() {
     const double t = medianFrame(*r, s, set.box);
     if (zones.size() == 1) uncut = t;
     const render::GpuMemory m = r->gpuMemory();
-    std::printf("| %zu | %s | %.3f | %.2f | %s |\n", zones.size(), r->featuresFor(s).key().c_str(), t, t / uncut,
-                mib(m.warpAtlas + m.scalarAtlas).c_str());
+    // The same frame once more with the sample counter compiled in (not timed).
+    render::RendererOptions counting;
+    counting.countSamples = true;
+    auto rc = orDie(render::VolumeRenderer::create(counting), "renderer");
+    if (auto ok = pipeline::loadZoneSet(*rc, set, pieceValues, 0); !ok) die(ok.error().message);
+    auto counted = orDie(rc->render(s), "counted frame");
+    const double samples = double(counted.stats.samples);
+    std::printf("| %zu | %s | %.3f | %.2f | %.3g | %.2f | %s |\n", zones.size(), r->featuresFor(s).key().c_str(), t,
+                t / uncut, samples, 1e9 * t / std::max(samples, 1.0), mib(m.warpAtlas + m.scalarAtlas).c_str());
   }
   std::printf("\n");
 }

@@ -63,6 +63,14 @@ void main() {
   // Samples at t_k = (k + 0.5) h in box-relative space: each zone maps them into its own warp.
   const vec3 stepP = uStep * dir;
   const vec3 firstP = origin + (float(first) + 0.5) * stepP;
+#ifndef OVERLAP
+  // The zone that held the previous sample, its constants and the ray in its atlas coordinates:
+  // consecutive samples are almost always in one zone, which is then stepped like one zone.
+  // Only what the loop needs of its constants is carried (llvmpipe keeps these in registers).
+  int zone = -1;
+  vec3 zoneTc = vec3(0.0), zoneTcStep = vec3(0.0), zoneTcMin = vec3(1.0), zoneTcMax = vec3(0.0);
+  vec3 zoneWarpLo = vec3(0.0), zoneWarpHi = vec3(0.0), zoneScalarScale = vec3(0.0), zoneScalarBias = vec3(0.0);
+#endif
 #else
   // Samples at t_k = (k + 0.5) h, stepped in texture space (latticeCoord is affine).
   const vec3 originTc = latticeCoord(origin), dirTc = uStep * dir * uLatticeScale * uTexelSize;
@@ -73,7 +81,27 @@ void main() {
   int k = first;
   for (; k < end && alpha < kEarlyTerminationAlpha; ++k) {
     vec4 s;
-#ifdef MULTI_ZONE
+#if defined(MULTI_ZONE) && !defined(OVERLAP)
+    const float kf = float(k - first);
+    vec4 warped;  // the holding zone's warp fetch
+    bool held = zone >= 0 && zoneHoldsAt(zoneTc + kf * zoneTcStep, zoneTcMin, zoneTcMax, zoneWarpLo, zoneWarpHi, warped);
+    if (!held) {
+      const int found = findZone(firstP + kf * stepP, zone, warped);
+      if (found >= 0) {
+        zone = found;
+        zoneTc = firstP * uZones[found].tcScale.xyz + uZones[found].tcBias.xyz;
+        zoneTcStep = stepP * uZones[found].tcScale.xyz;
+        zoneTcMin = uZones[found].tcMin.xyz;
+        zoneTcMax = uZones[found].tcMax.xyz;
+        zoneWarpLo = uZones[found].warpLo.xyz;
+        zoneWarpHi = uZones[found].warpHi.xyz;
+        zoneScalarScale = uZones[found].scalarScale.xyz;
+        zoneScalarBias = uZones[found].scalarBias.xyz;
+        held = true;
+      }
+    }
+    if (held && classifyZoneSampleAt(zoneScalarScale, zoneScalarBias, warped, s)) {
+#elif defined(MULTI_ZONE)
     if (sampleZones(firstP + float(k - first) * stepP, s)) {
 #else
     if (sampleVolume(firstTc + float(k - first) * dirTc, s)) {

@@ -179,46 +179,84 @@ float fetchScalarAt(vec3 tc) {
 #endif
 }
 
-// sampleVolume for a dataset of several zones; p relative to the dataset box's lo corner. The
-// clamp keeps the warp's trilinear footprint inside the zone's texels of the atlas (the lattice
-// spans the zone's box, so inside the box it changes nothing but rounding).
-bool sampleZones(vec3 p, out vec4 rgba) {
-  const uvec2 list = texelFetch(uZoneLookup, clamp(ivec3(p * uLookupScale), ivec3(0), uLookupMax), 0).rg;
-  bool found = false;
-  float value = 0.0;
-#ifdef OVERLAP
-  float best = 3.0e38;
-#endif
-  for (uint n = 0u; n < list.y; ++n) {
-    const uint z = uZoneList[list.x + n];
-    if (any(lessThan(p, uZones[z].lo.xyz)) || any(greaterThan(p, uZones[z].hi.xyz))) continue;
-    const vec3 tc = clamp(p * uZones[z].tcScale.xyz + uZones[z].tcBias.xyz, uZones[z].tcMin.xyz, uZones[z].tcMax.xyz);
-    const vec4 w = fetchLattice(tc);
+// Whether the zone of constants `c` holds the sample at warp atlas coordinate tc (p · tcScale +
+// tcBias): inside its box (its texel centres in the atlas, so the warp's trilinear footprint
+// stays in the zone's texels), the stencil and the range test; w is the warp fetch.
+// The constants are passed one by one so that the ray caster can keep just these in registers.
+bool zoneHoldsAt(vec3 tc, vec3 tcMin, vec3 tcMax, vec3 warpLo, vec3 warpHi, out vec4 w) {
+  if (any(lessThan(tc, tcMin)) || any(greaterThan(tc, tcMax))) return false;
+  w = fetchLattice(tc);
 #ifdef STENCIL
-    if (w.a <= uStencilCut) continue;
+  if (w.a <= uStencilCut) return false;
 #endif
-    if (any(lessThan(w.xyz, uZones[z].warpLo.xyz)) || any(greaterThan(w.xyz, uZones[z].warpHi.xyz))) continue;
-#ifdef OVERLAP
-    const ivec3 cell = uZones[z].cellOffset.xyz +
-                       clamp(ivec3(floor(uZones[z].strBias.xyz + uZones[z].strScale.xyz * w.xyz)), ivec3(0),
-                             uZones[z].cellMax.xyz);
-    const float rank = texelFetch(uCellRank, cell, 0).r;
-    if (rank >= best) continue;
-    best = rank;
-    value = fetchScalarAt(w.xyz * uZones[z].scalarScale.xyz + uZones[z].scalarBias.xyz);
-    found = true;
-#else
-    value = fetchScalarAt(w.xyz * uZones[z].scalarScale.xyz + uZones[z].scalarBias.xyz);
-    found = true;
-    break;
-#endif
-  }
-  if (!found) return false;
+  return !(any(lessThan(w.xyz, warpLo)) || any(greaterThan(w.xyz, warpHi)));
+}
+
+bool zoneHolds(const ZoneParams c, vec3 tc, out vec4 w) {
+  return zoneHoldsAt(tc, c.tcMin.xyz, c.tcMax.xyz, c.warpLo.xyz, c.warpHi.xyz, w);
+}
+
+// The sample's colour from a zone's warp fetch w, with that zone's scalar atlas transform
+// (false: missing data, transparent).
+bool classifyZoneSampleAt(vec3 scalarScale, vec3 scalarBias, vec4 w, out vec4 rgba) {
+  float value = fetchScalarAt(w.xyz * scalarScale + scalarBias);
 #if defined(SCALAR_UNORM16) || defined(SCALAR_UNORM8)
   value = uScalarDecode.x * value + uScalarDecode.y;
 #endif
   if (isnan(value)) return false;
   rgba = classify(value);
   return true;
+}
+
+bool classifyZoneSample(const ZoneParams c, vec4 w, out vec4 rgba) {
+  return classifyZoneSampleAt(c.scalarScale.xyz, c.scalarBias.xyz, w, rgba);
+}
+
+// The zones the lookup grid lists for box-relative point p: (first, count) in uZoneList.
+uvec2 zonesAt(vec3 p) {
+  return texelFetch(uZoneLookup, clamp(ivec3(p * uLookupScale), ivec3(0), uLookupMax), 0).rg;
+}
+
+#ifndef OVERLAP
+// The first listed zone other than `skip` that holds p (-1: none); w its warp fetch. The ray
+// caster tests the previous sample's zone itself, from registers, before calling this.
+int findZone(vec3 p, int skip, out vec4 w) {
+  const uvec2 list = zonesAt(p);
+  for (uint n = 0u; n < list.y; ++n) {
+    const uint z = uZoneList[list.x + n];
+    if (int(z) == skip || any(lessThan(p, uZones[z].lo.xyz)) || any(greaterThan(p, uZones[z].hi.xyz))) continue;
+    if (zoneHolds(uZones[z], p * uZones[z].tcScale.xyz + uZones[z].tcBias.xyz, w)) return int(z);
+  }
+  return -1;
+}
+#endif
+
+// sampleVolume for a dataset of several zones, p relative to the dataset box's lo corner:
+// without OVERLAP the first listed zone that holds p gives the scalar; with it every listed zone
+// is tested and the lowest cell rank wins (ties: the lower zone index, listed first).
+bool sampleZones(vec3 p, out vec4 rgba) {
+  vec4 w;
+#ifndef OVERLAP
+  const int z = findZone(p, -1, w);
+  return z >= 0 && classifyZoneSample(uZones[z], w, rgba);
+#else
+  const uvec2 list = zonesAt(p);
+  float best = 3.0e38;
+  int holder = -1;
+  vec4 holderW = vec4(0.0);
+  for (uint n = 0u; n < list.y; ++n) {
+    const uint z = uZoneList[list.x + n];
+    if (!zoneHolds(uZones[z], p * uZones[z].tcScale.xyz + uZones[z].tcBias.xyz, w)) continue;
+    const ivec3 cell = uZones[z].cellOffset.xyz +
+                       clamp(ivec3(floor(uZones[z].strBias.xyz + uZones[z].strScale.xyz * w.xyz)), ivec3(0),
+                             uZones[z].cellMax.xyz);
+    const float rank = texelFetch(uCellRank, cell, 0).r;
+    if (rank >= best) continue;
+    best = rank;
+    holder = int(z);
+    holderW = w;
+  }
+  return holder >= 0 && classifyZoneSample(uZones[holder], holderW, rgba);
+#endif
 }
 #endif
