@@ -106,7 +106,8 @@ if(WARPVIS_BUILD_GL_TESTS)
     LIBS warpvis::warpvis_volume warpvis::warpvis_grid)
   warpvis_add_test(warpvis_daemon_tests LABEL gl
     SOURCES daemon/DaemonGLTest.cpp
-    LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_grid Boost::headers)
+    LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_pipeline
+         warpvis::warpvis_grid warpvis::warpvis_image Boost::headers)
 endif()
 
 # Command-line behaviour of the executables, as a user sees it.
@@ -126,6 +127,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
   add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
   set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
+  add_test(NAME browser.zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-zones.sh
+           $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis>)
+  set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
   add_test(NAME tool.render_zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_zones.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
   add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)

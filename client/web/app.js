@@ -23,6 +23,7 @@ const SCENE_TIMEOUT_MS = 4000;
 const view = {
   dataset: null, field: null, step: 0, camera: null,
   mode: 'raycast', samples: 0, warpVoxels: 0, warpMethod: 'trilinear',
+  zones: null, // the visible zones (indices into opened.zones); null: all of them
 };
 let haveRange = false; // the editor's range is chosen (from the URL or the user), keep it on open
 let info = null; // the `opened` message of the dataset shown
@@ -114,6 +115,7 @@ function buildScene() {
   const reduced = interacting;
   const scene = { type: 'scene', size: frameSize(reduced), mode: view.mode };
   if (view.field) scene.field = view.field;
+  scene.zones = view.zones ?? []; // [] is every zone
   if (view.camera) scene.camera = view.camera;
   // Following a live dataset: the daemon picks the newest step and renders again when one
   // arrives; an explicit step would stop that.
@@ -246,6 +248,8 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
   if (opening !== token) return;
   info = opened;
   box = cam.boxOfZones(opened.zones);
+  view.zones = null;
+  showZones(opened.zones);
   view.dataset = opened.dataset;
   view.field = opened.scene.field;
   $('field').replaceChildren(...opened.fields.map((f) => new Option(f, f)));
@@ -271,6 +275,51 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
   if (restore && window.warpvis.wasPlaying) startPlay(timeline.fps);
   window.warpvis.opened = opened.dataset;
 }
+
+// --- zones ------------------------------------------------------------------------------
+
+// One check box per zone of a multi-zone dataset; every zone is drawn in one pass, so a toggle
+// is one scene request.
+function showZones(zones) {
+  const list = zones ?? [];
+  $('zones-section').hidden = list.length < 2;
+  $('zones').replaceChildren(...list.map((z, i) => {
+    const label = document.createElement('label');
+    label.className = 'check';
+    const box = document.createElement('input');
+    box.type = 'checkbox';
+    box.checked = true;
+    box.dataset.zone = String(i);
+    box.addEventListener('change', zonesChanged);
+    label.append(box, ` ${i}: ${z.name} (${z.dims.join('×')})`);
+    return label;
+  }));
+  window.warpvis.zones = list.map((_, i) => i);
+}
+
+function zonesChanged() {
+  const boxes = [...$('zones').querySelectorAll('input[type=checkbox]')];
+  let visible = boxes.filter((b) => b.checked).map((b) => Number(b.dataset.zone));
+  if (visible.length === 0) {
+    // Nothing to draw is never what is meant: keep the zone just unticked.
+    this.checked = true;
+    visible = [Number(this.dataset.zone)];
+  }
+  view.zones = visible.length === boxes.length ? null : visible;
+  window.warpvis.zones = visible;
+  requestFrame();
+}
+
+function setAllZones(first) {
+  const boxes = [...$('zones').querySelectorAll('input[type=checkbox]')];
+  boxes.forEach((b, i) => (b.checked = !first || i === 0));
+  view.zones = first && boxes.length > 1 ? [0] : null;
+  window.warpvis.zones = boxes.filter((b) => b.checked).map((b) => Number(b.dataset.zone));
+  requestFrame();
+}
+
+$('zones-all').addEventListener('click', () => setAllZones(false));
+$('zones-none').addEventListener('click', () => setAllZones(true));
 
 // --- the session --------------------------------------------------------------------------
 

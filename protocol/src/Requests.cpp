@@ -52,7 +52,14 @@ Quality readQuality(const json& j) {
 SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   SceneUpdate s;
   s.field = r.string("field");
-  s.zone = r.integer("zone", 0, std::int64_t{1} << 31);
+  if (const json* zones = r.raw("zones")) {
+    if (!zones->is_array() || zones->size() > 4096) {
+      ObjectReader::fail(r.path("zones"), "expected an array of at most 4096 zone indices ([]: all zones)");
+    }
+    std::vector<std::int64_t> list;
+    for (const json& z : *zones) list.push_back(ObjectReader::integerValue(z, r.path("zones") + "[]", 0, 1 << 30));
+    s.zones = std::move(list);
+  }
   s.step = r.integer("step", 0, std::int64_t{1} << 31);
   s.camera = r.object("camera");
   s.view = r.numbers<2>("view");
@@ -254,7 +261,7 @@ json bodyJson(const Open& o) {
 json bodyJson(const SceneUpdate& s) {
   json j = json::object();
   put(j, "field", s.field);
-  put(j, "zone", s.zone);
+  put(j, "zones", s.zones);
   put(j, "step", s.step);
   put(j, "camera", s.camera);
   put(j, "view", s.view);

@@ -47,7 +47,12 @@ trap cleanup EXIT
 
 # The daemon's arguments without the port; the reconnect test restarts it with these and the same
 # --port (its pid goes to $pidfile, so the cleanup above stops whichever daemon runs last).
-daemon_args=(--demo "$dir/demo" --warp-cache "$dir/warps" --log-level warn)
+# WARPVIS_BROWSER_DATASET serves that dataset file instead of the demo (run-zones.sh).
+if [ -n "${WARPVIS_BROWSER_DATASET:-}" ]; then
+  daemon_args=(--dataset "$WARPVIS_BROWSER_DATASET" --warp-cache "$dir/warps" --log-level warn)
+else
+  daemon_args=(--demo "$dir/demo" --warp-cache "$dir/warps" --log-level warn)
+fi
 "$warpvisd" "${daemon_args[@]}" --port 0 >"$log" 2>&1 &
 echo $! >"$pidfile"
 disown  # the reconnect test kills it; no job notice for that

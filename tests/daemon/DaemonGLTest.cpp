@@ -6,7 +6,10 @@
 #include <warpvis/daemon/Daemon.h>
 #include <warpvis/grid/DemoDataset.h>
 #include <warpvis/grid/RawDataset.h>
+#include <warpvis/grid/Synthetic.h>
+#include <warpvis/grid/ZonePiece.h>
 #include <warpvis/image/Compare.h>
+#include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/warp/Warp.h>
 
@@ -112,22 +115,24 @@ ViewState viewFrom(const json& sceneJson, const ViewContext& context) {
   return v ? *v : base;
 }
 
-// Renders a dataset's scene on the test's own context, independently of the daemon.
+// Renders a dataset's scene on the test's own context, independently of the daemon: the same
+// pipeline (seam splits, one shared warp budget) from the files.
 image::Image directRender(const std::filesystem::path& descriptor, const ViewState& view) {
   auto ds = dataset::openDataset(descriptor);
   EXPECT_TRUE(ds);
-  auto zone = std::make_shared<const grid::Zone>((*ds)->zones()[view.scene.zone]);
-  warp::BuildParams p;
-  p.resolution = warp::resolutionForBudget(zone->bounds(), kWarpVoxels);
-  auto w = warp::buildWarp(*zone, p);
-  EXPECT_TRUE(w);
+  pipeline::ZoneSetOptions o;
+  o.zones = view.scene.zones;
+  o.warpVoxels = kWarpVoxels;
+  auto set = pipeline::prepareZoneSet((*ds)->zones(), o);
+  EXPECT_TRUE(set) << (set ? "" : set.error().message);
+  auto values = pipeline::readPieceScalars(**ds, view.field, view.scene.step, *set);
+  EXPECT_TRUE(values);
   auto renderer = render::VolumeRenderer::create();
   EXPECT_TRUE(renderer);
-  EXPECT_TRUE((*renderer)->setVolume(zone, std::make_shared<const warp::Warp>(std::move(*w))));
-  auto values = (*ds)->readScalars(view.field, view.scene.step, view.scene.zone);
-  EXPECT_TRUE(values);
-  EXPECT_TRUE((*renderer)->setScalars(*values, 1));
-  auto frame = (*renderer)->render(view.scene);
+  EXPECT_TRUE(pipeline::loadZoneSet(**renderer, *set, *values, 1));
+  render::Scene scene = view.scene;
+  scene.zones.clear();  // the pipeline prepared just the visible zones
+  auto frame = (*renderer)->render(scene);
   EXPECT_TRUE(frame) << (frame ? "" : frame.error().message);
   return frame ? frame->image : image::Image{};
 }
@@ -584,6 +589,148 @@ TEST_F(DaemonTokenGLTest, ATokenIsRequiredWhenSetAndTheOriginIsChecked) {
   EXPECT_NE(evil.error().message.find("403"), std::string::npos) << evil.error().message;
   e.origin = "http://127.0.0.1:" + std::to_string((*d)->port());
   EXPECT_TRUE(Connection::connect(e));
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+// A dataset of two abutting zones (a shell sector cut in two) and a closed O-grid (one zone the
+// daemon splits at its seam), two steps each.
+struct ZoneData {
+  test::TempDir dir;
+  std::filesystem::path root() const { return dir.path() / "data"; }
+  ZoneData() {
+    auto shell = grid::makeShellSector({grid::Dims{24, 20, 12}});
+    EXPECT_TRUE(shell);
+    std::vector<grid::Zone> blocks;
+    for (const grid::NodeRange& r : grid::cutRange(grid::NodeRange::whole(shell->dims()), {2, 1, 1})) {
+      auto piece = grid::subZone(*shell, r, "block" + std::to_string(blocks.size()));
+      EXPECT_TRUE(piece);
+      blocks.push_back(std::move(*piece));
+    }
+    write(root() / "blocks" / "blocks.json", "blocks", blocks);
+    grid::TaperedCylinderParams c;
+    c.dims = {32, 16, 8};
+    auto ring = grid::makeTaperedCylinder(c);
+    EXPECT_TRUE(ring);
+    write(root() / "ring" / "ring.json", "ring", {*ring});
+  }
+  static void write(const std::filesystem::path& descriptor, const std::string& name,
+                    const std::vector<grid::Zone>& zones) {
+    std::vector<std::vector<std::vector<float>>> steps(2);  // [step][zone]
+    for (int s = 0; s < 2; ++s)
+      for (const grid::Zone& z : zones) steps[std::size_t(s)].push_back(grid::OrbitingBlobs::demo().sample(z, 0.5 * s));
+    std::filesystem::create_directories(descriptor.parent_path());
+    auto ok = grid::writeRawDataset(descriptor, name, zones, {"density"}, {0.0, 0.5}, {steps});
+    EXPECT_TRUE(ok) << (ok ? "" : ok.error().message);
+  }
+};
+
+class MultiZoneDaemonGLTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WARPVIS_REQUIRE_GL_CONTEXT();
+    data = std::make_unique<ZoneData>();
+    DaemonOptions o;
+    o.server.port = 0;
+    o.dataRoot = data->root();
+    o.store.warpCacheDir = data->dir.path() / "cache";
+    o.store.defaultWarpVoxels = kWarpVoxels;
+    o.render.encoderThreads = 2;
+    auto d = Daemon::start(o);
+    ASSERT_TRUE(d) << d.error().message;
+    daemon = std::move(*d);
+  }
+  std::unique_ptr<ZoneData> data;
+  std::unique_ptr<Daemon> daemon;
+};
+
+TEST_F(MultiZoneDaemonGLTest, EveryZoneIsInTheFrameAndTheSceneChoosesTheVisibleOnes) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  const json openedJson = answerJson(*c, req(protocol::Open{"blocks/blocks", {}, {}, {}}));
+  auto opened = protocol::openedFromJson(openedJson);
+  ASSERT_TRUE(opened) << openedJson.dump();
+  ASSERT_EQ(opened->zones.size(), 2u);
+  EXPECT_EQ(opened->warps.size(), 2u);
+  EXPECT_EQ(openedJson["scene"]["zones"], json::array({0, 1}));
+  const std::filesystem::path descriptor = data->root() / "blocks" / "blocks.json";
+  const ViewContext context = contextOf(descriptor);
+
+  Frame both = answerFrame(*c, req(pngScene(96, 72)));
+  auto bothImage = both.decode();
+  ASSERT_TRUE(bothImage);
+  ViewState view = viewFrom(openedJson["scene"], context);
+  view.scene.width = 96;
+  view.scene.height = 72;
+  auto same = image::compareImages(*bothImage, directRender(descriptor, view));
+  ASSERT_TRUE(same);
+  EXPECT_LE(same->rmse, 0.5) << "the daemon's two-zone frame differs from a direct render of both zones";
+
+  protocol::SceneUpdate one;
+  one.zones = std::vector<std::int64_t>{1};
+  Frame second = answerFrame(*c, req(one));
+  auto secondImage = second.decode();
+  ASSERT_TRUE(secondImage);
+  view.scene.zones = {1};
+  auto alone = image::compareImages(*secondImage, directRender(descriptor, view));
+  ASSERT_TRUE(alone);
+  EXPECT_LE(alone->rmse, 1.0) << "zone 1 alone differs from a direct render of zone 1";
+  auto differs = image::compareImages(*secondImage, *bothImage);
+  ASSERT_TRUE(differs);
+  EXPECT_GT(differs->rmse, 2.0) << "hiding zone 0 changed nothing";
+
+  // The histogram covers the visible zones.
+  protocol::HistogramRequest h;
+  h.bins = 8;
+  auto hist = protocol::histogramFromJson(answerJson(*c, req(h)));
+  ASSERT_TRUE(hist);
+  std::int64_t total = hist->nonFinite;
+  for (auto n : hist->counts) total += n;
+  EXPECT_EQ(total, opened->zones[1].dims[0] * opened->zones[1].dims[1] * opened->zones[1].dims[2]);
+
+  // A zone the dataset does not have: an error naming it, and the session goes on.
+  protocol::SceneUpdate bad;
+  bad.zones = std::vector<std::int64_t>{5};
+  const json error = answerJson(*c, req(bad));
+  EXPECT_EQ(error.value("type", ""), "error");
+  EXPECT_NE(error.value("message", "").find("scene.zones: 5 is outside 0..1"), std::string::npos) << error.dump();
+  protocol::SceneUpdate all;
+  all.zones = std::vector<std::int64_t>{};
+  Frame again = answerFrame(*c, req(all));
+  auto againImage = again.decode();
+  ASSERT_TRUE(againImage);
+  auto back = image::compareImages(*againImage, *bothImage);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->rmse, 0.0);
+}
+
+TEST_F(MultiZoneDaemonGLTest, AClosedOGridIsSplitAtItsSeamAndSaysSo) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  const json openedJson = answerJson(*c, req(protocol::Open{"ring/ring", {}, {}, {}}));
+  auto opened = protocol::openedFromJson(openedJson);
+  ASSERT_TRUE(opened) << openedJson.dump();
+  EXPECT_EQ(opened->zones.size(), 1u);
+  EXPECT_EQ(opened->warps.size(), 2u);
+  bool noted = false;
+  for (const std::string& n : opened->notes) noted = noted || n.find("closes on itself") != std::string::npos;
+  EXPECT_TRUE(noted) << openedJson.dump();
+  protocol::SceneUpdate u = pngScene(96, 72);
+  u.step = 1;
+  Frame f = answerFrame(*c, req(u));
+  auto image = f.decode();
+  ASSERT_TRUE(image);
+  ViewState view = viewFrom(openedJson["scene"], contextOf(data->root() / "ring" / "ring.json"));
+  view.scene.width = 96;
+  view.scene.height = 72;
+  view.scene.step = 1;
+  auto same = image::compareImages(*image, directRender(data->root() / "ring" / "ring.json", view));
+  ASSERT_TRUE(same);
+  EXPECT_LE(same->rmse, 0.5);
 }
 
 }  // namespace

@@ -182,10 +182,14 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   o.dataset = ds->name;
   o.fields = ds->context.fields;
   for (const auto& s : ds->data->steps()) o.times.push_back(s.time);
-  for (const auto& z : ds->zones) {
-    const auto& b = z->bounds();
+  // The dataset's zones: a whole rendered zone is one, the pieces of a split one come from it.
+  for (std::size_t r = 0; r < ds->zones.size(); ++r) {
+    const ZoneSource& source = ds->sources[r];
+    if (r > 0 && ds->sources[r - 1].datasetZone == source.datasetZone) continue;  // a later seam piece
+    const grid::Zone& z = source.whole ? *ds->zones[r] : ds->data->zones()[source.datasetZone];
+    const auto& b = z.bounds();
     o.zones.push_back(
-        {z->name(), {z->dims().ni, z->dims().nj, z->dims().nk}, {b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}});
+        {z.name(), {z.dims().ni, z.dims().nj, z.dims().nk}, {b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}});
   }
   for (const auto& w : ds->warps) o.warps.push_back(w.summary);
   o.scene = toJson(view, ds->context);
@@ -351,13 +355,21 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Histo
         id, protocol::ErrorCode::NotFound,
         "histogram.step: " + std::to_string(step) + " is outside 0.." + std::to_string(ds->context.steps - 1));
   }
-  const std::size_t zone = view.scene.zone;
+  // Over the visible zones.
+  std::vector<std::size_t> zones = view.scene.zones;
+  if (zones.empty()) {
+    for (std::size_t z = 0; z < ds->context.zoneBoxes.size(); ++z) zones.push_back(z);
+  }
   std::weak_ptr<ClientSession> weak = weak_from_this();
-  mContext.store.onReader([weak, ds, field, step, zone, id, request] {
+  mContext.store.onReader([weak, ds, field, step, zones, id, request] {
     auto self = weak.lock();
     if (!self) return;
-    auto values = ds->data->readScalars(field, step, zone);
-    if (!values) return self->sendError(id, protocol::fromCoreError(values.error().code), values.error().message);
+    auto values = std::make_optional<std::vector<float>>();
+    for (std::size_t z : zones) {
+      auto v = ds->data->readScalars(field, step, z);
+      if (!v) return self->sendError(id, protocol::fromCoreError(v.error().code), v.error().message);
+      values->insert(values->end(), v->begin(), v->end());
+    }
     protocol::Histogram h;
     h.field = ds->context.fields[field];
     h.step = static_cast<std::int64_t>(step);

@@ -1,5 +1,6 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/warp/Seams.h>
 #include <warpvis/warp/WarpFile.h>
 
 #include <glm/geometric.hpp>
@@ -136,16 +137,44 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   const auto& zones = (*data)->zones();
   std::optional<warp::WarpCache> cache;
   if (!mOptions.warpCacheDir.empty()) cache.emplace(mOptions.warpCacheDir);
+  // Zones that close on themselves are split at their seams, then every piece gets its warp
+  // from one budget shared by all (the same voxel spacing everywhere).
   for (std::size_t z = 0; z < zones.size(); ++z) {
-    auto zone = std::make_shared<const grid::Zone>(zones[z]);
+    const grid::Zone& zone = zones[z];
+    ds->context.zoneBoxes.push_back(zone.bounds());
+    progress({"warp", 0.0, "looking for seams in zone " + std::to_string(z + 1) + "/" + std::to_string(zones.size())});
+    auto split = warp::splitAtSeams(zone);
+    if (!split) return makeError(split.error().code, "zone " + std::to_string(z) + ": " + split.error().message);
+    for (const grid::NodeRange& range : split->pieces) {
+      const bool whole = split->pieces.size() == 1;
+      if (whole) {
+        ds->zones.push_back(std::make_shared<const grid::Zone>(zone));
+      } else {
+        auto piece = grid::subZone(zone, range, zone.name() + " (seam piece)");
+        if (!piece) return piece.error();
+        ds->zones.push_back(std::make_shared<const grid::Zone>(std::move(*piece)));
+      }
+      ds->sources.push_back({z, range, whole});
+    }
+    if (split->pieces.size() > 1) {
+      ds->notes.push_back("zone " + std::to_string(z) + " '" + zone.name() + "' closes on itself (" +
+                          std::to_string(split->crossings) + " seam crossings in a probe warp): rendered as " +
+                          std::to_string(split->pieces.size()) + " pieces split at the seam");
+    }
+  }
+  std::vector<grid::Aabb> boxes;
+  for (const auto& zone : ds->zones) boxes.push_back(zone->bounds());
+  const std::vector<warp::Resolution> resolutions = warp::resolutionsForBudget(boxes, warp.voxels);
+  for (std::size_t z = 0; z < ds->zones.size(); ++z) {
+    const std::shared_ptr<const grid::Zone>& zone = ds->zones[z];
     warp::BuildParams params;
-    params.resolution = warp::resolutionForBudget(zone->bounds(), warp.voxels);
+    params.resolution = resolutions[z];
     params.method = warp.method;
-    const double zoneShare = 1.0 / double(zones.size());
+    const double zoneShare = 1.0 / double(ds->zones.size());
     auto report = [&, z](double f) {
       progress({"warp", (double(z) + f) * zoneShare,
                 "warp " + params.resolution.toString() + " of zone " + std::to_string(z + 1) + "/" +
-                    std::to_string(zones.size())});
+                    std::to_string(ds->zones.size())});
     };
     const auto t0 = std::chrono::steady_clock::now();
     ZoneWarp zw;
@@ -169,9 +198,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
     zw.summary.method = warp::toString(params.method);
     zw.maxErrorWorld = zw.summary.errorMaxPct / 100.0 * glm::length(zone->bounds().size());
-    ds->zones.push_back(zone);
     ds->warps.push_back(std::move(zw));
-    ds->context.zoneBoxes.push_back(zone->bounds());
   }
   for (const dataset::FieldInfo& f : (*data)->fields()) ds->context.fields.push_back(f.name);
   ds->context.steps = (*data)->steps().size();
@@ -203,7 +230,12 @@ std::shared_ptr<const std::vector<float>> DatasetStore::step(const std::shared_p
     if (waiting.empty()) waiting.push_back([] {});  // mark in flight
   }
   mReader.post([this, ds, key, field, stepIndex, zone] {
-    auto values = ds->data->readScalars(field, stepIndex, zone);
+    // A seam piece's values are its dataset zone's, sliced to the piece.
+    const ZoneSource& source = ds->sources[zone];
+    auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
+    if (values && !source.whole) {
+      values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
+    }
     std::vector<std::function<void()>> callbacks;
     {
       std::lock_guard lock(mStepMutex);

@@ -1,6 +1,7 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/LiveDatasets.h>
+#include <warpvis/warp/Seams.h>
 #include <warpvis/warp/Warp.h>
 
 #include <glm/geometric.hpp>
@@ -174,9 +175,13 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     if (generation != live->generation) return;  // a newer grid is already published
   }
   std::vector<ZoneWarp> warps;
-  for (const auto& zone : zones) {
+  std::vector<grid::Aabb> boxes;
+  for (const auto& zone : zones) boxes.push_back(zone->bounds());
+  const std::vector<warp::Resolution> resolutions = warp::resolutionsForBudget(boxes, mOptions.warpVoxels);
+  for (std::size_t z = 0; z < zones.size(); ++z) {
+    const auto& zone = zones[z];
     warp::BuildParams params;
-    params.resolution = warp::resolutionForBudget(zone->bounds(), mOptions.warpVoxels);
+    params.resolution = resolutions[z];
     const auto t0 = std::chrono::steady_clock::now();
     auto w = warp::buildWarp(*zone, params);
     if (!w) {
@@ -271,6 +276,9 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   ds->liveVersion = ++live.version;
   ds->zones = live.readyZones;
   ds->warps = live.readyWarps;
+  // Published zones are rendered as published (one block per rank, say): no seam splitting.
+  for (const auto& z : live.readyZones)
+    ds->sources.push_back({ds->sources.size(), grid::NodeRange::whole(z->dims()), true});
   ds->data =
       std::make_shared<const LiveSnapshot>(live.name, live.fields, live.times, live.readyZones.size(), live.ring);
   ds->context.fields = live.fields;

@@ -40,9 +40,8 @@ struct RenderService::Slot {
 
 // The render thread's GPU state: volumes by (dataset id, zone), least recently used last.
 struct RenderService::Gpu {
-  struct Volume {
+  struct Volume {  // every zone of one dataset
     std::uint64_t dataset;
-    std::size_t zone;
     std::unique_ptr<render::VolumeRenderer> renderer;
     std::size_t bytes;
   };
@@ -52,11 +51,24 @@ struct RenderService::Gpu {
 
 namespace {
 
-std::size_t estimateBytes(const OpenedDataset& ds, std::size_t zone) {
-  const auto& w = *ds.warps[zone].warp;
-  const auto& d = ds.zones[zone]->dims();
-  // RGBA32F warp at worst, the scalar texture and the step kept for precision changes.
-  return static_cast<std::size_t>(w.res.voxels()) * 16 + static_cast<std::size_t>(d.ni) * d.nj * d.nk * 8;
+std::size_t estimateBytes(const OpenedDataset& ds) {
+  std::size_t bytes = 0;
+  for (std::size_t z = 0; z < ds.zones.size(); ++z) {
+    const auto& w = *ds.warps[z].warp;
+    const auto& d = ds.zones[z]->dims();
+    // RGBA32F warp at worst, the scalar texture and the step kept for precision changes.
+    bytes += static_cast<std::size_t>(w.res.voxels()) * 16 + static_cast<std::size_t>(d.ni) * d.nj * d.nk * 8;
+  }
+  return bytes;
+}
+
+// The rendered zones whose dataset zone is visible (`zones` ascending; empty: all).
+std::vector<std::size_t> visibleZones(const OpenedDataset& ds, const std::vector<std::size_t>& zones) {
+  std::vector<std::size_t> out;
+  for (std::size_t z = 0; z < ds.zones.size(); ++z) {
+    if (zones.empty() || std::binary_search(zones.begin(), zones.end(), ds.sources[z].datasetZone)) out.push_back(z);
+  }
+  return out;
 }
 
 double seconds(Clock::duration d) {
@@ -242,7 +254,7 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
   lock.unlock();
 
   const auto started = Clock::now();
-  const std::size_t zone = view.scene.zone, stepIndex = view.scene.step;
+  const std::size_t stepIndex = view.scene.step;
   auto notify = [this] {
     {
       std::lock_guard g(mMutex);
@@ -250,7 +262,14 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
     }
     mWake.notify_all();
   };
-  auto values = mStore.step(dataset, view.field, stepIndex, zone, notify);
+  // The rendered zones (seam pieces included) of the visible dataset zones, and their values.
+  const std::vector<std::size_t> visible = visibleZones(*dataset, view.scene.zones);
+  std::vector<std::shared_ptr<const std::vector<float>>> values;
+  bool allRead = true;
+  for (std::size_t z : visible) {
+    values.push_back(mStore.step(dataset, view.field, stepIndex, z, notify));
+    allRead = allRead && values.back();
+  }
   // After a played frame: the next step, or the end of playback. `announceEnd` false: the
   // caller sends the final play_state itself after the frame (so it arrives after the frame).
   auto advancePlayback = [&](bool announceEnd = true) {  // lock held
@@ -273,12 +292,15 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
     const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / p.fps));
     s.nextDue = std::max(Clock::now(), s.nextDue + period);
     lock.unlock();
-    mStore.step(dataset, view.field, next, zone, notify);  // read ahead while this frame encodes
+    for (std::size_t z : visible) mStore.step(dataset, view.field, next, z, notify);  // read ahead while this encodes
     lock.lock();
   };
 
-  if (!values) {
-    auto failure = mStore.takeStepError({dataset->id, view.field, stepIndex, zone});
+  if (!allRead) {
+    std::optional<Error> failure;
+    for (std::size_t n = 0; n < visible.size() && !failure; ++n) {
+      if (!values[n]) failure = mStore.takeStepError({dataset->id, view.field, stepIndex, visible[n]});
+    }
     lock.lock();
     if (failure) {
       // The step cannot be read: say so for this step; playback goes on with the next.
@@ -333,14 +355,18 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
     advancePlayback();
   };
   auto vol = std::find_if(mGpu->volumes.begin(), mGpu->volumes.end(),
-                          [&](const Gpu::Volume& v) { return v.dataset == dataset->id && v.zone == zone; });
+                          [&](const Gpu::Volume& v) { return v.dataset == dataset->id; });
   if (vol == mGpu->volumes.end()) {
     mMetrics.gpuCacheMisses++;
     auto renderer = render::VolumeRenderer::create();
     if (!renderer) return fail(renderer.error());
-    if (auto ok = (*renderer)->setVolume(dataset->zones[zone], dataset->warps[zone].warp); !ok) return fail(ok.error());
-    const std::size_t bytes = estimateBytes(*dataset, zone);
-    mGpu->volumes.push_front({dataset->id, zone, std::move(*renderer), bytes});
+    // Every zone of the dataset is one volume, rendered in one pass.
+    std::vector<render::ZoneVolume> zones;
+    for (std::size_t z = 0; z < dataset->zones.size(); ++z)
+      zones.push_back({dataset->zones[z], dataset->warps[z].warp});
+    if (auto ok = (*renderer)->setVolumes(std::move(zones)); !ok) return fail(ok.error());
+    const std::size_t bytes = estimateBytes(*dataset);
+    mGpu->volumes.push_front({dataset->id, std::move(*renderer), bytes});
     mGpu->bytes += bytes;
     while (mGpu->bytes > mOptions.gpuBudgetBytes && mGpu->volumes.size() > 1) {
       mGpu->bytes -= mGpu->volumes.back().bytes;
@@ -355,8 +381,13 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
   }
   render::VolumeRenderer& renderer = *vol->renderer;
   const std::uint64_t stepId = (static_cast<std::uint64_t>(view.field) << 32) | stepIndex;
-  if (auto ok = renderer.setScalars(*values, stepId); !ok) return fail(ok.error());
-  auto frame = renderer.render(view.scene, dataset->context.limits);
+  for (std::size_t n = 0; n < visible.size(); ++n) {
+    if (auto ok = renderer.setScalars(visible[n], *values[n], stepId); !ok) return fail(ok.error());
+  }
+  // The renderer's zones are the rendered ones: the visible dataset zones' pieces.
+  render::Scene scene = view.scene;
+  scene.zones = visible.size() == dataset->zones.size() ? std::vector<std::size_t>{} : visible;
+  auto frame = renderer.render(scene, dataset->context.limits);
   if (!frame) return fail(frame.error());
   const double renderSeconds = frame->stats.uploadSeconds + frame->stats.drawSeconds + frame->stats.readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
@@ -373,8 +404,12 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
   header.queueMs = static_cast<float>(seconds(started - received) * 1e3);
   header.renderMs = static_cast<float>((frame->stats.uploadSeconds + frame->stats.drawSeconds) * 1e3);
   header.readbackMs = static_cast<float>(frame->stats.readbackSeconds * 1e3);
-  header.warpErrorPx = static_cast<float>(
-      errorInPixels(view.scene, dataset->context.zoneBoxes[zone], dataset->warps[zone].maxErrorWorld));
+  double warpErrorPx = 0.0;  // the worst of the visible zones
+  for (std::size_t z : visible) {
+    warpErrorPx =
+        std::max(warpErrorPx, errorInPixels(view.scene, dataset->zones[z]->bounds(), dataset->warps[z].maxErrorWorld));
+  }
+  header.warpErrorPx = static_cast<float>(warpErrorPx);
 
   // The last frame of a playback without loop: the final play_state follows the frame.
   std::optional<protocol::PlayState> endState;

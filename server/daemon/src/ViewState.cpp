@@ -1,10 +1,12 @@
 #include <warpvis/daemon/ViewState.h>
 #include <warpvis/render/SceneJson.h>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace warpvis::daemon {
 
@@ -23,7 +25,7 @@ ViewState defaultView(const ViewContext& context, std::size_t field, double lo, 
   v.field = field;
   v.scene.width = width;
   v.scene.height = height;
-  const grid::Aabb box = context.zoneBoxes.empty() ? grid::Aabb{} : context.zoneBoxes.front();
+  const grid::Aabb box = boxOfZones(context, {});
   v.scene.camera = render::fitCamera(box, render::orbitDirection(30.0, 20.0), {0.0, 1.0, 0.0},
                                      double(width) / double(height), render::Projection::Perspective, 30.0, 0.95);
   if (!(lo < hi)) hi = lo + 1.0;
@@ -46,7 +48,22 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     }
     v.field = static_cast<std::size_t>(it - context.fields.begin());
   }
-  if (u.zone) s.zone = static_cast<std::size_t>(*u.zone);
+  if (u.zones) {
+    // Ascending and distinct, as scenes keep them; every zone listed is the same as [] (all).
+    std::vector<std::size_t> zones;
+    for (std::int64_t z : *u.zones) {
+      if (z < 0 || static_cast<std::size_t>(z) >= context.zoneBoxes.size()) {
+        return makeError(ErrorCode::NotFound, "scene.zones: " + std::to_string(z) + " is outside 0.." +
+                                                  std::to_string(context.zoneBoxes.size() - 1) + " (the dataset has " +
+                                                  std::to_string(context.zoneBoxes.size()) + " zones)");
+      }
+      zones.push_back(static_cast<std::size_t>(z));
+    }
+    std::sort(zones.begin(), zones.end());
+    zones.erase(std::unique(zones.begin(), zones.end()), zones.end());
+    if (zones.size() == context.zoneBoxes.size()) zones.clear();
+    s.zones = std::move(zones);
+  }
   if (u.step) s.step = static_cast<std::size_t>(*u.step);
   // An explicit step stops following unless the same delta asks to follow.
   if (u.follow) {
@@ -59,11 +76,11 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     s.width = static_cast<int>((*u.size)[0]);
     s.height = static_cast<int>((*u.size)[1]);
   }
-  if (s.zone >= context.zoneBoxes.size()) {
-    return invalid("scene.zone: " + std::to_string(s.zone) + " is outside 0.." +
-                   std::to_string(context.zoneBoxes.size() - 1));
-  }
-  const grid::Aabb& box = context.zoneBoxes[s.zone];
+  if (context.zoneBoxes.empty()) return invalid("scene: the dataset has no zones");
+  // Camera fits frame the visible zones; distances and limits follow the whole dataset's box,
+  // as the renderer resolves them.
+  const grid::Aabb visible = boxOfZones(context, s.zones);
+  const grid::Aabb box = boxOfZones(context, {});
   if (u.mode) {
     auto m = render::parseRenderMode(*u.mode);
     if (!m) return m.error();
@@ -98,11 +115,11 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     s.camera = *c;
   }
   if (u.view) {
-    s.camera = fitted(box, render::orbitDirection((*u.view)[0], (*u.view)[1]), s.camera, s.width, s.height);
+    s.camera = fitted(visible, render::orbitDirection((*u.view)[0], (*u.view)[1]), s.camera, s.width, s.height);
   } else if (u.fit) {
     glm::dvec3 dir = s.camera.position - s.camera.focalPoint;
     if (!(glm::length(dir) > 0.0)) dir = render::orbitDirection(30.0, 20.0);
-    s.camera = fitted(box, dir, s.camera, s.width, s.height);
+    s.camera = fitted(visible, dir, s.camera, s.width, s.height);
   }
   if (u.transfer) {
     auto tf = render::transferFunctionFromJson(*u.transfer);
@@ -134,10 +151,24 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   return v;
 }
 
+grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones) {
+  grid::Aabb box{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  for (std::size_t z = 0; z < context.zoneBoxes.size(); ++z) {
+    if (!zones.empty() && !std::binary_search(zones.begin(), zones.end(), z)) continue;
+    box.lo = glm::min(box.lo, context.zoneBoxes[z].lo);
+    box.hi = glm::max(box.hi, context.zoneBoxes[z].hi);
+  }
+  return box.lo.x <= box.hi.x ? box : grid::Aabb{};
+}
+
 json toJson(const ViewState& v, const ViewContext& context) {
   const render::Scene& s = v.scene;
+  json zones = json::array();
+  for (std::size_t z = 0; z < context.zoneBoxes.size(); ++z) {
+    if (s.zones.empty() || std::binary_search(s.zones.begin(), s.zones.end(), z)) zones.push_back(z);
+  }
   return {{"field", v.field < context.fields.size() ? context.fields[v.field] : std::string()},
-          {"zone", s.zone},
+          {"zones", zones},
           {"step", s.step},
           {"camera", render::toJson(s.camera)},
           {"transfer", render::toJson(s.transfer)},

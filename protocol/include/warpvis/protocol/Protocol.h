@@ -79,11 +79,13 @@ struct Quality {
 
 // A scene delta: every key present replaces that part of the session's scene; absent keys keep
 // their values. `camera` may itself be partial (ParaView names, see SceneJson.h); `view`
-// [azimuth, elevation] refits the camera to the zone from that direction; `fit` refits it from
-// the current direction.
+// [azimuth, elevation] refits the camera to the visible zones from that direction; `fit` refits
+// it from the current direction. `zones` lists the visible zones (dataset zone indices; [] is
+// all of them).
 struct SceneUpdate {
   std::optional<std::string> field;
-  std::optional<std::int64_t> zone, step;
+  std::optional<std::vector<std::int64_t>> zones;
+  std::optional<std::int64_t> step;
   std::optional<nlohmann::json> camera;
   std::optional<std::array<double, 2>> view;
   bool fit = false;

@@ -9,6 +9,7 @@
 #include <warpvis/daemon/Metrics.h>
 #include <warpvis/daemon/ViewState.h>
 #include <warpvis/dataset/Dataset.h>
+#include <warpvis/grid/ZonePiece.h>
 #include <warpvis/protocol/Protocol.h>
 #include <warpvis/warp/Warp.h>
 
@@ -52,12 +53,23 @@ struct ZoneWarp {
   protocol::WarpSummary summary;
 };
 
+// Where a rendered zone comes from: a dataset zone, or a piece of one split at its seam.
+struct ZoneSource {
+  std::size_t datasetZone = 0;
+  grid::NodeRange range;
+  bool whole = true;
+};
+
 struct OpenedDataset {
   std::uint64_t id = 0;  // unique per open (GPU residency and step caching key on it)
   std::string name;
   std::shared_ptr<const dataset::Dataset> data;
+  // The rendered zones: the dataset's zones, those that close on themselves split at their seams
+  // (warp/Seams.h), with one warp each from one shared voxel budget. All of them are one volume
+  // on the GPU; scene.zones picks the visible dataset zones.
   std::vector<std::shared_ptr<const grid::Zone>> zones;
-  std::vector<ZoneWarp> warps;  // one per zone
+  std::vector<ZoneWarp> warps;      // one per rendered zone
+  std::vector<ZoneSource> sources;  // one per rendered zone
   ViewContext context;
   std::vector<std::string> notes;
   bool live = false;              // a snapshot of a live dataset (LiveDatasets.h)
@@ -97,9 +109,10 @@ class DatasetStore {
   // names are the live registry's (its newest snapshot, after any warp still being built).
   void open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
 
-  // A step's scalars for one zone: the cached array, or nullptr after queueing the read (then
-  // `ready` is called on the reader thread when it is in — or has failed: see stepError).
-  using StepKey = std::tuple<std::uint64_t, std::size_t, std::size_t, std::size_t>;  // dataset, field, step, zone
+  // A step's scalars for one rendered zone (OpenedDataset::zones): the cached array, or nullptr after queueing the read
+  // (then `ready` is called on the reader thread when it is in — or has failed: see stepError).
+  using StepKey =
+      std::tuple<std::uint64_t, std::size_t, std::size_t, std::size_t>;  // dataset, field, step, rendered zone
   std::shared_ptr<const std::vector<float>> step(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
                                                  std::size_t step, std::size_t zone, std::function<void()> ready);
   // The error of a failed read (once: taking it clears it, so a later request retries).

@@ -23,12 +23,15 @@ struct ViewState {
 // What a delta is checked against: the open dataset's shape and the daemon's limits.
 struct ViewContext {
   std::vector<std::string> fields;
-  std::vector<grid::Aabb> zoneBoxes;
+  std::vector<grid::Aabb> zoneBoxes;  // the dataset's zones (scene.zones indexes them)
   std::size_t steps = 0;
   render::SceneLimits limits;
 };
 
-// The starting view of a dataset: zone 0, step 0, the camera fitted from azimuth 30°,
+// The box of the zones listed (ascending; empty: all of them).
+grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones);
+
+// The starting view of a dataset: every zone, step 0, the camera fitted from azimuth 30°,
 // elevation 20°, viridis over [lo, hi] with opacity up to 0.8 (what `warpvis render` does).
 ViewState defaultView(const ViewContext& context, std::size_t field, double lo, double hi, int width = 640,
                       int height = 480);
