@@ -7,10 +7,12 @@
 #include <warpvis/warp/WarpError.h>
 #include <warpvis/warp/WarpTexture.h>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace warpvis::warp {
 namespace {
@@ -77,6 +79,52 @@ TEST(WarpRobustnessTest, BoundaryLayerCellsOfAspectRatioAMillion) {
   const WarpError e = measureError(*wall, *w, pack(*w, Storage::Float32), {50000, 2, 2});
   EXPECT_TRUE(std::isfinite(e.all.max));
   EXPECT_GT(e.all.samples, 25000);
+}
+
+// Boundary values extrapolated beside 1e-6-thick wall cells reach far outside the grid's index
+// range; packed as they are they would set the 16-bit step for every voxel. Clamped to the
+// interior range plus a margin, the interior voxels keep a step near (extent + 2 margin) / 65535
+// and every voxel centre stays on its side of the range test.
+TEST(WarpRobustnessTest, Unorm16KeepsItsHalfStepBoundOnAStiffGrid) {
+  grid::WallBoundedParams p;
+  p.dims = {20, 16, 24};
+  p.firstSpacing = 1e-6;
+  auto wall = grid::makeWallBounded(p);
+  ASSERT_TRUE(wall) << wall.error().message;
+  auto w = buildWarp(*wall, {Resolution{40, 24, 32}, Method::Trilinear, 2});
+  ASSERT_TRUE(w) << w.error().message;
+  const WarpTexture t = pack(*w, Storage::Unorm16);
+  const glm::dvec3 gridMax(19.0, 15.0, 23.0);
+  glm::dvec3 rawLo(1e300), rawHi(-1e300), worst(0.0);
+  for (std::size_t v = 0; v < w->str.size(); ++v) {
+    if (w->cls[v] == VoxelClass::Exterior) continue;
+    const glm::dvec3 str(w->str[v]), decoded = t.decode(v);
+    rawLo = glm::min(rawLo, str);
+    rawHi = glm::max(rawHi, str);
+    for (int a = 0; a < 3; ++a) {
+      // The range test sees the same side at every stored voxel not within quantisation of its
+      // thresholds.
+      const double tolerance = 0.5 * double(t.scale[a]) / 65535.0 + 4e-6 * gridMax[a];
+      if (std::abs(str[a]) > tolerance && std::abs(str[a] - gridMax[a]) > tolerance) {
+        EXPECT_EQ(str[a] >= 0.0 && str[a] <= gridMax[a], decoded[a] >= 0.0 && decoded[a] <= gridMax[a])
+            << "voxel " << v << " axis " << a << ": " << str[a] << " stored as " << decoded[a];
+      }
+      if (w->cls[v] == VoxelClass::Interior) worst[a] = std::max(worst[a], std::abs(decoded[a] - str[a]));
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    const double extent = gridMax[a];
+    const double step = double(t.scale[a]) / 65535.0;
+    EXPECT_LE(double(t.scale[a]), extent * (1.0 + 2.0 * double(kBoundaryMargin)) + 2.0 * double(kMinMarginCells) + 1e-3)
+        << "axis " << a << ": the packed range was not clamped";
+    // Half a step, plus float rounding of bias + scale · texel.
+    EXPECT_LE(worst[a], 0.5 * step + 4e-6 * extent) << "axis " << a;
+    std::printf(
+        "  axis %c: unclamped range %.4g cells (half step %.3g), clamped %.4g (half step %.3g), worst interior "
+        "error %.3g cells\n",
+        "str"[a], rawHi[a] - rawLo[a], 0.5 * (rawHi[a] - rawLo[a]) / 65535.0, double(t.scale[a]), 0.5 * step, worst[a]);
+  }
+  EXPECT_GT(rawHi.z - rawLo.z, 4.0 * double(t.scale.z)) << "the stiff grid should extrapolate far outside";
 }
 
 TEST(WarpRobustnessTest, PolarAxisWhereAFaceCollapsesToALine) {
