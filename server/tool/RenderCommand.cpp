@@ -283,6 +283,7 @@ int run(const RenderOptions& o) {
   std::printf("%s: %zu of %zu zone(s) as %zu piece(s), field '%s', step %zu (t = %g)\n", data.name().c_str(),
               datasetZones, data.zones().size(), set.pieces.size(), data.fields()[field].name.c_str(), o.step,
               data.steps()[o.step].time);
+  for (const std::string& note : set.notes) std::printf("  note: %s\n", note.c_str());
   for (std::size_t n = 0; n < set.datasetZones.size(); ++n) {
     if (set.seamCrossings[n] == 0) continue;
     const std::size_t zone = set.datasetZones[n];

@@ -29,12 +29,21 @@ TEST(CatalogRealData, ListsTheDatasetsAndEachOpens) {
        {"blunt-fin/bluntfin", "combustor/comb", "lox-post/post", "delta-wing/delta_vertex", "delta-wing/plot3d/delta",
         "constricting-channel-cgns/sqnz_s.adf", "constricting-channel-cgns/sqnz_s.hdf",
         "multielement-airfoil-cgns/multi_hdf5", "butterfly-5blocks-cgns/5blocks", "vtk-plot3d-format-tests/multi",
-        "combustor/vts-pieces/multicomb_0", "vtk-plot3d-format-tests/multi-bin"}) {
+        "combustor/vts-pieces/multicomb", "vtk-plot3d-format-tests/multi-bin"}) {
     EXPECT_TRUE(std::find(names.begin(), names.end(), expected) != names.end())
         << expected << " is not listed; listed:\n"
         << joined(names) << "notes:\n"
         << joined(c->notes());
   }
+  // The combustor's numbered pieces are one dataset of three zones, not three datasets.
+  for (const char* piece : {"combustor/vts-pieces/multicomb_0", "combustor/vts-pieces/multicomb_1"}) {
+    EXPECT_TRUE(std::find(names.begin(), names.end(), piece) == names.end()) << piece << " is listed on its own";
+  }
+  auto pieces = c->find("combustor/vts-pieces/multicomb");
+  ASSERT_TRUE(pieces);
+  auto combustor = dataset::openDataset((*pieces)->path, (*pieces)->open);
+  ASSERT_TRUE(combustor) << combustor.error().message;
+  EXPECT_EQ((*combustor)->zones().size(), 3u);
   // test.p3d names grids of other folders: refused by readMeta, so not listed, with a note.
   EXPECT_TRUE(std::find(names.begin(), names.end(), "vtk-plot3d-format-tests/test") == names.end());
 

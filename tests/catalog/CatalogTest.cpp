@@ -98,6 +98,28 @@ TEST(Catalog, PvdPiecesAreNotListedSeparately) {
   })) << joined(c->notes());
 }
 
+TEST(Catalog, NumberedPiecesAreOneDataset) {
+  test::TempDir t;
+  const fs::path r = t.path();
+  for (const char* f : {"blocks/wing_0.vts", "blocks/wing_1.vts", "blocks/wing_2.vts",  // one dataset
+                        "gap/part_0.vts", "gap/part_2.vts",                             // a gap: two
+                        "alone/solo_0.vts",                                             // one piece: itself
+                        "late/run_4.vts", "late/run_5.vts"}) {                          // not from 0 or 1
+    write(r / f);
+  }
+  auto c = Catalog::scan(r);
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(names(*c), (std::vector<std::string>{"alone/solo_0", "blocks/wing", "gap/part_0", "gap/part_2",
+                                                 "late/run_4", "late/run_5"}))
+      << joined(names(*c));
+  auto wing = c->find("blocks/wing");
+  ASSERT_TRUE(wing);
+  EXPECT_EQ((*wing)->path.filename(), "wing_0.vts");
+  ASSERT_EQ((*wing)->open.pieces.size(), 2u);
+  EXPECT_EQ((*wing)->open.pieces[0].filename(), "wing_1.vts");
+  EXPECT_EQ((*wing)->open.pieces[1].filename(), "wing_2.vts");
+}
+
 TEST(Catalog, CollidingNamesKeepTheirExtension) {
   test::TempDir t;
   write(t.path() / "flow.vts");

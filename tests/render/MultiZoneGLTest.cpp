@@ -394,6 +394,7 @@ struct RealMultiZone {
   const char* path;
   const char* q;
   const char* field;
+  std::vector<const char*> pieces = {};  // more .vts pieces of the same dataset
 };
 
 class RealMultiZoneAccuracy : public ::testing::TestWithParam<RealMultiZone> {};
@@ -404,6 +405,7 @@ TEST_P(RealMultiZoneAccuracy, AllZonesStayWithinTheWarpErrorBound) {
   WARPVIS_SHARED_DATA(path, c.path);
   dataset::OpenOptions options;
   if (*c.q) options.q = test::sharedDataRoot() / c.q;
+  for (const char* piece : c.pieces) options.pieces.push_back(test::sharedDataRoot() / piece);
   auto ds = dataset::openDataset(path, options);
   ASSERT_TRUE(ds) << ds.error().message;
   auto field = (*ds)->fieldIndex(c.field);
@@ -434,6 +436,11 @@ INSTANTIATE_TEST_SUITE_P(
         RealMultiZone{"multielement_airfoil", "multielement-airfoil-cgns/multi_hdf5.cgns.gz", "", "Density"},
         RealMultiZone{"butterfly", "butterfly-5blocks-cgns/5blocks.cgns.gz", "", "x"},
         RealMultiZone{"lox_post", "lox-post/postxyz.bin", "lox-post/postq.bin", "momentum-y"},
+        RealMultiZone{"combustor_pieces",
+                      "combustor/vts-pieces/multicomb_0.vts",
+                      "",
+                      "Density",
+                      {"combustor/vts-pieces/multicomb_1.vts", "combustor/vts-pieces/multicomb_2.vts"}},
         RealMultiZone{"vtk_multi_bin", "vtk-plot3d-format-tests/multi-bin.xyz", "vtk-plot3d-format-tests/multi-bin.q",
                       "density"}),
     [](const ::testing::TestParamInfo<RealMultiZone>& p) { return std::string(p.param.name); });

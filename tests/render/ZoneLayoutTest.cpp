@@ -200,6 +200,27 @@ TEST(ZoneSetTest, ZoneListsParseAndBadOnesNameTheItem) {
   EXPECT_NE(missing.error().message.find("zone 1 is outside 0..0"), std::string::npos) << missing.error().message;
 }
 
+TEST(ZoneSetTest, AFlatZoneIsLeftOutWithANoteAndTheOthersStay) {
+  std::vector<glm::dvec3> coords;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) coords.emplace_back(i, j, 0.0);  // both k planes at z = 0
+  auto flat = grid::Zone::create("patch", {3, 3, 2}, coords);
+  ASSERT_TRUE(flat);
+  const grid::Zone solid = shell({8, 8, 4});
+  pipeline::ZoneSetOptions o;
+  o.warpVoxels = 16 * 16 * 16;
+  auto set = pipeline::prepareZoneSet({*flat, solid}, o);
+  ASSERT_TRUE(set) << set.error().message;
+  ASSERT_EQ(set->pieces.size(), 1u);
+  EXPECT_EQ(set->pieces[0].datasetZone, 1u);
+  ASSERT_EQ(set->notes.size(), 1u);
+  EXPECT_NE(set->notes[0].find("zone 0 'patch' has a flat bounding box"), std::string::npos) << set->notes[0];
+  auto none = pipeline::prepareZoneSet({*flat}, o);
+  ASSERT_FALSE(none);
+  EXPECT_NE(none.error().message.find("none of the zones has a volume"), std::string::npos) << none.error().message;
+}
+
 TEST(MultiZoneReferenceTest, ACutGridRendersTheSameAsTheWholeGrid) {
   const grid::Zone z = shell({20, 16, 8});
   const glm::dvec3 c = (z.bounds().lo + z.bounds().hi) * 0.5;

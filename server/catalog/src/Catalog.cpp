@@ -2,8 +2,10 @@
 #include <warpvis/grid/Plot3dMeta.h>
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <pugixml.hpp>
 #include <set>
 #include <sstream>
@@ -161,6 +163,46 @@ struct Candidate {
   bool vts = false;      // a candidate piece of a .pvd
   Entry entry;
 };
+
+// Numbered .vts pieces of one dataset in one folder (NAME_0.vts, NAME_1.vts, …, numbers from 0
+// or 1 without gaps, at least two), as solvers write one per block or rank: one candidate NAME
+// whose zones are the pieces in number order. Other candidates pass through.
+std::vector<Candidate> groupNumberedPieces(std::vector<Candidate> in) {
+  struct Group {
+    std::map<long, std::size_t> byNumber;  // piece number → candidate index
+  };
+  std::map<std::string, Group> groups;  // by base name without "_N"
+  auto split = [](const std::string& base) -> std::optional<std::pair<std::string, long>> {
+    const std::size_t u = base.rfind('_');
+    if (u == std::string::npos || u + 1 >= base.size() || base.size() - u > 7) return std::nullopt;
+    for (std::size_t i = u + 1; i < base.size(); ++i)
+      if (!std::isdigit(static_cast<unsigned char>(base[i]))) return std::nullopt;
+    return std::make_pair(base.substr(0, u), std::stol(base.substr(u + 1)));
+  };
+  for (std::size_t n = 0; n < in.size(); ++n) {
+    if (!in[n].vts) continue;
+    if (auto parts = split(in[n].baseName)) groups[parts->first].byNumber[parts->second] = n;
+  }
+  std::vector<bool> grouped(in.size(), false);
+  std::vector<Candidate> out;
+  for (auto& [name, g] : groups) {
+    const long first = g.byNumber.begin()->first;
+    const bool contiguous = g.byNumber.rbegin()->first - first + 1 == long(g.byNumber.size());
+    if (g.byNumber.size() < 2 || first > 1 || !contiguous) continue;
+    Candidate c = in[g.byNumber.begin()->second];
+    c.baseName = name;
+    c.fullName = name + "_*.vts";
+    c.vts = false;
+    for (auto it = std::next(g.byNumber.begin()); it != g.byNumber.end(); ++it) {
+      c.entry.open.pieces.push_back(in[it->second].entry.path);
+    }
+    for (const auto& [number, index] : g.byNumber) grouped[index] = true;
+    out.push_back(std::move(c));
+  }
+  for (std::size_t n = 0; n < in.size(); ++n)
+    if (!grouped[n]) out.push_back(std::move(in[n]));
+  return out;
+}
 
 class Scanner {
  public:
@@ -458,6 +500,7 @@ Result<Catalog> Catalog::scan(const fs::path& root, const CatalogOptions& option
     }
     kept.push_back(std::move(cand));
   }
+  kept = groupNumberedPieces(std::move(kept));
   std::map<std::string, int> uses;
   for (const Candidate& cand : kept) ++uses[cand.baseName];
   std::set<std::string> names;

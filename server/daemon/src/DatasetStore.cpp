@@ -142,6 +142,12 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   for (std::size_t z = 0; z < zones.size(); ++z) {
     const grid::Zone& zone = zones[z];
     ds->context.zoneBoxes.push_back(zone.bounds());
+    const glm::dvec3 size = zone.bounds().size();
+    if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
+      ds->notes.push_back("zone " + std::to_string(z) + " '" + zone.name() +
+                          "' has a flat bounding box (zero volume): nothing in it to render");
+      continue;
+    }
     progress({"warp", 0.0, "looking for seams in zone " + std::to_string(z + 1) + "/" + std::to_string(zones.size())});
     auto split = warp::splitAtSeams(zone);
     if (!split) return makeError(split.error().code, "zone " + std::to_string(z) + ": " + split.error().message);
@@ -162,6 +168,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
                           std::to_string(split->pieces.size()) + " pieces split at the seam");
     }
   }
+  if (ds->zones.empty()) return makeError(ErrorCode::BadData, name + ": no zone of the dataset has a volume to render");
   std::vector<grid::Aabb> boxes;
   for (const auto& zone : ds->zones) boxes.push_back(zone->bounds());
   const std::vector<warp::Resolution> resolutions = warp::resolutionsForBudget(boxes, warp.voxels);

@@ -264,6 +264,14 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
   };
   // The rendered zones (seam pieces included) of the visible dataset zones, and their values.
   const std::vector<std::size_t> visible = visibleZones(*dataset, view.scene.zones);
+  if (visible.empty()) {
+    if (auto c = client.lock()) {
+      c->renderFailed(requestId, {protocol::ErrorCode::InvalidArgument,
+                                  "scene.zones: the visible zones are flat (zero volume): nothing to render"});
+    }
+    lock.lock();
+    return;
+  }
   std::vector<std::shared_ptr<const std::vector<float>>> values;
   bool allRead = true;
   for (std::size_t z : visible) {

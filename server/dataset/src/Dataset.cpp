@@ -110,6 +110,10 @@ Result<std::unique_ptr<Dataset>> openDataset(const fs::path& path, const OpenOpt
                                                      " file, which names its own fields: a PLOT3D Q or function file "
                                                      "goes with a bare PLOT3D grid only");
   }
+  if (!options.pieces.empty() && format != GridFormat::Vtk) {
+    return makeError(ErrorCode::InvalidArgument,
+                     path.string() + " is a " + toString(format) + " file: more pieces go with a VTK .vts only");
+  }
   Result<std::unique_ptr<Dataset>> opened = [&]() -> Result<std::unique_ptr<Dataset>> {
     switch (format) {
       case GridFormat::Raw: return detail::openRaw(path, options);

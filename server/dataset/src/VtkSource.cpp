@@ -150,7 +150,15 @@ class VtkSource final : public Dataset {
 Result<std::unique_ptr<Dataset>> openVtk(const fs::path& path, const OpenOptions& options) {
   vtk::Options vtkOptions;
   vtkOptions.maxBytes = options.maxBytes;
-  if (path.extension() != ".pvd") return VtkSource::open(path, {0.0}, {{path}}, vtkOptions);
+  if (path.extension() != ".pvd") {
+    std::vector<fs::path> zones{path};
+    zones.insert(zones.end(), options.pieces.begin(), options.pieces.end());
+    return VtkSource::open(path, {0.0}, {zones}, vtkOptions);
+  }
+  if (!options.pieces.empty()) {
+    return makeError(ErrorCode::InvalidArgument,
+                     path.string() + ": a .pvd names its own pieces; extra pieces are for a .vts");
+  }
   auto entries = vtk::readPvd(path);
   if (!entries) return entries.error();
   // Entries come sorted by (time, part): each run of one time is a step, its parts the zones.

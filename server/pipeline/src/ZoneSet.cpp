@@ -33,9 +33,11 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
     const grid::Zone& zone = zones[z];
     const glm::dvec3 size = zone.bounds().size();
     if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
-      return makeError(ErrorCode::InvalidArgument, "zone " + std::to_string(z) + " '" + zone.name() +
-                                                       "' has a flat bounding box " +
-                                                       "(zero volume): nothing to render");
+      // A zone without volume (a surface patch, a 2-D block) holds no point of the volume: the
+      // other zones still render.
+      set.notes.push_back("zone " + std::to_string(z) + " '" + zone.name() +
+                          "' has a flat bounding box (zero volume): left out, nothing in it to render");
+      continue;
     }
     std::vector<grid::NodeRange> ranges{grid::NodeRange::whole(zone.dims())};
     std::int64_t crossings = 0;
@@ -65,6 +67,10 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
       set.box.hi = glm::max(set.box.hi, piece.zone->bounds().hi);
       set.pieces.push_back(std::move(piece));
     }
+  }
+  if (set.pieces.empty()) {
+    return makeError(ErrorCode::InvalidArgument,
+                     "none of the zones has a volume to render" + (set.notes.empty() ? "" : ": " + set.notes.front()));
   }
   if (!options.buildWarps) return set;
   std::vector<grid::Aabb> boxes;

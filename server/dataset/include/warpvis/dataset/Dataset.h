@@ -12,6 +12,7 @@
 //   .vts / .pvd      VTK StructuredGrid: scalar point arrays by name, arrays of several
 //                    components as "NAME_magnitude". A .pvd's distinct times are the steps and
 //                    the parts of its first time the zones; later entries must match their dims.
+//                    A .vts with OpenOptions::pieces is one step whose zones are those pieces.
 //   .cgns[.gz]       CGNS: structured zones of the first base, FlowSolution_t nodes as steps;
 //                    fields present in every zone and step (others are left out with a note).
 //   anything else    PLOT3D grid, with OpenOptions::q (fields: the Plot3dDerived quantities,
@@ -63,6 +64,9 @@ struct OpenOptions {
   // The solution and function file of a bare PLOT3D grid; an error with any other format,
   // which names its own fields.
   std::optional<std::filesystem::path> q, function;
+  // A .vts: more pieces of the same dataset (numbered pieces a solver wrote per block or rank),
+  // opened as the zones after the file's own, in this order; an error with any other format.
+  std::vector<std::filesystem::path> pieces;
   std::int64_t maxBytes = std::int64_t{16} << 30;  // the largest file or array any reader accepts
 };
 

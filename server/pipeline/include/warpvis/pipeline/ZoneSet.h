@@ -45,10 +45,11 @@ struct ZoneSet {
   std::vector<std::size_t> datasetZones;    // the dataset zones prepared, ascending
   std::vector<std::int64_t> seamCrossings;  // per dataset zone prepared: its probe's crossings before splitting
   grid::Aabb box;                           // of every piece
+  std::vector<std::string> notes;           // zones left out (flat ones), for the user
 };
 
-// Fails naming the zone: an index out of range, zones not ascending, a flat zone, a warp build
-// that fails.
+// Fails naming the zone: an index out of range, zones not ascending, a warp build that fails, or
+// no zone with a volume. A flat zone (zero-volume box) is left out with a note.
 Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneSetOptions& options);
 
 // The pieces' node values of `field` at `step`: each dataset zone read once, then sliced.
