@@ -389,6 +389,31 @@ TEST(MultiZoneGLTest, AWarpBuiltForAnotherZoneIsRefusedNamingTheZone) {
   EXPECT_NE(bad.error().message.find("zone 1"), std::string::npos) << bad.error().message;
 }
 
+TEST(MultiZoneGLTest, RenderersOnOneContextShareTheirCompiledVariants) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  grid::ShellSectorParams p;
+  p.dims = {16, 16, 8};
+  auto whole = own(grid::makeShellSector(p));
+  const auto values = wave(*whole, whole->bounds());
+  const Volume a = cut(whole, values, {2, 1, 1}, 16 * 16 * 16);
+  const Volume b = cut(whole, values, {1, 2, 1}, 16 * 16 * 16);
+  RendererOptions o;
+  o.programs = std::make_shared<ProgramCache>();
+  const Scene s = sceneFor(whole->bounds(), {values});
+  auto first = VolumeRenderer::create(o), second = VolumeRenderer::create(o);
+  ASSERT_TRUE(first && second);
+  ASSERT_TRUE(pipeline::loadZoneSet(**first, setOf(a), a.values, 0));
+  ASSERT_TRUE(pipeline::loadZoneSet(**second, setOf(b), b.values, 0));
+  auto f1 = (*first)->render(s);
+  ASSERT_TRUE(f1) << f1.error().message;
+  EXPECT_TRUE(f1->stats.compiled);
+  auto f2 = (*second)->render(s);
+  ASSERT_TRUE(f2) << f2.error().message;
+  EXPECT_EQ(f1->stats.variant, f2->stats.variant);
+  EXPECT_FALSE(f2->stats.compiled) << "the second renderer compiled the variant again";
+  EXPECT_EQ(o.programs->compiles(), 1);
+}
+
 struct RealMultiZone {
   const char* name;
   const char* path;

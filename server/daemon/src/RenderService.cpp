@@ -38,7 +38,8 @@ struct RenderService::Slot {
   protocol::FrameHeader lastHeader;
 };
 
-// The render thread's GPU state: volumes by (dataset id, zone), least recently used last.
+// The render thread's GPU state: one volume per dataset (all its zones), least recently used
+// last, and the shader variants all of them share.
 struct RenderService::Gpu {
   struct Volume {  // every zone of one dataset
     std::uint64_t dataset;
@@ -47,6 +48,7 @@ struct RenderService::Gpu {
   };
   std::list<Volume> volumes;
   std::size_t bytes = 0;
+  std::shared_ptr<render::ProgramCache> programs = std::make_shared<render::ProgramCache>();
 };
 
 namespace {
@@ -366,7 +368,9 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
                           [&](const Gpu::Volume& v) { return v.dataset == dataset->id; });
   if (vol == mGpu->volumes.end()) {
     mMetrics.gpuCacheMisses++;
-    auto renderer = render::VolumeRenderer::create();
+    render::RendererOptions ro;
+    ro.programs = mGpu->programs;  // variants compiled once for every dataset
+    auto renderer = render::VolumeRenderer::create(ro);
     if (!renderer) return fail(renderer.error());
     // Every zone of the dataset is one volume, rendered in one pass.
     std::vector<render::ZoneVolume> zones;

@@ -46,6 +46,7 @@ Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const RendererOpt
   }
   std::unique_ptr<VolumeRenderer> r(new VolumeRenderer());
   r->mOptions = options;
+  r->mPrograms = options.programs ? options.programs : std::make_shared<ProgramCache>();
   r->mGpu = std::make_unique<Gpu>();
   glTextureStorage1D(r->mGpu->table.id(), 1, GL_RGBA32F, options.tableEntries);
   glTextureParameteri(r->mGpu->table.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -459,8 +460,8 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   }
 
   const ShaderFeatures features = featuresFor(scene);
-  const int compilesBefore = mPrograms.compiles();
-  auto program = mPrograms.get(features);
+  const int compilesBefore = mPrograms->compiles();
+  auto program = mPrograms->get(features);
   if (!program) return program.error();
 
   const bool resampled = features.pass == Pass::Resampled;
@@ -639,7 +640,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   if (auto ok = gl::checkError("reading the frame back"); !ok) return ok.error();
   out.stats.variant = features.key();
   out.stats.uploadSeconds = g.uploadSeconds;
-  out.stats.compiled = mPrograms.compiles() != compilesBefore;
+  out.stats.compiled = mPrograms->compiles() != compilesBefore;
   return out;
 }
 

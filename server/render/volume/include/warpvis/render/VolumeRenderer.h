@@ -47,6 +47,9 @@ struct RendererOptions {
   bool withoutStencil = false;
   // Empty-space skipping for raycast (RAY_BOUNDS): same image, fewer samples. Off: march the box.
   bool skipEmptySpace = true;
+  // Compiled shader variants, shared by every renderer on one context (a daemon's datasets):
+  // a variant is compiled once per context, not once per renderer. Null: the renderer's own.
+  std::shared_ptr<ProgramCache> programs;
 };
 
 // One zone of a multi-zone volume: its geometry and the warp built for it.
@@ -115,7 +118,7 @@ class VolumeRenderer {
 
   // The features render() would compile for this scene.
   ShaderFeatures featuresFor(const Scene& scene) const;
-  const ProgramCache& programs() const { return mPrograms; }
+  const ProgramCache& programs() const { return *mPrograms; }
 
  private:
   VolumeRenderer() = default;
@@ -141,7 +144,7 @@ class VolumeRenderer {
   bool mUploaded = false;  // the scalar texture holds a ScalarUpload (mScalars is empty)
   UploadCounters mCounters;
   std::unique_ptr<Gpu> mGpu;
-  ProgramCache mPrograms;
+  std::shared_ptr<ProgramCache> mPrograms;
   std::optional<ResampledLattice> mLattice;
   std::unique_ptr<MultiZone> mMulti;  // set by setVolumes with more than one zone
 };
