@@ -49,7 +49,7 @@ struct RendererOptions {
   bool skipEmptySpace = true;
   // Compiled shader variants, shared by every renderer on one context (a daemon's datasets):
   // a variant is compiled once per context, not once per renderer. Null: the renderer's own.
-  std::shared_ptr<ProgramCache> programs;
+  std::shared_ptr<ProgramCache> programs = nullptr;
 };
 
 // One zone of a multi-zone volume: its geometry and the warp built for it.
