@@ -89,10 +89,17 @@ TEST(Catalog, PvdPiecesAreNotListedSeparately) {
   write(r / "series" / "p0.vts");
   write(r / "series" / "p1.vts");
   write(r / "series" / "other.vts");  // named by no .pvd: listed
+  write(r / "blocks.vtm", R"(<?xml version="1.0"?>
+<VTKFile type="vtkMultiBlockDataSet"><vtkMultiBlockDataSet>
+  <Block index="0"><DataSet index="0" file="blocks/b0.vts"/></Block>
+  <DataSet index="1" file="blocks/b1.vts"/>
+</vtkMultiBlockDataSet></VTKFile>)");
+  write(r / "blocks" / "b0.vts");
+  write(r / "blocks" / "b1.vts");
   write(r / "bad.pvd", "<VTKFile><Collection>");
   auto c = Catalog::scan(r);
   ASSERT_TRUE(c) << c.error().message;
-  EXPECT_EQ(names(*c), (std::vector<std::string>{"series", "series/other"})) << joined(names(*c));
+  EXPECT_EQ(names(*c), (std::vector<std::string>{"blocks", "series", "series/other"})) << joined(names(*c));
   EXPECT_TRUE(std::any_of(c->notes().begin(), c->notes().end(), [](const std::string& n) {
     return n.find("bad.pvd") != std::string::npos;
   })) << joined(c->notes());

@@ -835,5 +835,53 @@ TEST(DatasetRealDataTest, CombustorPiecesInAPvd) {
   expectContains(openError(dir.path() / "times.pvd"), "multicomb_1.vts is 8x12x9");
 }
 
+// The same pieces in a VTK multiblock (.vtm): its .vts leaves, nested blocks included, in
+// document order, are the zones of one step; the same pieces as numbered files with
+// OpenOptions::pieces; a leaf that is not a structured grid or leaves the folder is refused.
+TEST(DatasetRealDataTest, CombustorPiecesInAVtmAndAsNumberedPieces) {
+  WARPVIS_SHARED_DATA(pieces, "combustor/vts-pieces");
+  test::TempDir dir;
+  for (int p = 0; p < 3; ++p) {
+    const std::string name = "multicomb_" + std::to_string(p) + ".vts";
+    fs::copy_file(pieces / name, dir.path() / name);
+  }
+  auto vtm = [](const std::string& body) {
+    return "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\">\n"
+           "<vtkMultiBlockDataSet>\n" +
+           body + "</vtkMultiBlockDataSet>\n</VTKFile>\n";
+  };
+  writeText(dir.path() / "blocks.vtm", vtm("<Block index=\"0\"><DataSet index=\"0\" file=\"multicomb_2.vts\"/>"
+                                           "<DataSet index=\"1\" file=\"\"/></Block>\n"
+                                           "<DataSet index=\"1\" file=\"multicomb_0.vts\"/>\n"
+                                           "<Block index=\"2\"><Block index=\"0\">"
+                                           "<DataSet index=\"0\" file=\"multicomb_1.vts\"/></Block></Block>\n"));
+  auto blocks = openOrFail(dir.path() / "blocks.vtm");
+  ASSERT_TRUE(blocks);
+  ASSERT_EQ(blocks->zones().size(), 3u);
+  EXPECT_EQ(blocks->zones()[0].name(), "multicomb_2");
+  EXPECT_EQ(blocks->zones()[1].name(), "multicomb_0");
+  EXPECT_EQ(blocks->zones()[2].name(), "multicomb_1");
+  expectRange(finiteRange(read(*blocks, "Density", 0, 2)), 0.19899878, 0.63863856, 1e-8, "piece 1 Density");
+
+  OpenOptions numbered;
+  numbered.pieces = {dir.path() / "multicomb_1.vts", dir.path() / "multicomb_2.vts"};
+  auto three = openDataset(dir.path() / "multicomb_0.vts", numbered);
+  ASSERT_TRUE(three) << three.error().message;
+  ASSERT_EQ((*three)->zones().size(), 3u);
+  expectRange(finiteRange(read(**three, "Density", 0, 2)), 0.21289228, 0.63989735, 1e-8, "piece 2 Density");
+
+  writeText(dir.path() / "unstructured.vtm", vtm("<DataSet index=\"0\" file=\"cells.vtu\"/>\n"));
+  expectContains(openError(dir.path() / "unstructured.vtm"), "only StructuredGrid pieces (.vts)");
+  writeText(dir.path() / "escape.vtm", vtm("<DataSet index=\"0\" file=\"../multicomb_0.vts\"/>\n"));
+  expectContains(openError(dir.path() / "escape.vtm"), "leaves the .vtm's folder");
+  writeText(dir.path() / "empty.vtm", vtm(""));
+  expectContains(openError(dir.path() / "empty.vtm"), "holds no <DataSet> with a file");
+  OpenOptions wrong;
+  wrong.pieces = {dir.path() / "multicomb_1.vts"};
+  auto refused = openDataset(dir.path() / "blocks.vtm", wrong);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("names its own pieces"), std::string::npos) << refused.error().message;
+}
+
 }  // namespace
 }  // namespace warpvis::dataset

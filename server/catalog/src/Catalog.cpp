@@ -138,7 +138,7 @@ bool isRawDescriptor(const fs::path& path) {
   return f != j.end() && f->is_string() && f->get<std::string>() == "warpvis-raw";
 }
 
-// The canonical paths of a .pvd's DataSet files, resolved against its folder.
+// The canonical paths of a .pvd's or .vtm's DataSet files, resolved against its folder.
 Result<std::vector<fs::path>> pvdPieces(const fs::path& pvd) {
   auto text = readSmallFile(pvd, kMaxPvdBytes);
   if (!text) return text.error();
@@ -251,7 +251,7 @@ class Scanner {
   }
 
   std::vector<Candidate> candidates;
-  std::set<fs::path> pieces;  // canonical paths named by the listed .pvd files
+  std::set<fs::path> pieces;  // canonical paths named by the listed .pvd and .vtm files
   std::vector<std::string>& notes() { return mNotes; }
 
  private:
@@ -265,7 +265,7 @@ class Scanner {
       // listed as is: libcgns reads the header when the dataset is opened
     } else if (endsWith(l, ".vts")) {
       vts = true;
-    } else if (endsWith(l, ".pvd")) {
+    } else if (endsWith(l, ".pvd") || endsWith(l, ".vtm")) {
       auto p = pvdPieces(canon);
       if (!p) {
         mNotes.push_back("skipped " + inQuotes(relFile) + ": " + p.error().message);

@@ -53,7 +53,7 @@ class GeometryDataset final : public Dataset {
 GridFormat classifyGridFile(const fs::path& file) {
   const std::string ext = file.extension().string();
   if (ext == ".cgns" || endsWith(file.filename().string(), ".cgns.gz")) return GridFormat::Cgns;
-  if (ext == ".vts" || ext == ".pvd") return GridFormat::Vtk;
+  if (ext == ".vts" || ext == ".pvd" || ext == ".vtm") return GridFormat::Vtk;
   if (ext == ".json") return GridFormat::Raw;
   if (ext == ".p3d") return GridFormat::Plot3dMeta;
   return GridFormat::Plot3d;

@@ -1,5 +1,6 @@
-// VTK XML: one .vts piece (one zone, one step), or a .pvd collection whose distinct times are the
-// steps and whose parts at the first time are the zones.
+// VTK XML: one .vts piece (one zone, one step; more pieces through OpenOptions::pieces), a .vtm
+// multiblock whose .vts leaves are the zones of one step, or a .pvd collection whose distinct
+// times are the steps and whose parts at the first time are the zones.
 
 #include <warpvis/grid/Vtk.h>
 
@@ -150,6 +151,15 @@ class VtkSource final : public Dataset {
 Result<std::unique_ptr<Dataset>> openVtk(const fs::path& path, const OpenOptions& options) {
   vtk::Options vtkOptions;
   vtkOptions.maxBytes = options.maxBytes;
+  if (path.extension() == ".vtm") {
+    if (!options.pieces.empty()) {
+      return makeError(ErrorCode::InvalidArgument,
+                       path.string() + ": a .vtm names its own pieces; extra pieces are for a .vts");
+    }
+    auto pieces = vtk::readVtm(path);
+    if (!pieces) return pieces.error();
+    return VtkSource::open(path, {0.0}, {*pieces}, vtkOptions);
+  }
   if (path.extension() != ".pvd") {
     std::vector<fs::path> zones{path};
     zones.insert(zones.end(), options.pieces.begin(), options.pieces.end());

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <pugixml.hpp>
 
@@ -365,6 +366,23 @@ Result<StructuredGrid> readVts(const std::filesystem::path& path, const Options&
                         std::move(*arrays)};
 }
 
+namespace {
+
+// A collection's DataSet file: relative, inside the collection's folder.
+Result<fs::path> pieceFile(const fs::path& collection, const std::string& name, const std::string& where) {
+  const fs::path rel(name);
+  if (name.empty()) return bad(where, "the file attribute is missing or empty");
+  if (rel.is_absolute() || rel.has_root_path()) return bad(where, "the file must be a relative path");
+  for (const auto& part : rel) {
+    if (part == "..") {
+      return bad(where, "the file leaves the " + collection.extension().string() + "'s folder ('..' is refused)");
+    }
+  }
+  return collection.parent_path() / rel;
+}
+
+}  // namespace
+
 Result<std::vector<PvdEntry>> readPvd(const std::filesystem::path& path) {
   const std::string file = path.string();
   // A collection is a short index; a large limit only guards against being handed a huge file.
@@ -381,14 +399,10 @@ Result<std::vector<PvdEntry>> readPvd(const std::filesystem::path& path) {
   for (const pugi::xml_node& node : collection.children("DataSet")) {
     const std::string name = node.attribute("file").value();
     const std::string where = file + ": <DataSet file='" + name + "'>";
-    const fs::path rel(name);
-    if (name.empty()) return bad(where, "the file attribute is missing or empty");
-    if (rel.is_absolute() || rel.has_root_path()) return bad(where, "the file must be a relative path");
-    for (const auto& part : rel) {
-      if (part == "..") return bad(where, "the file leaves the .pvd's folder ('..' is refused)");
-    }
+    auto piece = pieceFile(path, name, where);
+    if (!piece) return piece.error();
     PvdEntry entry;
-    entry.file = path.parent_path() / rel;
+    entry.file = std::move(*piece);
     if (const auto t = node.attribute("timestep"); !t.empty()) {
       const std::string s = t.value();
       if (!parseNumber(std::string_view(s), entry.time) || !std::isfinite(entry.time)) {
@@ -406,6 +420,42 @@ Result<std::vector<PvdEntry>> readPvd(const std::filesystem::path& path) {
     return a.time != b.time ? a.time < b.time : a.part < b.part;
   });
   return entries;
+}
+
+Result<std::vector<std::filesystem::path>> readVtm(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  auto text = slurp(path, std::int64_t{256} << 20);
+  if (!text) return text.error();
+  pugi::xml_document doc;
+  if (auto ok = parseXml(doc, *text, file); !ok) return ok.error();
+  auto root = vtkRoot(doc, file, "vtkMultiBlockDataSet");
+  if (!root) return root.error();
+  const pugi::xml_node top = root->child("vtkMultiBlockDataSet");
+  if (!top) return bad(file, "<VTKFile> holds no <vtkMultiBlockDataSet>");
+  std::vector<fs::path> pieces;
+  // Depth first, in document order: the leaves are the zones.
+  std::function<Result<void>(const pugi::xml_node&, int)> visit = [&](const pugi::xml_node& node,
+                                                                      int depth) -> Result<void> {
+    if (depth > 64) return bad(file, "<Block>s nested over 64 deep");
+    for (const pugi::xml_node& child : node.children()) {
+      const std::string_view tag = child.name();
+      if (tag == "Block") {
+        if (auto ok = visit(child, depth + 1); !ok) return ok;
+      } else if (tag == "DataSet") {
+        const std::string name = child.attribute("file").value();
+        if (name.empty()) continue;  // an empty leaf (a block with no data from that writer)
+        const std::string where = file + ": <DataSet file='" + name + "'>";
+        auto piece = pieceFile(path, name, where);
+        if (!piece) return piece.error();
+        if (piece->extension() != ".vts") return bad(where, "only StructuredGrid pieces (.vts) are curvilinear zones");
+        pieces.push_back(std::move(*piece));
+      }
+    }
+    return {};
+  };
+  if (auto ok = visit(top, 0); !ok) return ok.error();
+  if (pieces.empty()) return bad(file, "<vtkMultiBlockDataSet> holds no <DataSet> with a file");
+  return pieces;
 }
 
 }  // namespace warpvis::grid::vtk

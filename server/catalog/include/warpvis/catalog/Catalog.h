@@ -9,11 +9,12 @@
 //   .json      only warpvis-raw descriptors (an object whose "format" is "warpvis-raw"; files
 //              above 1 MiB and any file named warpvis-catalog.json are skipped unread)
 //   .p3d       VTK PLOT3D descriptors that grid::plot3d::readMeta accepts (files present, 3D)
-//   .vts .pvd .cgns .cgns.gz
+//   .vts .pvd .vtm .cgns .cgns.gz (numbered pieces NAME_0.vts, NAME_1.vts, … in one folder are
+//              one entry NAME, its zones in number order)
 //   PLOT3D grids `S.xyz`, `S.x`, `S.g`, `Sxyz.bin` with a Q file beside them (`S.q`, `Sq.bin`);
 //              a function file `S.f` / `Sf.bin` is attached when present. Grids without a Q
 //              file are not listed: those extensions are too common to guess on.
-// A .vts named by a .pvd that is listed is a piece of it and is not listed on its own.
+// A .vts named by a .pvd or .vtm that is listed is a piece of it and is not listed on its own.
 // Names: the path relative to the root, '/'-separated, without the extension (for PLOT3D pairs
 // without the "xyz" marker either: blunt-fin/bluntfinxyz.bin is "blunt-fin/bluntfin"). Where two
 // files would share a name, each keeps its full relative path with extension instead. Files and

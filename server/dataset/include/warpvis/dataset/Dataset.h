@@ -12,7 +12,8 @@
 //   .vts / .pvd      VTK StructuredGrid: scalar point arrays by name, arrays of several
 //                    components as "NAME_magnitude". A .pvd's distinct times are the steps and
 //                    the parts of its first time the zones; later entries must match their dims.
-//                    A .vts with OpenOptions::pieces is one step whose zones are those pieces.
+//                    A .vts with OpenOptions::pieces is one step whose zones are those pieces;
+//   .vtm             a VTK multiblock: its .vts leaves (nested blocks too) are the zones of one step.
 //   .cgns[.gz]       CGNS: structured zones of the first base, FlowSolution_t nodes as steps;
 //                    fields present in every zone and step (others are left out with a note).
 //   anything else    PLOT3D grid, with OpenOptions::q (fields: the Plot3dDerived quantities,

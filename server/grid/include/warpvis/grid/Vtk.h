@@ -43,4 +43,9 @@ struct PvdEntry {
 // Entries sorted by (time, part). Refuses file names that leave the .pvd's folder.
 Result<std::vector<PvdEntry>> readPvd(const std::filesystem::path& path);
 
+// A .vtm (vtkMultiBlockDataSet): the .vts files of its <DataSet> leaves, nested <Block>s
+// included, in document order — one zone each. Refuses file names that leave the .vtm's folder
+// and leaves of other types (.vtu, .vti: not structured grids), naming them.
+Result<std::vector<std::filesystem::path>> readVtm(const std::filesystem::path& path);
+
 }  // namespace warpvis::grid::vtk
