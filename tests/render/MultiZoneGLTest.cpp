@@ -282,12 +282,17 @@ Overlapping overlappingBoxes(bool fineIsFringe) {
   return o;
 }
 
+// The fine zone's value (1) shows strongly, the coarse one's (0) faintly.
+Scene overlapScene(const Overlapping& o) {
+  Scene s = sceneFor(o.volume.box(), o.volume.values);
+  s.transfer.opacity = {{0.0, 0.1}, {1.0, 0.9}};
+  return resolveScene(s, o.volume.box());
+}
+
 TEST(MultiZoneGLTest, TheFinerZoneWinsWhereZonesOverlap) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   const Overlapping o = overlappingBoxes(false);
-  Scene s = sceneFor(o.volume.box(), o.volume.values);
-  s.transfer.opacity = {{0.0, 0.1}, {1.0, 0.9}};  // the fine zone's value shows strongly
-  s = resolveScene(s, o.volume.box());
+  const Scene s = overlapScene(o);
   const Rendered r = renderBoth(o.volume, s);
   expectWithinBound("overlapping boxes, finer wins", r);
   EXPECT_TRUE(r.features.overlap);
@@ -302,9 +307,7 @@ TEST(MultiZoneGLTest, TheFinerZoneWinsWhereZonesOverlap) {
 TEST(MultiZoneGLTest, AFringeZoneYieldsToTheFieldZoneThatHoldsThePoint) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   const Overlapping o = overlappingBoxes(true);  // every node of the fine zone is fringe
-  Scene s = sceneFor(o.volume.box(), o.volume.values);
-  s.transfer.opacity = {{0.0, 0.1}, {1.0, 0.9}};
-  s = resolveScene(s, o.volume.box());
+  const Scene s = overlapScene(o);
   const Rendered r = renderBoth(o.volume, s);
   expectWithinBound("overlapping boxes, fringe yields", r);
   EXPECT_TRUE(r.features.overlap);

@@ -395,7 +395,7 @@ TEST(VolumeRendererGLTest, RefusesAWarpOfAnotherZone) {
   auto a = shearedBox(), b = shell();
   auto e = r->setVolume(a, test::buildWarpOrDie(*b, 16));
   ASSERT_FALSE(e);
-  EXPECT_NE(e.error().message.find("not built for zone"), std::string::npos) << e.error().message;
+  EXPECT_NE(e.error().message.find("the warp was not built for this zone"), std::string::npos) << e.error().message;
 }
 
 }  // namespace

@@ -63,18 +63,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
       return makeError(ErrorCode::InvalidArgument, "setVolumes: zone " + std::to_string(z) + " has no grid or warp");
     }
     const std::string name = "zone " + std::to_string(z) + " '" + v.zone->name() + "'";
-    const glm::dvec3 size = v.warp->box.size();
-    if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
-      return makeError(ErrorCode::InvalidArgument, name + " has a flat bounding box: nothing to render");
-    }
-    const auto voxels = static_cast<std::size_t>(v.warp->res.voxels());
-    if (v.warp->str.size() != voxels || v.warp->cls.size() != voxels) {
-      return makeError(ErrorCode::InvalidArgument,
-                       name + ": the warp's arrays do not match its resolution " + v.warp->res.toString());
-    }
-    if (v.warp->box.lo != v.zone->bounds().lo || v.warp->box.hi != v.zone->bounds().hi) {
-      return makeError(ErrorCode::InvalidArgument, name + ": the warp was not built for this zone (its box differs)");
-    }
+    if (auto ok = checkZoneVolume(*v.zone, *v.warp, name); !ok) return ok;
     m->box.lo = glm::min(m->box.lo, v.zone->bounds().lo);
     m->box.hi = glm::max(m->box.hi, v.zone->bounds().hi);
     m->bricks.push_back(occupiedBricks(*v.warp));
@@ -96,19 +85,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
   // The one-zone state goes: one renderer shows one volume at a time.
   mZone.reset();
   mWarp.reset();
-  mScalars.clear();
-  mStep.reset();
-  mUploaded = false;
-  mLattice.reset();
-  mGpu->warp = gl::Texture(gl::NoCreate);
-  mGpu->warpPrecision.reset();
-  mGpu->scalar = gl::Texture(gl::NoCreate);
-  mGpu->scalarFormat.reset();
-  mGpu->scalarStep.reset();
-  mGpu->scalarMissing = false;
-  mGpu->resampled = gl::Texture(gl::NoCreate);
-  mGpu->bricks.reset();
-  mGpu->brickBuffer = gl::Buffer(gl::NoCreate);
+  clearVolumeState(false);
   mMulti = std::move(m);
   Scene all;
   return prepareZones(all);

@@ -14,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace warpvis::render {
@@ -50,6 +51,9 @@ struct Uniforms {
     glProgramUniformMatrix4fv(program, at(name), 1, GL_FALSE, glm::value_ptr(m));
   }
 };
+
+// What setVolume and setVolumes check of a zone and its warp; `name` names the zone in errors.
+Result<void> checkZoneVolume(const grid::Zone& zone, const warp::Warp& warp, const std::string& name);
 
 }  // namespace detail
 

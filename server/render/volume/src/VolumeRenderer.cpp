@@ -60,34 +60,30 @@ Result<std::unique_ptr<VolumeRenderer>> VolumeRenderer::create(const RendererOpt
   return r;
 }
 
-Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp) {
-  if (!zone || !warp) return makeError(ErrorCode::InvalidArgument, "setVolume: zone and warp are required");
-  const glm::dvec3 size = warp->box.size();
+Result<void> detail::checkZoneVolume(const grid::Zone& zone, const warp::Warp& warp, const std::string& name) {
+  const glm::dvec3 size = warp.box.size();
   if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
-    return makeError(ErrorCode::InvalidArgument,
-                     "zone '" + zone->name() + "' has a flat bounding box: nothing to render");
+    return makeError(ErrorCode::InvalidArgument, name + " has a flat bounding box: nothing to render");
   }
-  const auto voxels = static_cast<std::size_t>(warp->res.voxels());
-  if (warp->str.size() != voxels || warp->cls.size() != voxels) {
+  const auto voxels = static_cast<std::size_t>(warp.res.voxels());
+  if (warp.str.size() != voxels || warp.cls.size() != voxels) {
     return makeError(ErrorCode::InvalidArgument,
-                     "setVolume: the warp's arrays do not match its resolution " + warp->res.toString());
+                     name + ": the warp's arrays do not match its resolution " + warp.res.toString());
   }
-  if (warp->box.lo != zone->bounds().lo || warp->box.hi != zone->bounds().hi) {
-    return makeError(ErrorCode::InvalidArgument,
-                     "setVolume: the warp was not built for zone '" + zone->name() + "' (its box differs)");
+  if (warp.box.lo != zone.bounds().lo || warp.box.hi != zone.bounds().hi) {
+    return makeError(ErrorCode::InvalidArgument, name + ": the warp was not built for this zone (its box differs)");
   }
-  mMulti.reset();
-  // A moving grid keeps its dims from step to step: the scalar texture's storage stays.
-  const bool sameDims = mZone && mZone->dims() == zone->dims();
-  mZone = std::move(zone);
-  mWarp = std::move(warp);
+  return {};
+}
+
+void VolumeRenderer::clearVolumeState(bool keepScalarStorage) {
   mScalars.clear();
   mStep.reset();
   mUploaded = false;
   mLattice.reset();
   mGpu->warp = gl::Texture(gl::NoCreate);
   mGpu->warpPrecision.reset();
-  if (!sameDims) {
+  if (!keepScalarStorage) {
     mGpu->scalar = gl::Texture(gl::NoCreate);
     mGpu->scalarFormat.reset();
   }
@@ -95,8 +91,20 @@ Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, s
   mGpu->scalarMissing = false;
   mGpu->resampled = gl::Texture(gl::NoCreate);
   mGpu->resampledStep.reset();
-  mGpu->bricks = detail::occupiedBricks(*mWarp);
+  mGpu->bricks.reset();
   mGpu->brickBuffer = gl::Buffer(gl::NoCreate);
+}
+
+Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp) {
+  if (!zone || !warp) return makeError(ErrorCode::InvalidArgument, "setVolume: zone and warp are required");
+  if (auto ok = detail::checkZoneVolume(*zone, *warp, "zone '" + zone->name() + "'"); !ok) return ok;
+  mMulti.reset();
+  // A moving grid keeps its dims from step to step: the scalar texture's storage stays.
+  const bool sameDims = mZone && mZone->dims() == zone->dims();
+  mZone = std::move(zone);
+  mWarp = std::move(warp);
+  clearVolumeState(sameDims);
+  mGpu->bricks = detail::occupiedBricks(*mWarp);
   return {};
 }
 

@@ -130,6 +130,9 @@ class VolumeRenderer {
   Result<void> ensureTable(const Scene& scene, bool precorrected);
   Result<void> ensureTargets(int width, int height, bool accumulation);
   struct MultiZone;
+  // Forgets the current volume's textures and steps (keepScalarStorage: the scalar texture's
+  // storage stays, for a moving grid of unchanged dims).
+  void clearVolumeState(bool keepScalarStorage);
   Result<void> prepareZones(const Scene& scene);
   Result<void> ensureZoneTextures(const Scene& scene, const ShaderFeatures& features);
   void setZoneUniforms(GLuint program) const;
