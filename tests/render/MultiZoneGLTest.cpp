@@ -30,11 +30,7 @@
 namespace warpvis::render {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kWidth = 48, kHeight = 36;  // the sanitizer build runs the reference ~10x slower
-#else
-constexpr int kWidth = 96, kHeight = 72;
-#endif
+constexpr int kWidth = test::kAccuracyWidth, kHeight = test::kAccuracyHeight;
 
 using ZonePtr = std::shared_ptr<const grid::Zone>;
 using WarpPtr = std::shared_ptr<const warp::Warp>;

@@ -10,6 +10,13 @@
 
 namespace warpvis::test {
 
+// The image size of the accuracy tests against the exact reference.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr int kAccuracyWidth = 48, kAccuracyHeight = 36;  // the sanitizer build runs the reference ~10x slower
+#else
+inline constexpr int kAccuracyWidth = 96, kAccuracyHeight = 72;
+#endif
+
 // The paper's Figure 3 case: an annulus (radius 1..2, z 0..thickness) open by `gapAngle`
 // radians around +x, so its two arms (the t = 0 and t = max faces) face each other across a
 // narrow gap; i runs in radius, j in angle, k in z.
