@@ -90,28 +90,6 @@ double medianFrame(render::VolumeRenderer& r, render::Scene s, const grid::Aabb&
   return median(times);
 }
 
-pipeline::ZoneSet setOf(std::vector<std::shared_ptr<const grid::Zone>> zones, std::int64_t voxels) {
-  pipeline::ZoneSet set;
-  set.box = zones[0]->bounds();
-  std::vector<grid::Aabb> boxes;
-  for (const auto& z : zones) {
-    boxes.push_back(z->bounds());
-    set.box.lo = glm::min(set.box.lo, z->bounds().lo);
-    set.box.hi = glm::max(set.box.hi, z->bounds().hi);
-  }
-  const auto res = warp::resolutionsForBudget(boxes, voxels);
-  for (std::size_t n = 0; n < zones.size(); ++n) {
-    pipeline::ZonePiece p;
-    p.datasetZone = n;
-    p.range = grid::NodeRange::whole(zones[n]->dims());
-    p.zone = zones[n];
-    p.warp = std::make_shared<const warp::Warp>(
-        orDie(warp::buildWarp(*zones[n], {res[n], warp::Method::Trilinear, 0}), "warp"));
-    set.pieces.push_back(std::move(p));
-  }
-  return set;
-}
-
 std::string mib(std::size_t bytes) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", double(bytes) / (1024.0 * 1024.0));
@@ -132,13 +110,17 @@ void shellCuts() {
   std::printf("|---|---|---|---|---|---|---|\n");
   double uncut = 0.0;
   for (const std::array<int, 3> parts : {std::array<int, 3>{1, 1, 1}, {2, 1, 1}, {2, 2, 2}, {5, 5, 5}}) {
-    std::vector<std::shared_ptr<const grid::Zone>> zones;
+    std::vector<grid::Zone> zones;
     std::vector<std::vector<float>> pieceValues;
     for (const grid::NodeRange& r : grid::cutRange(grid::NodeRange::whole(whole->dims()), parts)) {
-      zones.push_back(std::make_shared<const grid::Zone>(orDie(grid::subZone(*whole, r, "piece"), "piece")));
+      zones.push_back(orDie(grid::subZone(*whole, r, "piece"), "piece"));
       pieceValues.push_back(grid::slicePieceScalars(whole->dims(), values, r));
     }
-    const pipeline::ZoneSet set = setOf(zones, voxels);
+    // The pieces as they are (no seam splitting), warps from the shared budget.
+    pipeline::ZoneSetOptions o;
+    o.splitSeams = false;
+    o.warpVoxels = voxels;
+    const pipeline::ZoneSet set = orDie(pipeline::prepareZoneSet(zones, o), "zones");
     auto r = orDie(render::VolumeRenderer::create(), "renderer");
     if (auto ok = pipeline::loadZoneSet(*r, set, pieceValues, 0); !ok) die(ok.error().message);
     const render::Scene s = sceneFor(set.box, pieceValues);

@@ -283,22 +283,13 @@ int run(const RenderOptions& o) {
   std::printf("%s: %zu of %zu zone(s) as %zu piece(s), field '%s', step %zu (t = %g)\n", data.name().c_str(),
               datasetZones, data.zones().size(), set.pieces.size(), data.fields()[field].name.c_str(), o.step,
               data.steps()[o.step].time);
-  for (const std::string& note : set.notes) std::printf("  note: %s\n", note.c_str());
-  for (std::size_t n = 0; n < set.datasetZones.size(); ++n) {
-    if (set.seamCrossings[n] == 0) continue;
-    const std::size_t zone = set.datasetZones[n];
-    const auto pieces = std::count_if(set.pieces.begin(), set.pieces.end(),
-                                      [&](const pipeline::ZonePiece& p) { return p.datasetZone == zone; });
-    std::printf("  zone %zu '%s' closes on itself (%lld seam crossings): split into %lld pieces\n", zone,
-                data.zones()[zone].name().c_str(), static_cast<long long>(set.seamCrossings[n]),
-                static_cast<long long>(pieces));
-    for (const pipeline::ZonePiece& p : set.pieces) {
-      if (p.datasetZone != zone) continue;
-      std::printf("    nodes i %lld..%lld, j %lld..%lld, k %lld..%lld\n", static_cast<long long>(p.range.lo[0]),
-                  static_cast<long long>(p.range.hi[0]), static_cast<long long>(p.range.lo[1]),
-                  static_cast<long long>(p.range.hi[1]), static_cast<long long>(p.range.lo[2]),
-                  static_cast<long long>(p.range.hi[2]));
-    }
+  for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
+  for (const pipeline::ZonePiece& p : set.pieces) {
+    if (p.whole) continue;
+    std::printf("    zone %zu piece: nodes i %lld..%lld, j %lld..%lld, k %lld..%lld\n", p.datasetZone,
+                static_cast<long long>(p.range.lo[0]), static_cast<long long>(p.range.hi[0]),
+                static_cast<long long>(p.range.lo[1]), static_cast<long long>(p.range.hi[1]),
+                static_cast<long long>(p.range.lo[2]), static_cast<long long>(p.range.hi[2]));
   }
   if (zo.buildWarps) {
     std::int64_t voxels = 0, interior = 0, boundary = 0, exterior = 0;

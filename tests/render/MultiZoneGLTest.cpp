@@ -60,17 +60,18 @@ ZonePtr own(Result<grid::Zone> z) {
   return std::make_shared<const grid::Zone>(std::move(*z));
 }
 
-// Warps from one shared budget, as the pipeline builds them.
+// Warps from one shared budget, built by the pipeline (the zones as they are: no seam splits).
 std::vector<WarpPtr> warpsFor(const std::vector<ZonePtr>& zones, std::int64_t voxels) {
-  std::vector<grid::Aabb> boxes;
-  for (const ZonePtr& z : zones) boxes.push_back(z->bounds());
-  const auto res = warp::resolutionsForBudget(boxes, voxels);
+  std::vector<grid::Zone> copies;
+  for (const ZonePtr& z : zones) copies.push_back(*z);
+  pipeline::ZoneSetOptions o;
+  o.splitSeams = false;
+  o.warpVoxels = voxels;
+  auto set = pipeline::prepareZoneSet(copies, o);
+  EXPECT_TRUE(set) << set.error().message;
   std::vector<WarpPtr> out;
-  for (std::size_t n = 0; n < zones.size(); ++n) {
-    auto w = warp::buildWarp(*zones[n], {res[n], warp::Method::Trilinear, 0});
-    EXPECT_TRUE(w) << w.error().message;
-    out.push_back(std::make_shared<const warp::Warp>(std::move(*w)));
-  }
+  if (set)
+    for (const pipeline::ZonePiece& p : set->pieces) out.push_back(p.warp);
   return out;
 }
 
@@ -364,15 +365,47 @@ TEST(MultiZoneGLTest, HiddenZonesAreLeftOutAndShowingThemAgainUploadsNoWarp) {
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().message.find("scene.zones: 2"), std::string::npos) << missing.error().message;
   // Per-zone values of the wrong size name the zone.
+  ASSERT_NE(pieces.values[0].size(), pieces.values[1].size());  // 12 and 13 nodes across the cut
   auto wrong = (*r)->setScalars(1, pieces.values[0], 8);
-  if (pieces.values[0].size() != pieces.values[1].size()) {
-    ASSERT_FALSE(wrong);
-    EXPECT_NE(wrong.error().message.find("zone 1"), std::string::npos) << wrong.error().message;
-  }
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().message.find("zone 1"), std::string::npos) << wrong.error().message;
   // Resampled mode is one zone's.
   s.zones.clear();
   s.mode = RenderMode::Resampled;
   EXPECT_FALSE((*r)->render(s));
+}
+
+// 16-bit scalars share one range over the visible zones: a frame of the same zones and steps
+// uploads nothing again; hiding a zone repacks the others with their own range.
+TEST(MultiZoneGLTest, Unorm16ScalarsKeepTheirRangeUntilTheZonesOrStepsChange) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  grid::ShellSectorParams p;
+  p.dims = {24, 24, 12};
+  auto whole = own(grid::makeShellSector(p));
+  const auto values = wave(*whole, whole->bounds());
+  const Volume pieces = cut(whole, values, {2, 1, 1}, 32 * 32 * 32);
+  Scene s = sceneFor(whole->bounds(), {values});
+  s.scalarPrecision = Precision::Unorm16;
+  auto r = VolumeRenderer::create();
+  ASSERT_TRUE(r);
+  ASSERT_TRUE(pipeline::loadZoneSet(**r, setOf(pieces), pieces.values, 0));
+  auto first = (*r)->render(s);
+  ASSERT_TRUE(first) << first.error().message;
+  const auto uploads = (*r)->counters().scalarUploads;
+  EXPECT_EQ(uploads, 2u);
+  auto again = (*r)->render(s);
+  ASSERT_TRUE(again);
+  EXPECT_EQ((*r)->counters().scalarUploads, uploads) << "an unchanged scene uploaded scalars again";
+  EXPECT_EQ(rmse(again->image, first->image), 0.0);
+  s.zones = {1};
+  auto one = (*r)->render(s);
+  ASSERT_TRUE(one);
+  EXPECT_EQ((*r)->counters().scalarUploads, uploads + 1) << "zone 1 alone is packed with its own range";
+  // Against the float frame of zone 1 alone: within the 16-bit quantisation (well under a byte).
+  s.scalarPrecision = Precision::Float32;
+  auto exact = (*r)->render(s);
+  ASSERT_TRUE(exact);
+  EXPECT_LT(rmse(one->image, exact->image), 0.5);
 }
 
 TEST(MultiZoneGLTest, AWarpBuiltForAnotherZoneIsRefusedNamingTheZone) {

@@ -1,5 +1,6 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/pipeline/ZoneSet.h>
 #include <warpvis/warp/Seams.h>
 #include <warpvis/warp/WarpFile.h>
 
@@ -137,38 +138,19 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   const auto& zones = (*data)->zones();
   std::optional<warp::WarpCache> cache;
   if (!mOptions.warpCacheDir.empty()) cache.emplace(mOptions.warpCacheDir);
-  // Zones that close on themselves are split at their seams, then every piece gets its warp
-  // from one budget shared by all (the same voxel spacing everywhere).
-  for (std::size_t z = 0; z < zones.size(); ++z) {
-    const grid::Zone& zone = zones[z];
-    ds->context.zoneBoxes.push_back(zone.bounds());
-    const glm::dvec3 size = zone.bounds().size();
-    if (!(size.x > 0.0 && size.y > 0.0 && size.z > 0.0)) {
-      ds->notes.push_back("zone " + std::to_string(z) + " '" + zone.name() +
-                          "' has a flat bounding box (zero volume): nothing in it to render");
-      continue;
-    }
-    progress({"warp", 0.0, "looking for seams in zone " + std::to_string(z + 1) + "/" + std::to_string(zones.size())});
-    auto split = warp::splitAtSeams(zone);
-    if (!split) return makeError(split.error().code, "zone " + std::to_string(z) + ": " + split.error().message);
-    for (const grid::NodeRange& range : split->pieces) {
-      const bool whole = split->pieces.size() == 1;
-      if (whole) {
-        ds->zones.push_back(std::make_shared<const grid::Zone>(zone));
-      } else {
-        auto piece = grid::subZone(zone, range, zone.name() + " (seam piece)");
-        if (!piece) return piece.error();
-        ds->zones.push_back(std::make_shared<const grid::Zone>(std::move(*piece)));
-      }
-      ds->sources.push_back({z, range, whole});
-    }
-    if (split->pieces.size() > 1) {
-      ds->notes.push_back("zone " + std::to_string(z) + " '" + zone.name() + "' closes on itself (" +
-                          std::to_string(split->crossings) + " seam crossings in a probe warp): rendered as " +
-                          std::to_string(split->pieces.size()) + " pieces split at the seam");
-    }
+  // The pipeline's pieces (zones that close on themselves split at their seams, flat zones left
+  // out with a note); their warps come from one budget shared by all, through the cache below.
+  for (const grid::Zone& zone : zones) ds->context.zoneBoxes.push_back(zone.bounds());
+  progress({"warp", 0.0, "looking for seams in " + std::to_string(zones.size()) + " zone(s)"});
+  pipeline::ZoneSetOptions pieceOptions;
+  pieceOptions.buildWarps = false;
+  auto set = pipeline::prepareZoneSet(zones, pieceOptions);
+  if (!set) return makeError(set.error().code, name + ": " + set.error().message);
+  ds->notes.insert(ds->notes.end(), set->notes.begin(), set->notes.end());
+  for (const pipeline::ZonePiece& p : set->pieces) {
+    ds->zones.push_back(p.zone);
+    ds->sources.push_back({p.datasetZone, p.range, p.whole});
   }
-  if (ds->zones.empty()) return makeError(ErrorCode::BadData, name + ": no zone of the dataset has a volume to render");
   std::vector<grid::Aabb> boxes;
   for (const auto& zone : ds->zones) boxes.push_back(zone->bounds());
   const std::vector<warp::Resolution> resolutions = warp::resolutionsForBudget(boxes, warp.voxels);

@@ -49,6 +49,11 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
     }
     set.datasetZones.push_back(z);
     set.seamCrossings.push_back(crossings);
+    if (ranges.size() > 1) {
+      set.notes.push_back("zone " + std::to_string(z) + " '" + zone.name() + "' closes on itself (" +
+                          std::to_string(crossings) + " seam crossings in a probe warp): split into " +
+                          std::to_string(ranges.size()) + " pieces at the seam");
+    }
     for (std::size_t p = 0; p < ranges.size(); ++p) {
       ZonePiece piece;
       piece.datasetZone = z;

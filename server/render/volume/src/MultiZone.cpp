@@ -259,7 +259,12 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
     std::fill(m.gpuSteps.begin(), m.gpuSteps.end(), std::nullopt);
   }
   glm::dvec2 decode(1.0, 0.0);
-  if (format == ScalarFormat::Unorm16) {
+  const bool current = m.decodeZones == visible && std::all_of(visible.begin(), visible.end(), [&](std::size_t z) {
+                         return m.gpuSteps[z] == m.steps[z];
+                       });
+  if (format == ScalarFormat::Unorm16 && current) {
+    decode = m.decode;  // the same zones at the same steps: the range is the one they were packed with
+  } else if (format == ScalarFormat::Unorm16) {
     // One range over the visible zones, so one decode folds into the table mapping.
     float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
     for (std::size_t z : visible)
@@ -277,6 +282,7 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
     if (decode != m.decode) std::fill(m.gpuSteps.begin(), m.gpuSteps.end(), std::nullopt);
   }
   m.decode = decode;
+  m.decodeZones = visible;
   g.scalarDecode = decode;
   g.scalarMissing = false;
   for (std::size_t z : visible) {

@@ -109,6 +109,7 @@ struct VolumeRenderer::MultiZone {
   std::optional<ScalarFormat> scalarFormat;
   std::vector<std::optional<std::uint64_t>> gpuSteps;  // per zone: the step its atlas region holds
   glm::dvec2 decode{1.0, 0.0};                         // unorm16: value = x · texel + y
+  std::vector<std::size_t> decodeZones;                // the visible zones `decode` was computed over
   gl::Texture rankAtlas{gl::NoCreate};
   gl::Buffer params{gl::NoCreate};
 

@@ -45,7 +45,7 @@ struct ZoneSet {
   std::vector<std::size_t> datasetZones;    // the dataset zones prepared, ascending
   std::vector<std::int64_t> seamCrossings;  // per dataset zone prepared: its probe's crossings before splitting
   grid::Aabb box;                           // of every piece
-  std::vector<std::string> notes;           // zones left out (flat ones), for the user
+  std::vector<std::string> notes;           // for the user: zones left out (flat ones), seam splits
 };
 
 // Fails naming the zone: an index out of range, zones not ascending, a warp build that fails, or
