@@ -92,7 +92,7 @@ Row playWarp(const Case& c, stream::ScalarFormat format, const warp::BuildParams
     std::fprintf(stderr, "%s\n", play.error().message.c_str());
     std::abort();
   }
-  const grid::Zone& zone = (*play)->zone();
+  const grid::Zone& zone = *(*play)->zones().front();
   const render::Scene scene = sceneFor(zone, c);
   // One frame first: compiling the shader and uploading the warp are not playback.
   if (!(*play)->renderStep(0, scene)) std::abort();

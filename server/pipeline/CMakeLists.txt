@@ -4,4 +4,4 @@
 warpvis_add_library(warpvis_pipeline
   SOURCES src/ZoneSet.cpp src/ZoneRender.cpp
   PUBLIC_DEPS warpvis::warpvis_dataset warpvis::warpvis_warp warpvis::warpvis_grid warpvis::warpvis_reference
-              warpvis::warpvis_volume)
+              warpvis::warpvis_volume warpvis::warpvis_stream)

@@ -1,12 +1,16 @@
 // `warpvis play DATA --steps A:B[:stride]`: time-varying playback. A prefetch thread reads and
-// converts the steps ahead (server/stream), the render thread uploads each one into the scalar
-// texture and renders it with a fixed or orbiting camera; optionally every frame is written as
-// a PNG. A step that fails to read is reported and playback goes on with the next one.
+// converts the steps ahead (server/stream), the render thread uploads each one and renders it
+// with a fixed or orbiting camera; optionally every frame is written as a PNG. Every zone plays
+// (--zones picks some), split at its seams and with warps from one shared budget, as `warpvis
+// render` prepares them (server/pipeline). A step that fails to read is reported and playback
+// goes on with the next one.
 
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/encode/Encode.h>
 #include <warpvis/image/Png.h>
+#include <warpvis/pipeline/ZoneRender.h>
+#include <warpvis/render/DefaultScene.h>
 #include <warpvis/stream/Playback.h>
 
 #include "Commands.h"
@@ -26,12 +30,13 @@ namespace {
 
 struct PlayOptions {
   std::string data, q, function, field;
-  std::size_t zone = 0;
+  std::string zones = "all";
+  bool keepSeams = false;
   std::string steps;
   double fps = 0.0;
   double orbit = 0.0;
   std::string view = "30,20", size = "640x480", tf = "viridis", range;
-  double maxOpacity = 0.8;
+  double maxOpacity = render::kDefaultMaxOpacity;
   std::string format = "float32", rangeMode = "per-step";
   std::int64_t warpVoxels = 128 * 128 * 128;
   std::size_t budgetMiB = 512;
@@ -180,10 +185,8 @@ int run(const PlayOptions& o) {
   auto ds = dataset::openDataset(o.data, open);
   if (!ds) return fail(1, ds.error().message);
   std::shared_ptr<const dataset::Dataset> data(std::move(*ds));
-  if (o.zone >= data->zones().size()) {
-    return fail(2, "--zone " + std::to_string(o.zone) + " is out of range: the dataset has " +
-                       std::to_string(data->zones().size()) + " zone(s)");
-  }
+  auto zoneList = pipeline::parseZoneList(o.zones, data->zones().size());
+  if (!zoneList) return fail(2, zoneList.error().message);
   std::size_t field = 0;
   if (!o.field.empty()) {
     auto f = data->fieldIndex(o.field);
@@ -192,10 +195,6 @@ int run(const PlayOptions& o) {
   }
   auto steps = parseSteps(o.steps, data->steps().size());
   if (!steps) return fail(2, steps.error().message);
-  auto sourceOr = stream::DatasetStepSource::create(data, field);
-  if (!sourceOr) return fail(1, sourceOr.error().message);
-  std::shared_ptr<const stream::StepSource> source(std::move(*sourceOr));
-  const grid::Zone& zone = data->zones()[o.zone];
 
   int w = 0, h = 0;
   char x = 0;
@@ -206,40 +205,60 @@ int run(const PlayOptions& o) {
   auto view = numberList(o.view, 2, "--view");
   if (!view) return fail(2, view.error().message);
 
+  // The zones shown as `warpvis render` prepares them: seam pieces, one warp budget.
+  pipeline::ZoneSetOptions zo;
+  zo.zones = *zoneList;
+  zo.splitSeams = !o.keepSeams;
+  zo.warpVoxels = o.warpVoxels;
+  zo.threads = o.threads;
+  const auto tWarp = std::chrono::steady_clock::now();
+  auto setOr = pipeline::prepareZoneSet(data->zones(), zo);
+  if (!setOr) return fail(1, setOr.error().message);
+  const pipeline::ZoneSet& set = *setOr;
+  const double warpSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tWarp).count();
+  const bool several = set.pieces.size() > 1;
+  if (several && *format == stream::ScalarFormat::Unorm8) {
+    return fail(2, "--format unorm8 plays one zone (the multi-zone scalar atlas holds float32 or unorm16): pick "
+                   "--zones N or --format unorm16");
+  }
+
+  auto datasetSource = stream::DatasetStepSource::create(data, field);
+  if (!datasetSource) return fail(1, datasetSource.error().message);
+  auto pieces = pipeline::pieceSteps(std::shared_ptr<const stream::StepSource>(std::move(*datasetSource)), set);
+  if (!pieces) return fail(1, pieces.error().message);
+  std::shared_ptr<const stream::StepSource> source(std::move(*pieces));
+
   stream::PlaybackOptions po;
-  po.prefetch.zone = o.zone;
-  po.prefetch.format = *format;
+  // Several zones upload float32 to the renderer, which packs unorm16 itself (scalarPrecision).
+  po.prefetch.format = several ? stream::ScalarFormat::Float32 : *format;
   po.prefetch.rangeMode = *rangeMode;
   po.prefetch.memoryBudget = o.budgetMiB << 20;
   po.prefetch.firstStep = steps->first;
   po.prefetch.stride = static_cast<std::ptrdiff_t>(steps->stride);
-  po.warp.resolution = warp::resolutionForBudget(zone.bounds(), o.warpVoxels);
+  po.volumes = pipeline::volumesOf(set);
   po.warp.threads = o.threads;
-  if (*rangeMode == stream::RangeMode::Global) {
-    const stream::RangeScan scan = stream::scanGlobalRange(*source, o.zone);
+  if (*rangeMode == stream::RangeMode::Global && !several) {
+    const stream::RangeScan scan = stream::scanGlobalRange(*source);
     po.prefetch.globalRange = scan.range;
     std::printf("  global range [%g, %g] from one pass over %zu steps (%.2f s)\n", scan.range.lo, scan.range.hi,
                 source->stepCount(), scan.seconds);
   }
 
-  // The transfer function's range: --range, else the first readable step's finite range.
-  double lo = 0.0, hi = 1.0;
+  // The transfer function's range: --range, else the display range of the first readable step.
+  render::DisplayRange range;
   if (!o.range.empty()) {
     auto r = numberList(o.range, 2, "--range");
     if (!r) return fail(2, r.error().message);
-    lo = (*r)[0];
-    hi = (*r)[1];
+    range = {(*r)[0], (*r)[1]};
   } else {
     for (std::size_t s = steps->first; s < steps->end; s += steps->stride) {
-      auto v = source->read(s, o.zone);
+      auto v = pipeline::readPieceScalars(*data, field, s, set);
       if (!v) continue;
-      const stream::ValueRange r = stream::finiteRange(*v);
-      lo = r.lo;
-      hi = r.hi > r.lo ? r.hi : r.lo + 1.0;
+      range = render::displayRange(*v);
       break;
     }
   }
-  auto tf = render::preset(o.tf, lo, hi, o.maxOpacity);
+  auto tf = render::preset(o.tf, range.lo, range.hi, o.maxOpacity);
   if (!tf) return fail(2, tf.error().message);
 
   auto ctxOptions = egl::optionsForDeviceFlag(o.device);
@@ -258,12 +277,23 @@ int run(const PlayOptions& o) {
   scene.width = w;
   scene.height = h;
   scene.transfer = *tf;
-  scene.zone = o.zone;
+  if (several && *format == stream::ScalarFormat::Unorm16) scene.scalarPrecision = render::Precision::Unorm16;
+  render::DefaultView dv;
+  dv.elevation = (*view)[1];
   const std::size_t total = (steps->end - steps->first + steps->stride - 1) / steps->stride;
-  std::printf("%s: zone '%s' %s, field '%s', %zu steps (%zu:%zu:%zu), %s scalars (%s range), warp %s\n",
-              data->name().c_str(), zone.name().c_str(), zone.dims().toString().c_str(),
+  const std::size_t shown = zoneList->empty() ? data->zones().size() : zoneList->size();
+  std::int64_t warpVoxels = 0;
+  for (const pipeline::ZonePiece& p : set.pieces) warpVoxels += p.warp->res.voxels();
+  std::printf("%s: %zu of %zu zone(s) as %zu piece(s), field '%s', %zu steps (%zu:%zu:%zu), %s scalars (%s range), "
+              "warps %lld voxels (%.2f s)\n",
+              data->name().c_str(), shown, data->zones().size(), set.pieces.size(),
               data->fields()[field].name.c_str(), total, steps->first, steps->end, steps->stride,
-              stream::toString(*format), stream::toString(*rangeMode), po.warp.resolution.toString().c_str());
+              stream::toString(*format), stream::toString(*rangeMode), static_cast<long long>(warpVoxels),
+              warpSeconds);
+  for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
+  if (several && *rangeMode == stream::RangeMode::Global) {
+    std::printf("  --range-mode global: several zones upload float32, quantised per frame by the renderer\n");
+  }
 
   const bool tty = isatty(STDERR_FILENO) != 0 && !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -276,9 +306,8 @@ int run(const PlayOptions& o) {
       const double due = double(done) / o.fps;
       if (due > elapsed()) std::this_thread::sleep_for(std::chrono::duration<double>(due - elapsed()));
     }
-    scene.camera =
-        render::fitCamera(zone.bounds(), render::orbitDirection((*view)[0] + o.orbit * double(done), (*view)[1]),
-                          {0.0, 1.0, 0.0}, double(w) / h, render::Projection::Perspective, 30.0, 0.95);
+    dv.azimuth = (*view)[0] + o.orbit * double(done);
+    scene.camera = render::defaultCamera(set.box, w, h, dv);
     auto frame = play.renderStep(s, scene);
     if (!frame) {
       if (tty) std::fputc('\n', stderr);
@@ -307,12 +336,12 @@ int run(const PlayOptions& o) {
       st.steps > 0 ? double(up.scalarBytes) / double(st.steps) : 0.0,
       static_cast<unsigned long long>(up.scalarUploads));
   std::printf(
-      "  warp: %zu build(s) (%.3f s), %llu upload(s) (%llu bytes); prefetch: %llu reads, %.3f s reading, "
+      "  warp: %zu built (%.3f s), %llu upload(s) (%llu bytes); prefetch: %llu reads, %.3f s reading, "
       "%llu cancelled, peak %zu of %zu bytes; render thread waited %.3f s\n",
-      st.warpBuilds, st.warpBuildSeconds, static_cast<unsigned long long>(up.warpUploads),
+      set.pieces.size(), warpSeconds, static_cast<unsigned long long>(up.warpUploads),
       static_cast<unsigned long long>(up.warpBytes), static_cast<unsigned long long>(pf.reads), pf.readSeconds,
       static_cast<unsigned long long>(pf.cancellations), pf.peakBytes, play.prefetcher().budget(), st.waitSeconds);
-  if (*format != stream::ScalarFormat::Float32) {
+  if (*format != stream::ScalarFormat::Float32 && !several) {
     std::printf("  quantisation (%s): max error %g in field units (half a step: %g)\n", stream::toString(*format),
                 maxQuantError, quantBound);
   }
@@ -340,7 +369,8 @@ Runner addPlayCommand(CLI::App& app) {
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid");
   cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
   cmd->add_option("--field", o->field, "Scalar field (default: the first)");
-  cmd->add_option("--zone", o->zone, "Zone index (default 0)");
+  cmd->add_option("--zones", o->zones, "Zones to play: all (default) or a list such as 0,2,5-7");
+  cmd->add_flag("--keep-seams", o->keepSeams, "Do not split zones that close on themselves (O- and C-grids)");
   cmd->add_option("--view", o->view, "AZIMUTH,ELEVATION in degrees of the camera fitted to the box (default 30,20)");
   cmd->add_option("--size", o->size, "WIDTHxHEIGHT (default 640x480)");
   cmd->add_option("--tf", o->tf, "Transfer-function preset (viridis, cool-warm, grey, hue)");
@@ -348,7 +378,7 @@ Runner addPlayCommand(CLI::App& app) {
   cmd->add_option("--max-opacity", o->maxOpacity, "The preset's opacity at HI (default 0.8)");
   cmd->add_option("--format", o->format, "Scalar upload format: float32 (default), unorm16 or unorm8");
   cmd->add_option("--range-mode", o->rangeMode,
-                  "Quantisation range: per-step (default) or global (one pass over every step first)");
+                  "Quantisation range: per-step (default) or global (one pass over every step first; one zone)");
   cmd->add_option("--warp-voxels", o->warpVoxels, "Warp voxel budget (default 128^3)");
   cmd->add_option("--budget", o->budgetMiB, "Prefetch memory budget in MiB (default 512)");
   cmd->add_option("--threads", o->threads, "CPU threads for the warp build (default: all)");

@@ -7,6 +7,7 @@
 #include <warpvis/image/Compare.h>
 #include <warpvis/image/Png.h>
 #include <warpvis/pipeline/ZoneRender.h>
+#include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/render/SceneJson.h>
 #include <warpvis/render/VolumeRenderer.h>
@@ -92,17 +93,6 @@ Result<std::vector<double>> numbers(const std::string& text, std::size_t count, 
   return out;
 }
 
-// Finite min and max of a field over every zone shown.
-std::pair<double, double> finiteRange(const std::vector<std::vector<float>>& zones) {
-  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-  for (const std::vector<float>& v : zones)
-    for (float x : v)
-      if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
-  if (lo > hi) lo = hi = 0.0;
-  if (lo == hi) hi = lo + 1.0;
-  return {lo, hi};
-}
-
 Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
                                  const std::vector<std::vector<float>>& values) {
   render::Scene s;
@@ -145,8 +135,12 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
   }
   auto view = numbers(o.view, 2, "--view");
   if (!view) return view.error();
-  s.camera = render::fitCamera(box, render::orbitDirection((*view)[0], (*view)[1]), {0.0, 1.0, 0.0},
-                               double(std::max(w, 1)) / std::max(h, 1), projection, o.viewAngle, 0.95);
+  render::DefaultView dv;
+  dv.azimuth = (*view)[0];
+  dv.elevation = (*view)[1];
+  dv.projection = projection;
+  dv.viewAngle = o.viewAngle;
+  s.camera = render::defaultCamera(box, w, h, dv);
   if (!o.camera.empty()) {
     auto j = jsonArgument(o.camera, "--camera");
     if (!j) return j.error();
@@ -169,7 +163,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
     if (!tf) return tf.error();
     s.transfer = *tf;
   } else {
-    auto [lo, hi] = finiteRange(values);
+    auto [lo, hi] = render::displayRange(values);
     if (!o.range.empty()) {
       auto r = numbers(o.range, 2, "--range");
       if (!r) return r.error();

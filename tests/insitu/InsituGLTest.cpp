@@ -151,7 +151,7 @@ TEST(InsituGLTest, AFollowingClientGetsFramesOfTheNewestStepWithTheDirectRenders
   j["type"] = "scene";
   auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
   auto view = daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
-                                  daemon::defaultView(ctx, 0, 0, 1), ctx);
+                                  daemon::defaultView(ctx, 0, {0.0, 1.0}), ctx);
   ASSERT_TRUE(view);
   view = daemon::applyUpdate(follow, *view, ctx);
   ASSERT_TRUE(view);

@@ -2,7 +2,9 @@
 // upload; frames of steps k and k+1 differ as the data says (each closer to its own step's exact
 // reference than to the other's, and within the accuracy bound of VolumeAccuracyGLTest); NaN is
 // transparent in every scalar format; the transfer function's range is independent of the
-// quantisation; a moving grid rebuilds its warp per step.
+// quantisation; a moving grid rebuilds its warp per step. Several zones (the pieces of a split
+// grid, fixed or moving) play as one multi-zone volume, frame for frame what setVolumes and
+// per-zone setScalars render, with each step's zone read once for all of its pieces.
 
 #include <warpvis/grid/Synthetic.h>
 #include <warpvis/image/Compare.h>
@@ -10,6 +12,7 @@
 #include <warpvis/stream/MovingShell.h>
 #include <warpvis/stream/Playback.h>
 #include <warpvis/stream/RenderUpload.h>
+#include <warpvis/warp/Seams.h>
 #include <warpvis/warp/WarpError.h>
 
 #include "../render/VolumeTestScenes.h"
@@ -247,6 +250,119 @@ TEST(PlaybackGLTest, AMovingGridRebuildsItsWarpPerStep) {
   EXPECT_EQ((*play)->stats().warpBuilds, 5u);
   EXPECT_EQ((*play)->stats().warpCacheHits, 1u);
   EXPECT_GT((*play)->stats().warpBuildSeconds, 0.0);
+}
+
+// The shell's node range cut in two along i: two abutting pieces.
+std::vector<PieceStepSource::Piece> halves(const grid::Dims& dims) {
+  const auto parts = grid::halveRange(grid::NodeRange::whole(dims), 0);
+  return {{0, parts[0], nullptr}, {0, parts[1], nullptr}};
+}
+
+// What the pieces of `source` at `step` render as when handed to the renderer directly: the
+// pieces' warps from one budget (as Playback builds them), setVolumes, setScalars per piece.
+Result<image::Image> directFrame(const PieceStepSource& source, std::size_t step, const render::Scene& scene,
+                                 std::int64_t budget) {
+  std::vector<std::shared_ptr<const grid::Zone>> zones;
+  std::vector<grid::Aabb> boxes;
+  for (std::size_t k = 0; k < source.zoneCount(); ++k) {
+    auto z = source.readGrid(step, k);
+    if (!z) return z.error();
+    zones.push_back(std::make_shared<const grid::Zone>(std::move(*z)));
+    boxes.push_back(zones.back()->bounds());
+  }
+  const auto res = warp::resolutionsForBudget(boxes, budget);
+  std::vector<render::ZoneVolume> volumes;
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    warp::BuildParams bp;
+    bp.resolution = res[k];
+    auto w = warp::buildWarp(*zones[k], bp);
+    if (!w) return w.error();
+    volumes.push_back({zones[k], std::make_shared<const warp::Warp>(std::move(*w))});
+  }
+  auto r = render::VolumeRenderer::create();
+  if (!r) return r.error();
+  if (auto ok = (*r)->setVolumes(std::move(volumes)); !ok) return ok.error();
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    auto v = source.read(step, k);
+    if (!v) return v.error();
+    if (auto ok = (*r)->setScalars(k, *v, step); !ok) return ok.error();
+  }
+  render::Scene sc = scene;
+  sc.step = step;
+  auto frame = (*r)->render(sc);
+  if (!frame) return frame.error();
+  return std::move(frame->image);
+}
+
+TEST(PlaybackGLTest, SeveralZonesPlayAsOneVolumeFrameForFrame) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  constexpr std::size_t kSteps = 3;
+  auto blobs = blobSeries(kSteps);
+  auto pieces = PieceStepSource::create(blobs, halves(blobs->dims(0)));
+  ASSERT_TRUE(pieces) << pieces.error().message;
+  std::shared_ptr<PieceStepSource> src(std::move(*pieces));
+  const grid::Zone whole = *blobs->readGrid(0, 0);
+  const render::Scene scene = blobScene(whole, 0.0, 1.0);
+  PlaybackOptions o = playbackOptions(ScalarFormat::Float32, whole.bounds());
+
+  auto r = render::VolumeRenderer::create();
+  ASSERT_TRUE(r);
+  auto play = Playback::create(src, **r, o);
+  ASSERT_TRUE(play) << play.error().message;
+  ASSERT_EQ((*play)->zones().size(), 2u);
+  EXPECT_EQ((*play)->box().lo, whole.bounds().lo);
+  EXPECT_EQ((*play)->box().hi, whole.bounds().hi);
+  for (std::size_t s = 0; s < kSteps; ++s) {
+    auto frame = (*play)->renderStep(s, scene);
+    ASSERT_TRUE(frame) << frame.error().message;
+    auto direct = directFrame(*src, s, scene, o.warp.resolution.voxels());
+    ASSERT_TRUE(direct) << direct.error().message;
+    EXPECT_EQ(rmse(frame->image, *direct), 0.0) << "step " << s;
+  }
+  const render::UploadCounters& c = (*r)->counters();
+  EXPECT_EQ(c.warpUploads, 2u) << "one warp per zone, once";
+  EXPECT_EQ(c.scalarUploads, 2 * kSteps);
+  EXPECT_EQ((*play)->stats().warpBuilds, 1u);
+  // Each step read its zone once for both pieces (the direct frames read it again, once each).
+  EXPECT_EQ(src->innerReads(), 2 * kSteps);
+
+  // Quantised steps: several zones take float32 (the renderer packs unorm16 itself).
+  auto r8 = render::VolumeRenderer::create();
+  ASSERT_TRUE(r8);
+  auto refused = Playback::create(src, **r8, playbackOptions(ScalarFormat::Unorm8, whole.bounds()));
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("several zones play float32"), std::string::npos) << refused.error().message;
+}
+
+TEST(PlaybackGLTest, MovingPiecesRebuildTheirWarpsPerStep) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  MovingShellParams mp;
+  mp.steps = 3;
+  mp.angularVelocity = 0.8;
+  auto moving = std::make_shared<MovingShellSource>(mp);
+  auto pieces = PieceStepSource::create(moving, halves(moving->dims(0)));
+  ASSERT_TRUE(pieces) << pieces.error().message;
+  std::shared_ptr<PieceStepSource> src(std::move(*pieces));
+  ASSERT_TRUE(src->movingGrid());
+  auto r = render::VolumeRenderer::create();
+  ASSERT_TRUE(r);
+  const grid::Zone first = *moving->readGrid(0, 0);
+  PlaybackOptions o = playbackOptions(ScalarFormat::Float32, first.bounds());
+  o.warp.resolution = {40, 40, 24};
+  auto play = Playback::create(src, **r, o);
+  ASSERT_TRUE(play) << play.error().message;
+  render::Scene scene = blobScene(first, 0.0, 1.0);
+  scene.camera = render::fitCamera({glm::dvec3(-4.5), glm::dvec3(4.5)}, {0.6, 0.5, 1.0}, {0.0, 1.0, 0.0},
+                                   double(kWidth) / kHeight, render::Projection::Perspective, 30.0, 0.95);
+  for (std::size_t s = 0; s < 3; ++s) {
+    auto frame = (*play)->renderStep(s, scene);
+    ASSERT_TRUE(frame) << frame.error().message;
+    auto direct = directFrame(*src, s, scene, o.warp.resolution.voxels());
+    ASSERT_TRUE(direct) << direct.error().message;
+    EXPECT_EQ(rmse(frame->image, *direct), 0.0) << "step " << s;
+  }
+  EXPECT_EQ((*play)->stats().warpBuilds, 3u);
+  EXPECT_EQ((*r)->counters().warpUploads, 6u) << "two zones a step";
 }
 
 }  // namespace

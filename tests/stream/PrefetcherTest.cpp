@@ -3,6 +3,7 @@
 // peak it records and an independent sampler), also while a consumer holds steps.
 
 #include <warpvis/dataset/Dataset.h>
+#include <warpvis/grid/Synthetic.h>
 #include <warpvis/stream/Prefetcher.h>
 
 #include "StreamTestData.h"
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <mutex>
@@ -231,6 +233,50 @@ TEST(Prefetcher, AFailedStepIsAnErrorForThatStepAndPlaybackGoesOn) {
   EXPECT_TRUE((*p)->failure(2));
   EXPECT_FALSE((*p)->failure(3));
   EXPECT_EQ((*p)->stats().failures, 2u);
+}
+
+// A step of several zones: each zone's values one after another, one range over all of them
+// (a code means the same value in every zone), the budget counting every zone.
+TEST(Prefetcher, AStepOfSeveralZonesSharesOneRange) {
+  grid::ShearedBoxParams other;
+  other.dims = {5, 4, 3};
+  const grid::Zone second = *grid::makeShearedBox(other);
+  auto m = std::make_shared<MemoryStepSource>("two", std::vector<grid::Zone>{test::smallZone(), second});
+  const std::size_t n0 = static_cast<std::size_t>(test::smallZone().dims().nodes());
+  const std::size_t n1 = static_cast<std::size_t>(second.dims().nodes());
+  // The second zone holds values 10 above the first's, so one range spans both.
+  std::vector<float> high(n1);
+  for (std::size_t i = 0; i < n1; ++i) high[i] = 10.0f + 0.01f * float(i);
+  ASSERT_TRUE(m->publish(0.0, {test::seriesValues(0), high}));
+  PrefetchOptions o;
+  o.format = ScalarFormat::Unorm16;
+  auto p = Prefetcher::create(m, o);
+  ASSERT_TRUE(p) << p.error().message;
+  EXPECT_EQ((*p)->stepFootprint(), (n0 + n1) * 2);
+  auto step = (*p)->get(0, 5s);
+  ASSERT_TRUE(step) << step.error().message;
+  const PreparedStep& st = **step;
+  ASSERT_EQ(st.zones, (std::vector<std::size_t>{0, 1}));
+  ASSERT_EQ(st.offsets, (std::vector<std::size_t>{0, n0, n0 + n1}));
+  EXPECT_EQ(st.zoneBytes(1).size(), n1 * 2);
+  const std::vector<float> low = test::seriesValues(0);
+  EXPECT_EQ(st.lo, double(*std::min_element(low.begin(), low.end())));
+  EXPECT_DOUBLE_EQ(st.hi, double(high.back()));
+  for (std::size_t i = 0; i < n0; ++i) ASSERT_NEAR(st.decode(i), low[i], st.error.bound * 1.0001);
+  for (std::size_t i = 0; i < n1; ++i) ASSERT_NEAR(st.decode(n0 + i), high[i], st.error.bound * 1.0001);
+
+  o.zones = {1};
+  o.format = ScalarFormat::Float32;
+  auto one = Prefetcher::create(m, o);
+  ASSERT_TRUE(one);
+  auto only = (*one)->get(0, 5s);
+  ASSERT_TRUE(only);
+  const std::span<const float> v = (*only)->zoneValues(0);
+  EXPECT_EQ(std::vector<float>(v.begin(), v.end()), high);
+  o.zones = {1, 0};
+  EXPECT_FALSE(Prefetcher::create(m, o)) << "zones must be ascending";
+  o.zones = {2};
+  EXPECT_FALSE(Prefetcher::create(m, o)) << "zone 2 does not exist";
 }
 
 }  // namespace

@@ -134,5 +134,48 @@ TEST(StepSource, MovingShellHasAGridPerStep) {
   EXPECT_EQ(v->size(), static_cast<std::size_t>(g1->dims().nodes()));
 }
 
+// Pieces of a zone read as their own zones: the parent's values at their nodes, the parent's
+// grid cut to them, and a zone read once for all of its pieces at one step.
+TEST(StepSource, PiecesAreSlicesOfTheirZone) {
+  auto m = std::make_shared<MemoryStepSource>("series", std::vector<grid::Zone>{test::smallZone()});
+  for (std::size_t s = 0; s < 2; ++s) ASSERT_TRUE(m->publish(double(s), {test::seriesValues(s)}));
+  const grid::Dims d = m->dims(0);  // 9×7×5
+  const auto halves = grid::halveRange(grid::NodeRange::whole(d), 1);
+  auto src = PieceStepSource::create(m, {{0, halves[0], nullptr}, {0, halves[1], nullptr}});
+  ASSERT_TRUE(src) << src.error().message;
+  ASSERT_EQ((*src)->zoneCount(), 2u);
+  EXPECT_EQ((*src)->dims(0).nj + (*src)->dims(1).nj, d.nj + 1) << "the cut plane is shared";
+  for (std::size_t s = 0; s < 2; ++s) {
+    const std::vector<float> parent = test::seriesValues(s);
+    for (std::size_t k = 0; k < 2; ++k) {
+      auto v = (*src)->read(s, k);
+      ASSERT_TRUE(v) << v.error().message;
+      const grid::NodeRange& r = halves[k];
+      const grid::Dims pd = r.dims();
+      ASSERT_EQ(v->size(), static_cast<std::size_t>(pd.nodes()));
+      // Node (i, j, k) of the piece is node lo + (i, j, k) of the parent.
+      for (std::int64_t kk = 0; kk < pd.nk; ++kk)
+        for (std::int64_t j = 0; j < pd.nj; ++j)
+          for (std::int64_t i = 0; i < pd.ni; ++i) {
+            const std::size_t own = static_cast<std::size_t>(i + pd.ni * (j + pd.nj * kk));
+            const std::size_t at = static_cast<std::size_t>((r.lo[0] + i) + d.ni * ((r.lo[1] + j) + d.nj * (r.lo[2] + kk)));
+            ASSERT_EQ((*v)[own], parent[at]) << "piece " << k << " node " << i << "," << j << "," << kk;
+          }
+      auto g = (*src)->readGrid(s, k);
+      ASSERT_TRUE(g) << g.error().message;
+      EXPECT_EQ(g->dims(), pd);
+      EXPECT_EQ(g->node(0, 0, 0), test::smallZone().node(r.lo[0], r.lo[1], r.lo[2]));
+    }
+  }
+  EXPECT_EQ((*src)->innerReads(), 2u) << "one read of the zone per step for both pieces";
+
+  grid::NodeRange outside = halves[1];
+  outside.hi[2] = d.nk;  // one node past the zone
+  auto bad = PieceStepSource::create(m, {{0, outside, nullptr}});
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("piece 0"), std::string::npos) << bad.error().message;
+  EXPECT_FALSE(PieceStepSource::create(m, {{1, halves[0], nullptr}})) << "zone 1 does not exist";
+}
+
 }  // namespace
 }  // namespace warpvis::stream

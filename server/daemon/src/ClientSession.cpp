@@ -154,10 +154,27 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   }
   // A live dataset starts at its newest step (older ones may have left its ring).
   const std::size_t firstStep = ds->live ? ds->context.steps - 1 : 0;
-  auto values = ds->data->readScalars(field, firstStep, 0);
-  if (!values) return sendError(id, protocol::fromCoreError(values.error().code), values.error().message);
-  const auto [lo, hi] = finiteRange(*values);
-  ViewState view = defaultView(ds->context, field, lo, hi);
+  // The display range covers every zone shown (the first picture shows them all); a zone whose step
+  // cannot be read is left out of it, and its error reaches the client with the frame.
+  std::vector<std::vector<float>> zoneValues;
+  std::optional<Error> firstError;
+  std::vector<std::size_t> shown;  // the dataset zones with rendered pieces (flat ones have none)
+  for (const ZoneSource& source : ds->sources) {
+    if (shown.empty() || shown.back() != source.datasetZone) shown.push_back(source.datasetZone);
+  }
+  for (std::size_t z : shown) {
+    auto v = ds->data->readScalars(field, firstStep, z);
+    if (v) {
+      zoneValues.push_back(std::move(*v));
+    } else if (!firstError) {
+      firstError = v.error();
+    }
+  }
+  if (zoneValues.empty() && firstError) {
+    return sendError(id, protocol::fromCoreError(firstError->code), firstError->message);
+  }
+  ViewState view = defaultView(ds->context, field, render::displayRange(zoneValues));
+  zoneValues.clear();
   view.scene.step = firstStep;
   // A catalog entry may carry its own starting scene (scene-message keys).
   if (auto entry = ds->live ? Result<const catalog::Entry*>(makeError(ErrorCode::NotFound, ""))

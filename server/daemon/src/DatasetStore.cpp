@@ -59,16 +59,6 @@ void WorkQueue::run() {
   }
 }
 
-std::pair<double, double> finiteRange(const std::vector<float>& v) {
-  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-  for (float x : v) {
-    if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
-  }
-  if (lo > hi) return {0.0, 1.0};
-  if (lo == hi) hi = lo + 1.0;
-  return {lo, hi};
-}
-
 DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics)
     : mCatalog(std::move(catalog)),
       mOptions(std::move(options)),

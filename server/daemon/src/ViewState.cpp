@@ -1,4 +1,5 @@
 #include <warpvis/daemon/ViewState.h>
+#include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/SceneJson.h>
 
 #include <glm/common.hpp>
@@ -20,16 +21,11 @@ render::Camera fitted(const grid::Aabb& box, const glm::dvec3& direction, const 
 
 }  // namespace
 
-ViewState defaultView(const ViewContext& context, std::size_t field, double lo, double hi, int width, int height) {
+ViewState defaultView(const ViewContext& context, std::size_t field, render::DisplayRange range, int width,
+                      int height) {
   ViewState v;
   v.field = field;
-  v.scene.width = width;
-  v.scene.height = height;
-  const grid::Aabb box = boxOfZones(context, {});
-  v.scene.camera = render::fitCamera(box, render::orbitDirection(30.0, 20.0), {0.0, 1.0, 0.0},
-                                     double(width) / double(height), render::Projection::Perspective, 30.0, 0.95);
-  if (!(lo < hi)) hi = lo + 1.0;
-  v.scene.transfer = *render::preset("viridis", lo, hi, 0.8);
+  v.scene = render::defaultScene(boxOfZones(context, {}), width, height, range);
   return v;
 }
 
@@ -152,13 +148,12 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
 }
 
 grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones) {
-  grid::Aabb box{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  grid::Aabb box = grid::Aabb::none();
   for (std::size_t z = 0; z < context.zoneBoxes.size(); ++z) {
     if (!zones.empty() && !std::binary_search(zones.begin(), zones.end(), z)) continue;
-    box.lo = glm::min(box.lo, context.zoneBoxes[z].lo);
-    box.hi = glm::max(box.hi, context.zoneBoxes[z].hi);
+    box.extend(context.zoneBoxes[z]);
   }
-  return box.lo.x <= box.hi.x ? box : grid::Aabb{};
+  return box.holdsNothing() ? grid::Aabb{} : box;
 }
 
 json toJson(const ViewState& v, const ViewContext& context) {

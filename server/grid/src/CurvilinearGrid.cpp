@@ -44,6 +44,15 @@ double Aabb::diagonal() const {
   return glm::length(hi - lo);
 }
 
+Aabb Aabb::none() {
+  return {glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+}
+
+void Aabb::extend(const Aabb& other) {
+  lo = glm::min(lo, other.lo);
+  hi = glm::max(hi, other.hi);
+}
+
 Result<Zone> Zone::create(std::string name, Dims dims, std::vector<glm::dvec3> coords,
                           std::optional<std::vector<std::int32_t>> iblank) {
   if (auto ok = validateDims(dims, sizeof(glm::dvec3), std::numeric_limits<std::int64_t>::max(), "zone '" + name + "'");

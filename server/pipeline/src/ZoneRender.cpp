@@ -6,15 +6,19 @@
 
 namespace warpvis::pipeline {
 
+std::vector<render::ZoneVolume> volumesOf(const ZoneSet& set) {
+  std::vector<render::ZoneVolume> volumes;
+  for (const ZonePiece& p : set.pieces) volumes.push_back({p.zone, p.warp});
+  return volumes;
+}
+
 Result<void> loadZoneSet(render::VolumeRenderer& renderer, const ZoneSet& set,
                          const std::vector<std::vector<float>>& values, std::uint64_t step) {
   if (values.size() != set.pieces.size()) {
     return makeError(ErrorCode::InvalidArgument, std::to_string(values.size()) + " scalar arrays for " +
                                                      std::to_string(set.pieces.size()) + " zones");
   }
-  std::vector<render::ZoneVolume> zones;
-  for (const ZonePiece& p : set.pieces) zones.push_back({p.zone, p.warp});
-  if (auto ok = renderer.setVolumes(std::move(zones)); !ok) return ok;
+  if (auto ok = renderer.setVolumes(volumesOf(set)); !ok) return ok;
   for (std::size_t z = 0; z < values.size(); ++z) {
     if (auto ok = renderer.setScalars(z, values[z], step); !ok) return ok;
   }

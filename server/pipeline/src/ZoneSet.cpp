@@ -18,7 +18,7 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
   }
   if (chosen.empty()) return makeError(ErrorCode::InvalidArgument, "the dataset has no zones");
   ZoneSet set;
-  set.box = {glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  set.box = grid::Aabb::none();
   for (std::size_t n = 0; n < chosen.size(); ++n) {
     const std::size_t z = chosen[n];
     if (z >= zones.size()) {
@@ -68,8 +68,7 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
         if (!sub) return sub.error();
         piece.zone = std::make_shared<const grid::Zone>(std::move(*sub));
       }
-      set.box.lo = glm::min(set.box.lo, piece.zone->bounds().lo);
-      set.box.hi = glm::max(set.box.hi, piece.zone->bounds().hi);
+      set.box.extend(piece.zone->bounds());
       set.pieces.push_back(std::move(piece));
     }
   }
@@ -118,6 +117,13 @@ Result<std::vector<std::vector<float>>> readPieceScalars(const dataset::Dataset&
     out[p] = piece.whole ? values : grid::slicePieceScalars(parent, values, piece.range);
   }
   return out;
+}
+
+Result<std::unique_ptr<stream::PieceStepSource>> pieceSteps(std::shared_ptr<const stream::StepSource> source,
+                                                            const ZoneSet& set) {
+  std::vector<stream::PieceStepSource::Piece> pieces;
+  for (const ZonePiece& p : set.pieces) pieces.push_back({p.datasetZone, p.range, p.zone});
+  return stream::PieceStepSource::create(std::move(source), std::move(pieces));
 }
 
 Result<std::vector<std::size_t>> parseZoneList(const std::string& text, std::size_t count) {

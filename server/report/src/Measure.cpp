@@ -2,6 +2,7 @@
 
 #include <warpvis/core/Parallel.h>
 #include <warpvis/image/Compare.h>
+#include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/PointLocator.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/render/VolumeRenderer.h>
@@ -62,25 +63,13 @@ ErrorSummary fromStats(const warp::ErrorStats& e) {
   return {e.samples, e.mean, e.stddev, e.p99, e.max};
 }
 
-std::pair<double, double> finiteRange(const std::vector<float>& v) {
-  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-  for (float x : v)
-    if (std::isfinite(x)) lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
-  if (lo > hi) lo = hi = 0.0;
-  return {lo, hi > lo ? hi : lo + 1.0};
-}
-
-// The report's scene: the benchmarks' framing (bounding sphere filling 95 % of the view,
-// perspective 30°) and transfer function (viridis, opacity ramp 0 → 0.8 over the field's range).
+// The report's scene: the default one (render/DefaultScene.h) from the given view.
 render::Scene makeScene(const grid::Zone& zone, const std::vector<float>& values, glm::dvec2 view, int width,
                         int height) {
-  render::Scene s;
-  s.width = width;
-  s.height = height;
-  s.camera = render::fitCamera(zone.bounds(), render::orbitDirection(view.x, view.y), {0.0, 1.0, 0.0},
-                               double(width) / double(height), render::Projection::Perspective, 30.0, 0.95);
-  const auto [lo, hi] = finiteRange(values);
-  s.transfer = *render::preset("viridis", lo, hi, 0.8);
+  render::DefaultView dv;
+  dv.azimuth = view.x;
+  dv.elevation = view.y;
+  const render::Scene s = render::defaultScene(zone.bounds(), width, height, render::displayRange(values), dv);
   return render::resolveScene(s, zone.bounds());
 }
 

@@ -1,5 +1,6 @@
 #include <warpvis/stream/Playback.h>
 #include <warpvis/stream/RenderUpload.h>
+#include <warpvis/warp/Seams.h>
 
 #include <algorithm>
 
@@ -18,77 +19,139 @@ Result<std::unique_ptr<Playback>> Playback::create(std::shared_ptr<const StepSou
   p->mSource = source;
   p->mRenderer = &renderer;
   p->mOptions = options;
-  p->mMoving = options.prefetch.readGrids.value_or(source->movingGrid());
+  p->mZoneIndices = options.prefetch.zones;
+  if (p->mZoneIndices.empty()) {
+    for (std::size_t z = 0; z < source->zoneCount(); ++z) p->mZoneIndices.push_back(z);
+  }
+  const bool several = p->mZoneIndices.size() > 1;
+  if (several && options.prefetch.format != ScalarFormat::Float32) {
+    return makeError(ErrorCode::InvalidArgument,
+                     std::string("Playback: several zones play float32 steps (the multi-zone atlas is packed by the "
+                                 "renderer; its scene's scalarPrecision picks unorm16), not ") +
+                         toString(options.prefetch.format));
+  }
+  const bool moving = options.prefetch.readGrids.value_or(source->movingGrid());
+  if (moving && !options.volumes.empty()) {
+    return makeError(ErrorCode::InvalidArgument, "Playback: a moving grid builds its volumes per step; none can be given");
+  }
+  if (!options.volumes.empty() && options.volumes.size() != p->mZoneIndices.size()) {
+    return makeError(ErrorCode::InvalidArgument, "Playback: " + std::to_string(options.volumes.size()) +
+                                                     " volumes for " + std::to_string(p->mZoneIndices.size()) +
+                                                     " zones");
+  }
   PrefetchOptions prefetch = options.prefetch;
-  prefetch.readGrids = p->mMoving;
+  prefetch.readGrids = moving;
   auto prefetcher = Prefetcher::create(source, prefetch);
   if (!prefetcher) return prefetcher.error();
   p->mPrefetcher = std::move(*prefetcher);
-  if (!p->mMoving) {
-    // Eulerian: one zone, one warp, for the whole playback.
-    auto zone = source->readGrid(options.prefetch.firstStep, options.prefetch.zone);
-    if (!zone) return zone.error();
-    p->mZone = std::make_shared<const grid::Zone>(std::move(*zone));
-    const auto t0 = std::chrono::steady_clock::now();
-    auto w = warp::buildWarp(*p->mZone, options.warp);
-    if (!w) return w.error();
-    p->mStats.warpBuilds = 1;
-    p->mStats.warpBuildSeconds = secondsSince(t0);
-    if (auto ok = renderer.setVolume(p->mZone, std::make_shared<const warp::Warp>(std::move(*w))); !ok) {
-      return ok.error();
+  if (moving) return p;
+
+  // Eulerian: the zones and their warps, once for the whole playback.
+  std::vector<std::shared_ptr<const warp::Warp>> warps;
+  if (!options.volumes.empty()) {
+    for (const render::ZoneVolume& v : options.volumes) {
+      if (!v.zone || !v.warp) return makeError(ErrorCode::InvalidArgument, "Playback: a volume without its zone or warp");
+      p->mZones.push_back(v.zone);
+      warps.push_back(v.warp);
     }
+  } else {
+    for (std::size_t z : p->mZoneIndices) {
+      auto zone = source->readGrid(options.prefetch.firstStep, z);
+      if (!zone) return zone.error();
+      p->mZones.push_back(std::make_shared<const grid::Zone>(std::move(*zone)));
+    }
+    auto built = p->buildWarps(p->mZones);
+    if (!built) return built.error();
+    warps = std::move(*built);
   }
+  if (auto ok = p->showVolumes(p->mZones, warps); !ok) return ok.error();
   return p;
 }
 
-Result<void> Playback::showGrid(const PreparedStep& step) {
-  if (!step.grid) return makeError(ErrorCode::Internal, "Playback: a moving-grid step without its grid");
-  std::shared_ptr<const warp::Warp> w;
+grid::Aabb Playback::box() const {
+  grid::Aabb box = grid::Aabb::none();
+  for (const auto& z : mZones) box.extend(z->bounds());
+  return box;
+}
+
+Result<std::vector<std::shared_ptr<const warp::Warp>>> Playback::buildWarps(
+    const std::vector<std::shared_ptr<const grid::Zone>>& zones) {
+  std::vector<warp::Resolution> resolutions{mOptions.warp.resolution};
+  if (zones.size() > 1) {
+    std::vector<grid::Aabb> boxes;
+    for (const auto& z : zones) boxes.push_back(z->bounds());
+    resolutions = warp::resolutionsForBudget(boxes, mOptions.warp.resolution.voxels());
+  }
+  std::vector<std::shared_ptr<const warp::Warp>> warps;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    warp::BuildParams params = mOptions.warp;
+    params.resolution = resolutions[k];
+    auto w = warp::buildWarp(*zones[k], params);
+    if (!w) {
+      if (zones.size() == 1) return w.error();
+      return makeError(w.error().code, "zone " + std::to_string(mZoneIndices[k]) + ": " + w.error().message);
+    }
+    warps.push_back(std::make_shared<const warp::Warp>(std::move(*w)));
+  }
+  ++mStats.warpBuilds;
+  mStats.warpBuildSeconds += secondsSince(t0);
+  return warps;
+}
+
+Result<void> Playback::showVolumes(const std::vector<std::shared_ptr<const grid::Zone>>& zones,
+                                   const std::vector<std::shared_ptr<const warp::Warp>>& warps) {
+  if (zones.size() == 1) return mRenderer->setVolume(zones[0], warps[0]);
+  std::vector<render::ZoneVolume> volumes;
+  for (std::size_t k = 0; k < zones.size(); ++k) volumes.push_back({zones[k], warps[k]});
+  return mRenderer->setVolumes(std::move(volumes));
+}
+
+Result<void> Playback::showGrids(const PreparedStep& step) {
+  if (step.grids.size() != mZoneIndices.size()) {
+    return makeError(ErrorCode::Internal, "Playback: a moving-grid step without its grids");
+  }
+  std::vector<std::shared_ptr<const warp::Warp>> warps;
   auto hit = std::find_if(mWarpCache.begin(), mWarpCache.end(), [&](const auto& e) { return e.first == step.step; });
   if (hit != mWarpCache.end()) {
-    w = hit->second;
+    warps = hit->second;
     ++mStats.warpCacheHits;
   } else {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto built = warp::buildWarp(*step.grid, mOptions.warp);
+    auto built = buildWarps(step.grids);
     if (!built) return built.error();
-    ++mStats.warpBuilds;
-    mStats.warpBuildSeconds += secondsSince(t0);
-    w = std::make_shared<const warp::Warp>(std::move(*built));
-    mWarpCache.emplace_back(step.step, w);
+    warps = std::move(*built);
+    mWarpCache.emplace_back(step.step, warps);
     while (mWarpCache.size() > std::max<std::size_t>(1, mOptions.warpCacheSteps)) mWarpCache.pop_front();
   }
-  mZone = step.grid;
-  return mRenderer->setVolume(step.grid, w);
+  mZones = step.grids;
+  return showVolumes(mZones, warps);
 }
 
 Result<render::Frame> Playback::renderStep(std::size_t step, const render::Scene& sceneIn) {
   const auto t0 = std::chrono::steady_clock::now();
   auto prepared = mPrefetcher->get(step, mOptions.timeout);
   mStats.waitSeconds += secondsSince(t0);
-  if (!prepared) {
-    mStats.failed.emplace_back(step, prepared.error());
-    return prepared.error();
-  }
+  auto failed = [&](const Error& e) {
+    mStats.failed.emplace_back(step, e);
+    return e;
+  };
+  if (!prepared) return failed(prepared.error());
   const PreparedStep& p = **prepared;
-  if (mMoving) {
-    if (auto ok = showGrid(p); !ok) {
-      mStats.failed.emplace_back(step, ok.error());
-      return ok.error();
-    }
-  }
-  if (auto ok = mRenderer->setScalars(toUpload(p)); !ok) {
-    mStats.failed.emplace_back(step, ok.error());
-    return ok.error();
+  if (!p.grids.empty()) {
+    if (auto ok = showGrids(p); !ok) return failed(ok.error());
   }
   render::Scene scene = sceneIn;
   scene.step = step;
-  scene.zone = mOptions.prefetch.zone;
-  auto frame = mRenderer->render(scene);
-  if (!frame) {
-    mStats.failed.emplace_back(step, frame.error());
-    return frame.error();
+  if (p.zones.size() == 1) {
+    if (auto ok = mRenderer->setScalars(toUpload(p)); !ok) return failed(ok.error());
+    scene.zone = p.zones[0];
+  } else {
+    for (std::size_t k = 0; k < p.zones.size(); ++k) {
+      if (auto ok = mRenderer->setScalars(k, p.zoneValues(k), step); !ok) return failed(ok.error());
+    }
   }
+  auto frame = mRenderer->render(scene);
+  if (!frame) return failed(frame.error());
   ++mStats.steps;
   return frame;
 }

@@ -31,6 +31,7 @@ struct Ledger {
 struct Prefetcher::State {
   std::shared_ptr<const StepSource> source;
   PrefetchOptions options;
+  std::vector<std::size_t> zones;  // options.zones, or every zone
   bool readGrids = false;
   std::size_t footprint = 0;  // one ready step
   std::size_t reserve = 0;    // one read in flight
@@ -140,15 +141,30 @@ struct Prefetcher::State {
       Result<PreparedStep> prepared = makeError(ErrorCode::Internal, "not read");
       double readSeconds = 0.0, prepareSeconds = 0.0;
       std::uint64_t bytesRead = 0;
-      auto values = source->read(*step, options.zone);
-      std::shared_ptr<const grid::Zone> grid;
-      if (values && readGrids) {
-        auto g = source->readGrid(*step, options.zone);
-        if (g) {
-          grid = std::make_shared<const grid::Zone>(std::move(*g));
-          bytesRead += grid->coords().size() * sizeof(glm::dvec3);
+      // Every zone's values one after another (and each one's grid when it moves).
+      Result<std::vector<float>> values = std::vector<float>{};
+      std::vector<std::size_t> offsets{0};
+      std::vector<std::shared_ptr<const grid::Zone>> grids;
+      for (std::size_t z : zones) {
+        auto v = source->read(*step, z);
+        if (!v) {
+          values = v.error();
+          break;
+        }
+        if (zones.size() == 1) {
+          values = std::move(*v);
         } else {
-          values = g.error();
+          values->insert(values->end(), v->begin(), v->end());
+        }
+        offsets.push_back(values->size());
+        if (readGrids) {
+          auto g = source->readGrid(*step, z);
+          if (!g) {
+            values = g.error();
+            break;
+          }
+          grids.push_back(std::make_shared<const grid::Zone>(std::move(*g)));
+          bytesRead += grids.back()->coords().size() * sizeof(glm::dvec3);
         }
       }
       readSeconds = secondsSince(t0);
@@ -165,9 +181,10 @@ struct Prefetcher::State {
         prepared = prepareStep(*values, options.format, range);
         if (prepared) {
           prepared->step = *step;
-          prepared->zone = options.zone;
+          prepared->zones = zones;
+          prepared->offsets = std::move(offsets);
           prepared->time = source->stepTime(*step);
-          prepared->grid = std::move(grid);
+          prepared->grids = std::move(grids);
           prepared->readSeconds = readSeconds;
           prepareSeconds = prepared->prepareSeconds;
         }
@@ -233,11 +250,21 @@ Prefetcher::Prefetcher(std::unique_ptr<State> state) : mState(std::move(state)) 
 Result<std::unique_ptr<Prefetcher>> Prefetcher::create(std::shared_ptr<const StepSource> source,
                                                        const PrefetchOptions& options) {
   if (!source) return makeError(ErrorCode::InvalidArgument, "Prefetcher: no step source");
-  if (options.zone >= source->zoneCount()) {
-    return makeError(ErrorCode::InvalidArgument, "Prefetcher: zone " + std::to_string(options.zone) +
-                                                     " is out of range (" + std::to_string(source->zoneCount()) +
-                                                     " zones)");
+  std::vector<std::size_t> zones = options.zones;
+  if (zones.empty()) {
+    for (std::size_t z = 0; z < source->zoneCount(); ++z) zones.push_back(z);
   }
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    if (zones[k] >= source->zoneCount()) {
+      return makeError(ErrorCode::InvalidArgument, "Prefetcher: zone " + std::to_string(zones[k]) +
+                                                       " is out of range (" + std::to_string(source->zoneCount()) +
+                                                       " zones)");
+    }
+    if (k > 0 && zones[k] <= zones[k - 1]) {
+      return makeError(ErrorCode::InvalidArgument, "Prefetcher: zones must be ascending and distinct");
+    }
+  }
+  if (zones.empty()) return makeError(ErrorCode::InvalidArgument, "Prefetcher: the source has no zones");
   if (options.rangeMode == RangeMode::Global && options.format != ScalarFormat::Float32 &&
       !(options.globalRange.hi >= options.globalRange.lo)) {
     return makeError(ErrorCode::InvalidArgument, "Prefetcher: the global range is not an interval");
@@ -245,13 +272,20 @@ Result<std::unique_ptr<Prefetcher>> Prefetcher::create(std::shared_ptr<const Ste
   auto state = std::make_unique<State>();
   state->source = std::move(source);
   state->options = options;
+  state->zones = std::move(zones);
   state->playhead = options.firstStep;
   state->stride = options.stride == 0 ? 1 : options.stride;
   state->readGrids = options.readGrids.value_or(state->source->movingGrid());
-  const auto nodes = static_cast<std::size_t>(state->source->nodeCount(options.zone));
+  std::size_t nodes = 0, largest = 0;
+  for (std::size_t z : state->zones) {
+    const auto n = static_cast<std::size_t>(state->source->nodeCount(z));
+    nodes += n;
+    largest = std::max(largest, n);
+  }
   const std::size_t gridBytes = state->readGrids ? nodes * sizeof(glm::dvec3) : 0;
   state->footprint = nodes * bytesPerValue(options.format) + gridBytes;
-  state->reserve = nodes * sizeof(float) + state->footprint;
+  // The values as read (several zones: also the zone being appended) and the converted step.
+  state->reserve = (nodes + (state->zones.size() > 1 ? largest : 0)) * sizeof(float) + state->footprint;
   if (options.memoryBudget < state->reserve + state->footprint) {
     return makeError(ErrorCode::LimitExceeded,
                      "Prefetcher: a memory budget of " + std::to_string(options.memoryBudget) +

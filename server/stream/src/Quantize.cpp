@@ -100,6 +100,8 @@ Result<PreparedStep> prepareStep(std::span<const float> values, ScalarFormat for
   const auto t0 = std::chrono::steady_clock::now();
   PreparedStep p;
   p.format = format;
+  p.zones = {0};  // one zone unless the caller says which zones the values hold
+  p.offsets = {0, values.size()};
   if (format == ScalarFormat::Float32) {
     p.bytes.resize(values.size_bytes());
     if (!values.empty()) std::memcpy(p.bytes.data(), values.data(), values.size_bytes());
@@ -126,7 +128,20 @@ Result<PreparedStep> prepareStep(std::span<const float> values, ScalarFormat for
 }
 
 std::size_t PreparedStep::footprint() const {
-  return bytes.size() + (grid ? grid->coords().size() * sizeof(glm::dvec3) : 0);
+  std::size_t gridBytes = 0;
+  for (const auto& g : grids) gridBytes += g ? g->coords().size() * sizeof(glm::dvec3) : 0;
+  return bytes.size() + gridBytes;
+}
+
+std::span<const std::byte> PreparedStep::zoneBytes(std::size_t k) const {
+  const std::size_t b = bytesPerValue(format);
+  return std::span<const std::byte>(bytes).subspan(offsets[k] * b, (offsets[k + 1] - offsets[k]) * b);
+}
+
+std::span<const float> PreparedStep::zoneValues(std::size_t k) const {
+  const std::span<const std::byte> z = zoneBytes(k);
+  // Float32 bytes are the floats as read (vector storage is aligned for any scalar type).
+  return {reinterpret_cast<const float*>(z.data()), z.size() / sizeof(float)};
 }
 
 double PreparedStep::decodeScale() const {

@@ -29,7 +29,10 @@ Result<std::vector<float>> StepSource::read(std::size_t step, std::size_t zone) 
   if (auto ok = checkIndices(step, zone); !ok) return ok.error();
   auto values = readValues(step, zone);
   if (!values) {
-    return makeError(values.error().code, "step " + std::to_string(step) + ": " + values.error().message);
+    // A source over another one (PieceStepSource) gets the message already prefixed.
+    const std::string prefix = "step " + std::to_string(step) + ": ";
+    const std::string& m = values.error().message;
+    return makeError(values.error().code, m.rfind(prefix, 0) == 0 ? m : prefix + m);
   }
   const std::int64_t nodes = nodeCount(zone);
   if (static_cast<std::int64_t>(values->size()) != nodes) {
@@ -180,6 +183,77 @@ Result<grid::Zone> MemoryStepSource::readZone(std::size_t step, std::size_t zone
     if (!mSteps[step].grids.empty()) g = mSteps[step].grids[zone];
   }
   return g ? *g : mZones[zone];
+}
+
+// --- PieceStepSource -----------------------------------------------------------------------------
+
+PieceStepSource::PieceStepSource(std::shared_ptr<const StepSource> inner, std::vector<Piece> pieces)
+    : mInner(std::move(inner)), mPieces(std::move(pieces)) {}
+
+Result<std::unique_ptr<PieceStepSource>> PieceStepSource::create(std::shared_ptr<const StepSource> inner,
+                                                                 std::vector<Piece> pieces) {
+  if (!inner) return makeError(ErrorCode::InvalidArgument, "PieceStepSource: no source");
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const Piece& p = pieces[k];
+    const std::string what = "PieceStepSource: piece " + std::to_string(k);
+    if (p.zone >= inner->zoneCount()) {
+      return makeError(ErrorCode::InvalidArgument, what + " names zone " + std::to_string(p.zone) + " of " +
+                                                       std::to_string(inner->zoneCount()));
+    }
+    const grid::Dims d = inner->dims(p.zone);
+    const std::int64_t n[3] = {d.ni, d.nj, d.nk};
+    for (int a = 0; a < 3; ++a) {
+      if (p.range.lo[a] < 0 || p.range.hi[a] >= n[a] || p.range.hi[a] <= p.range.lo[a]) {
+        return makeError(ErrorCode::InvalidArgument,
+                         what + ": its node range is not inside zone " + std::to_string(p.zone) + " (" +
+                             d.toString() + ") with two nodes per axis");
+      }
+    }
+    if (p.grid && !(p.grid->dims() == p.range.dims())) {
+      return makeError(ErrorCode::InvalidArgument, what + ": its grid does not have its range's dims");
+    }
+  }
+  return std::unique_ptr<PieceStepSource>(new PieceStepSource(std::move(inner), std::move(pieces)));
+}
+
+bool PieceStepSource::isWhole(std::size_t piece) const {
+  const Piece& p = mPieces[piece];
+  return p.range == grid::NodeRange::whole(mInner->dims(p.zone));
+}
+
+std::uint64_t PieceStepSource::innerReads() const {
+  std::lock_guard lock(mMutex);
+  return mInnerReads;
+}
+
+Result<std::vector<float>> PieceStepSource::readValues(std::size_t step, std::size_t piece) const {
+  const Piece& p = mPieces[piece];
+  std::shared_ptr<const std::vector<float>> values;
+  {
+    std::lock_guard lock(mMutex);
+    if (mLast && mLastStep == step && mLastZone == p.zone) values = mLast;
+  }
+  if (!values) {
+    auto v = mInner->read(step, p.zone);
+    if (!v) return v.error();
+    values = std::make_shared<const std::vector<float>>(std::move(*v));
+    std::lock_guard lock(mMutex);
+    ++mInnerReads;
+    mLast = values;
+    mLastStep = step;
+    mLastZone = p.zone;
+  }
+  if (isWhole(piece)) return *values;
+  return grid::slicePieceScalars(mInner->dims(p.zone), *values, p.range);
+}
+
+Result<grid::Zone> PieceStepSource::readZone(std::size_t step, std::size_t piece) const {
+  const Piece& p = mPieces[piece];
+  if (p.grid && !mInner->movingGrid()) return *p.grid;
+  auto z = mInner->readGrid(step, p.zone);
+  if (!z) return z.error();
+  if (isWhole(piece)) return z;
+  return grid::subZone(*z, p.range, z->name() + " (piece " + std::to_string(piece) + ")");
 }
 
 }  // namespace warpvis::stream

@@ -135,7 +135,7 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
                                        const ReferenceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (zones.empty()) return invalid("reference renderer: no zones");
-  grid::Aabb box{glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  grid::Aabb box = grid::Aabb::none();
   bool withBound = true;
   for (std::size_t z = 0; z < zones.size(); ++z) {
     const ReferenceZone& rz = zones[z];
@@ -155,8 +155,7 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
     } else {
       withBound = false;
     }
-    box.lo = glm::min(box.lo, zone.bounds().lo);
-    box.hi = glm::max(box.hi, zone.bounds().hi);
+    box.extend(zone.bounds());
   }
   if (scene.width < 1 || scene.height < 1) {
     return invalid("scene.width × scene.height: " + std::to_string(scene.width) + "×" + std::to_string(scene.height) +

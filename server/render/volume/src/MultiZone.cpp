@@ -55,7 +55,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
     return setVolume(std::move(zones[0].zone), std::move(zones[0].warp));
   }
   auto m = std::make_unique<MultiZone>();
-  m->box = {glm::dvec3(std::numeric_limits<double>::max()), glm::dvec3(std::numeric_limits<double>::lowest())};
+  m->box = grid::Aabb::none();
   std::vector<glm::ivec3> warpBoxes, scalarBoxes;
   for (std::size_t z = 0; z < zones.size(); ++z) {
     const ZoneVolume& v = zones[z];
@@ -64,8 +64,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
     }
     const std::string name = "zone " + std::to_string(z) + " '" + v.zone->name() + "'";
     if (auto ok = checkZoneVolume(*v.zone, *v.warp, name); !ok) return ok;
-    m->box.lo = glm::min(m->box.lo, v.zone->bounds().lo);
-    m->box.hi = glm::max(m->box.hi, v.zone->bounds().hi);
+    m->box.extend(v.zone->bounds());
     m->bricks.push_back(occupiedBricks(*v.warp));
     warpBoxes.push_back(resOf(v.warp->res));
     scalarBoxes.push_back(dimsOf(v.zone->dims()));

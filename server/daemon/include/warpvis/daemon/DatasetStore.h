@@ -157,7 +157,4 @@ class DatasetStore {
   WorkQueue mReader{"reader"};
 };
 
-// Finite min and max of values (lo == hi widened by 1; no finite value: 0..1).
-std::pair<double, double> finiteRange(const std::vector<float>& values);
-
 }  // namespace warpvis::daemon

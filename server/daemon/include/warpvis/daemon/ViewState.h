@@ -4,6 +4,7 @@
 
 #include <warpvis/encode/Encode.h>
 #include <warpvis/protocol/Protocol.h>
+#include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/Scene.h>
 
 #include <nlohmann/json.hpp>
@@ -31,9 +32,9 @@ struct ViewContext {
 // The box of the zones listed (ascending; empty: all of them).
 grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones);
 
-// The starting view of a dataset: every zone, step 0, the camera fitted from azimuth 30°,
-// elevation 20°, viridis over [lo, hi] with opacity up to 0.8 (what `warpvis render` does).
-ViewState defaultView(const ViewContext& context, std::size_t field, double lo, double hi, int width = 640,
+// The starting view of a dataset: every zone, step 0, render::defaultScene over the box of
+// every zone and `range` (render::displayRange of every zone's values).
+ViewState defaultView(const ViewContext& context, std::size_t field, render::DisplayRange range, int width = 640,
                       int height = 480);
 
 // `current` with the delta applied, or an error naming the key; `current` is never half-changed.

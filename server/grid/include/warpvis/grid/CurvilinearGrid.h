@@ -35,6 +35,10 @@ struct Aabb {
 
   glm::dvec3 size() const { return hi - lo; }
   double diagonal() const;
+  // The box that holds nothing: extend() it by boxes to get their union.
+  static Aabb none();
+  bool holdsNothing() const { return !(lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z); }
+  void extend(const Aabb& other);
 };
 
 // One block of a structured grid. Immutable once built.

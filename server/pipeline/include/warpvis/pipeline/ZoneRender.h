@@ -13,6 +13,9 @@
 
 namespace warpvis::pipeline {
 
+// The pieces as the renderer's volumes (zone and warp), in order.
+std::vector<render::ZoneVolume> volumesOf(const ZoneSet& set);
+
 // setVolume(s) and the step's scalars of every piece.
 Result<void> loadZoneSet(render::VolumeRenderer& renderer, const ZoneSet& set,
                          const std::vector<std::vector<float>>& values, std::uint64_t step);

@@ -7,6 +7,7 @@
 
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/ZonePiece.h>
+#include <warpvis/stream/StepSource.h>
 #include <warpvis/warp/Warp.h>
 
 #include <cstdint>
@@ -55,6 +56,10 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
 // The pieces' node values of `field` at `step`: each dataset zone read once, then sliced.
 Result<std::vector<std::vector<float>>> readPieceScalars(const dataset::Dataset& dataset, std::size_t field,
                                                          std::size_t step, const ZoneSet& set);
+
+// A step source whose zones are the set's pieces (for playback: the prefetcher reads pieces).
+Result<std::unique_ptr<stream::PieceStepSource>> pieceSteps(std::shared_ptr<const stream::StepSource> source,
+                                                            const ZoneSet& set);
 
 // "0,2,5-7" → {0, 2, 5, 6, 7}; "all" or "" → {} (all). Errors name the bad item and the range
 // of `count` zones.

@@ -29,11 +29,14 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace warpvis::stream {
 
 struct PrefetchOptions {
-  std::size_t zone = 0;
+  // The source's zones each step holds, ascending and distinct (empty: every zone). A step is
+  // read zone by zone and converted with one range over all of them (PreparedStep).
+  std::vector<std::size_t> zones;
   ScalarFormat format = ScalarFormat::Float32;
   RangeMode rangeMode = RangeMode::PerStep;
   ValueRange globalRange;  // the quantisation range for RangeMode::Global (see scanGlobalRange)

@@ -58,19 +58,28 @@ struct QuantizationError {
   std::int64_t clamped = 0;  // infinities and finite values outside [lo, hi]
 };
 
+// One step of one or more zones. The zones' texels follow one another in `bytes`, converted
+// with one range (their codes mean the same values in every zone, as one multi-zone volume
+// needs); `offsets` says where each zone's texels start.
 struct PreparedStep {
-  std::size_t step = 0, zone = 0;
+  std::size_t step = 0;
+  std::vector<std::size_t> zones;    // the source's zones, in order
+  std::vector<std::size_t> offsets;  // first texel of each zone, then the total: zones.size() + 1
   double time = 0.0;
   ScalarFormat format = ScalarFormat::Float32;
   std::vector<std::byte> bytes;  // one texel per node, i fastest, in the format's host layout
   double lo = 0.0, hi = 0.0;     // the values codes first and 2^bits - 1 stand for (float: the finite range)
   bool nanCode = false;          // quantised: code 0 marks NaN
   QuantizationError error;
-  // Lagrangian series: this step's own grid (nullptr when the grid is fixed).
-  std::shared_ptr<const grid::Zone> grid;
+  // Lagrangian series: each zone's own grid this step (empty when the grid is fixed).
+  std::vector<std::shared_ptr<const grid::Zone>> grids;
   double readSeconds = 0.0, prepareSeconds = 0.0;
 
   std::size_t values() const { return bytes.size() / bytesPerValue(format); }
+  // The texels of the k-th zone of `zones` (k < zones.size()).
+  std::span<const std::byte> zoneBytes(std::size_t k) const;
+  // Float32 steps: the k-th zone's values as read.
+  std::span<const float> zoneValues(std::size_t k) const;
   // What this step occupies in memory (the prefetcher's budget unit).
   std::size_t footprint() const;
   // Value of node i as the renderer will see it (NaN for the NaN code).

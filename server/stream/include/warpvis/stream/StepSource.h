@@ -10,6 +10,7 @@
 
 #include <warpvis/core/Result.h>
 #include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/ZonePiece.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -119,6 +120,46 @@ class MemoryStepSource final : public StepSource {
   mutable std::shared_mutex mMutex;
   std::vector<Step> mSteps;
   bool mMoving = false;
+};
+
+// Another source's zones as pieces (node boxes of them: seam splits, the pipeline's ZoneSet):
+// piece k reads its zone's values and keeps those of its nodes; a moving grid's piece is cut
+// from that step's grid. The pieces of one zone are usually read one after another, so the
+// last zone read is kept (one step of one zone) and its next pieces slice it without a re-read.
+class PieceStepSource final : public StepSource {
+ public:
+  struct Piece {
+    std::size_t zone = 0;  // of the inner source
+    grid::NodeRange range;
+    // A fixed grid's piece geometry (optional: cut from the inner grid when null).
+    std::shared_ptr<const grid::Zone> grid;
+  };
+  // Fails naming the piece whose zone or range the inner source does not have.
+  static Result<std::unique_ptr<PieceStepSource>> create(std::shared_ptr<const StepSource> inner,
+                                                         std::vector<Piece> pieces);
+
+  std::string name() const override { return mInner->name(); }
+  std::size_t zoneCount() const override { return mPieces.size(); }
+  grid::Dims dims(std::size_t piece) const override { return mPieces[piece].range.dims(); }
+  std::size_t stepCount() const override { return mInner->stepCount(); }
+  double stepTime(std::size_t step) const override { return mInner->stepTime(step); }
+  bool movingGrid() const override { return mInner->movingGrid(); }
+  std::uint64_t innerReads() const;  // zone reads of the inner source (tests: one per zone and step)
+
+ protected:
+  Result<std::vector<float>> readValues(std::size_t step, std::size_t piece) const override;
+  Result<grid::Zone> readZone(std::size_t step, std::size_t piece) const override;
+
+ private:
+  PieceStepSource(std::shared_ptr<const StepSource> inner, std::vector<Piece> pieces);
+  bool isWhole(std::size_t piece) const;
+
+  std::shared_ptr<const StepSource> mInner;
+  std::vector<Piece> mPieces;
+  mutable std::mutex mMutex;
+  mutable std::size_t mLastStep = 0, mLastZone = 0;
+  mutable std::shared_ptr<const std::vector<float>> mLast;  // that step of that zone
+  mutable std::uint64_t mInnerReads = 0;
 };
 
 }  // namespace warpvis::stream
