@@ -179,26 +179,6 @@ void channel() {
       mib(mem.lookup).c_str());
 }
 
-// §4 error of pieces in % of the whole box's diagonal, weighted by their samples.
-struct Combined {
-  double mean = 0.0, stddev = 0.0;
-};
-
-Combined combine(const std::vector<warp::WarpError>& errors, double diagonal) {
-  double n = 0.0, sum = 0.0, sq = 0.0;
-  for (const warp::WarpError& e : errors) {
-    const double scale = e.diagonal / diagonal;  // piece % → whole %
-    const double m = e.all.mean * scale, sd = e.all.stddev * scale, k = double(e.all.samples);
-    n += k;
-    sum += m * k;
-    sq += (sd * sd + m * m) * k;
-  }
-  Combined c;
-  c.mean = sum / n;
-  c.stddev = std::sqrt(std::max(sq / n - c.mean * c.mean, 0.0));
-  return c;
-}
-
 void cylinderSeam() {
   grid::TaperedCylinderParams p;
   p.dims = {64, 64, 32};
@@ -215,15 +195,9 @@ void cylinderSeam() {
       const auto t0 = Clock::now();
       const pipeline::ZoneSet set = orDie(pipeline::prepareZoneSet({cylinder}, o), "zones");
       const double build = since(t0);
-      std::vector<warp::WarpError> errors;
       std::int64_t crossings = 0;
-      for (const pipeline::ZonePiece& piece : set.pieces) {
-        const auto n = std::max<std::int64_t>(samples / std::int64_t(set.pieces.size()), 1000);
-        errors.push_back(
-            warp::measureError(*piece.zone, *piece.warp, warp::pack(*piece.warp, warp::Storage::Unorm16), {n, 1, 0}));
-        crossings += piece.warp->stats.seamCrossings;
-      }
-      const Combined c = combine(errors, cylinder.bounds().diagonal());
+      for (const pipeline::ZonePiece& piece : set.pieces) crossings += piece.warp->stats.seamCrossings;
+      const warp::ErrorStats c = pipeline::measureZoneSetError(set, warp::Storage::Unorm16, samples).all;
       const int side = static_cast<int>(std::lround(std::cbrt(double(voxels))));
       std::printf("| %d^3 | %zu | %lld | %.5f | %.4f | %.2f |\n", side, set.pieces.size(),
                   static_cast<long long>(crossings), c.mean, c.stddev, build);

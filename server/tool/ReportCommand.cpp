@@ -1,6 +1,7 @@
 // `warpvis report [DATASET …] [--quick] [-o DIR]`: the accuracy and speed report of issue 9
 // (server/report): per dataset, warp resolution, method, precision and render mode, the build
-// time and memory, bytes per step, geometric error (CPU and device), image error and frame time,
+// time and memory, bytes per step, geometric error (CPU and device), image error and frame time
+// (a multi-zone dataset as one volume of all its zones, --zones picks some),
 // written as DIR/report.md, report.csv, report.svg and README-section.md.
 
 #include <warpvis/egl/EglContext.h>
@@ -19,7 +20,7 @@ namespace {
 
 struct ReportOptions {
   std::vector<std::string> datasets;
-  std::string q, field;
+  std::string q, field, zones = "all";
   bool quick = false;
   std::string output = "warpvis-report";
   int threads = 0;
@@ -86,7 +87,7 @@ int run(const ReportOptions& o) {
         }
         volumes.push_back(std::move(**v));
       } else {
-        auto v = report::datasetVolume(n, o.q, o.field);
+        auto v = report::datasetVolume(n, o.q, o.field, o.zones);
         if (!v) {
           std::cerr << cmd << ": " << n << ": " << v.error().message << '\n';
           return 1;
@@ -161,9 +162,12 @@ Runner addReportCommand(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* cmd = app.add_subcommand("report", "Measure warp accuracy, image error and frame time; write a report");
   cmd->add_option("datasets", o->datasets,
-                  "shell, cylinder, bluntfin (the default: all three) or dataset files (zone 0)");
+                  "shell, cylinder, bluntfin (the default: all three) or dataset files (every zone)");
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid given as DATASET");
   cmd->add_option("--field", o->field, "Scalar field of a DATASET file (default: the first)");
+  cmd->add_option("--zones", o->zones,
+                  "Zones of DATASET files: all (default) or a list such as 0,2,5-7; several are measured as one "
+                  "multi-zone volume, split at their seams");
   cmd->add_flag("--quick", o->quick, "A small synthetic volume and tiny sizes: checks the pipeline end to end");
   cmd->add_option("-o,--output", o->output, "Output folder (default warpvis-report)");
   cmd->add_option("--frames", o->frames, "Timed frames per configuration (default 5; --quick 2)");
@@ -172,6 +176,7 @@ Runner addReportCommand(CLI::App& app) {
   return [o, cmd] {
     o->command = "warpvis report";
     for (const std::string& d : o->datasets) o->command += " " + d;
+    if (o->zones != "all") o->command += " --zones " + o->zones;
     if (o->quick) o->command += " --quick";
     if (o->frames > 0) o->command += " --frames " + std::to_string(o->frames);
     o->command += " -o " + o->output;

@@ -25,6 +25,39 @@ Result<void> loadZoneSet(render::VolumeRenderer& renderer, const ZoneSet& set,
   return {};
 }
 
+ZoneSetError measureZoneSetError(const ZoneSet& set, warp::Storage storage, std::int64_t samples, int threads) {
+  ZoneSetError out;
+  double totalVolume = 0.0;
+  for (const ZonePiece& p : set.pieces) {
+    const glm::dvec3 e = p.zone->bounds().size();
+    totalVolume += e.x * e.y * e.z;
+  }
+  const double diagonal = set.box.diagonal();
+  double n = 0.0, sum = 0.0, sq = 0.0;
+  for (const ZonePiece& p : set.pieces) {
+    const glm::dvec3 e = p.zone->bounds().size();
+    const double share = totalVolume > 0.0 ? e.x * e.y * e.z / totalVolume : 1.0 / double(set.pieces.size());
+    const auto k = std::max<std::int64_t>(std::llround(double(samples) * share), 4'000);
+    warp::WarpError err = warp::measureError(*p.zone, *p.warp, warp::pack(*p.warp, storage), {k, 1, threads});
+    // Piece % → set %: the same absolute error over the set's diagonal.
+    const double scale = err.diagonal / diagonal;
+    const warp::ErrorStats& a = err.all;
+    const double m = a.mean * scale, sd = a.stddev * scale, w = double(a.samples);
+    n += w;
+    sum += m * w;
+    sq += (sd * sd + m * m) * w;
+    out.all.samples += a.samples;
+    out.all.p99 = std::max(out.all.p99, a.p99 * scale);
+    out.all.max = std::max(out.all.max, a.max * scale);
+    out.pieces.push_back(std::move(err));
+  }
+  if (n > 0.0) {
+    out.all.mean = sum / n;
+    out.all.stddev = std::sqrt(std::max(sq / n - out.all.mean * out.all.mean, 0.0));
+  }
+  return out;
+}
+
 Result<ZoneReference> ZoneReference::build(const ZoneSet& set, const std::vector<std::vector<float>>& values,
                                            const Options& options) {
   if (values.size() != set.pieces.size()) {
@@ -36,17 +69,17 @@ Result<ZoneReference> ZoneReference::build(const ZoneSet& set, const std::vector
   r.mLocators.reserve(n);
   r.mFields.reserve(n);
   const double diagonal = set.box.diagonal();
-  const std::int64_t samples = std::max<std::int64_t>(options.errorSamples / std::int64_t(n), 4'000);
   for (const ZonePiece& p : set.pieces) {
     auto locator = render::PointLocator::build(*p.zone, options.threads);
     if (!locator) return locator.error();
     r.mLocators.push_back(std::move(*locator));
     r.mRanks.push_back(warp::cellRanks(*p.zone, diagonal));
-    if (options.withBound) {
-      warp::WarpError e =
-          warp::measureError(*p.zone, *p.warp, warp::pack(*p.warp, options.storage), {samples, 1, options.threads});
-      r.mFields.push_back({p.warp->box, p.warp->res.nx, p.warp->res.ny, p.warp->res.nz, e.localMax});
-      r.mErrors.push_back(std::move(e));
+  }
+  if (options.withBound) {
+    r.mErrors = measureZoneSetError(set, options.storage, options.errorSamples, options.threads).pieces;
+    for (std::size_t z = 0; z < n; ++z) {
+      const warp::Warp& w = *set.pieces[z].warp;
+      r.mFields.push_back({w.box, w.res.nx, w.res.ny, w.res.nz, r.mErrors[z].localMax});
     }
   }
   for (std::size_t z = 0; z < n; ++z) {

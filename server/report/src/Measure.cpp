@@ -2,6 +2,7 @@
 
 #include <warpvis/core/Parallel.h>
 #include <warpvis/image/Compare.h>
+#include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/PointLocator.h>
 #include <warpvis/render/ReferenceRenderer.h>
@@ -63,14 +64,14 @@ ErrorSummary fromStats(const warp::ErrorStats& e) {
   return {e.samples, e.mean, e.stddev, e.p99, e.max};
 }
 
-// The report's scene: the default one (render/DefaultScene.h) from the given view.
-render::Scene makeScene(const grid::Zone& zone, const std::vector<float>& values, glm::dvec2 view, int width,
-                        int height) {
+// The report's scene: the default one (render/DefaultScene.h) of `box` from the given view.
+render::Scene makeScene(const grid::Aabb& box, const std::vector<std::vector<float>>& values, glm::dvec2 view,
+                        int width, int height) {
   render::DefaultView dv;
   dv.azimuth = view.x;
   dv.elevation = view.y;
-  const render::Scene s = render::defaultScene(zone.bounds(), width, height, render::displayRange(values), dv);
-  return render::resolveScene(s, zone.bounds());
+  const render::Scene s = render::defaultScene(box, width, height, render::displayRange(values), dv);
+  return render::resolveScene(s, box);
 }
 
 // The camera turned by `degrees` about its view-up axis through the focal point.
@@ -86,22 +87,31 @@ const char* precisionName(warp::Storage s) {
   return s == warp::Storage::Unorm16 ? "rgba16" : "rgba32f";
 }
 
+// Node values per rendered zone (one, or the pieces of several).
+using PieceValues = std::vector<std::vector<float>>;
+
 struct Context {
-  const Volume& volume;
   const Settings& settings;
   const Log& log;
-  std::vector<float> values;                     // step 0
-  std::array<std::vector<float>, 2> stepFields;  // steps 1 and 2, alternated by the timed frames
+  grid::Aabb box;                         // of every rendered zone
+  PieceValues values;                     // step 0
+  std::array<PieceValues, 2> stepFields;  // steps 1 and 2, alternated by the timed frames
   std::vector<image::Image> references;
   std::vector<glm::dvec3> probePoints;
 };
 
+Result<void> setStep(render::VolumeRenderer& r, const PieceValues& values, std::uint64_t step) {
+  for (std::size_t z = 0; z < values.size(); ++z) {
+    if (auto ok = r.setScalars(z, values[z], step); !ok) return ok;
+  }
+  return {};
+}
+
 // Image error over all views and the time-varying frame time of one renderer configuration.
 void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene base, Row& row) {
   const Settings& st = c.settings;
-  const grid::Zone& zone = *c.volume.zone;
   // Image error: step 0 at each view, against the reference.
-  if (auto ok = r.setScalars(c.values, 0); !ok) {
+  if (auto ok = setStep(r, c.values, 0); !ok) {
     c.log("  " + row.label() + ": " + ok.error().message);
     return;
   }
@@ -109,7 +119,7 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
   int compared = 0;
   for (std::size_t v = 0; v < st.views.size(); ++v) {
     render::Scene s = base;
-    const render::Scene framed = makeScene(zone, c.values, st.views[v], st.imageWidth, st.imageHeight);
+    const render::Scene framed = makeScene(c.box, c.values, st.views[v], st.imageWidth, st.imageHeight);
     s.camera = framed.camera;
     s.width = st.imageWidth;
     s.height = st.imageHeight;
@@ -131,7 +141,7 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
 
   // Frame time: rotating, a new step uploaded before each frame.
   render::Scene s = base;
-  const render::Scene framed = makeScene(zone, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+  const render::Scene framed = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
   s.camera = framed.camera;
   s.width = st.frameWidth;
   s.height = st.frameHeight;
@@ -145,9 +155,8 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
   for (int i = 0; i < st.warmupFrames + st.frames; ++i) {
     if (i == st.warmupFrames) r.resetCounters();
     orbit(s.camera, st.orbitDegrees);
-    const std::vector<float>& values = c.stepFields[step % 2];
     const auto t0 = Clock::now();
-    if (auto ok = r.setScalars(values, step); !ok) {
+    if (auto ok = setStep(r, c.stepFields[step % 2], step); !ok) {
       c.log("  " + row.label() + ": " + ok.error().message);
       return;
     }
@@ -195,8 +204,8 @@ std::vector<glm::dvec3> probePoints(const render::PointLocator& locator, const g
 }
 
 // The probe's three error measurements of one packed warp.
-void probeErrors(Context& c, render::WarpProbe& probe, const warp::Warp& w, const warp::WarpTexture& tex, Row& row) {
-  const grid::Zone& zone = *c.volume.zone;
+void probeErrors(Context& c, const grid::Zone& zone, render::WarpProbe& probe, const warp::Warp& w,
+                 const warp::WarpTexture& tex, Row& row) {
   const double diagonal = w.box.diagonal();
   const auto& pts = c.probePoints;
   std::vector<glm::dvec3> cpuQ(pts.size());
@@ -228,11 +237,11 @@ void probeErrors(Context& c, render::WarpProbe& probe, const warp::Warp& w, cons
   }
 }
 
-}  // namespace
-
-Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st, const Log& log) {
-  const grid::Zone& zone = *volume.zone;
-  Context c{volume, st, log, volume.field(0), {volume.field(1), volume.field(2)}, {}, {}};
+// One zone: every configuration of Report.h.
+Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, const Log& log) {
+  const std::shared_ptr<const grid::Zone>& zonePtr = volume.zones.front();
+  const grid::Zone& zone = *zonePtr;
+  Context c{st, log, zone.bounds(), volume.field(0), {volume.field(1), volume.field(2)}, {}, {}};
   const std::string gridText = zone.dims().toString();
 
   auto t0 = Clock::now();
@@ -241,8 +250,8 @@ Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st,
   c.probePoints = probePoints(*locator, zone.bounds(), st.probePoints, st.threads);
   log("  " + std::to_string(c.probePoints.size()) + " probe points inside the grid");
   for (const glm::dvec2& view : st.views) {
-    const render::Scene s = makeScene(zone, c.values, view, st.imageWidth, st.imageHeight);
-    auto ref = render::renderReference(s, *locator, c.values, {st.threads, nullptr});
+    const render::Scene s = makeScene(c.box, c.values, view, st.imageWidth, st.imageHeight);
+    auto ref = render::renderReference(s, *locator, c.values[0], {st.threads, nullptr});
     if (!ref) return ref.error();
     c.references.push_back(std::move(ref->image));
   }
@@ -287,7 +296,7 @@ Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st,
         base.textureMiB = double(tex.bytes()) / kMiB;
         const warp::WarpError err = warp::measureError(zone, *w, tex, {st.errorSamples, 1, st.threads});
         base.cpu = fromStats(err.all);
-        probeErrors(c, **probe, *w, tex, base);
+        probeErrors(c, zone, **probe, *w, tex, base);
         const double errorSeconds = since(te);
 
         std::vector<render::RenderMode> modes{render::RenderMode::Raycast};
@@ -299,8 +308,8 @@ Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st,
           const auto tr = Clock::now();
           auto r = render::VolumeRenderer::create({4096, false, st.threads});
           if (!r) return r.error();
-          if (auto ok = (*r)->setVolume(volume.zone, w); !ok) return ok.error();
-          render::Scene s = makeScene(zone, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+          if (auto ok = (*r)->setVolume(zonePtr, w); !ok) return ok.error();
+          render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
           s.mode = mode;
           s.slices = st.slices;
           s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
@@ -329,8 +338,8 @@ Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st,
       const auto tr = Clock::now();
       auto r = render::VolumeRenderer::create({4096, false, st.threads});
       if (!r) return r.error();
-      if (auto ok = (*r)->setVolume(volume.zone, finest); !ok) return ok.error();
-      render::Scene s = makeScene(zone, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+      if (auto ok = (*r)->setVolume(zonePtr, finest); !ok) return ok.error();
+      render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
       s.mode = render::RenderMode::Resampled;
       s.resampledResolution = side;
       const auto tb = Clock::now();
@@ -348,6 +357,133 @@ Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& st,
     }
   }
   return rows;
+}
+
+// Several rendered zones (Report.h's Volume): `pieces` is their set without warps.
+Result<std::vector<Row>> measureZones(const Volume& volume, const std::vector<grid::Zone>& zones,
+                                      const pipeline::ZoneSetOptions& po, const pipeline::ZoneSet& pieces,
+                                      const Settings& st, const Log& log) {
+  const auto t0 = Clock::now();
+  const auto slice = [&](const PieceValues& perZone) {
+    PieceValues out;
+    for (const pipeline::ZonePiece& p : pieces.pieces) {
+      const std::vector<float>& v = perZone[p.datasetZone];
+      out.push_back(p.whole ? v : grid::slicePieceScalars(zones[p.datasetZone].dims(), v, p.range));
+    }
+    return out;
+  };
+  Context c{st, log, pieces.box, slice(volume.field(0)), {slice(volume.field(1)), slice(volume.field(2))}, {}, {}};
+  pipeline::ZoneReference::Options ro;
+  ro.threads = st.threads;
+  auto reference = pipeline::ZoneReference::build(pieces, c.values, ro);
+  if (!reference) return reference.error();
+  for (const glm::dvec2& view : st.views) {
+    auto ref = reference->render(makeScene(c.box, c.values, view, st.imageWidth, st.imageHeight), st.threads);
+    if (!ref) return ref.error();
+    c.references.push_back(std::move(ref->image));
+  }
+  char buf[256];
+  std::snprintf(
+      buf, sizeof buf,
+      "  %zu zone(s) as %zu pieces; reference images: %zu views at %dx%d in %.1f s; probes and resampled mode "
+      "are single-zone (left out)",
+      zones.size(), pieces.pieces.size(), st.views.size(), st.imageWidth, st.imageHeight, since(t0));
+  log(buf);
+  const std::string gridText = zones.size() == 1 ? "1 zone" : std::to_string(zones.size()) + " zones";
+
+  std::vector<Row> rows;
+  for (const std::int64_t budget : volume.warpBudgets) {
+    for (std::size_t mi = 0; mi < st.methods.size(); ++mi) {
+      pipeline::ZoneSetOptions wo = po;
+      wo.buildWarps = true;
+      wo.warpVoxels = budget;
+      wo.method = st.methods[mi];
+      auto set = pipeline::prepareZoneSet(zones, wo);
+      if (!set) return set.error();
+      double buildSeconds = 0.0, buildMiB = 0.0;
+      std::int64_t voxels = 0;
+      for (const pipeline::ZonePiece& p : set->pieces) {
+        const warp::Warp& w = *p.warp;
+        buildSeconds += w.stats.seconds;
+        buildMiB +=
+            double(w.str.size() * sizeof(glm::vec3) + w.cls.size() + w.cell.size() * sizeof(std::int32_t)) / kMiB;
+        voxels += w.res.voxels();
+      }
+      for (std::size_t si = 0; si < st.storages.size(); ++si) {
+        const warp::Storage storage = st.storages[si];
+        Row base;
+        base.volume = volume.name;
+        base.paperModel = volume.paperModel;
+        base.grid = gridText;
+        base.pieces = static_cast<int>(set->pieces.size());
+        base.warpRes = std::to_string(voxels) + " voxels";
+        base.method = warp::toString(wo.method);
+        base.precision = precisionName(storage);
+        base.buildSeconds = buildSeconds;
+        base.buildMiB = buildMiB;
+        const auto te = Clock::now();
+        std::size_t textureBytes = 0;
+        for (const pipeline::ZonePiece& p : set->pieces) textureBytes += warp::pack(*p.warp, storage).bytes();
+        base.textureMiB = double(textureBytes) / kMiB;
+        base.cpu = fromStats(pipeline::measureZoneSetError(*set, storage, st.errorSamples, st.threads).all);
+        const double errorSeconds = since(te);
+
+        std::vector<render::RenderMode> modes{render::RenderMode::Raycast};
+        const bool sliced = st.sliceConfigs == "all" || (st.sliceConfigs == "first" && mi == 0 && si == 0);
+        if (sliced) modes.push_back(render::RenderMode::Slice);
+        for (render::RenderMode mode : modes) {
+          Row row = base;
+          row.mode = render::toString(mode);
+          const auto tr = Clock::now();
+          auto r = render::VolumeRenderer::create({4096, false, st.threads});
+          if (!r) return r.error();
+          if (auto ok = (*r)->setVolumes(pipeline::volumesOf(*set)); !ok) return ok.error();
+          render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+          s.mode = mode;
+          s.slices = st.slices;
+          s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
+          renderMeasurements(c, **r, s, row);
+          std::snprintf(buf, sizeof buf,
+                        "  %-8s %-16s %-9s %-7s build %.2f s, error %.5f%% (%.1f s), rmse %.3f, frame %.3f s (%.1f s)",
+                        row.mode.c_str(), row.warpRes.c_str(), row.method.c_str(), row.precision.c_str(),
+                        row.buildSeconds, row.cpu.mean, errorSeconds, row.rmse, row.frameSeconds, since(tr));
+          log(buf);
+          rows.push_back(std::move(row));
+        }
+      }
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+Result<std::vector<Row>> measureVolume(const Volume& volume, const Settings& settings, const Log& log) {
+  if (volume.zones.empty()) return makeError(ErrorCode::InvalidArgument, volume.name + ": no zones");
+  if (volume.zones.size() == 1 && !volume.splitSeams) return measureZone(volume, settings, log);
+  // The rendered zones (seam pieces and flat zones do not depend on the warp budget).
+  std::vector<grid::Zone> zones;
+  for (const auto& z : volume.zones) zones.push_back(*z);
+  pipeline::ZoneSetOptions po;
+  po.buildWarps = false;
+  po.splitSeams = volume.splitSeams;
+  po.threads = settings.threads;
+  auto pieces = pipeline::prepareZoneSet(zones, po);
+  if (!pieces) return pieces.error();
+  for (const std::string& note : pieces->notes) log("  " + note);
+  if (pieces->pieces.size() == 1) {  // one zone with a volume (the others flat)
+    const std::size_t z = pieces->pieces[0].datasetZone;
+    Volume one = volume;
+    one.zones = {volume.zones[z]};
+    one.field = [field = volume.field, z](int step) { return PieceValues{field(step)[z]}; };
+    if (one.warpResolutions.empty()) {
+      for (std::int64_t b : volume.warpBudgets) {
+        one.warpResolutions.push_back(warp::resolutionForBudget(one.zones[0]->bounds(), b));
+      }
+    }
+    return measureZone(one, settings, log);
+  }
+  return measureZones(volume, zones, po, *pieces, settings, log);
 }
 
 }  // namespace warpvis::report

@@ -183,15 +183,15 @@ void markPareto(std::vector<Row>& rows) {
 
 std::string csv(const Report& rep) {
   std::ostringstream o;
-  o << "volume,paper_model,grid,mode,warp_res,method,precision,resampled,lattice,build_s,build_mib,texture_mib,"
+  o << "volume,paper_model,grid,pieces,mode,warp_res,method,precision,resampled,lattice,build_s,build_mib,texture_mib,"
        "bytes_per_step,err_mean_pct,err_std_pct,err_p99_pct,err_max_pct,err_samples,probe_cpu_mean_pct,"
        "probe_cpu_max_pct,probe_hw_mean_pct,probe_hw_p99_pct,probe_hw_max_pct,probe_manual_mean_pct,"
        "probe_manual_max_pct,probe_hw_max_dq,probe_manual_max_dq,probe_points,rmse,psnr_db,frame_s,draw_s,fps,"
        "pareto\n";
   for (const Row& r : rep.rows) {
-    o << csvField(r.volume) << ',' << csvField(r.paperModel) << ',' << r.grid << ',' << r.mode << ',' << r.warpRes
-      << ',' << r.method << ',' << r.precision << ',' << (r.resampled ? std::to_string(r.resampled) : "") << ','
-      << r.lattice << ',' << num(r.buildSeconds) << ',' << num(r.buildMiB) << ',' << num(r.textureMiB) << ','
+    o << csvField(r.volume) << ',' << csvField(r.paperModel) << ',' << r.grid << ',' << r.pieces << ',' << r.mode << ','
+      << r.warpRes << ',' << r.method << ',' << r.precision << ',' << (r.resampled ? std::to_string(r.resampled) : "")
+      << ',' << r.lattice << ',' << num(r.buildSeconds) << ',' << num(r.buildMiB) << ',' << num(r.textureMiB) << ','
       << num(r.bytesPerStep) << ',' << num(r.cpu.mean) << ',' << num(r.cpu.stddev) << ',' << num(r.cpu.p99) << ','
       << num(r.cpu.max) << ',' << (r.cpu.samples ? std::to_string(r.cpu.samples) : "") << ',' << num(r.probeCpu.mean)
       << ',' << num(r.probeCpu.max) << ',' << num(r.probeHw.mean) << ',' << num(r.probeHw.p99) << ','

@@ -1,6 +1,7 @@
 #include <warpvis/core/Environment.h>
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/Synthetic.h>
+#include <warpvis/pipeline/ZoneSet.h>
 #include <warpvis/report/Volumes.h>
 
 namespace warpvis::report {
@@ -20,18 +21,27 @@ Result<std::optional<Volume>> builtinVolume(const std::string& name, std::string
     auto z = grid::makeShellSector({});
     if (!z) return z.error();
     auto zone = std::make_shared<const grid::Zone>(std::move(*z));
-    return std::optional<Volume>(
-        Volume{"shell 192x192x64", "KDPhrd", zone,
-               [zone](int step) { return grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step); },
-               resolutions({"128x128x256", "256x128x256", "256x256x256"})});
+    return std::optional<Volume>(Volume{"shell 192x192x64",
+                                        "KDPhrd",
+                                        {zone},
+                                        [zone](int step) {
+                                          return std::vector<std::vector<float>>{
+                                              grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step)};
+                                        },
+                                        resolutions({"128x128x256", "256x128x256", "256x256x256"}),
+                                        {}});
   }
   if (name == "cylinder") {
     auto z = grid::makeTaperedCylinder({});
     if (!z) return z.error();
     auto zone = std::make_shared<const grid::Zone>(std::move(*z));
-    return std::optional<Volume>(Volume{"tapered cylinder 64x64x32", "Cylinder", zone,
-                                        [zone](int step) { return grid::TravellingWake{}.sample(*zone, 0.25 * step); },
-                                        resolutions({"128x128x64", "128x128x128", "256x256x128"})});
+    return std::optional<Volume>(Volume{
+        "tapered cylinder 64x64x32",
+        "Cylinder",
+        {zone},
+        [zone](int step) { return std::vector<std::vector<float>>{grid::TravellingWake{}.sample(*zone, 0.25 * step)}; },
+        resolutions({"128x128x64", "128x128x128", "256x256x128"}),
+        {}});
   }
   if (name == "bluntfin") {
     const auto root = env::dataRoot(WARPVIS_DATA_DEFAULT);
@@ -46,7 +56,7 @@ Result<std::optional<Volume>> builtinVolume(const std::string& name, std::string
       skipped = "Blunt Fin skipped: " + v.error().message;
       return std::optional<Volume>();
     }
-    v->name = "Blunt Fin " + v->zone->dims().toString();
+    v->name = "Blunt Fin " + v->zones[0]->dims().toString();
     v->paperModel = "BluntFin";
     v->warpResolutions = resolutions({"64x64x64", "128x128x128", "256x128x128"});
     return std::optional<Volume>(std::move(*v));
@@ -61,12 +71,18 @@ Result<Volume> quickVolume() {
   auto z = grid::makeShellSector(p);
   if (!z) return z.error();
   auto zone = std::make_shared<const grid::Zone>(std::move(*z));
-  return Volume{"shell 48x40x16 (quick)", "", zone,
-                [zone](int step) { return grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step); },
-                resolutions({"32x32x32"})};
+  return Volume{"shell 48x40x16 (quick)",
+                "",
+                {zone},
+                [zone](int step) {
+                  return std::vector<std::vector<float>>{grid::OrbitingBlobs::demo().sample(*zone, 0.25 * step)};
+                },
+                resolutions({"32x32x32"}),
+                {}};
 }
 
-Result<Volume> datasetVolume(const std::string& path, const std::string& q, const std::string& field) {
+Result<Volume> datasetVolume(const std::string& path, const std::string& q, const std::string& field,
+                             const std::string& zoneList) {
   dataset::OpenOptions o;
   if (!q.empty()) o.q = q;
   auto ds = dataset::openDataset(path, o);
@@ -79,23 +95,39 @@ Result<Volume> datasetVolume(const std::string& path, const std::string& q, cons
     f = *fi;
   }
   if (data->zones().empty()) return makeError(ErrorCode::InvalidArgument, path + ": no zones");
-  auto zone = std::make_shared<const grid::Zone>(data->zones()[0]);
+  auto chosen = pipeline::parseZoneList(zoneList, data->zones().size());
+  if (!chosen) return chosen.error();
+  if (chosen->empty()) {
+    for (std::size_t z = 0; z < data->zones().size(); ++z) chosen->push_back(z);
+  }
+  Volume v;
+  for (std::size_t z : *chosen) v.zones.push_back(std::make_shared<const grid::Zone>(data->zones()[z]));
   const std::size_t steps = data->steps().size();
   // Steps are read up front (a failed read is reported here, not in the middle of a timing).
-  std::vector<std::vector<float>> values;
+  std::vector<std::vector<std::vector<float>>> values;
   for (std::size_t s = 0; s < std::min<std::size_t>(steps, 3); ++s) {
-    auto v = data->readScalars(f, s, 0);
-    if (!v) return v.error();
-    values.push_back(std::move(*v));
+    std::vector<std::vector<float>> zones;
+    for (std::size_t z : *chosen) {
+      auto read = data->readScalars(f, s, z);
+      if (!read) return read.error();
+      zones.push_back(std::move(*read));
+    }
+    values.push_back(std::move(zones));
   }
   if (values.empty()) return makeError(ErrorCode::InvalidArgument, path + ": no time steps");
-  auto held = std::make_shared<const std::vector<std::vector<float>>>(std::move(values));
-  Volume v;
-  v.name = zone->name() + " " + zone->dims().toString();
-  v.zone = zone;
+  auto held = std::make_shared<const std::vector<std::vector<std::vector<float>>>>(std::move(values));
   v.field = [held](int step) { return (*held)[static_cast<std::size_t>(step) % held->size()]; };
-  v.warpResolutions = {warp::resolutionForBudget(zone->bounds(), 64 * 64 * 64),
-                       warp::resolutionForBudget(zone->bounds(), 128 * 128 * 128)};
+  v.splitSeams = true;
+  v.warpBudgets = {64 * 64 * 64, 128 * 128 * 128};
+  if (v.zones.size() == 1) {
+    const grid::Zone& zone = *v.zones[0];
+    v.name = zone.name() + " " + zone.dims().toString();
+    for (std::int64_t b : v.warpBudgets) v.warpResolutions.push_back(warp::resolutionForBudget(zone.bounds(), b));
+  } else {
+    std::int64_t nodes = 0;
+    for (const auto& z : v.zones) nodes += z->dims().nodes();
+    v.name = data->name() + " " + std::to_string(v.zones.size()) + " zones " + std::to_string(nodes) + " nodes";
+  }
   return v;
 }
 

@@ -20,6 +20,17 @@ std::vector<render::ZoneVolume> volumesOf(const ZoneSet& set);
 Result<void> loadZoneSet(render::VolumeRenderer& renderer, const ZoneSet& set,
                          const std::vector<std::vector<float>>& values, std::uint64_t step);
 
+// The §4 error of every piece's warp and of the set as a whole. Monte Carlo points are shared
+// out by the pieces' box volumes (at least 4000 a piece), so the pooled figures weigh each part
+// of the dataset by its size, as one warp's would; they are in % of the set's box diagonal.
+// Pooled p99 is the largest piece's p99: an upper bound of the pooled one (no piece has more
+// than 1 % of its points above it).
+struct ZoneSetError {
+  std::vector<warp::WarpError> pieces;
+  warp::ErrorStats all;
+};
+ZoneSetError measureZoneSetError(const ZoneSet& set, warp::Storage storage, std::int64_t samples, int threads = 0);
+
 class ZoneReference {
  public:
   struct Options {

@@ -33,12 +33,21 @@ namespace warpvis::report {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A volume is measured as the renderers show it (server/pipeline): its zones, split at their
+// seams when `splitSeams`. One rendered zone is measured in every configuration: its warp
+// resolutions, the probes and the resampled lattices. Several (a multi-block dataset, or a
+// zone that closes on itself) are measured with each warp budget shared by the pieces, raycast
+// and slice against the multi-zone exact reference, the §4 error pooled over the pieces; probes
+// and resampled mode are single-zone and left out. The paper's cases keep their seams (the
+// paper's set-up, for its Figure 4 comparison).
 struct Volume {
   std::string name;        // e.g. "shell 192x192x64"
   std::string paperModel;  // the paper's Figure 4 model of the same grid size, or empty
-  std::shared_ptr<const grid::Zone> zone;
-  std::function<std::vector<float>(int step)> field;  // node values of a step
-  std::vector<warp::Resolution> warpResolutions;
+  std::vector<std::shared_ptr<const grid::Zone>> zones;
+  std::function<std::vector<std::vector<float>>(int step)> field;  // node values of a step, per zone
+  std::vector<warp::Resolution> warpResolutions;                   // one rendered zone
+  std::vector<std::int64_t> warpBudgets;                           // several: voxels shared by the pieces
+  bool splitSeams = false;
 };
 
 struct Settings {
@@ -66,9 +75,10 @@ struct ErrorSummary {
 
 struct Row {
   std::string volume, paperModel, grid;
-  std::string mode;       // raycast, slice, resampled
-  std::string warpRes;    // the warp's resolution (resampled: the warp the lattice came from)
-  std::string method;     // trilinear, tetra ("-" for resampled)
+  int pieces = 1;       // rendered zones (several zones: the dataset's, split at their seams)
+  std::string mode;     // raycast, slice, resampled
+  std::string warpRes;  // the warp's resolution (resampled: the warp the lattice came from; several zones: the budget)
+  std::string method;   // trilinear, tetra ("-" for resampled)
   std::string precision;  // rgba16, rgba32f (resampled: rg32f)
   int resampled = 0;      // lattice points along the longest side (resampled mode)
   std::string lattice;    // the resampled lattice's resolution

@@ -18,8 +18,11 @@ Result<std::optional<Volume>> builtinVolume(const std::string& name, std::string
 // The --quick volume: a 48×40×16 shell sector with one 32³ warp.
 Result<Volume> quickVolume();
 
-// Zone 0 and `field` (empty: the first) of a dataset file, with warps of 64³ and 128³ voxels
-// shaped by the box. A single-step dataset's steps all hold step 0 (each is still uploaded).
-Result<Volume> datasetVolume(const std::string& path, const std::string& q, const std::string& field);
+// The zones of a dataset file picked by `zones` ("all" or a list such as 0,2-3) and `field`
+// (empty: the first), with warps of 64³ and 128³ voxels (one zone: shaped by its box; several:
+// budgets shared by their seam pieces). A single-step dataset's steps all hold step 0 (each is
+// still uploaded).
+Result<Volume> datasetVolume(const std::string& path, const std::string& q, const std::string& field,
+                             const std::string& zones = "all");
 
 }  // namespace warpvis::report
