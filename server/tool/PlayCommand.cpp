@@ -218,8 +218,9 @@ int run(const PlayOptions& o) {
   const double warpSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tWarp).count();
   const bool several = set.pieces.size() > 1;
   if (several && *format == stream::ScalarFormat::Unorm8) {
-    return fail(2, "--format unorm8 plays one zone (the multi-zone scalar atlas holds float32 or unorm16): pick "
-                   "--zones N or --format unorm16");
+    return fail(2,
+                "--format unorm8 plays one zone (the multi-zone scalar atlas holds float32 or unorm16): pick "
+                "--zones N or --format unorm16");
   }
 
   auto datasetSource = stream::DatasetStepSource::create(data, field);
@@ -284,12 +285,12 @@ int run(const PlayOptions& o) {
   const std::size_t shown = zoneList->empty() ? data->zones().size() : zoneList->size();
   std::int64_t warpVoxels = 0;
   for (const pipeline::ZonePiece& p : set.pieces) warpVoxels += p.warp->res.voxels();
-  std::printf("%s: %zu of %zu zone(s) as %zu piece(s), field '%s', %zu steps (%zu:%zu:%zu), %s scalars (%s range), "
-              "warps %lld voxels (%.2f s)\n",
-              data->name().c_str(), shown, data->zones().size(), set.pieces.size(),
-              data->fields()[field].name.c_str(), total, steps->first, steps->end, steps->stride,
-              stream::toString(*format), stream::toString(*rangeMode), static_cast<long long>(warpVoxels),
-              warpSeconds);
+  std::printf(
+      "%s: %zu of %zu zone(s) as %zu piece(s), field '%s', %zu steps (%zu:%zu:%zu), %s scalars (%s range), "
+      "warps %lld voxels (%.2f s)\n",
+      data->name().c_str(), shown, data->zones().size(), set.pieces.size(), data->fields()[field].name.c_str(), total,
+      steps->first, steps->end, steps->stride, stream::toString(*format), stream::toString(*rangeMode),
+      static_cast<long long>(warpVoxels), warpSeconds);
   for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
   if (several && *rangeMode == stream::RangeMode::Global) {
     std::printf("  --range-mode global: several zones upload float32, quantised per frame by the renderer\n");

@@ -158,7 +158,8 @@ TEST(StepSource, PiecesAreSlicesOfTheirZone) {
         for (std::int64_t j = 0; j < pd.nj; ++j)
           for (std::int64_t i = 0; i < pd.ni; ++i) {
             const std::size_t own = static_cast<std::size_t>(i + pd.ni * (j + pd.nj * kk));
-            const std::size_t at = static_cast<std::size_t>((r.lo[0] + i) + d.ni * ((r.lo[1] + j) + d.nj * (r.lo[2] + kk)));
+            const std::size_t at =
+                static_cast<std::size_t>((r.lo[0] + i) + d.ni * ((r.lo[1] + j) + d.nj * (r.lo[2] + kk)));
             ASSERT_EQ((*v)[own], parent[at]) << "piece " << k << " node " << i << "," << j << "," << kk;
           }
       auto g = (*src)->readGrid(s, k);

@@ -32,7 +32,8 @@ Result<std::unique_ptr<Playback>> Playback::create(std::shared_ptr<const StepSou
   }
   const bool moving = options.prefetch.readGrids.value_or(source->movingGrid());
   if (moving && !options.volumes.empty()) {
-    return makeError(ErrorCode::InvalidArgument, "Playback: a moving grid builds its volumes per step; none can be given");
+    return makeError(ErrorCode::InvalidArgument,
+                     "Playback: a moving grid builds its volumes per step; none can be given");
   }
   if (!options.volumes.empty() && options.volumes.size() != p->mZoneIndices.size()) {
     return makeError(ErrorCode::InvalidArgument, "Playback: " + std::to_string(options.volumes.size()) +
@@ -50,7 +51,8 @@ Result<std::unique_ptr<Playback>> Playback::create(std::shared_ptr<const StepSou
   std::vector<std::shared_ptr<const warp::Warp>> warps;
   if (!options.volumes.empty()) {
     for (const render::ZoneVolume& v : options.volumes) {
-      if (!v.zone || !v.warp) return makeError(ErrorCode::InvalidArgument, "Playback: a volume without its zone or warp");
+      if (!v.zone || !v.warp)
+        return makeError(ErrorCode::InvalidArgument, "Playback: a volume without its zone or warp");
       p->mZones.push_back(v.zone);
       warps.push_back(v.warp);
     }

@@ -197,16 +197,16 @@ Result<std::unique_ptr<PieceStepSource>> PieceStepSource::create(std::shared_ptr
     const Piece& p = pieces[k];
     const std::string what = "PieceStepSource: piece " + std::to_string(k);
     if (p.zone >= inner->zoneCount()) {
-      return makeError(ErrorCode::InvalidArgument, what + " names zone " + std::to_string(p.zone) + " of " +
-                                                       std::to_string(inner->zoneCount()));
+      return makeError(ErrorCode::InvalidArgument,
+                       what + " names zone " + std::to_string(p.zone) + " of " + std::to_string(inner->zoneCount()));
     }
     const grid::Dims d = inner->dims(p.zone);
     const std::int64_t n[3] = {d.ni, d.nj, d.nk};
     for (int a = 0; a < 3; ++a) {
       if (p.range.lo[a] < 0 || p.range.hi[a] >= n[a] || p.range.hi[a] <= p.range.lo[a]) {
-        return makeError(ErrorCode::InvalidArgument,
-                         what + ": its node range is not inside zone " + std::to_string(p.zone) + " (" +
-                             d.toString() + ") with two nodes per axis");
+        return makeError(ErrorCode::InvalidArgument, what + ": its node range is not inside zone " +
+                                                         std::to_string(p.zone) + " (" + d.toString() +
+                                                         ") with two nodes per axis");
       }
     }
     if (p.grid && !(p.grid->dims() == p.range.dims())) {
