@@ -419,7 +419,10 @@ std::string readmeSection(const Report& rep) {
   o << "`warpvis report` measures every warp resolution, method (trilinear, tetra), precision (RGBA16, RGBA32F) and "
        "render mode (raycast, slice, resampled) on the KDPhrd-sized shell, the tapered cylinder and the Blunt Fin: "
        "warp build time and memory, bytes uploaded per step, the §4 geometric error (CPU and as the device "
-       "interpolates it), the image error against the exact CPU reference and the frame time. The latest full run "
+       "interpolates it), the image error against the exact CPU reference and the frame time. A dataset file "
+       "(`warpvis report DATA [--zones ...]`) is measured as the renderers show it: several zones, or a zone that "
+       "closes on itself, as one multi-zone volume of seam pieces with each warp budget shared by them, against the "
+       "multi-zone exact reference, the §4 error pooled over the pieces. The latest full run "
        "is in [docs/results/report.md](docs/results/report.md) ("
     << rep.environment.renderer << "; " << rep.environment.machine << "; `" << rep.environment.command << "`, "
     << fixed(rep.environment.wallSeconds, 0) << " s).\n\n";
