@@ -161,6 +161,35 @@ json progressJson(std::optional<std::int64_t> id, const Progress& p) {
   return withId({{"stage", p.stage}, {"fraction", p.fraction}, {"message", p.message}}, "progress", id);
 }
 
+namespace {
+
+json summaryJson(const FieldSummary& f) {
+  json j{{"min", f.min},          {"max", f.max},         {"range", f.range},       {"below", f.below},
+         {"above", f.above},      {"missing", f.missing}, {"constant", f.constant}, {"suggest_log", f.suggestLog},
+         {"transfer", f.transfer}};
+  if (f.positiveRange) j["positive_range"] = *f.positiveRange;
+  return j;
+}
+
+FieldSummary summaryFromJson(const json& j, const std::string& where) {
+  ObjectReader r(j, where);
+  FieldSummary f;
+  f.min = r.number("min").value_or(0.0);
+  f.max = r.number("max").value_or(0.0);
+  if (auto range = r.numbers<2>("range")) f.range = *range;
+  f.below = r.integer("below").value_or(0);
+  f.above = r.integer("above").value_or(0);
+  f.missing = r.integer("missing").value_or(0);
+  f.constant = r.boolean("constant").value_or(false);
+  f.suggestLog = r.boolean("suggest_log").value_or(false);
+  f.positiveRange = r.numbers<2>("positive_range");
+  if (auto t = r.object("transfer")) f.transfer = *t;
+  r.finish();
+  return f;
+}
+
+}  // namespace
+
 json openedJson(std::optional<std::int64_t> id, const Opened& o) {
   json zones = json::array();
   for (const ZoneSummary& z : o.zones)
@@ -174,14 +203,10 @@ json openedJson(std::optional<std::int64_t> id, const Opened& o) {
                      {"error_mean_pct", w.errorMeanPct},
                      {"error_max_pct", w.errorMaxPct}});
   }
-  return withId({{"dataset", o.dataset},
-                 {"fields", o.fields},
-                 {"times", o.times},
-                 {"zones", zones},
-                 {"warps", warps},
-                 {"scene", o.scene},
-                 {"notes", o.notes}},
-                "opened", id);
+  json j{{"dataset", o.dataset}, {"fields", o.fields}, {"times", o.times}, {"zones", zones},
+         {"warps", warps},       {"scene", o.scene},   {"notes", o.notes}};
+  if (o.summary) j["summary"] = summaryJson(*o.summary);
+  return withId(std::move(j), "opened", id);
 }
 
 json playStateJson(std::optional<std::int64_t> id, const PlayState& s) {
@@ -189,14 +214,10 @@ json playStateJson(std::optional<std::int64_t> id, const PlayState& s) {
 }
 
 json histogramJson(std::optional<std::int64_t> id, const Histogram& h) {
-  return withId({{"field", h.field},
-                 {"step", h.step},
-                 {"lo", h.lo},
-                 {"hi", h.hi},
-                 {"log", h.log},
-                 {"counts", h.counts},
-                 {"non_finite", h.nonFinite}},
-                "histogram", id);
+  json j{{"field", h.field},   {"step", h.step},           {"lo", h.lo}, {"hi", h.hi}, {"log", h.log},
+         {"counts", h.counts}, {"non_finite", h.nonFinite}};
+  if (h.summary) j["summary"] = summaryJson(*h.summary);
+  return withId(std::move(j), "histogram", id);
 }
 
 json statsJson(std::optional<std::int64_t> id, const json& stats) {
@@ -293,6 +314,7 @@ Result<Opened> openedFromJson(const json& j) {
       }
     }
     if (auto s = r.object("scene")) o.scene = *s;
+    if (auto s = r.object("summary")) o.summary = summaryFromJson(*s, "opened.summary");
     return o;
   });
 }
@@ -317,6 +339,7 @@ Result<Histogram> histogramFromJson(const json& j) {
     h.log = r.boolean("log").value_or(false);
     h.counts = arrayOf<std::int64_t>(r, "counts");
     h.nonFinite = r.integer("non_finite").value_or(0);
+    if (auto s = r.object("summary")) h.summary = summaryFromJson(*s, "histogram.summary");
     return h;
   });
 }

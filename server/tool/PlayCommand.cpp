@@ -9,6 +9,7 @@
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/encode/Encode.h>
 #include <warpvis/image/Png.h>
+#include <warpvis/pipeline/FieldChoice.h>
 #include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/DefaultScene.h>
 #include <warpvis/stream/Playback.h>
@@ -36,7 +37,7 @@ struct PlayOptions {
   double fps = 0.0;
   double orbit = 0.0;
   std::string view = "30,20", size = "640x480", tf = "viridis", range;
-  double maxOpacity = render::kDefaultMaxOpacity;
+  std::optional<double> maxOpacity;  // given: exactly this at the top; else the default, scaled
   std::string format = "float32", rangeMode = "per-step";
   std::int64_t warpVoxels = 128 * 128 * 128;
   std::size_t budgetMiB = 512;
@@ -195,6 +196,14 @@ int run(const PlayOptions& o) {
   }
   auto steps = parseSteps(o.steps, data->steps().size());
   if (!steps) return fail(2, steps.error().message);
+  // No --field: the first field that is not constant at the first step (pipeline/FieldChoice.h).
+  std::vector<std::string> fieldNotes;
+  if (o.field.empty()) {
+    auto choice = pipeline::chooseField(*data, steps->first, *zoneList);
+    if (!choice) return fail(1, choice.error().message);
+    field = choice->field;
+    fieldNotes = std::move(choice->notes);
+  }
 
   int w = 0, h = 0;
   char x = 0;
@@ -245,21 +254,24 @@ int run(const PlayOptions& o) {
                 source->stepCount(), scan.seconds);
   }
 
-  // The transfer function's range: --range, else the display range of the first readable step.
-  render::DisplayRange range;
+  // The transfer function: the default one (render/DefaultScene.h) for the first readable step
+  // with this preset, over --range when given.
+  std::optional<render::DisplayRange> range;
   if (!o.range.empty()) {
     auto r = numberList(o.range, 2, "--range");
     if (!r) return fail(2, r.error().message);
-    range = {(*r)[0], (*r)[1]};
-  } else {
-    for (std::size_t s = steps->first; s < steps->end; s += steps->stride) {
-      auto v = pipeline::readPieceScalars(*data, field, s, set);
-      if (!v) continue;
-      range = render::displayRange(*v);
-      break;
-    }
+    range = render::DisplayRange{(*r)[0], (*r)[1]};
   }
-  auto tf = render::preset(o.tf, range.lo, range.hi, o.maxOpacity);
+  render::ValueSummary summary;
+  for (std::size_t s = steps->first; s < steps->end; s += steps->stride) {
+    auto v = pipeline::readPieceScalars(*data, field, s, set);
+    if (!v) continue;
+    summary = render::summariseValues(*v, pipeline::pieceWeights(set));
+    break;
+  }
+  auto tf =
+      render::defaultTransfer(summary, o.tf, o.maxOpacity.value_or(render::kDefaultMaxOpacity), render::Mapping::Linear,
+                              range, o.maxOpacity ? 0.0 : render::typicalPathUnits(set.box, summary));
   if (!tf) return fail(2, tf.error().message);
 
   auto ctxOptions = egl::optionsForDeviceFlag(o.device);
@@ -292,6 +304,7 @@ int run(const PlayOptions& o) {
       steps->first, steps->end, steps->stride, stream::toString(*format), stream::toString(*rangeMode),
       static_cast<long long>(warpVoxels), warpSeconds);
   for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
+  for (const std::string& note : fieldNotes) std::printf("  %s\n", note.c_str());
   if (several && *rangeMode == stream::RangeMode::Global) {
     std::printf("  --range-mode global: several zones upload float32, quantised per frame by the renderer\n");
   }
@@ -369,14 +382,16 @@ Runner addPlayCommand(CLI::App& app) {
                   "Frame pattern with one %d for the step: frames/%05d.png (lossless) or frames/%05d.jpg (JPEG q90)");
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid");
   cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
-  cmd->add_option("--field", o->field, "Scalar field (default: the first)");
+  cmd->add_option("--field", o->field, "Scalar field (default: the first that is not constant)");
   cmd->add_option("--zones", o->zones, "Zones to play: all (default) or a list such as 0,2,5-7");
   cmd->add_flag("--keep-seams", o->keepSeams, "Do not split zones that close on themselves (O- and C-grids)");
   cmd->add_option("--view", o->view, "AZIMUTH,ELEVATION in degrees of the camera fitted to the box (default 30,20)");
   cmd->add_option("--size", o->size, "WIDTHxHEIGHT (default 640x480)");
   cmd->add_option("--tf", o->tf, "Transfer-function preset (viridis, cool-warm, grey, hue)");
   cmd->add_option("--range", o->range, "LO,HI of the transfer function (default: the first step's range)");
-  cmd->add_option("--max-opacity", o->maxOpacity, "The preset's opacity at HI (default 0.8)");
+  cmd->add_option(
+      "--max-opacity", o->maxOpacity,
+      "The preset's largest opacity, exactly (default: 0.8, scaled down so a typical ray stays see-through)");
   cmd->add_option("--format", o->format, "Scalar upload format: float32 (default), unorm16 or unorm8");
   cmd->add_option("--range-mode", o->rangeMode,
                   "Quantisation range: per-step (default) or global (one pass over every step first; one zone)");

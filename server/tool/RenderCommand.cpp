@@ -6,6 +6,7 @@
 #include <warpvis/egl/EglContext.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/image/Png.h>
+#include <warpvis/pipeline/FieldChoice.h>
 #include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/ReferenceRenderer.h>
@@ -40,7 +41,7 @@ struct RenderOptions {
   double viewAngle = 30.0;
   std::string tf = "viridis";
   std::string range;
-  double maxOpacity = 0.8;
+  std::optional<double> maxOpacity;  // given: exactly this at the top; else the default, scaled
   bool log = false;
   std::string size = "640x480";
   std::string mode = "raycast";
@@ -93,8 +94,7 @@ Result<std::vector<double>> numbers(const std::string& text, std::size_t count, 
   return out;
 }
 
-Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
-                                 const std::vector<std::vector<float>>& values) {
+Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, const render::ValueSummary& summary) {
   render::Scene s;
   s.step = o.step;
   int w = 0, h = 0;
@@ -163,19 +163,20 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box,
     if (!tf) return tf.error();
     s.transfer = *tf;
   } else {
-    auto [lo, hi] = render::displayRange(values);
+    // The default transfer function (render/DefaultScene.h) with this preset, over --range when
+    // given; under --log the positive values' robust range.
+    std::optional<render::DisplayRange> range;
     if (!o.range.empty()) {
       auto r = numbers(o.range, 2, "--range");
       if (!r) return r.error();
-      lo = (*r)[0];
-      hi = (*r)[1];
+      range = render::DisplayRange{(*r)[0], (*r)[1]};
+      if (o.log && !(range->lo > 0.0)) return makeError(ErrorCode::InvalidArgument, "--log needs a --range above 0");
+    } else if (o.log && summary.positiveCount == 0) {
+      return makeError(ErrorCode::InvalidArgument, "--log: the field has no positive values");
     }
-    if (o.log && lo <= 0.0) {
-      if (!o.range.empty()) return makeError(ErrorCode::InvalidArgument, "--log needs a --range above 0");
-      if (hi <= 0.0) return makeError(ErrorCode::InvalidArgument, "--log: the field has no positive values");
-      lo = hi * 1e-6;  // the data's own range reaches 0: show six decades below its maximum
-    }
-    auto tf = render::preset(o.tf, lo, hi, o.maxOpacity, o.log ? render::Mapping::Log : render::Mapping::Linear);
+    auto tf = render::defaultTransfer(summary, o.tf, o.maxOpacity.value_or(render::kDefaultMaxOpacity),
+                                      o.log ? render::Mapping::Log : render::Mapping::Linear, range,
+                                      o.maxOpacity ? 0.0 : render::typicalPathUnits(box, summary));
     if (!tf) return tf.error();
     s.transfer = *tf;
   }
@@ -226,6 +227,17 @@ int run(const RenderOptions& o) {
               << " step(s)\n";
     return 2;
   }
+  // No --field: the first field that is not constant at the step (pipeline/FieldChoice.h).
+  std::vector<std::string> fieldNotes;
+  if (o.field.empty()) {
+    auto choice = pipeline::chooseField(data, o.step, *zoneList);
+    if (!choice) {
+      std::cerr << cmd << ": " << choice.error().message << '\n';
+      return 1;
+    }
+    field = choice->field;
+    fieldNotes = std::move(choice->notes);
+  }
   if (o.compareReference && o.mode == "reference") {
     std::cerr << cmd << ": --compare-reference compares a GPU mode with the reference; --mode is already reference\n";
     return 2;
@@ -262,7 +274,8 @@ int run(const RenderOptions& o) {
     return 1;
   }
   const std::vector<std::vector<float>>& values = *valuesOr;
-  auto sceneOr = buildScene(o, set.box, values);
+  const render::ValueSummary summary = render::summariseValues(values, pipeline::pieceWeights(set));
+  auto sceneOr = buildScene(o, set.box, summary);
   if (!sceneOr) {
     std::cerr << cmd << ": " << sceneOr.error().message << '\n';
     return 2;
@@ -278,6 +291,17 @@ int run(const RenderOptions& o) {
               datasetZones, data.zones().size(), set.pieces.size(), data.fields()[field].name.c_str(), o.step,
               data.steps()[o.step].time);
   for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
+  for (const std::string& note : fieldNotes) std::printf("  %s\n", note.c_str());
+  {
+    const render::ValueSummary& v = summary;
+    std::printf("  values [%g, %g], display range [%g, %g] (%lld below, %lld above: outliers), %s%s\n", v.min, v.max,
+                v.range.lo, v.range.hi, static_cast<long long>(v.below), static_cast<long long>(v.above),
+                v.dominated() ? ("background " + std::to_string(v.mode) + " holds " +
+                                 std::to_string(int(std::lround(100.0 * v.modeShare))) + " % (made transparent)")
+                                    .c_str()
+                              : "no dominant value",
+                v.suggestLog() ? "; spans decades: try --log" : "");
+  }
   for (const pipeline::ZonePiece& p : set.pieces) {
     if (p.whole) continue;
     std::printf("    zone %zu piece: nodes i %lld..%lld, j %lld..%lld, k %lld..%lld\n", p.datasetZone,
@@ -411,7 +435,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "Output PNG");
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid");
   cmd->add_option("--function", o->function, "PLOT3D function file for a bare PLOT3D grid");
-  cmd->add_option("--field", o->field, "Scalar field (default: the first)");
+  cmd->add_option("--field", o->field, "Scalar field (default: the first that is not constant)");
   cmd->add_option("--step", o->step, "Time step index (default 0)");
   cmd->add_option("--zones", o->zones, "Zones to show: all (default) or a list such as 0,2,5-7");
   cmd->add_flag("--keep-seams", o->keepSeams,
@@ -424,7 +448,8 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--tf", o->tf,
                   "Transfer function: a preset (viridis, cool-warm, grey, hue) or JSON {color, opacity, mapping}");
   cmd->add_option("--range", o->range, "LO,HI of a preset (default: the field's range)");
-  cmd->add_option("--max-opacity", o->maxOpacity, "A preset's opacity at HI (ramp from 0 at LO; default 0.8)");
+  cmd->add_option("--max-opacity", o->maxOpacity,
+                  "A preset's largest opacity, exactly (default: 0.8, scaled down so a typical ray stays see-through)");
   cmd->add_flag("--log", o->log, "Logarithmic mapping for a preset");
   cmd->add_option("--size", o->size, "WIDTHxHEIGHT (default 640x480)");
   cmd->add_option("--mode", o->mode, "raycast (default), slice, resampled or reference (CPU, exact)");

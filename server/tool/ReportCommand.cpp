@@ -164,7 +164,7 @@ Runner addReportCommand(CLI::App& app) {
   cmd->add_option("datasets", o->datasets,
                   "shell, cylinder, bluntfin (the default: all three) or dataset files (every zone)");
   cmd->add_option("--q", o->q, "PLOT3D solution (Q) file for a bare PLOT3D grid given as DATASET");
-  cmd->add_option("--field", o->field, "Scalar field of a DATASET file (default: the first)");
+  cmd->add_option("--field", o->field, "Scalar field of a DATASET file (default: the first that is not constant)");
   cmd->add_option("--zones", o->zones,
                   "Zones of DATASET files: all (default) or a list such as 0,2,5-7; several are measured as one "
                   "multi-zone volume, split at their seams");

@@ -77,8 +77,9 @@ daemon::ViewState viewOf(const protocol::Opened& opened, const daemon::ViewConte
   json j = opened.scene;
   j["type"] = "scene";
   auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
-  auto base = daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
-                                  daemon::defaultView(ctx, 0, {0.0, 1.0}), ctx);
+  auto base =
+      daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
+                          daemon::defaultView(ctx, 0, render::summariseValues(std::vector<float>{0.0f, 1.0f})), ctx);
   EXPECT_TRUE(base);
   auto v = daemon::applyUpdate(delta, *base, ctx);
   EXPECT_TRUE(v) << (v ? "" : v.error().message);

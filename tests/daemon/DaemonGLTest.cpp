@@ -109,7 +109,7 @@ ViewState viewFrom(const json& sceneJson, const ViewContext& context) {
   j["type"] = "scene";
   auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
   EXPECT_TRUE(std::holds_alternative<protocol::Request>(parsed));
-  ViewState base = defaultView(context, 0, {0.0, 1.0});
+  ViewState base = defaultView(context, 0, render::summariseValues(std::vector<float>{0.0f, 1.0f}));
   auto v = applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body), base, context);
   EXPECT_TRUE(v) << (v ? "" : v.error().message);
   return v ? *v : base;

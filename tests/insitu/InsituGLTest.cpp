@@ -150,8 +150,9 @@ TEST(InsituGLTest, AFollowingClientGetsFramesOfTheNewestStepWithTheDirectRenders
   json j = opened->scene;
   j["type"] = "scene";
   auto parsed = protocol::parseRequest(j.dump(), 1 << 20);
-  auto view = daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
-                                  daemon::defaultView(ctx, 0, {0.0, 1.0}), ctx);
+  auto view =
+      daemon::applyUpdate(std::get<protocol::SceneUpdate>(std::get<protocol::Request>(parsed).body),
+                          daemon::defaultView(ctx, 0, render::summariseValues(std::vector<float>{0.0f, 1.0f})), ctx);
   ASSERT_TRUE(view);
   view = daemon::applyUpdate(follow, *view, ctx);
   ASSERT_TRUE(view);

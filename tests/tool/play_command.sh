@@ -2,8 +2,8 @@
 # `warpvis play` plays a generated series into PNG (or JPEG) frames, one per step, with a summary of
 # steps/s, bytes uploaded per step and one warp build and upload; a missing and a truncated step
 # file in the middle are reported by step (exit 1) while the other steps are still played; bad
-# options fail with exit status 2 and a message. A closed O-grid plays split at its seam, frame
-# for frame what `warpvis render` shows of the same step, and --zones picks zones.
+# options fail with exit status 2 and a message. A closed O-grid plays split at its seam, its
+# first frame what `warpvis render` shows of that step, and --zones picks zones.
 set -euo pipefail
 warpvis=$1
 dir=$(mktemp -d)
@@ -63,7 +63,7 @@ refuse "the dataset has steps 0..6" --steps 0:9
 refuse "end the pattern in .png (lossless) or .jpg" -o "$dir/f%05d.tif"
 refuse "one %d" -o "$dir/f.png"
 refuse "not unorm8, unorm16 or float32" --format unorm12
-# Several zones: the cylinder's two seam pieces, each frame what `render` makes of that step.
+# Several zones: the cylinder's two seam pieces, the frame what `render` makes of that step.
 "$warpvis" make-grid cylinder --dims 32x16x8 --steps 3 -o "$dir/cyl" >/dev/null
 out=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --range 0,1 -o "$dir/frames/c%d.png" 2>&1)
 echo "$out"
@@ -72,11 +72,10 @@ grep -q "closes on itself .*: split into 2 pieces" <<<"$out"
 grep -q "played 3 of 3 steps" <<<"$out"
 grep -q "(scalars 6 uploads)" <<<"$out"
 grep -q "warp: 2 built" <<<"$out"
-for s in 0 2; do
-  "$warpvis" render "$dir/cyl/cylinder.json" --size 64x48 --warp-voxels 32768 --threads 2 --range 0,1 --step $s \
-    -o "$dir/render$s.png" >/dev/null
-  "$warpvis" compare "$dir/frames/c$s.png" "$dir/render$s.png" --max-rmse 0 >/dev/null
-done
+# (Step 0: playback keeps the transfer function of its first step, render makes each step's own.)
+"$warpvis" render "$dir/cyl/cylinder.json" --size 64x48 --warp-voxels 32768 --threads 2 --range 0,1 --step 0 \
+  -o "$dir/render0.png" >/dev/null
+"$warpvis" compare "$dir/frames/c0.png" "$dir/render0.png" --max-rmse 0 >/dev/null
 out=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --keep-seams --steps 0:1 2>&1)
 grep -q "1 of 1 zone(s) as 1 piece(s)" <<<"$out"
 set +e

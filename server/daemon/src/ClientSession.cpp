@@ -1,5 +1,6 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/ClientSession.h>
+#include <warpvis/pipeline/FieldChoice.h>
 
 #include <cmath>
 
@@ -146,35 +147,26 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open&
 // On the builder thread: the dataset is open; make the starting view and tell the client.
 void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const OpenedDataset> ds,
                            std::optional<std::string> fieldName) {
-  std::size_t field = 0;
+  std::optional<std::size_t> requested;
   if (fieldName) {
     auto f = ds->data->fieldIndex(*fieldName);
     if (!f) return sendError(id, protocol::ErrorCode::NotFound, "open.field: " + f.error().message);
-    field = *f;
+    requested = *f;
   }
   // A live dataset starts at its newest step (older ones may have left its ring).
   const std::size_t firstStep = ds->live ? ds->context.steps - 1 : 0;
-  // The display range covers every zone shown (the first picture shows them all); a zone whose step
-  // cannot be read is left out of it, and its error reaches the client with the frame.
-  std::vector<std::vector<float>> zoneValues;
-  std::optional<Error> firstError;
-  std::vector<std::size_t> shown;  // the dataset zones with rendered pieces (flat ones have none)
+  // The field (the first that is not constant, unless one was asked for) and its display range
+  // over every zone shown (the first picture shows them all; flat zones have no pieces).
+  std::vector<std::size_t> shown;
   for (const ZoneSource& source : ds->sources) {
     if (shown.empty() || shown.back() != source.datasetZone) shown.push_back(source.datasetZone);
   }
-  for (std::size_t z : shown) {
-    auto v = ds->data->readScalars(field, firstStep, z);
-    if (v) {
-      zoneValues.push_back(std::move(*v));
-    } else if (!firstError) {
-      firstError = v.error();
-    }
-  }
-  if (zoneValues.empty() && firstError) {
-    return sendError(id, protocol::fromCoreError(firstError->code), firstError->message);
-  }
-  ViewState view = defaultView(ds->context, field, render::displayRange(zoneValues));
-  zoneValues.clear();
+  std::vector<std::vector<float>> weights;
+  for (std::size_t z : shown) weights.push_back(*ds->nodeWeights[z]);
+  auto choice = pipeline::chooseField(*ds->data, firstStep, shown, requested, weights);
+  if (!choice) return sendError(id, protocol::fromCoreError(choice.error().code), choice.error().message);
+  const std::size_t field = choice->field;
+  ViewState view = defaultView(ds->context, field, choice->summary);
   view.scene.step = firstStep;
   // A catalog entry may carry its own starting scene (scene-message keys).
   if (auto entry = ds->live ? Result<const catalog::Entry*>(makeError(ErrorCode::NotFound, ""))
@@ -211,6 +203,8 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   for (const auto& w : ds->warps) o.warps.push_back(w.summary);
   o.scene = toJson(view, ds->context);
   o.notes = ds->notes;
+  o.notes.insert(o.notes.end(), choice->notes.begin(), choice->notes.end());
+  o.summary = fieldSummary(choice->summary, boxOfZones(ds->context, {}));
   std::uint64_t oldToken = 0, newToken = 0;
   if (ds->live) {
     std::weak_ptr<ClientSession> weak = weak_from_this();
@@ -381,38 +375,42 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Histo
   mContext.store.onReader([weak, ds, field, step, zones, id, request] {
     auto self = weak.lock();
     if (!self) return;
-    auto values = std::make_optional<std::vector<float>>();
+    std::vector<std::vector<float>> zoneValues, weights;
     for (std::size_t z : zones) {
       auto v = ds->data->readScalars(field, step, z);
       if (!v) return self->sendError(id, protocol::fromCoreError(v.error().code), v.error().message);
-      values->insert(values->end(), v->begin(), v->end());
+      zoneValues.push_back(std::move(*v));
+      weights.push_back(*ds->nodeWeights[z]);
     }
     protocol::Histogram h;
+    h.summary = fieldSummary(render::summariseValues(zoneValues, weights), boxOfZones(ds->context, zones));
     h.field = ds->context.fields[field];
     h.step = static_cast<std::int64_t>(step);
     h.log = request.log;
     double lo = INFINITY, hi = -INFINITY;
-    for (float v : *values) {
-      if (!std::isfinite(v) || (request.log && v <= 0.0f)) continue;
-      const double x = request.log ? std::log10(double(v)) : double(v);
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
+    for (const std::vector<float>& zv : zoneValues)
+      for (float v : zv) {
+        if (!std::isfinite(v) || (request.log && v <= 0.0f)) continue;
+        const double x = request.log ? std::log10(double(v)) : double(v);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
     if (!(lo <= hi)) lo = 0.0, hi = 1.0;
     h.lo = request.log ? std::pow(10.0, lo) : lo;
     h.hi = request.log ? std::pow(10.0, hi) : hi;
     h.counts.assign(static_cast<std::size_t>(request.bins), 0);
     const double width = hi > lo ? (hi - lo) / double(request.bins) : 1.0;
-    for (float v : *values) {
-      if (!std::isfinite(v) || (request.log && v <= 0.0f)) {
-        ++h.nonFinite;
-        continue;
+    for (const std::vector<float>& zv : zoneValues)
+      for (float v : zv) {
+        if (!std::isfinite(v) || (request.log && v <= 0.0f)) {
+          ++h.nonFinite;
+          continue;
+        }
+        const double x = request.log ? std::log10(double(v)) : double(v);
+        auto bin = static_cast<std::int64_t>((x - lo) / width);
+        bin = std::clamp<std::int64_t>(bin, 0, request.bins - 1);
+        ++h.counts[static_cast<std::size_t>(bin)];
       }
-      const double x = request.log ? std::log10(double(v)) : double(v);
-      auto bin = static_cast<std::int64_t>((x - lo) / width);
-      bin = std::clamp<std::int64_t>(bin, 0, request.bins - 1);
-      ++h.counts[static_cast<std::size_t>(bin)];
-    }
     self->send(protocol::histogramJson(id, h));
   });
 }

@@ -1,5 +1,6 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/pipeline/ZoneSet.h>
 #include <warpvis/warp/Seams.h>
 #include <warpvis/warp/WarpFile.h>
@@ -130,7 +131,10 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   if (!mOptions.warpCacheDir.empty()) cache.emplace(mOptions.warpCacheDir);
   // The pipeline's pieces (zones that close on themselves split at their seams, flat zones left
   // out with a note); their warps come from one budget shared by all, through the cache below.
-  for (const grid::Zone& zone : zones) ds->context.zoneBoxes.push_back(zone.bounds());
+  for (const grid::Zone& zone : zones) {
+    ds->context.zoneBoxes.push_back(zone.bounds());
+    ds->nodeWeights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(zone)));
+  }
   progress({"warp", 0.0, "looking for seams in " + std::to_string(zones.size()) + " zone(s)"});
   pipeline::ZoneSetOptions pieceOptions;
   pieceOptions.buildWarps = false;

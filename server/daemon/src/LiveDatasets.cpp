@@ -1,6 +1,7 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/LiveDatasets.h>
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/warp/Seams.h>
 #include <warpvis/warp/Warp.h>
 
@@ -282,7 +283,10 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   ds->data =
       std::make_shared<const LiveSnapshot>(live.name, live.fields, live.times, live.readyZones.size(), live.ring);
   ds->context.fields = live.fields;
-  for (const auto& z : live.readyZones) ds->context.zoneBoxes.push_back(z->bounds());
+  for (const auto& z : live.readyZones) {
+    ds->context.zoneBoxes.push_back(z->bounds());
+    ds->nodeWeights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*z)));
+  }
   ds->context.steps = live.times.size();
   ds->context.limits = mLimits;
   ds->notes.push_back("live dataset: the newest " + std::to_string(live.ring->capacity) + " steps are kept");

@@ -21,12 +21,29 @@ render::Camera fitted(const grid::Aabb& box, const glm::dvec3& direction, const 
 
 }  // namespace
 
-ViewState defaultView(const ViewContext& context, std::size_t field, render::DisplayRange range, int width,
+ViewState defaultView(const ViewContext& context, std::size_t field, const render::ValueSummary& summary, int width,
                       int height) {
   ViewState v;
   v.field = field;
-  v.scene = render::defaultScene(boxOfZones(context, {}), width, height, range);
+  v.scene = render::defaultScene(boxOfZones(context, {}), width, height, summary);
   return v;
+}
+
+protocol::FieldSummary fieldSummary(const render::ValueSummary& s, const grid::Aabb& box) {
+  protocol::FieldSummary f;
+  f.min = s.min;
+  f.max = s.max;
+  f.range = {s.range.lo, s.range.hi};
+  f.below = s.below;
+  f.above = s.above;
+  f.missing = s.missing;
+  f.constant = s.constant();
+  f.suggestLog = s.suggestLog();
+  if (s.positiveCount > 0) f.positiveRange = std::array<double, 2>{s.positive.lo, s.positive.hi};
+  f.transfer =
+      render::toJson(*render::defaultTransfer(s, "viridis", render::kDefaultMaxOpacity, render::Mapping::Linear,
+                                              std::nullopt, render::typicalPathUnits(box, s)));
+  return f;
 }
 
 Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& current, const ViewContext& context) {

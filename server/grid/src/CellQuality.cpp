@@ -33,6 +33,30 @@ std::array<std::int8_t, 8> cornerSigns(const Zone& zone, std::int64_t i, std::in
   return out;
 }
 
+std::vector<float> nodeVolumes(const Zone& zone) {
+  const Dims& d = zone.dims();
+  std::vector<double> acc(static_cast<std::size_t>(d.nodes()), 0.0);
+  for (std::int64_t k = 0; k + 1 < d.nk; ++k)
+    for (std::int64_t j = 0; j + 1 < d.nj; ++j)
+      for (std::int64_t i = 0; i + 1 < d.ni; ++i) {
+        glm::dvec3 c[8];
+        for (int n = 0; n < 8; ++n) c[n] = zone.node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+        const glm::dvec3 ei = 0.25 * ((c[1] - c[0]) + (c[3] - c[2]) + (c[5] - c[4]) + (c[7] - c[6]));
+        const glm::dvec3 ej = 0.25 * ((c[2] - c[0]) + (c[3] - c[1]) + (c[6] - c[4]) + (c[7] - c[5]));
+        const glm::dvec3 ek = 0.25 * ((c[4] - c[0]) + (c[5] - c[1]) + (c[6] - c[2]) + (c[7] - c[3]));
+        const double eighth = std::abs(glm::dot(ei, glm::cross(ej, ek))) / 8.0;
+        for (int n = 0; n < 8; ++n) {
+          acc[static_cast<std::size_t>(d.index(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)))] += eighth;
+        }
+      }
+  std::vector<float> out(acc.size());
+  const auto& iblank = zone.iblank();
+  for (std::size_t n = 0; n < acc.size(); ++n) {
+    out[n] = iblank && (*iblank)[n] == 0 ? 0.0f : static_cast<float>(acc[n]);
+  }
+  return out;
+}
+
 CellQuality measureCells(const Zone& zone) {
   const Dims& d = zone.dims();
   CellQuality q;

@@ -1,3 +1,4 @@
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/pipeline/ZoneSet.h>
 #include <warpvis/warp/Seams.h>
 
@@ -116,6 +117,12 @@ Result<std::vector<std::vector<float>>> readPieceScalars(const dataset::Dataset&
     const grid::Dims& parent = dataset.zones()[piece.datasetZone].dims();
     out[p] = piece.whole ? values : grid::slicePieceScalars(parent, values, piece.range);
   }
+  return out;
+}
+
+std::vector<std::vector<float>> pieceWeights(const ZoneSet& set) {
+  std::vector<std::vector<float>> out;
+  for (const ZonePiece& p : set.pieces) out.push_back(grid::nodeVolumes(*p.zone));
   return out;
 }
 

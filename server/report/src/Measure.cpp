@@ -1,6 +1,7 @@
 // measureVolume: the report's measurements of one volume (Report.h).
 
 #include <warpvis/core/Parallel.h>
+#include <warpvis/grid/CellQuality.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/DefaultScene.h>
@@ -65,12 +66,12 @@ ErrorSummary fromStats(const warp::ErrorStats& e) {
 }
 
 // The report's scene: the default one (render/DefaultScene.h) of `box` from the given view.
-render::Scene makeScene(const grid::Aabb& box, const std::vector<std::vector<float>>& values, glm::dvec2 view,
-                        int width, int height) {
+render::Scene makeScene(const grid::Aabb& box, const render::ValueSummary& summary, glm::dvec2 view, int width,
+                        int height) {
   render::DefaultView dv;
   dv.azimuth = view.x;
   dv.elevation = view.y;
-  const render::Scene s = render::defaultScene(box, width, height, render::displayRange(values), dv);
+  const render::Scene s = render::defaultScene(box, width, height, summary, dv);
   return render::resolveScene(s, box);
 }
 
@@ -98,6 +99,7 @@ struct Context {
   std::array<PieceValues, 2> stepFields;  // steps 1 and 2, alternated by the timed frames
   std::vector<image::Image> references;
   std::vector<glm::dvec3> probePoints;
+  render::ValueSummary summary;  // of step 0, by node volume: the scenes' transfer function
 };
 
 Result<void> setStep(render::VolumeRenderer& r, const PieceValues& values, std::uint64_t step) {
@@ -119,7 +121,7 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
   int compared = 0;
   for (std::size_t v = 0; v < st.views.size(); ++v) {
     render::Scene s = base;
-    const render::Scene framed = makeScene(c.box, c.values, st.views[v], st.imageWidth, st.imageHeight);
+    const render::Scene framed = makeScene(c.box, c.summary, st.views[v], st.imageWidth, st.imageHeight);
     s.camera = framed.camera;
     s.width = st.imageWidth;
     s.height = st.imageHeight;
@@ -141,7 +143,7 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
 
   // Frame time: rotating, a new step uploaded before each frame.
   render::Scene s = base;
-  const render::Scene framed = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+  const render::Scene framed = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
   s.camera = framed.camera;
   s.width = st.frameWidth;
   s.height = st.frameHeight;
@@ -241,7 +243,8 @@ void probeErrors(Context& c, const grid::Zone& zone, render::WarpProbe& probe, c
 Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, const Log& log) {
   const std::shared_ptr<const grid::Zone>& zonePtr = volume.zones.front();
   const grid::Zone& zone = *zonePtr;
-  Context c{st, log, zone.bounds(), volume.field(0), {volume.field(1), volume.field(2)}, {}, {}};
+  Context c{st, log, zone.bounds(), volume.field(0), {volume.field(1), volume.field(2)}, {}, {}, {}};
+  c.summary = render::summariseValues(c.values, std::vector<std::vector<float>>{grid::nodeVolumes(zone)});
   const std::string gridText = zone.dims().toString();
 
   auto t0 = Clock::now();
@@ -250,7 +253,7 @@ Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, c
   c.probePoints = probePoints(*locator, zone.bounds(), st.probePoints, st.threads);
   log("  " + std::to_string(c.probePoints.size()) + " probe points inside the grid");
   for (const glm::dvec2& view : st.views) {
-    const render::Scene s = makeScene(c.box, c.values, view, st.imageWidth, st.imageHeight);
+    const render::Scene s = makeScene(c.box, c.summary, view, st.imageWidth, st.imageHeight);
     auto ref = render::renderReference(s, *locator, c.values[0], {st.threads, nullptr});
     if (!ref) return ref.error();
     c.references.push_back(std::move(ref->image));
@@ -309,7 +312,7 @@ Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, c
           auto r = render::VolumeRenderer::create({4096, false, st.threads});
           if (!r) return r.error();
           if (auto ok = (*r)->setVolume(zonePtr, w); !ok) return ok.error();
-          render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+          render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
           s.mode = mode;
           s.slices = st.slices;
           s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
@@ -339,7 +342,7 @@ Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, c
       auto r = render::VolumeRenderer::create({4096, false, st.threads});
       if (!r) return r.error();
       if (auto ok = (*r)->setVolume(zonePtr, finest); !ok) return ok.error();
-      render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+      render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
       s.mode = render::RenderMode::Resampled;
       s.resampledResolution = side;
       const auto tb = Clock::now();
@@ -372,13 +375,14 @@ Result<std::vector<Row>> measureZones(const Volume& volume, const std::vector<gr
     }
     return out;
   };
-  Context c{st, log, pieces.box, slice(volume.field(0)), {slice(volume.field(1)), slice(volume.field(2))}, {}, {}};
+  Context c{st, log, pieces.box, slice(volume.field(0)), {slice(volume.field(1)), slice(volume.field(2))}, {}, {}, {}};
+  c.summary = render::summariseValues(c.values, pipeline::pieceWeights(pieces));
   pipeline::ZoneReference::Options ro;
   ro.threads = st.threads;
   auto reference = pipeline::ZoneReference::build(pieces, c.values, ro);
   if (!reference) return reference.error();
   for (const glm::dvec2& view : st.views) {
-    auto ref = reference->render(makeScene(c.box, c.values, view, st.imageWidth, st.imageHeight), st.threads);
+    auto ref = reference->render(makeScene(c.box, c.summary, view, st.imageWidth, st.imageHeight), st.threads);
     if (!ref) return ref.error();
     c.references.push_back(std::move(ref->image));
   }
@@ -438,7 +442,7 @@ Result<std::vector<Row>> measureZones(const Volume& volume, const std::vector<gr
           auto r = render::VolumeRenderer::create({4096, false, st.threads});
           if (!r) return r.error();
           if (auto ok = (*r)->setVolumes(pipeline::volumesOf(*set)); !ok) return ok.error();
-          render::Scene s = makeScene(c.box, c.values, st.views.front(), st.frameWidth, st.frameHeight);
+          render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
           s.mode = mode;
           s.slices = st.slices;
           s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;

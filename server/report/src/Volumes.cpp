@@ -1,6 +1,7 @@
 #include <warpvis/core/Environment.h>
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/Synthetic.h>
+#include <warpvis/pipeline/FieldChoice.h>
 #include <warpvis/pipeline/ZoneSet.h>
 #include <warpvis/report/Volumes.h>
 
@@ -88,15 +89,19 @@ Result<Volume> datasetVolume(const std::string& path, const std::string& q, cons
   auto ds = dataset::openDataset(path, o);
   if (!ds) return ds.error();
   std::shared_ptr<const dataset::Dataset> data(std::move(*ds));
+  if (data->zones().empty()) return makeError(ErrorCode::InvalidArgument, path + ": no zones");
+  auto chosen = pipeline::parseZoneList(zoneList, data->zones().size());
+  if (!chosen) return chosen.error();
   std::size_t f = 0;
   if (!field.empty()) {
     auto fi = data->fieldIndex(field);
     if (!fi) return fi.error();
     f = *fi;
+  } else {
+    auto choice = pipeline::chooseField(*data, 0, *chosen);  // the first field that is not constant
+    if (!choice) return choice.error();
+    f = choice->field;
   }
-  if (data->zones().empty()) return makeError(ErrorCode::InvalidArgument, path + ": no zones");
-  auto chosen = pipeline::parseZoneList(zoneList, data->zones().size());
-  if (!chosen) return chosen.error();
   if (chosen->empty()) {
     for (std::size_t z = 0; z < data->zones().size(); ++z) chosen->push_back(z);
   }

@@ -209,6 +209,20 @@ struct WarpSummary {
   double errorMaxPct = 0;
 };
 
+// What the daemon found in a field's values at a step over the visible zones (the daemon's
+// render::ValueSummary, docs in render/DefaultScene.h): the display range it chose from the
+// robust percentiles and the outliers beyond it, and the default transfer function for them.
+struct FieldSummary {
+  double min = 0, max = 0;                             // finite extremes
+  std::array<double, 2> range{0, 1};                   // the display range
+  std::int64_t below = 0, above = 0;                   // finite values outside it
+  std::int64_t missing = 0;                            // NaN and infinities
+  bool constant = false;                               // one value everywhere
+  bool suggestLog = false;                             // positive values spanning ≥ 3 decades
+  std::optional<std::array<double, 2>> positiveRange;  // the positive values' robust range
+  nlohmann::json transfer;                             // the default transfer function (scene.transfer keys)
+};
+
 struct Opened {
   std::string dataset;
   std::vector<std::string> fields;
@@ -217,6 +231,7 @@ struct Opened {
   std::vector<WarpSummary> warps;  // one per zone
   nlohmann::json scene;            // the session's full scene (SceneUpdate keys, all present)
   std::vector<std::string> notes;
+  std::optional<FieldSummary> summary;  // of the scene's field at its step
 };
 
 struct PlayState {
@@ -231,7 +246,8 @@ struct Histogram {
   double lo = 0, hi = 0;
   bool log = false;
   std::vector<std::int64_t> counts;
-  std::int64_t nonFinite = 0;  // NaN and infinities, not binned
+  std::int64_t nonFinite = 0;           // NaN and infinities, not binned
+  std::optional<FieldSummary> summary;  // of the same values
 };
 
 // The answer to publish_grid / publish_step.

@@ -72,6 +72,9 @@ struct OpenedDataset {
   std::vector<ZoneSource> sources;  // one per rendered zone
   ViewContext context;
   std::vector<std::string> notes;
+  // Per dataset zone: the volume each node stands for (grid::nodeVolumes), the weights of the
+  // value summaries that pick the display range and default opacity (render/DefaultScene.h).
+  std::vector<std::shared_ptr<const std::vector<float>>> nodeWeights;
   bool live = false;              // a snapshot of a live dataset (LiveDatasets.h)
   std::uint64_t liveVersion = 0;  // increasing per snapshot of one live dataset
 };

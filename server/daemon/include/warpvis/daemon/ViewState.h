@@ -33,9 +33,13 @@ struct ViewContext {
 grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones);
 
 // The starting view of a dataset: every zone, step 0, render::defaultScene over the box of
-// every zone and `range` (render::displayRange of every zone's values).
-ViewState defaultView(const ViewContext& context, std::size_t field, render::DisplayRange range, int width = 640,
-                      int height = 480);
+// every zone for `summary` (of every zone's values).
+ViewState defaultView(const ViewContext& context, std::size_t field, const render::ValueSummary& summary,
+                      int width = 640, int height = 480);
+
+// A summary of the values in `box` as the protocol tells it, with its default transfer
+// function (the one defaultScene makes for that box).
+protocol::FieldSummary fieldSummary(const render::ValueSummary& summary, const grid::Aabb& box);
 
 // `current` with the delta applied, or an error naming the key; `current` is never half-changed.
 // A field change keeps the transfer function unless the delta sends one.

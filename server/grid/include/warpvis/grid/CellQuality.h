@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 namespace warpvis::grid {
 
@@ -23,6 +24,12 @@ struct CellQuality {
 };
 
 CellQuality measureCells(const Zone& zone);
+
+// The volume each node stands for: an eighth of each cell it is a corner of (a cell's volume
+// is its trilinear map's Jacobian determinant at the centre, |e_i · (e_j × e_k)| with e the
+// mean of its four edges along each axis); 0 for a blanked node (iblank 0), which shows nothing.
+// Histograms of a field weighted by these show what fills space, not where the grid is fine.
+std::vector<float> nodeVolumes(const Zone& zone);
 
 // The sign of each of cell (i,j,k)'s 8 corner Jacobians: +1, -1, or 0 (degenerate).
 std::array<std::int8_t, 8> cornerSigns(const Zone& zone, std::int64_t i, std::int64_t j, std::int64_t k);

@@ -57,6 +57,10 @@ Result<ZoneSet> prepareZoneSet(const std::vector<grid::Zone>& zones, const ZoneS
 Result<std::vector<std::vector<float>>> readPieceScalars(const dataset::Dataset& dataset, std::size_t field,
                                                          std::size_t step, const ZoneSet& set);
 
+// The volume each node of each piece stands for (grid::nodeVolumes): the weights of the value
+// summaries of the pieces' scalars (render::summariseValues).
+std::vector<std::vector<float>> pieceWeights(const ZoneSet& set);
+
 // A step source whose zones are the set's pieces (for playback: the prefetcher reads pieces).
 Result<std::unique_ptr<stream::PieceStepSource>> pieceSteps(std::shared_ptr<const stream::StepSource> source,
                                                             const ZoneSet& set);
