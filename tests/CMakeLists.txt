@@ -57,11 +57,12 @@ warpvis_add_test(warpvis_warp_tests
   LIBS warpvis::warpvis_warp)
 
 warpvis_add_test(warpvis_zones_tests
-  SOURCES render/ZoneLayoutTest.cpp
+  SOURCES render/ZoneLayoutTest.cpp dataset/FieldChoiceTest.cpp
   LIBS warpvis::warpvis_volume warpvis::warpvis_pipeline warpvis::warpvis_reference)
 
 warpvis_add_test(warpvis_scene_tests
   SOURCES render/SceneTest.cpp render/CameraTest.cpp render/TransferFunctionTest.cpp render/SceneJsonTest.cpp
+          render/DefaultSceneTest.cpp
   LIBS warpvis::warpvis_scene)
 
 warpvis_add_test(warpvis_reference_tests
@@ -130,6 +131,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME browser.zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-zones.sh
            $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis>)
   set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
+  add_test(NAME browser.real_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-real.sh
+                                          $<TARGET_FILE:warpvisd> ${WARPVIS_DATA_DEFAULT})
+  set_tests_properties(browser.real_GLTest PROPERTIES LABELS "gl" TIMEOUT 400 SKIP_RETURN_CODE 77)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
   add_test(NAME tool.render_zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_zones.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
   add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)

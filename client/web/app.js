@@ -172,6 +172,53 @@ function firstLastValues(transfer) {
   return pts.length ? [pts[0][0], pts[pts.length - 1][0]] : null;
 }
 
+// The editor's state for a transfer function the daemon made (`summary.transfer` of opened and
+// histogram): its range, and its opacity points as [t, alpha] across that range.
+function editorStateOf(transfer) {
+  const r = firstLastValues(transfer);
+  if (!r || !(r[0] < r[1])) return null;
+  const points = (transfer.opacity ?? []).map(([v, a]) => [(v - r[0]) / (r[1] - r[0]), a]);
+  return { range: r, mapping: 'linear', points };
+}
+
+// What the daemon found in the field's values: the display range it chose and the outliers left
+// out of it, and whether a log mapping would show the data better.
+function showSummary(summary) {
+  window.warpvis.summary = summary ?? null;
+  if (!summary) {
+    $('range-note').textContent = '';
+    $('log-hint').hidden = true;
+    return;
+  }
+  const [lo, hi] = summary.range;
+  let text;
+  if (summary.constant) {
+    text = `The field is constant (${formatNumber(summary.min)}): one colour.`;
+  } else if (summary.below + summary.above > 0) {
+    text = `Range ${formatNumber(lo)} to ${formatNumber(hi)} holds 99 % of the values; ${summary.below} below and ` +
+      `${summary.above} above are outliers (the data runs from ${formatNumber(summary.min)} to ${formatNumber(summary.max)}).`;
+  } else {
+    text = `Range ${formatNumber(lo)} to ${formatNumber(hi)}: every value.`;
+  }
+  if (summary.missing > 0) text += ` ${summary.missing} values are missing (NaN or infinite).`;
+  $('range-note').textContent = text;
+  $('log-hint').hidden = !summary.suggest_log || editor.getState().mapping === 'log';
+}
+
+// Notes of the open dataset (reader notes, seams split, fields passed over): notes, not errors,
+// in one collapsed list that the next dataset replaces.
+function showNotes(notes) {
+  const list = notes ?? [];
+  window.warpvis.notes = [...list];
+  $('notes-section').hidden = list.length === 0;
+  $('notes-h').textContent = `Notes on this dataset (${list.length})`;
+  $('notes').replaceChildren(...list.map((n) => {
+    const li = document.createElement('li');
+    li.textContent = n;
+    return li;
+  }));
+}
+
 async function histogram(log) {
   const h = await conn.request({ type: 'histogram', field: view.field, step: view.step, bins: 64, log }, 'histogram');
   return h;
@@ -263,13 +310,14 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
     ? `warp ${w.resolution.join('×')} ${w.method}, ${w.cached ? 'from the cache' : `built in ${w.build_seconds.toFixed(1)} s`}, error ≤ ${formatNumber(w.error_max_pct)} % of a cell`
     : '';
   if (!haveRange) {
-    const r = firstLastValues(opened.scene.transfer);
-    if (r && r[0] < r[1]) editor.setState({ range: r, mapping: 'linear' });
+    const state = editorStateOf(opened.scene.transfer);
+    if (state) editor.setState(state);
     haveRange = true;
   }
   opening = null;
   $('progress').hidden = true;
-  for (const note of opened.notes ?? []) showError(`Note from the daemon: ${note}`);
+  showSummary(opened.summary);
+  showNotes(opened.notes);
   requestFrame();
   refreshHistogram();
   if (restore && window.warpvis.wasPlaying) startPlay(timeline.fps);
@@ -472,7 +520,10 @@ editor.addEventListener('change', (e) => {
   interacting = e.detail.interactive;
   requestFrame();
 });
-editor.addEventListener('mapping', () => refreshHistogram());
+editor.addEventListener('mapping', (e) => {
+  $('log-hint').hidden = !window.warpvis.summary?.suggest_log || e.detail.mapping === 'log';
+  refreshHistogram();
+});
 
 function chooseDragScale() {
   const [w, h] = frameSize(false);
@@ -530,8 +581,12 @@ $('field').addEventListener('change', async () => {
     const h = await histogram(false);
     let mapping = editor.getState().mapping;
     if (mapping === 'log' && !(h.hi > 0)) mapping = 'linear';
-    editor.setState({ range: h.lo < h.hi ? [h.lo, h.hi] : [h.lo, h.lo + 1], mapping });
-    if (mapping === 'log') editor.resetRange();
+    // The daemon's default function for this field (its robust range and opacity), as on open.
+    const state = editorStateOf(h.summary?.transfer);
+    if (state) editor.setState(state);
+    else editor.setState({ range: h.lo < h.hi ? [h.lo, h.hi] : [h.lo, h.lo + 1] });
+    if (mapping === 'log') editor.setMapping('log');
+    showSummary(h.summary);
   } catch (err) {
     if (err.code !== 'disconnected') showError(errorText(err, `The range of “${view.field}” is unknown`));
   }
@@ -642,8 +697,15 @@ window.addEventListener('hashchange', () => {
 // --- start ----------------------------------------------------------------------------------
 
 // For tests and the console: the viewer's state, read-only by convention.
+$('log-hint').addEventListener('click', () => {
+  editor.setMapping('log');
+  $('log-hint').hidden = true;
+});
+
 window.warpvis = {
   errors: [],
+  notes: [],
+  summary: null,
   lastSceneId: 0,
   connection: 'connecting',
   get framesDrawn() { return display.framesDrawn; },

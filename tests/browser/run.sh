@@ -47,8 +47,11 @@ trap cleanup EXIT
 
 # The daemon's arguments without the port; the reconnect test restarts it with these and the same
 # --port (its pid goes to $pidfile, so the cleanup above stops whichever daemon runs last).
-# WARPVIS_BROWSER_DATASET serves that dataset file instead of the demo (run-zones.sh).
-if [ -n "${WARPVIS_BROWSER_DATASET:-}" ]; then
+# WARPVIS_BROWSER_DATASET serves that dataset file instead of the demo (run-zones.sh),
+# WARPVIS_BROWSER_DATA_ROOT a catalog of a folder (run-real.sh).
+if [ -n "${WARPVIS_BROWSER_DATA_ROOT:-}" ]; then  # a catalog of datasets (run-real.sh)
+  daemon_args=(--data-root "$WARPVIS_BROWSER_DATA_ROOT" --warp-cache "$dir/warps" --log-level warn)
+elif [ -n "${WARPVIS_BROWSER_DATASET:-}" ]; then
   daemon_args=(--dataset "$WARPVIS_BROWSER_DATASET" --warp-cache "$dir/warps" --log-level warn)
 else
   daemon_args=(--demo "$dir/demo" --warp-cache "$dir/warps" --log-level warn)

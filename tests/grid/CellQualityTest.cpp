@@ -77,5 +77,28 @@ TEST(CellQualityTest, BluntFinHasDegenerateCellsAndNoInvertedOnes) {
   EXPECT_GT(q.maxAspect, q.minAspect);
 }
 
+// Node volumes add up to the zone's volume: a sheared box is a parallelepiped (volume = the
+// product of its spacings, shear changes nothing), its corner nodes stand for an eighth of a
+// cell, interior nodes for a whole one; a blanked node stands for nothing.
+TEST(CellQualityTest, NodeVolumesAddUpToTheZone) {
+  ShearedBoxParams p;
+  p.dims = {5, 4, 3};
+  p.spacing = {0.5, 2.0, 1.0};
+  auto box = makeShearedBox(p);
+  ASSERT_TRUE(box);
+  const std::vector<float> v = nodeVolumes(*box);
+  ASSERT_EQ(v.size(), 60u);
+  double sum = 0.0;
+  for (float x : v) sum += double(x);
+  EXPECT_NEAR(sum, 4 * 0.5 * 3 * 2.0 * 2 * 1.0, 1e-5);
+  EXPECT_NEAR(v[size_t(box->dims().index(0, 0, 0))], 1.0 / 8.0, 1e-7);
+  EXPECT_NEAR(v[size_t(box->dims().index(2, 2, 1))], 1.0, 1e-6);
+  std::vector<std::int32_t> iblank(60, 1);
+  iblank[size_t(box->dims().index(2, 2, 1))] = 0;
+  auto blanked = Zone::create("b", box->dims(), box->coords(), iblank);
+  ASSERT_TRUE(blanked);
+  EXPECT_EQ(nodeVolumes(*blanked)[size_t(box->dims().index(2, 2, 1))], 0.0f);
+}
+
 }  // namespace
 }  // namespace warpvis::grid
