@@ -10,6 +10,8 @@ set(WARPVIS_WEB_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/display.js
   ${CMAKE_CURRENT_SOURCE_DIR}/interaction.js
   ${CMAKE_CURRENT_SOURCE_DIR}/keyboard.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/orientation.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/scalarbar.js
   ${CMAKE_CURRENT_SOURCE_DIR}/protocol.js
   ${CMAKE_CURRENT_SOURCE_DIR}/stats.js
   ${CMAKE_CURRENT_SOURCE_DIR}/timeline.js

@@ -3,6 +3,8 @@
 // restores after a reconnect.
 import { Connection, socketUrl } from './connection.js';
 import { Display } from './display.js';
+import { OrientationAxes } from './orientation.js';
+import { ScalarBar } from './scalarbar.js';
 import { Interaction } from './interaction.js';
 import { Timeline } from './timeline.js';
 import { TransferEditor, formatNumber } from './transfer.js';
@@ -44,6 +46,8 @@ let sessions = 0;
 
 const conn = new Connection(socketUrl(location));
 const display = new Display($('view'));
+const scalarBar = new ScalarBar($('scalar-bar'));
+const orientation = new OrientationAxes($('orientation'));
 const stats = new Stats($('stats'));
 const timeline = new Timeline({ slider: $('time'), play: $('play'), speed: $('speed'), prev: $('prev'), next: $('next'), label: $('time-label') });
 const editor = new TransferEditor({
@@ -135,7 +139,18 @@ function buildScene() {
 // are sent (as one) when its frame arrives, so a slow render never builds a queue.
 function requestFrame() {
   dirty = true;
+  updateOverlays();
   flush();
+}
+
+// The scalar bar (field, colour map, range and mapping of the editor) and the orientation axes
+// (the camera) follow every change of the view at once, not the frame that answers it.
+function updateOverlays() {
+  const t = editor.getState();
+  scalarBar.set(info && view.field && !editor.problem()
+    ? { title: view.field, preset: t.preset, range: [...t.range], mapping: t.mapping }
+    : null);
+  orientation.set(info ? view.camera : null);
 }
 
 function flush() {
@@ -554,9 +569,40 @@ for (const b of document.querySelectorAll('[data-axis]')) {
   b.addEventListener('click', () => box && view.camera && setCamera(cam.axisView(b.dataset.axis, box, view.camera, aspect())));
 }
 
+// Saves the frame as PNG at the size the daemon rendered it, with the scalar bar and the axes
+// drawn into it where they are on screen (scaled to the frame).
 function saveImage() {
   const name = `warpvis-${(view.dataset ?? 'view').replace(/[^\w.-]+/g, '-')}-${view.field ?? ''}-step${view.step}`;
-  if (!display.save(name)) showError('There is no image to save yet.');
+  const frame = display.bitmap;
+  if (!frame) {
+    showError('There is no image to save yet.');
+    return;
+  }
+  const out = document.createElement('canvas');
+  out.width = frame.width;
+  out.height = frame.height;
+  const ctx = out.getContext('2d');
+  ctx.drawImage(frame, 0, 0);
+  const viewRect = $('view').getBoundingClientRect();
+  const k = frame.width / Math.max(viewRect.width, 1);  // frame pixels per CSS pixel
+  const place = (el) => {
+    const r = el.getBoundingClientRect();
+    return [(r.left - viewRect.left) * k, (r.top - viewRect.top) * k, r.width * k, r.height * k];
+  };
+  if (scalarBar.state) scalarBar.paint(ctx, ...place($('scalar-bar')), k);
+  if (orientation.axes) orientation.paint(ctx, ...place($('orientation')), k);
+  out.toBlob((blob) => {
+    if (!blob) return showError('The image could not be encoded.');
+    window.warpvis.saved = { width: out.width, height: out.height, bytes: blob.size };
+    const url = URL.createObjectURL(blob);
+    const a = document.createElement('a');
+    a.href = url;
+    a.download = `${name}.png`;
+    document.body.append(a);
+    a.click();
+    a.remove();
+    setTimeout(() => URL.revokeObjectURL(url), 1000);
+  }, 'image/png');
 }
 $('save').addEventListener('click', saveImage);
 
@@ -712,6 +758,8 @@ window.warpvis = {
   get reconnects() { return reconnects; },
   get view() { return JSON.parse(JSON.stringify(view)); },
   get transfer() { return editor.getState(); },
+  get scalarBar() { return scalarBar.layout; },
+  get axes() { return orientation.axes; },
   get stats() { return stats.summary(); },
   get playing() { return playing; },
   get busy() { return Boolean(opening || inflight || dirty); },

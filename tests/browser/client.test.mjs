@@ -74,6 +74,79 @@ test('a colour-map preset changes the colours', async () => {
   assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
 });
 
+test('the scalar bar labels the transfer function\'s range with round ticks', async () => {
+  const read = () => page.evaluate(() => ({ bar: window.warpvis.scalarBar, tf: window.warpvis.transfer, view: window.warpvis.view }));
+  let { bar, tf, view } = await read();
+  assert.ok(bar, 'no scalar bar');
+  assert.equal(bar.title, view.field);
+  assert.equal(bar.preset, 'hue');
+  assert.deepEqual(bar.range, tf.range);
+  const check = (b) => {
+    const values = b.ticks.map((t) => t.value);
+    assert.equal(values[0], b.range[0]);
+    assert.equal(values[values.length - 1], b.range[1]);
+    for (const t of b.ticks) assert.ok(Math.abs(Number(t.label) - t.value) <= 1e-4 * Math.max(1, Math.abs(t.value)), JSON.stringify(t));
+    // Higher values sit higher on the bar (smaller y).
+    for (let k = 1; k < b.ticks.length; k++) assert.ok(b.ticks[k].y < b.ticks[k - 1].y, JSON.stringify(b.ticks));
+    return values.slice(1, -1);
+  };
+  check(bar);
+  const previous = tf.range;
+  await page.locator('#range-lo').fill('0.1');
+  await page.locator('#range-lo').dispatchEvent('change');
+  await page.locator('#range-hi').fill('0.9');
+  await page.locator('#range-hi').dispatchEvent('change');
+  ({ bar } = await read());
+  assert.deepEqual(bar.range, [0.1, 0.9]);
+  // Round ticks of 0.1 .. 0.9 are multiples of 0.2 (those too close to an end for their labels
+  // to be read are left out at small sizes).
+  const inner = check(bar);
+  assert.ok(inner.length > 0, JSON.stringify(bar.ticks));
+  for (const v of inner) assert.ok([0.2, 0.4, 0.6, 0.8].includes(v), `tick ${v} is not round`);
+  await page.locator('#range-lo').fill(String(previous[0]));
+  await page.locator('#range-lo').dispatchEvent('change');
+  await page.locator('#range-hi').fill(String(previous[1]));
+  await page.locator('#range-hi').dispatchEvent('change');
+  await settled(page);
+});
+
+test('the orientation axes turn with the camera', async () => {
+  // The axes from the camera's own vectors, computed here independently.
+  const expected = (c) => {
+    const sub = (a, b) => a.map((x, i) => x - b[i]);
+    const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    const unit = (a) => a.map((x) => x / Math.hypot(...a));
+    const f = unit(sub(c.focal_point, c.position));
+    const r = unit(cross(f, c.view_up));
+    const u = cross(r, f);
+    return [[1, 0, 0], [0, 1, 0], [0, 0, 1]].map((e) => [r[0] * e[0] + r[1] * e[1] + r[2] * e[2], -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2])]);
+  };
+  const read = () => page.evaluate(() => ({ axes: window.warpvis.axes, camera: window.warpvis.view.camera }));
+  const a = await read();
+  const close = (got, want) => got.every((g, k) => Math.abs(g.dx - want[k][0]) < 1e-9 && Math.abs(g.dy - want[k][1]) < 1e-9);
+  assert.ok(close(a.axes, expected(a.camera)), JSON.stringify(a));
+  const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#view').scrollIntoViewIfNeeded();  // the range inputs scrolled the panel up
+  await drag(page, { dx: -160, dy: 0 });
+  await settled(page, { after: frames0 });
+  const b = await read();
+  assert.ok(close(b.axes, expected(b.camera)), JSON.stringify(b));
+  const moved = Math.max(...b.axes.map((ax, k) => Math.hypot(ax.dx - a.axes[k].dx, ax.dy - a.axes[k].dy)));
+  assert.ok(moved > 0.2, `the axes hardly moved on screen (at most ${moved}) after an orbit`);
+});
+
+test('Save image writes a PNG of the frame\'s size', async () => {
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
+  const file = await download.path();
+  const { readFileSync } = await import('node:fs');
+  const png = readFileSync(file);
+  assert.equal(png.subarray(1, 4).toString('latin1'), 'PNG');
+  assert.equal(png.subarray(12, 16).toString('latin1'), 'IHDR');
+  const last = await page.evaluate(() => window.warpvis.lastFrame);
+  assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], [last.width, last.height]);
+  assert.match(download.suggestedFilename(), /^warpvis-demo-density-step\d+\.png$/);
+});
+
 test('the time slider changes the frame', async () => {
   const before_ = await signature(page);
   const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
