@@ -220,6 +220,20 @@ function showSummary(summary) {
   $('log-hint').hidden = !summary.suggest_log || editor.getState().mapping === 'log';
 }
 
+// Warnings about the picture itself (a warp error over half a cell, with its reason and what to
+// do): shown on the image until dismissed or another dataset opens.
+function showWarnings(warnings) {
+  const list = warnings ?? [];
+  window.warpvis.warnings = [...list];
+  $('warning').hidden = list.length === 0;
+  $('warning-list').replaceChildren(...list.map((w) => {
+    const li = document.createElement('li');
+    li.textContent = w;
+    return li;
+  }));
+}
+$('warning-close').addEventListener('click', () => ($('warning').hidden = true));
+
 // Notes of the open dataset (reader notes, seams split, fields passed over): notes, not errors,
 // in one collapsed list that the next dataset replaces.
 function showNotes(notes) {
@@ -322,7 +336,8 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
   if (!view.camera) view.camera = cam.copyCamera(opened.scene.camera);
   const w = opened.warps?.[0];
   $('warp-note').textContent = w
-    ? `warp ${w.resolution.join('×')} ${w.method}, ${w.cached ? 'from the cache' : `built in ${w.build_seconds.toFixed(1)} s`}, error ≤ ${formatNumber(w.error_max_pct)} % of a cell`
+    ? `warp ${w.resolution.join('×')} ${w.method}, ${w.cached ? 'from the cache' : `built in ${w.build_seconds.toFixed(1)} s`}` +
+      (w.error_max_cells > 0 ? `, error ≤ ${formatNumber(Math.max(...opened.warps.map((x) => x.error_max_cells ?? 0)))} of a cell` : '')
     : '';
   if (!haveRange) {
     const state = editorStateOf(opened.scene.transfer);
@@ -333,6 +348,7 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
   $('progress').hidden = true;
   showSummary(opened.summary);
   showNotes(opened.notes);
+  showWarnings(opened.warnings);
   requestFrame();
   refreshHistogram();
   if (restore && window.warpvis.wasPlaying) startPlay(timeline.fps);
@@ -751,6 +767,7 @@ $('log-hint').addEventListener('click', () => {
 window.warpvis = {
   errors: [],
   notes: [],
+  warnings: [],
   summary: null,
   lastSceneId: 0,
   connection: 'connecting',

@@ -201,10 +201,11 @@ json openedJson(std::optional<std::int64_t> id, const Opened& o) {
                      {"cached", w.cached},
                      {"build_seconds", w.buildSeconds},
                      {"error_mean_pct", w.errorMeanPct},
-                     {"error_max_pct", w.errorMaxPct}});
+                     {"error_max_pct", w.errorMaxPct},
+                     {"error_max_cells", w.errorMaxCells}});
   }
   json j{{"dataset", o.dataset}, {"fields", o.fields}, {"times", o.times}, {"zones", zones},
-         {"warps", warps},       {"scene", o.scene},   {"notes", o.notes}};
+         {"warps", warps},       {"scene", o.scene},   {"notes", o.notes}, {"warnings", o.warnings}};
   if (o.summary) j["summary"] = summaryJson(*o.summary);
   return withId(std::move(j), "opened", id);
 }
@@ -287,6 +288,7 @@ Result<Opened> openedFromJson(const json& j) {
     o.fields = arrayOf<std::string>(r, "fields");
     o.times = arrayOf<double>(r, "times");
     o.notes = arrayOf<std::string>(r, "notes");
+    o.warnings = arrayOf<std::string>(r, "warnings");
     if (const json* zones = r.raw("zones")) {
       for (const json& z : *zones) {
         ObjectReader zr(z, "opened.zones[]");
@@ -309,6 +311,7 @@ Result<Opened> openedFromJson(const json& j) {
         s.buildSeconds = wr.number("build_seconds").value_or(0.0);
         s.errorMeanPct = wr.number("error_mean_pct").value_or(0.0);
         s.errorMaxPct = wr.number("error_max_pct").value_or(0.0);
+        s.errorMaxCells = wr.number("error_max_cells").value_or(0.0);
         wr.finish();
         o.warps.push_back(s);
       }

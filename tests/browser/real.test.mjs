@@ -2,7 +2,9 @@
 // constant density is passed over for momentum-x, with a note, not an error; the LOx post, the
 // delta wing and the Blunt Fin open to a frame with something to see (lit pixels over a
 // threshold, not a flat slab: the lit pixels differ among themselves); the range note names the
-// outliers the display range leaves out. run-real.sh serves ../shared/data as the catalog.
+// outliers the display range leaves out; the multi-element airfoil, whose boundary-layer cells
+// are far finer than the warp's voxels, shows a warning on the image with that reason, and the
+// Blunt Fin (error well under a cell) none. run-real.sh serves ../shared/data as the catalog.
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { launch, openViewer, screenshot, settled, signature, URL_ } from './harness.mjs';
@@ -32,6 +34,7 @@ async function open(name) {
   return page.evaluate(() => ({
     view: window.warpvis.view,
     notes: window.warpvis.notes,
+    warnings: window.warpvis.warnings,
     errors: window.warpvis.errors,
     summary: window.warpvis.summary,
     transfer: window.warpvis.transfer,
@@ -87,4 +90,17 @@ test('the delta wing and the Blunt Fin open to a picture with their free stream 
     await readable(name);
   }
   assert.deepEqual(page.problems, []);
+});
+
+test('a large warp error is a warning on the image, with the reason and what to do', async () => {
+  // (The Blunt Fin is open from the test before.)
+  assert.deepEqual(await page.evaluate(() => window.warpvis.warnings), [], 'the Blunt Fin warp is within half a cell');
+  assert.equal(await page.locator('#warning').isHidden(), true);
+  const r = await open('multielement-airfoil-cgns/multi_hdf5');
+  assert.ok(r.warnings.length > 0, 'no warning on the airfoil');
+  assert.equal(await page.locator('#warning').isHidden(), false);
+  assert.match(r.warnings[0], /misplaces samples by up to [0-9.]+ of a cell/);
+  assert.match(r.warnings[0], /thinner than the warp's voxels/);
+  assert.match(r.warnings[0], /raise the warp voxels/);
+  assert.deepEqual(r.errors, [], 'a warning is not an error');
 });

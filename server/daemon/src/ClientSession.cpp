@@ -203,6 +203,7 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   for (const auto& w : ds->warps) o.warps.push_back(w.summary);
   o.scene = toJson(view, ds->context);
   o.notes = ds->notes;
+  o.warnings = ds->warnings;
   o.notes.insert(o.notes.end(), choice->notes.begin(), choice->notes.end());
   o.summary = fieldSummary(choice->summary, boxOfZones(ds->context, {}));
   std::uint64_t oldToken = 0, newToken = 0;

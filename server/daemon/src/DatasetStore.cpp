@@ -9,7 +9,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <optional>
+#include <sstream>
 
 namespace warpvis::daemon {
 
@@ -58,6 +61,64 @@ void WorkQueue::run() {
       log::error(mName + ": job failed: " + e.what());
     }
   }
+}
+
+namespace {
+
+// A warp error over this much of a mean cell is a warning: a feature can be drawn in the next cell.
+constexpr double kWarnCells = 0.5;
+
+std::string number(double v) {
+  std::ostringstream o;
+  o << std::setprecision(3) << v;
+  return o.str();
+}
+
+}  // namespace
+
+std::optional<std::string> warpWarning(const grid::Zone& zone, const warp::Warp& warp, double maxErrorWorld,
+                                       double& errorCells) {
+  errorCells = 0.0;
+  if (!(maxErrorWorld > 0.0)) return std::nullopt;  // not measured
+  const std::vector<float> volumes = grid::nodeVolumes(zone);
+  const grid::Dims& d = zone.dims();
+  // The shortest grid edge that is not collapsed: how thin the thinnest cells are.
+  double total = 0.0, thinnest = std::numeric_limits<double>::infinity();
+  for (std::int64_t k = 0; k < d.nk; ++k)
+    for (std::int64_t j = 0; j < d.nj; ++j)
+      for (std::int64_t i = 0; i < d.ni; ++i) {
+        const glm::dvec3& p = zone.node(i, j, k);
+        for (const glm::dvec3* q :
+             {i + 1 < d.ni ? &zone.node(i + 1, j, k) : nullptr, j + 1 < d.nj ? &zone.node(i, j + 1, k) : nullptr,
+              k + 1 < d.nk ? &zone.node(i, j, k + 1) : nullptr}) {
+          if (!q) continue;
+          const double edge = glm::length(*q - p);
+          if (edge > 0.0) thinnest = std::min(thinnest, edge);
+        }
+      }
+  for (float v : volumes) total += double(v);
+  if (!(total > 0.0) || d.cells() == 0) return std::nullopt;
+  const double cell = std::cbrt(total / double(d.cells()));
+  errorCells = maxErrorWorld / cell;
+  if (errorCells <= kWarnCells) return std::nullopt;
+  const glm::dvec3 e = warp.box.size();
+  const double voxel = std::cbrt(e.x * e.y * e.z / double(warp.res.voxels()));
+  std::string why;
+  if (std::isfinite(thinnest) && voxel > 2.0 * thinnest) {
+    why = "; its thinnest cells are " + number(voxel / thinnest) +
+          "x thinner than the warp's voxels, which cannot follow them";
+  }
+  const grid::CellQuality q = grid::measureCells(zone);
+  if (q.degenerate > 0)
+    why += "; " + std::to_string(q.degenerate) + " degenerate cells (collapsed edges) have no inverse";
+  if (q.inverted > 0) why += "; " + std::to_string(q.inverted) + " cells are folded (inverted)";
+  // Doubling the voxels per axis (8× the budget) narrows a thin cell's share of a voxel by 2:
+  // past a factor 8 no budget the daemon allows resolves it, and saying so is the honest advice.
+  const bool unreachable = std::isfinite(thinnest) && voxel > 8.0 * thinnest;
+  return "zone '" + zone.name() + "': the warp misplaces samples by up to " + number(errorCells) + " of a cell (" +
+         number(maxErrorWorld) + " units)" + why +
+         ". Features can be drawn in a neighbouring cell there: raise the warp voxels (Rendering, Warp voxels)" +
+         (unreachable ? " to narrow it; cells this thin need a warp refined near them, which is not built yet" : "");
 }
 
 DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics)
@@ -181,6 +242,9 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
     zw.summary.method = warp::toString(params.method);
     zw.maxErrorWorld = zw.summary.errorMaxPct / 100.0 * glm::length(zone->bounds().size());
+    if (auto warning = warpWarning(*zone, *zw.warp, zw.maxErrorWorld, zw.summary.errorMaxCells)) {
+      ds->warnings.push_back(*warning);
+    }
     ds->warps.push_back(std::move(zw));
   }
   for (const dataset::FieldInfo& f : (*data)->fields()) ds->context.fields.push_back(f.name);

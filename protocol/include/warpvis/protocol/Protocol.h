@@ -207,6 +207,7 @@ struct WarpSummary {
   double buildSeconds = 0;  // or load time
   double errorMeanPct = 0;  // §4 error, % of the box diagonal (all points)
   double errorMaxPct = 0;
+  double errorMaxCells = 0;  // the maximum in the zone's mean cell size (0: not measured)
 };
 
 // What the daemon found in a field's values at a step over the visible zones (the daemon's
@@ -231,6 +232,9 @@ struct Opened {
   std::vector<WarpSummary> warps;  // one per zone
   nlohmann::json scene;            // the session's full scene (SceneUpdate keys, all present)
   std::vector<std::string> notes;
+  // Problems of the picture itself, with the reason and what to do: a warp error over half a
+  // cell (a feature can be drawn in the neighbouring cell), degenerate or folded cells.
+  std::vector<std::string> warnings;
   std::optional<FieldSummary> summary;  // of the scene's field at its step
 };
 

@@ -53,6 +53,12 @@ struct ZoneWarp {
   protocol::WarpSummary summary;
 };
 
+// The warning for a zone whose warp error (maxErrorWorld, the §4 maximum in world units) is
+// over half its mean cell (cube root of its volume per cell), with the reason: cells finer than
+// the warp's voxels, degenerate or folded cells. Sets errorCells to that error in mean cells.
+std::optional<std::string> warpWarning(const grid::Zone& zone, const warp::Warp& warp, double maxErrorWorld,
+                                       double& errorCells);
+
 // Where a rendered zone comes from: a dataset zone, or a piece of one split at its seam.
 struct ZoneSource {
   std::size_t datasetZone = 0;
@@ -72,6 +78,7 @@ struct OpenedDataset {
   std::vector<ZoneSource> sources;  // one per rendered zone
   ViewContext context;
   std::vector<std::string> notes;
+  std::vector<std::string> warnings;  // problems of the picture itself (protocol::Opened::warnings)
   // Per dataset zone: the volume each node stands for (grid::nodeVolumes), the weights of the
   // value summaries that pick the display range and default opacity (render/DefaultScene.h).
   std::vector<std::shared_ptr<const std::vector<float>>> nodeWeights;
