@@ -65,7 +65,7 @@ int run(int argc, char** argv) {
   auto* frames = app.add_subcommand("frames", "Render a frame sequence (steps × orbit) to files");
   common(frames);
   frames->add_option("--dataset", job.dataset, "Dataset name (as listed)")->required();
-  frames->add_option("--field", job.field, "Field (default: the dataset's first)");
+  frames->add_option("--field", job.field, "Field (default: the daemon's choice, the first that is not constant)");
   frames->add_option("--steps", job.steps, "Steps A:B[:STRIDE] or A (default: all)");
   frames->add_option("--frames", job.frames, "Frames (default: one per step)");
   frames->add_option("--orbit", job.orbit, "Degrees of azimuth over the sequence");
