@@ -500,6 +500,31 @@ display.addEventListener('error', (e) => showError(e.detail));
 
 // --- controls -----------------------------------------------------------------------------
 
+// Feedback while waiting and playing, twice a second: a request that has waited over 400 ms
+// says a frame is coming and what the last one took; playback says the rate it achieves
+// against the rate asked (the render speed caps it) and the render time per frame.
+const PENDING_AFTER_MS = 400;
+let askedFps = 0;
+setInterval(() => {
+  const now = performance.now();
+  const last = stats.last;
+  const lastSeconds = last ? (last.render_ms + last.readback_ms + last.encode_ms) / 1000 : undefined;
+  const waiting = inflight && !playing && now - inflight.at > PENDING_AFTER_MS;
+  $('pending').hidden = !waiting;
+  if (waiting) {
+    $('pending').textContent = `Rendering… ${((now - inflight.at) / 1000).toFixed(1)} s` +
+      (lastSeconds !== undefined ? ` (the last frame took ${lastSeconds.toFixed(1)} s)` : '');
+  }
+  if (playing) {
+    const achieved = stats.fps(now);
+    window.warpvis.playRate = { asked: askedFps, achieved };
+    $('play-rate').textContent = `Playing ${achieved.toFixed(1)} of ${askedFps} frames/s asked` +
+      (lastSeconds !== undefined && achieved < 0.9 * askedFps ? `: each frame takes ${(1000 * lastSeconds).toFixed(0)} ms to render` : '');
+  } else {
+    $('play-rate').textContent = '';
+  }
+}, 250);
+
 function startPlay(fps) {
   if (!info) return;
   if (following) {
@@ -507,6 +532,7 @@ function startPlay(fps) {
     $('follow').checked = false;
   }
   playing = true;
+  askedFps = fps;
   timeline.setPlaying(true);
   conn.request({ type: 'play', fps, loop: true }, 'play_state').catch((err) => {
     if (err.code !== 'disconnected') showError(errorText(err, 'Playback could not start'));

@@ -147,6 +147,25 @@ test('Save image writes a PNG of the frame\'s size', async () => {
   assert.match(download.suggestedFilename(), /^warpvis-demo-density-step\d+\.png$/);
 });
 
+test('playback says the rate it achieves against the rate asked', async () => {
+  await page.locator('#play').scrollIntoViewIfNeeded();
+  await page.selectOption('#speed', '60');
+  await page.click('#play');
+  // Two seconds of frames, then the rate line and the stats agree.
+  await page.waitForFunction(() => window.warpvis.playing && window.warpvis.playRate?.achieved > 0, null, { timeout: 30000 });
+  await page.waitForTimeout(2500);
+  const r = await page.evaluate(() => ({ rate: window.warpvis.playRate, text: document.getElementById('play-rate').textContent }));
+  assert.equal(r.rate.asked, 60);
+  assert.ok(r.rate.achieved > 0 && r.rate.achieved < 60, JSON.stringify(r));
+  assert.match(r.text, /^Playing [0-9.]+ of 60 frames\/s asked/);
+  await page.click('#play');  // pause
+  await page.waitForFunction(() => !window.warpvis.playing, null, { timeout: 10000 });
+  await settled(page);
+  // The line goes with playback (it is refreshed four times a second).
+  await page.waitForFunction(() => document.getElementById('play-rate').textContent === '', null, { timeout: 5000 });
+  await page.selectOption('#speed', '10');
+});
+
 test('the time slider changes the frame', async () => {
   const before_ = await signature(page);
   const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
