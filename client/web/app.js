@@ -596,7 +596,7 @@ new Interaction($('view'), {
   },
   change: (transform) => {
     if (!view.camera) return;
-    view.camera = transform(view.camera);
+    view.camera = cam.keepOutside(transform(view.camera), view.camera, box);
     requestFrame();
   },
   end: () => {
@@ -710,7 +710,7 @@ new ResizeObserver(() => {
 bindKeyboard({
   orbit: (dAz, dEl) => view.camera && setCamera(cam.orbit(view.camera, dAz, dEl)),
   pan: (dx, dy) => view.camera && setCamera(cam.pan(view.camera, dx, dy, $('view').getBoundingClientRect().height)),
-  zoom: (f) => view.camera && setCamera(cam.zoom(view.camera, f)),
+  zoom: (f) => view.camera && setCamera(cam.keepOutside(cam.zoom(view.camera, f), view.camera, box)),
   reset: () => $('reset').click(),
   fit: () => $('fit').click(),
   axis: (name) => document.querySelector(`[data-axis="${name}"]`).click(),
@@ -718,7 +718,11 @@ bindKeyboard({
   step: (d) => timeline.stepBy(d),
   save: saveImage,
   stats: toggleStats,
-  help: () => ($('help').open = !$('help').open),
+  help: () => {
+    // Opened where it can be read: the panel scrolls it into view (it sits at the panel's end).
+    $('help').open = !$('help').open;
+    if ($('help').open) $('help').scrollIntoView({ block: 'nearest' });
+  },
 });
 $('keys').replaceChildren(
   ...SHORTCUTS.flatMap(([keys, what]) => {
@@ -801,6 +805,7 @@ window.warpvis = {
   get reconnects() { return reconnects; },
   get view() { return JSON.parse(JSON.stringify(view)); },
   get transfer() { return editor.getState(); },
+  get box() { return box; },
   get scalarBar() { return scalarBar.layout; },
   get axes() { return orientation.axes; },
   get stats() { return stats.summary(); },

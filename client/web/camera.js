@@ -96,6 +96,41 @@ export function zoom(c, factor) {
   return out;
 }
 
+// How far from the focal point, along the direction to the camera, the box ends (null when the
+// focal point is outside the box): a perspective camera nearer than that is inside the data.
+export function nearSideDistance(c, box) {
+  const d = sub(c.position, c.focal_point);
+  const n = length(d);
+  if (!(n > 0)) return null;
+  const f = c.focal_point;
+  let t = Infinity;
+  for (let i = 0; i < 3; i++) {
+    if (f[i] < box.lo[i] || f[i] > box.hi[i]) return null;
+    const u = d[i] / n;
+    if (u > 0) t = Math.min(t, (box.hi[i] - f[i]) / u);
+    else if (u < 0) t = Math.min(t, (box.lo[i] - f[i]) / u);
+  }
+  return Number.isFinite(t) ? t : null;
+}
+
+// `next` (a camera change from `prev`), kept from moving a perspective camera in past the near
+// side of the data's box (2 % of its diagonal short of it): the wheel stops there instead of
+// flying into the volume. Moves outward, orbits and pans are untouched.
+export function keepOutside(next, prev, box) {
+  if (!box || next.projection === 'orthographic') return next;
+  const limit = nearSideDistance(next, box);
+  if (limit === null) return next;
+  const diagonal = length(sub(box.hi, box.lo));
+  const least = limit + 0.02 * diagonal;
+  const dNext = length(sub(next.position, next.focal_point));
+  const dPrev = length(sub(prev.position, prev.focal_point));
+  if (dNext >= least || dNext >= dPrev) return next;
+  const keep = Math.min(least, dPrev);  // already inside (a link, a pan): no further in
+  const out = copyCamera(next);
+  out.position = add(next.focal_point, scale(sub(next.position, next.focal_point), keep / dNext));
+  return out;
+}
+
 // The bounding box of all zones (from `opened.zones`), as {lo, hi}.
 export function boxOfZones(zones) {
   const lo = [Infinity, Infinity, Infinity];

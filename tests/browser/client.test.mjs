@@ -135,6 +135,37 @@ test('the orientation axes turn with the camera', async () => {
   assert.ok(moved > 0.2, `the axes hardly moved on screen (at most ${moved}) after an orbit`);
 });
 
+test('the wheel stops at the near side of the data, and ? opens the help in view', async () => {
+  await page.locator('#view').scrollIntoViewIfNeeded();
+  const box = await page.locator('#view').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  for (let i = 0; i < 40; i++) await page.mouse.wheel(0, -400);  // far more than it takes to reach the data
+  await settled(page);
+  const r = await page.evaluate(() => ({ c: window.warpvis.view.camera, box: window.warpvis.box }));
+  // The camera is still in front of the box's near side along the view axis from the focal point.
+  const d = r.c.position.map((p, i) => p - r.c.focal_point[i]);
+  const dist = Math.hypot(...d);
+  let t = Infinity;
+  for (let i = 0; i < 3; i++) {
+    const u = d[i] / dist;
+    if (u > 0) t = Math.min(t, (r.box.hi[i] - r.c.focal_point[i]) / u);
+    if (u < 0) t = Math.min(t, (r.box.lo[i] - r.c.focal_point[i]) / u);
+  }
+  assert.ok(dist > t, `the camera went into the data: ${dist} from the focal point, the near side at ${t}`);
+  await page.click('#reset');
+  await settled(page);
+  await page.locator('#view').focus();
+  await page.keyboard.press('?');
+  assert.equal(await page.locator('#help').getAttribute('open'), '');
+  assert.ok(await page.locator('#keys').isVisible());
+  const inView = await page.locator('#help').evaluate((el) => {
+    const r = el.getBoundingClientRect();
+    return r.top < window.innerHeight && r.bottom > 0;
+  });
+  assert.ok(inView, 'the help opened out of view');
+  await page.keyboard.press('?');
+});
+
 test('Save image writes a PNG of the frame\'s size', async () => {
   const [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
   const file = await download.path();
