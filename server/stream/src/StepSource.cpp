@@ -1,6 +1,7 @@
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/stream/StepSource.h>
 
+#include <algorithm>
 #include <utility>
 
 namespace warpvis::stream {
@@ -228,6 +229,19 @@ std::uint64_t PieceStepSource::innerReads() const {
 
 Result<std::vector<float>> PieceStepSource::readValues(std::size_t step, std::size_t piece) const {
   const Piece& p = mPieces[piece];
+  const bool shared =
+      std::count_if(mPieces.begin(), mPieces.end(), [&](const Piece& q) { return q.zone == p.zone; }) > 1;
+  if (!shared) {
+    // The zone's only piece: read and sliced (or handed on) without keeping a copy.
+    auto v = mInner->read(step, p.zone);
+    if (!v) return v.error();
+    {
+      std::lock_guard lock(mMutex);
+      ++mInnerReads;
+    }
+    if (isWhole(piece)) return v;
+    return grid::slicePieceScalars(mInner->dims(p.zone), *v, p.range);
+  }
   std::shared_ptr<const std::vector<float>> values;
   {
     std::lock_guard lock(mMutex);

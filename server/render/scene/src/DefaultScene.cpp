@@ -140,10 +140,6 @@ ValueSummary summariseValues(std::span<const float> values) {
   return summariseValues(std::span<const std::vector<float>>(&one, 1));
 }
 
-DisplayRange displayRange(std::span<const std::vector<float>> zones) {
-  return summariseValues(zones).range;
-}
-
 double typicalPathUnits(const grid::Aabb& box, const ValueSummary& summary) {
   const glm::dvec3 e = box.size();
   const double volume = summary.volume > 0.0 ? summary.volume : e.x * e.y * e.z;

@@ -125,7 +125,9 @@ class MemoryStepSource final : public StepSource {
 // Another source's zones as pieces (node boxes of them: seam splits, the pipeline's ZoneSet):
 // piece k reads its zone's values and keeps those of its nodes; a moving grid's piece is cut
 // from that step's grid. The pieces of one zone are usually read one after another, so the
-// last zone read is kept (one step of one zone) and its next pieces slice it without a re-read.
+// last zone read of those split into several pieces is kept (one step of one zone, outside a
+// prefetcher's budget) and its next pieces slice it without a re-read; a zone's only piece keeps
+// nothing.
 class PieceStepSource final : public StepSource {
  public:
   struct Piece {

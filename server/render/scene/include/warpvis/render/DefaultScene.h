@@ -71,10 +71,7 @@ struct ValueSummary {
 // `weights`: one per value of each zone (the zones' nodeVolumes), or empty (every value 1).
 ValueSummary summariseValues(std::span<const std::vector<float>> zones,
                              std::span<const std::vector<float>> weights = {});
-ValueSummary summariseValues(std::span<const float> values);
-
-// The summary's display range (ValueSummary::range).
-DisplayRange displayRange(std::span<const std::vector<float>> zones);
+ValueSummary summariseValues(std::span<const float> values);  // one zone, unweighted (copies it)
 
 inline constexpr double kDefaultMaxOpacity = 0.8;
 inline constexpr double kTypicalRayOpacity = 0.6;
