@@ -28,8 +28,8 @@ after(async () => {
 async function open(name) {
   const drawn = await page.evaluate(() => window.warpvis.framesDrawn);
   await page.selectOption('#dataset', name);
-  await page.waitForFunction((n) => window.warpvis.opened === n, name, { timeout: 120000 });
-  await settled(page, { after: drawn, timeout: 120000 });
+  await page.waitForFunction((n) => window.warpvis.opened === n, name, { timeout: 240000 });
+  await settled(page, { after: drawn, timeout: 240000 });
   await screenshot(page, `real-${name.replace(/\//g, '-')}`);
   return page.evaluate(() => ({
     view: window.warpvis.view,
@@ -96,6 +96,11 @@ test('a large warp error is a warning on the image, with the reason and what to 
   // (The Blunt Fin is open from the test before.)
   assert.deepEqual(await page.evaluate(() => window.warpvis.warnings), [], 'the Blunt Fin warp is within half a cell');
   assert.equal(await page.locator('#warning').isHidden(), true);
+  // The airfoil at a 64³ budget (its warning holds at any budget the daemon allows): quick to
+  // build, also under the sanitizers. The change re-opens the Blunt Fin first.
+  const drawn = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.selectOption('#warp-voxels', '262144');
+  await settled(page, { after: drawn, timeout: 240000 });
   const r = await open('multielement-airfoil-cgns/multi_hdf5');
   assert.ok(r.warnings.length > 0, 'no warning on the airfoil');
   assert.equal(await page.locator('#warning').isHidden(), false);

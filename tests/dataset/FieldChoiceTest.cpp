@@ -40,7 +40,6 @@ TEST(FieldChoiceRealDataTest, LoxPostPassesOverItsConstantDensity) {
   EXPECT_GT(c->summary.range.lo, c->summary.min);
   EXPECT_LT(c->summary.range.hi, c->summary.max);
   EXPECT_GT(c->summary.below + c->summary.above, 0);
-  ASSERT_EQ(c->values.size(), 1u);
 
   // Asked for, the density is summarised as it is: constant, with a note.
   auto density = chooseField(*ds, 0, {}, *ds->fieldIndex("density"));

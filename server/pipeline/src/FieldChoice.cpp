@@ -8,7 +8,6 @@ namespace warpvis::pipeline {
 namespace {
 
 struct Read {
-  std::vector<std::vector<float>> values;
   render::ValueSummary summary;
   std::vector<std::string> notes;  // zones left out
 };
@@ -18,13 +17,13 @@ struct Read {
 Result<Read> readField(const dataset::Dataset& dataset, std::size_t f, std::size_t step,
                        const std::vector<std::size_t>& zones, std::span<const std::vector<float>> weights) {
   Read r;
-  std::vector<std::vector<float>> readWeights;  // of the zones read
+  std::vector<std::vector<float>> values, readWeights;  // of the zones read
   std::optional<Error> firstError;
   for (std::size_t k = 0; k < zones.size(); ++k) {
     const std::size_t z = zones[k];
     auto v = dataset.readScalars(f, step, z);
     if (v) {
-      r.values.push_back(std::move(*v));
+      values.push_back(std::move(*v));
       readWeights.push_back(weights[k]);
       continue;
     }
@@ -32,18 +31,12 @@ Result<Read> readField(const dataset::Dataset& dataset, std::size_t f, std::size
                       std::to_string(z) + ": " + v.error().message + " (left out)");
     if (!firstError) firstError = v.error();
   }
-  if (r.values.empty() && firstError) return *firstError;
-  r.summary = render::summariseValues(r.values, readWeights);
+  if (values.empty() && firstError) return *firstError;
+  r.summary = render::summariseValues(values, readWeights);
   return r;
 }
 
 }  // namespace
-
-std::vector<std::vector<float>> nodeWeights(const std::vector<std::shared_ptr<const grid::Zone>>& zones) {
-  std::vector<std::vector<float>> out;
-  for (const auto& z : zones) out.push_back(grid::nodeVolumes(*z));
-  return out;
-}
 
 Result<FieldChoice> chooseField(const dataset::Dataset& dataset, std::size_t step,
                                 const std::vector<std::size_t>& zones, std::optional<std::size_t> requested,
@@ -84,7 +77,6 @@ Result<FieldChoice> chooseField(const dataset::Dataset& dataset, std::size_t ste
       choice.constantFields.push_back(dataset.fields()[f].name);
       choice.field = 0;
       choice.summary = firstRead->summary;
-      choice.values = std::move(firstRead->values);
       choice.notes = std::move(firstRead->notes);
       choice.notes.insert(choice.notes.begin(), "every field is constant at step " + std::to_string(step) +
                                                     " over the zones shown: the picture is one colour");
@@ -92,7 +84,6 @@ Result<FieldChoice> chooseField(const dataset::Dataset& dataset, std::size_t ste
     }
     choice.field = f;
     choice.summary = r->summary;
-    choice.values = std::move(r->values);
     choice.notes = std::move(r->notes);
     if (choice.summary.constant()) {
       std::ostringstream o;

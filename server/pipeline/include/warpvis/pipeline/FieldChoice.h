@@ -8,7 +8,6 @@
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/render/DefaultScene.h>
 
-#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -19,7 +18,6 @@ namespace warpvis::pipeline {
 struct FieldChoice {
   std::size_t field = 0;
   render::ValueSummary summary;             // of the field at the step over the zones read, by volume
-  std::vector<std::vector<float>> values;   // those zones' values of the field (in `zones` order)
   std::vector<std::string> constantFields;  // the fields passed over
   std::vector<std::string> notes;           // for the user: fields passed over and why, zones unread
 };
@@ -32,8 +30,5 @@ Result<FieldChoice> chooseField(const dataset::Dataset& dataset, std::size_t ste
                                 const std::vector<std::size_t>& zones,
                                 std::optional<std::size_t> requested = std::nullopt,
                                 std::span<const std::vector<float>> weights = {});
-
-// The volume each node of each zone stands for (grid::nodeVolumes), the weights of summaries.
-std::vector<std::vector<float>> nodeWeights(const std::vector<std::shared_ptr<const grid::Zone>>& zones);
 
 }  // namespace warpvis::pipeline
