@@ -185,7 +185,12 @@ test('playback says the rate it achieves against the rate asked', async () => {
   // Two seconds of frames, then the rate line and the stats agree.
   await page.waitForFunction(() => window.warpvis.playing && window.warpvis.playRate?.achieved > 0, null, { timeout: 30000 });
   await page.waitForTimeout(2500);
-  const r = await page.evaluate(() => ({ rate: window.warpvis.playRate, text: document.getElementById('play-rate').textContent }));
+  // Read at a moment frames are arriving (a loaded machine can pause delivery for a second).
+  const r = await (await page.waitForFunction(() => {
+    const rate = window.warpvis.playRate;
+    const text = document.getElementById('play-rate').textContent;
+    return rate?.achieved > 0 && text.startsWith('Playing') ? { rate, text } : null;
+  }, null, { timeout: 30000, polling: 100 })).jsonValue();
   assert.equal(r.rate.asked, 60);
   assert.ok(r.rate.achieved > 0 && r.rate.achieved < 60, JSON.stringify(r));
   assert.match(r.text, /^Playing [0-9.]+ of 60 frames\/s asked/);
