@@ -3,8 +3,8 @@
 # $WARPVIS_DATA (default ../shared/data beside the repository; without it this script says so and
 # exits 0) with an empty warp cache; warpvis-client opens each dataset with the daemon's default
 # scene (the first field that is not constant, its display range and opacity, every zone) and
-# saves its first frame at 640x480 — cold (the warp is built) and again warm (the warp comes from
-# the cache). Prints a markdown table; --save also writes bench/results/first-frame-llvmpipe.md.
+# saves its first frame at 640x480 — cold (read, seam probe, warps built) and again (the daemon
+# still has the dataset open: the session's new scene and frame only). Prints a markdown table; --save also writes bench/results/first-frame-llvmpipe.md.
 #
 #   bench/first-frame.sh [--save]      knobs: BUILD [build/dev]  DATASETS [the list below]
 set -euo pipefail
@@ -30,7 +30,7 @@ done
 ws="ws://${url#http://}"
 ws="${ws%/}/ws"
 client="$BUILD/client/cli/warpvis-client"
-table="| dataset | first frame, cold (warp built) s | first frame, warm (warp cached) s |
+table="| dataset | first frame, cold (read, warps built) s | again (the daemon has it open) s |
 |---|---|---|"
 for name in $DATASETS; do
   times=()
