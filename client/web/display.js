@@ -2,6 +2,22 @@
 // Chromium and Firefox) and draws the newest one, scaled to the canvas. A frame that finishes
 // decoding after a newer one was drawn is dropped. Keeps the newest payload for "save image".
 
+// The size in device pixels a canvas covers on screen (CSS size × devicePixelRatio).
+export function screenPixels(canvas) {
+  const rect = canvas.getBoundingClientRect();
+  const dpr = window.devicePixelRatio || 1;
+  return [Math.max(1, Math.round(rect.width * dpr)), Math.max(1, Math.round(rect.height * dpr))];
+}
+
+// An overlay canvas sized to its on-screen pixels and cleared: its 2D context and the device
+// pixels per CSS pixel.
+export function clearedOverlay(canvas) {
+  [canvas.width, canvas.height] = screenPixels(canvas);
+  const ctx = canvas.getContext('2d');
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  return { ctx, dpr: window.devicePixelRatio || 1 };
+}
+
 export class Display extends EventTarget {
   constructor(canvas) {
     super();
@@ -15,9 +31,7 @@ export class Display extends EventTarget {
 
   // The size in device pixels the canvas covers on screen (CSS size × devicePixelRatio).
   deviceSize() {
-    const rect = this.canvas.getBoundingClientRect();
-    const dpr = window.devicePixelRatio || 1;
-    return [Math.max(1, Math.round(rect.width * dpr)), Math.max(1, Math.round(rect.height * dpr))];
+    return screenPixels(this.canvas);
   }
 
   async show(header) {

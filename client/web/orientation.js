@@ -1,6 +1,8 @@
 // The orientation axes in a corner of the frame: the world's x (red), y (green) and z (blue)
 // as the camera sees them, from the camera's own vectors (the same conventions as the daemon:
 // forward = focal - position, right = forward × view up, up = right × forward).
+import { clearedOverlay } from './display.js';
+
 const AXES = [
   { name: 'x', v: [1, 0, 0], color: '#ff5a5a' },
   { name: 'y', v: [0, 1, 0], color: '#5ad75a' },
@@ -36,12 +38,7 @@ export class OrientationAxes {
 
   draw() {
     const c = this.canvas;
-    const dpr = window.devicePixelRatio || 1;
-    const rect = c.getBoundingClientRect();
-    c.width = Math.max(1, Math.round(rect.width * dpr));
-    c.height = Math.max(1, Math.round(rect.height * dpr));
-    const ctx = c.getContext('2d');
-    ctx.clearRect(0, 0, c.width, c.height);
+    const { ctx, dpr } = clearedOverlay(c);
     if (this.axes) this.paint(ctx, 0, 0, c.width, c.height, dpr);
   }
 

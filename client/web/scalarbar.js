@@ -3,6 +3,7 @@
 // and 5 multiples over few decades, under a log mapping), the range's ends labelled as well.
 // Drawn by the browser (crisp text at any size) and, on Save image, into the saved picture.
 import { colorAt, cssColor } from './colormaps.js';
+import { clearedOverlay } from './display.js';
 import { formatNumber } from './transfer.js';
 
 // Round tick values inside [lo, hi] in the mapping's terms.
@@ -48,12 +49,7 @@ export class ScalarBar {
   // Draws into the overlay canvas at its on-screen size.
   draw() {
     const c = this.canvas;
-    const dpr = window.devicePixelRatio || 1;
-    const rect = c.getBoundingClientRect();
-    c.width = Math.max(1, Math.round(rect.width * dpr));
-    c.height = Math.max(1, Math.round(rect.height * dpr));
-    const ctx = c.getContext('2d');
-    ctx.clearRect(0, 0, c.width, c.height);
+    const { ctx, dpr } = clearedOverlay(c);
     if (!this.state) {
       this.layout = null;
       return;

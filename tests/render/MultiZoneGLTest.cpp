@@ -318,14 +318,24 @@ TEST(MultiZoneGLTest, AFringeZoneYieldsToTheFieldZoneThatHoldsThePoint) {
   EXPECT_LE(rmse(coarseGpu->image, r.gpu), 0.5);
 }
 
-TEST(MultiZoneGLTest, HiddenZonesAreLeftOutAndShowingThemAgainUploadsNoWarp) {
-  WARPVIS_REQUIRE_GL_CONTEXT();
+// A 24×24×12 shell cut in two along i with a 32³ warp budget, and its scene.
+struct HalvedShell {
+  Volume pieces;
+  Scene scene;
+};
+HalvedShell halvedShell() {
   grid::ShellSectorParams p;
   p.dims = {24, 24, 12};
   auto whole = own(grid::makeShellSector(p));
   const auto values = wave(*whole, whole->bounds());
-  const Volume pieces = cut(whole, values, {2, 1, 1}, 32 * 32 * 32);
-  Scene s = sceneFor(whole->bounds(), {values});
+  return {cut(whole, values, {2, 1, 1}, 32 * 32 * 32), sceneFor(whole->bounds(), {values})};
+}
+
+TEST(MultiZoneGLTest, HiddenZonesAreLeftOutAndShowingThemAgainUploadsNoWarp) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  const HalvedShell shell = halvedShell();
+  const Volume& pieces = shell.pieces;
+  Scene s = shell.scene;
 
   auto r = VolumeRenderer::create();
   ASSERT_TRUE(r);
@@ -379,12 +389,9 @@ TEST(MultiZoneGLTest, HiddenZonesAreLeftOutAndShowingThemAgainUploadsNoWarp) {
 // uploads nothing again; hiding a zone repacks the others with their own range.
 TEST(MultiZoneGLTest, Unorm16ScalarsKeepTheirRangeUntilTheZonesOrStepsChange) {
   WARPVIS_REQUIRE_GL_CONTEXT();
-  grid::ShellSectorParams p;
-  p.dims = {24, 24, 12};
-  auto whole = own(grid::makeShellSector(p));
-  const auto values = wave(*whole, whole->bounds());
-  const Volume pieces = cut(whole, values, {2, 1, 1}, 32 * 32 * 32);
-  Scene s = sceneFor(whole->bounds(), {values});
+  const HalvedShell shell = halvedShell();
+  const Volume& pieces = shell.pieces;
+  Scene s = shell.scene;
   s.scalarPrecision = Precision::Unorm16;
   auto r = VolumeRenderer::create();
   ASSERT_TRUE(r);

@@ -55,6 +55,14 @@ render::Scene blobScene(const grid::Zone& zone, double lo, double hi) {
   return render::resolveScene(s, zone.bounds());
 }
 
+// The moving shell's scene: one camera for all steps, fitted to a box that holds every step's grid.
+render::Scene movingShellScene(const grid::Zone& first) {
+  render::Scene scene = blobScene(first, 0.0, 1.0);
+  scene.camera = render::fitCamera({glm::dvec3(-4.5), glm::dvec3(4.5)}, {0.6, 0.5, 1.0}, {0.0, 1.0, 0.0},
+                                   double(kWidth) / kHeight, render::Projection::Perspective, 30.0, 0.95);
+  return scene;
+}
+
 PlaybackOptions playbackOptions(ScalarFormat format, const grid::Aabb& box) {
   PlaybackOptions o;
   o.prefetch.format = format;
@@ -229,10 +237,7 @@ TEST(PlaybackGLTest, AMovingGridRebuildsItsWarpPerStep) {
   o.warp.resolution = {48, 48, 32};
   auto play = Playback::create(src, **r, o);
   ASSERT_TRUE(play) << play.error().message;
-  // One camera for all steps, fitted to a box that holds every step's grid.
-  render::Scene scene = blobScene(first, 0.0, 1.0);
-  scene.camera = render::fitCamera({glm::dvec3(-4.5), glm::dvec3(4.5)}, {0.6, 0.5, 1.0}, {0.0, 1.0, 0.0},
-                                   double(kWidth) / kHeight, render::Projection::Perspective, 30.0, 0.95);
+  const render::Scene scene = movingShellScene(first);
   image::Image previous;
   for (std::size_t s = 0; s < 5; ++s) {
     auto frame = (*play)->renderStep(s, scene);
@@ -351,9 +356,7 @@ TEST(PlaybackGLTest, MovingPiecesRebuildTheirWarpsPerStep) {
   o.warp.resolution = {40, 40, 24};
   auto play = Playback::create(src, **r, o);
   ASSERT_TRUE(play) << play.error().message;
-  render::Scene scene = blobScene(first, 0.0, 1.0);
-  scene.camera = render::fitCamera({glm::dvec3(-4.5), glm::dvec3(4.5)}, {0.6, 0.5, 1.0}, {0.0, 1.0, 0.0},
-                                   double(kWidth) / kHeight, render::Projection::Perspective, 30.0, 0.95);
+  const render::Scene scene = movingShellScene(first);
   for (std::size_t s = 0; s < 3; ++s) {
     auto frame = (*play)->renderStep(s, scene);
     ASSERT_TRUE(frame) << frame.error().message;

@@ -376,15 +376,18 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Histo
   mContext.store.onReader([weak, ds, field, step, zones, id, request] {
     auto self = weak.lock();
     if (!self) return;
-    std::vector<std::vector<float>> zoneValues, weights;
+    std::vector<std::vector<float>> zoneValues;
     for (std::size_t z : zones) {
       auto v = ds->data->readScalars(field, step, z);
       if (!v) return self->sendError(id, protocol::fromCoreError(v.error().code), v.error().message);
       zoneValues.push_back(std::move(*v));
-      weights.push_back(*ds->nodeWeights[z]);
     }
     protocol::Histogram h;
-    h.summary = fieldSummary(render::summariseValues(zoneValues, weights), boxOfZones(ds->context, zones));
+    if (!request.log) {  // the summary is of the values, not of their logs: once, with the linear one
+      std::vector<std::vector<float>> weights;
+      for (std::size_t z : zones) weights.push_back(*ds->nodeWeights[z]);
+      h.summary = fieldSummary(render::summariseValues(zoneValues, weights), boxOfZones(ds->context, zones));
+    }
     h.field = ds->context.fields[field];
     h.step = static_cast<std::int64_t>(step);
     h.log = request.log;

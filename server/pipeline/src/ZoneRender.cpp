@@ -38,7 +38,9 @@ ZoneSetError measureZoneSetError(const ZoneSet& set, warp::Storage storage, std:
     const glm::dvec3 e = p.zone->bounds().size();
     const double share = totalVolume > 0.0 ? e.x * e.y * e.z / totalVolume : 1.0 / double(set.pieces.size());
     const auto k = std::max<std::int64_t>(std::llround(double(samples) * share), 4'000);
-    warp::WarpError err = warp::measureError(*p.zone, *p.warp, warp::pack(*p.warp, storage), {k, 1, threads});
+    const warp::WarpTexture texture = warp::pack(*p.warp, storage);
+    out.textureBytes += texture.bytes();
+    warp::WarpError err = warp::measureError(*p.zone, *p.warp, texture, {k, 1, threads});
     // Piece % → set %: the same absolute error over the set's diagonal.
     const double scale = err.diagonal / diagonal;
     const warp::ErrorStats& a = err.all;

@@ -179,6 +179,37 @@ void renderMeasurements(Context& c, render::VolumeRenderer& r, render::Scene bas
   row.bytesPerStep = double(u.scalarBytes + u.resampledBytes) / double(std::max(st.frames, 1));
 }
 
+// The rows of one warp configuration (`base`, its error measured in `errorSeconds`): raycast,
+// and slice when `sliced`, each a renderer of `volumes` (one zone or several) measured by
+// renderMeasurements and logged.
+Result<void> measureModes(Context& c, const Row& base, std::vector<render::ZoneVolume> volumes, warp::Storage storage,
+                          bool sliced, double errorSeconds, std::vector<Row>& rows) {
+  const Settings& st = c.settings;
+  std::vector<render::RenderMode> modes{render::RenderMode::Raycast};
+  if (sliced) modes.push_back(render::RenderMode::Slice);
+  for (render::RenderMode mode : modes) {
+    Row row = base;
+    row.mode = render::toString(mode);
+    const auto tr = Clock::now();
+    auto r = render::VolumeRenderer::create({4096, false, st.threads});
+    if (!r) return r.error();
+    if (auto ok = (*r)->setVolumes(volumes); !ok) return ok.error();
+    render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
+    s.mode = mode;
+    s.slices = st.slices;
+    s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
+    renderMeasurements(c, **r, s, row);
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "  %-8s %-12s %-9s %-7s build %.2f s, error %.5f%% (%.1f s), rmse %.3f, frame %.3f s (%.1f s)",
+                  row.mode.c_str(), row.warpRes.c_str(), row.method.c_str(), row.precision.c_str(), row.buildSeconds,
+                  row.cpu.mean, errorSeconds, row.rmse, row.frameSeconds, since(tr));
+    c.log(buf);
+    rows.push_back(std::move(row));
+  }
+  return {};
+}
+
 // The probe points: seeded uniform points of the box that the exact locator puts inside the grid.
 std::vector<glm::dvec3> probePoints(const render::PointLocator& locator, const grid::Aabb& box, std::int64_t count,
                                     int threads) {
@@ -302,27 +333,9 @@ Result<std::vector<Row>> measureZone(const Volume& volume, const Settings& st, c
         probeErrors(c, zone, **probe, *w, tex, base);
         const double errorSeconds = since(te);
 
-        std::vector<render::RenderMode> modes{render::RenderMode::Raycast};
-        const bool slice = st.sliceConfigs == "all" || (st.sliceConfigs == "first" && mi == 0 && si == 0);
-        if (slice) modes.push_back(render::RenderMode::Slice);
-        for (render::RenderMode mode : modes) {
-          Row row = base;
-          row.mode = render::toString(mode);
-          const auto tr = Clock::now();
-          auto r = render::VolumeRenderer::create({4096, false, st.threads});
-          if (!r) return r.error();
-          if (auto ok = (*r)->setVolume(zonePtr, w); !ok) return ok.error();
-          render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
-          s.mode = mode;
-          s.slices = st.slices;
-          s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
-          renderMeasurements(c, **r, s, row);
-          std::snprintf(buf, sizeof buf,
-                        "  %-8s %-12s %-9s %-7s build %.2f s, error %.5f%% (%.1f s), rmse %.3f, frame %.3f s (%.1f s)",
-                        row.mode.c_str(), row.warpRes.c_str(), row.method.c_str(), row.precision.c_str(),
-                        row.buildSeconds, row.cpu.mean, errorSeconds, row.rmse, row.frameSeconds, since(tr));
-          log(buf);
-          rows.push_back(std::move(row));
+        const bool sliced = st.sliceConfigs == "all" || (st.sliceConfigs == "first" && mi == 0 && si == 0);
+        if (auto ok = measureModes(c, base, {{zonePtr, w}}, storage, sliced, errorSeconds, rows); !ok) {
+          return ok.error();
         }
       }
     }
@@ -426,33 +439,14 @@ Result<std::vector<Row>> measureZones(const Volume& volume, const std::vector<gr
         base.buildSeconds = buildSeconds;
         base.buildMiB = buildMiB;
         const auto te = Clock::now();
-        std::size_t textureBytes = 0;
-        for (const pipeline::ZonePiece& p : set->pieces) textureBytes += warp::pack(*p.warp, storage).bytes();
-        base.textureMiB = double(textureBytes) / kMiB;
-        base.cpu = fromStats(pipeline::measureZoneSetError(*set, storage, st.errorSamples, st.threads).all);
+        const pipeline::ZoneSetError err = pipeline::measureZoneSetError(*set, storage, st.errorSamples, st.threads);
+        base.textureMiB = double(err.textureBytes) / kMiB;
+        base.cpu = fromStats(err.all);
         const double errorSeconds = since(te);
 
-        std::vector<render::RenderMode> modes{render::RenderMode::Raycast};
         const bool sliced = st.sliceConfigs == "all" || (st.sliceConfigs == "first" && mi == 0 && si == 0);
-        if (sliced) modes.push_back(render::RenderMode::Slice);
-        for (render::RenderMode mode : modes) {
-          Row row = base;
-          row.mode = render::toString(mode);
-          const auto tr = Clock::now();
-          auto r = render::VolumeRenderer::create({4096, false, st.threads});
-          if (!r) return r.error();
-          if (auto ok = (*r)->setVolumes(pipeline::volumesOf(*set)); !ok) return ok.error();
-          render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
-          s.mode = mode;
-          s.slices = st.slices;
-          s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
-          renderMeasurements(c, **r, s, row);
-          std::snprintf(buf, sizeof buf,
-                        "  %-8s %-16s %-9s %-7s build %.2f s, error %.5f%% (%.1f s), rmse %.3f, frame %.3f s (%.1f s)",
-                        row.mode.c_str(), row.warpRes.c_str(), row.method.c_str(), row.precision.c_str(),
-                        row.buildSeconds, row.cpu.mean, errorSeconds, row.rmse, row.frameSeconds, since(tr));
-          log(buf);
-          rows.push_back(std::move(row));
+        if (auto ok = measureModes(c, base, pipeline::volumesOf(*set), storage, sliced, errorSeconds, rows); !ok) {
+          return ok.error();
         }
       }
     }

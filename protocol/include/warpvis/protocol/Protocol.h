@@ -251,7 +251,7 @@ struct Histogram {
   bool log = false;
   std::vector<std::int64_t> counts;
   std::int64_t nonFinite = 0;           // NaN and infinities, not binned
-  std::optional<FieldSummary> summary;  // of the same values
+  std::optional<FieldSummary> summary;  // of the same values (linear histograms only)
 };
 
 // The answer to publish_grid / publish_step.

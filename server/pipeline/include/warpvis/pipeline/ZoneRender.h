@@ -28,6 +28,7 @@ Result<void> loadZoneSet(render::VolumeRenderer& renderer, const ZoneSet& set,
 struct ZoneSetError {
   std::vector<warp::WarpError> pieces;
   warp::ErrorStats all;
+  std::size_t textureBytes = 0;  // of the packed warps the error was measured on
 };
 ZoneSetError measureZoneSetError(const ZoneSet& set, warp::Storage storage, std::int64_t samples, int threads = 0);
 
