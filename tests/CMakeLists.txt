@@ -123,6 +123,10 @@ add_test(NAME tool.compare_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/t
 set_tests_properties(tool.compare_command PROPERTIES LABELS "unit")
 set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d
   tool.warp_command PROPERTIES LABELS "unit")
+# "end_to_end": whole runs of the product over real or many-zone data (the browser on the real
+# datasets and on a multi-zone set, the quick report). Their C++ is reached by the unit and GL
+# tests too, so the sanitizer preset leaves them out: under ASan they cost a third of CI's time
+# (the report alone 234 s of a 300 s limit) and add no coverage. The dev preset runs them all.
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
@@ -130,16 +134,16 @@ if(WARPVIS_BUILD_GL_TESTS)
   set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
   add_test(NAME browser.zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-zones.sh
            $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis>)
-  set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
+  set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
   add_test(NAME browser.real_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-real.sh
                                           $<TARGET_FILE:warpvisd> ${WARPVIS_DATA_DEFAULT})
-  set_tests_properties(browser.real_GLTest PROPERTIES LABELS "gl" TIMEOUT 400 SKIP_RETURN_CODE 77)
+  set_tests_properties(browser.real_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 400 SKIP_RETURN_CODE 77)
   add_test(NAME tool.render_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_command.sh $<TARGET_FILE:warpvis>)
   add_test(NAME tool.render_zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/render_zones.sh $<TARGET_FILE:warpvis> ${WARPVIS_DATA_DEFAULT})
   add_test(NAME tool.play_command_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/play_command.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.play_command_GLTest PROPERTIES LABELS "gl")
   add_test(NAME tool.report_quick_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/report_quick.sh $<TARGET_FILE:warpvis>)
-  set_tests_properties(tool.report_quick_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
+  set_tests_properties(tool.report_quick_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest tool.render_zones_GLTest PROPERTIES LABELS "gl")
 endif()
 

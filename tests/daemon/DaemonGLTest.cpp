@@ -378,7 +378,11 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
 
 TEST_F(DaemonGLTest, AMessageOverTheHardLimitClosesOnlyThatConnection) {
   auto c = connectTo(*daemon);
-  ASSERT_TRUE(c->sendText(std::string(2 << 20, ' ')));
+  // The daemon closes as soon as it reads the frame's length, so the rest of the write may be
+  // refused (connection reset): a failed send is as good as a sent one, but a reply is not.
+  if (auto sent = c->sendText(std::string(2 << 20, ' ')); !sent) {
+    EXPECT_NE(sent.error().message.find("send failed"), std::string::npos) << sent.error().message;
+  }
   auto m = c->read(30s);
   EXPECT_FALSE(m);  // closed by the daemon (1009)
   auto c2 = connectTo(*daemon);
