@@ -9,7 +9,9 @@ set(WARPVIS_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/resolve.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/bricks.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/bricks.frag
-  ${CMAKE_CURRENT_SOURCE_DIR}/warp_probe.frag)
+  ${CMAKE_CURRENT_SOURCE_DIR}/warp_probe.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/surface.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/surface.frag)
 set(WARPVIS_SHADER_FILES ${WARPVIS_SHADER_FILES} PARENT_SCOPE)
 
 warpvis_add_library(warpvis_shaders

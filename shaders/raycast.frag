@@ -10,6 +10,8 @@
 //                  kept are the same t_k, and those skipped lie where no voxel is inside, so the
 //                  image is the same bit for bit
 //   MULTI_ZONE     samples go to sampleZones (sample.glsl) in box-relative space
+//   SURFACES       the surface pass (surface.frag) ran first: a ray ends at the surface's t and
+//                  the volume composites over the surface pass's colour, not the background
 
 layout(location = 0) out vec4 outColor;
 
@@ -26,6 +28,10 @@ layout(std430, binding = 0) buffer SampleCount { uint uSampleCount; };
 #endif
 #ifdef RAY_BOUNDS
 layout(binding = 3) uniform sampler2D uRayBounds;  // (first entry t, -last exit t) per pixel
+#endif
+#ifdef SURFACES
+layout(binding = 6) uniform sampler2D uSurfaceColor;  // the surfaces over the background
+layout(binding = 7) uniform sampler2D uSurfaceT;      // where the ray meets a surface (3e38: none)
 #endif
 
 const float kEarlyTerminationAlpha = 0.99;  // Compositing.h
@@ -52,13 +58,21 @@ void main() {
   const float tNear = max(max(max(tmin.x, tmin.y), tmin.z), 0.0);
   const float tFar = min(min(tmax.x, tmax.y), tmax.z);
 #endif
+#ifdef SURFACES
+  // Samples at t_k < t_surface are in front of the surface; the rest are hidden by it.
+  const float tEnd = min(tFar, texelFetch(uSurfaceT, ivec2(gl_FragCoord.xy), 0).r);
+  const vec4 under = texelFetch(uSurfaceColor, ivec2(gl_FragCoord.xy), 0);
+#else
+  const float tEnd = tFar;
+  const vec4 under = uBackground;
+#endif
 
   vec3 color = vec3(0.0);
   float alpha = 0.0;
   // Clamped before the conversion: float → int of an out-of-range value is undefined in GLSL (a
   // ray that misses has tNear = +inf or, past the bricks, 3e38). Scenes allow far fewer samples.
   const int first = int(clamp(ceil(tNear / uStep - 0.5), 0.0, 16777216.0));
-  const int end = int(clamp(ceil(tFar / uStep - 0.5), 0.0, 16777216.0));
+  const int end = int(clamp(ceil(tEnd / uStep - 0.5), 0.0, 16777216.0));
 #ifdef MULTI_ZONE
   // Samples at t_k = (k + 0.5) h in box-relative space: each zone maps them into its own warp.
   const vec3 stepP = uStep * dir;
@@ -115,5 +129,5 @@ void main() {
 #ifdef COUNT_SAMPLES
   atomicAdd(uSampleCount, uint(max(k - first, 0)));
 #endif
-  outColor = vec4(color + (1.0 - alpha) * uBackground.rgb, alpha + (1.0 - alpha) * uBackground.a);
+  outColor = vec4(color + (1.0 - alpha) * under.rgb, alpha + (1.0 - alpha) * under.a);
 }

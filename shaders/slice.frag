@@ -5,6 +5,8 @@
 // puts the background under it.
 //
 //   ORTHOGRAPHIC   parallel rays, as in raycast.frag
+//   SURFACES       a slice sample at or behind the surface its ray meets (surface.frag's t) is
+//                  hidden by it; the resolve pass puts the surfaces' colour under the slices
 
 layout(location = 0) out vec4 outColor;
 
@@ -19,6 +21,9 @@ uniform vec3 uBoxSize;
 uniform float uSliceFirst;    // distance of slice 0 from the camera along uForward
 uniform float uSliceSpacing;  // distance between slices along uForward
 uniform float uUnitDistance;  // opacity unit distance
+#ifdef SURFACES
+layout(binding = 7) uniform sampler2D uSurfaceT;
+#endif
 
 void main() {
   const vec2 ndc = 2.0 * gl_FragCoord.xy / uViewport - 1.0;
@@ -33,6 +38,9 @@ void main() {
   const float t = (uSliceFirst + float(vSlice) * uSliceSpacing) / cosine;
   const vec3 p = origin + t * dir;
   if (any(lessThan(p, vec3(0.0))) || any(greaterThan(p, uBoxSize))) discard;
+#ifdef SURFACES
+  if (t >= texelFetch(uSurfaceT, ivec2(gl_FragCoord.xy), 0).r) discard;
+#endif
   vec4 s;
 #ifdef MULTI_ZONE
   if (!sampleZones(p, s)) discard;

@@ -100,7 +100,7 @@ if(WARPVIS_BUILD_GL_TESTS)
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
   warpvis_add_test(warpvis_multizone_tests LABEL gl
-    SOURCES render/MultiZoneGLTest.cpp render/VolumeTestScenes.cpp
+    SOURCES render/MultiZoneGLTest.cpp render/SurfacesGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_pipeline warpvis::warpvis_image)
   warpvis_add_test(warpvis_warp_probe_tests LABEL gl
     SOURCES render/WarpProbeGLTest.cpp
@@ -156,6 +156,12 @@ set(WARPVIS_SHADER_CASES
   "test_pattern.frag|-|test_pattern.frag"
   "volume.vert|-|volume.vert"
   "resolve.frag|-|resolve.frag"
+  "resolve.frag.surfaces|SURFACES|resolve.frag"
+  "surface.vert|-|surface.vert"
+  "surface.frag|-|sample.glsl:surface.frag"
+  "surface.frag.all|LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:surface.frag"
+  "raycast.frag.surfaces|SURFACES,STENCIL,RAY_BOUNDS|sample.glsl:raycast.frag"
+  "raycast.frag.multi_zone_surfaces|MULTI_ZONE,SURFACES,ORTHOGRAPHIC|sample.glsl:raycast.frag"
   "bricks.vert|-|bricks.vert"
   "bricks.frag|-|bricks.frag"
   "bricks.frag.orthographic|ORTHOGRAPHIC|bricks.frag"
@@ -166,6 +172,7 @@ set(WARPVIS_SHADER_CASES
   "raycast.frag.missing_manual|SCALAR_MISSING,MANUAL_FILTER|sample.glsl:raycast.frag"
   "slice.frag.unorm8_missing|SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:slice.frag"
   "slice.frag.minimal|-|sample.glsl:slice.frag"
+  "slice.frag.surfaces|SURFACES,MULTI_ZONE|sample.glsl:slice.frag"
   "raycast.frag.multi_zone|MULTI_ZONE,STENCIL,RAY_BOUNDS|sample.glsl:raycast.frag"
   "raycast.frag.multi_zone_all|MULTI_ZONE,OVERLAP,STENCIL,MANUAL_FILTER,SCALAR_UNORM16,LOG_MAPPING,ORTHOGRAPHIC,COUNT_SAMPLES,RAY_BOUNDS|sample.glsl:raycast.frag"
   "slice.frag.multi_zone|MULTI_ZONE,OVERLAP,STENCIL|sample.glsl:slice.frag"

@@ -52,6 +52,8 @@ struct RenderOptions {
   double sampleDistance = 0.0, unitDistance = 0.0;
   int resampled = 256;
   std::string background = "0,0,0";
+  std::vector<std::string> surfaces;
+  bool outline = false;
   std::string output;
   bool compareReference = false;
   std::string diff;
@@ -124,6 +126,12 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
   auto bg = numbers(o.background, 3, "--background");
   if (!bg) return bg.error();
   s.background = {(*bg)[0], (*bg)[1], (*bg)[2], 1.0};
+  for (const std::string& text : o.surfaces) {
+    auto surface = render::parseSurface(text);
+    if (!surface) return makeError(surface.error().code, "--surface: " + surface.error().message);
+    s.surfaces.push_back(*surface);
+  }
+  s.outline = o.outline;
 
   // Camera: explicit JSON, else fitted to the box from --view azimuth,elevation.
   render::Projection projection = render::Projection::Perspective;
@@ -244,6 +252,10 @@ int run(const RenderOptions& o) {
   }
   if (!o.diff.empty() && !o.compareReference) {
     std::cerr << cmd << ": --diff needs --compare-reference\n";
+    return 2;
+  }
+  if ((!o.surfaces.empty() || o.outline) && (o.compareReference || o.mode == "reference")) {
+    std::cerr << cmd << ": --surface and --outline are drawn by the GPU modes; the reference renders the volume only\n";
     return 2;
   }
   // The zones shown, split at their seams, with warps from one shared budget.
@@ -464,6 +476,10 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--unit-distance", o->unitDistance, "Opacity unit distance (default diagonal/60)");
   cmd->add_option("--resampled", o->resampled, "Resampled grid points along the longest side (default 256)");
   cmd->add_option("--background", o->background, "R,G,B in 0..1 (default 0,0,0)");
+  cmd->add_option("--surface", o->surfaces,
+                  "An opaque surface, repeatable: WHERE[@ZONE][:COLOR], WHERE boundary or i=N, j=N, k=N (node "
+                  "index, -1 the last), COLOR scalar or R,G,B (e.g. k=0, boundary@2:0.8,0.8,0.8)");
+  cmd->add_flag("--outline", o->outline, "Draw the visible zones' edges");
   cmd->add_flag("--compare-reference", o->compareReference,
                 "Also render the exact CPU reference and print the image error and its prediction");
   cmd->add_option("--diff", o->diff, "With --compare-reference: write the difference image (x8) here");

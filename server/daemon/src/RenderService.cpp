@@ -375,7 +375,8 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
     // Every zone of the dataset is one volume, rendered in one pass.
     std::vector<render::ZoneVolume> zones;
     for (std::size_t z = 0; z < dataset->zones.size(); ++z)
-      zones.push_back({dataset->zones[z], dataset->warps[z].warp});
+      zones.push_back({dataset->zones[z], dataset->warps[z].warp,
+                       render::ZoneOrigin{dataset->sources[z].datasetZone, dataset->sources[z].range}});
     if (auto ok = (*renderer)->setVolumes(std::move(zones)); !ok) return fail(ok.error());
     const std::size_t bytes = estimateBytes(*dataset);
     mGpu->volumes.push_front({dataset->id, std::move(*renderer), bytes});

@@ -8,7 +8,7 @@ namespace warpvis::pipeline {
 
 std::vector<render::ZoneVolume> volumesOf(const ZoneSet& set) {
   std::vector<render::ZoneVolume> volumes;
-  for (const ZonePiece& p : set.pieces) volumes.push_back({p.zone, p.warp});
+  for (const ZonePiece& p : set.pieces) volumes.push_back({p.zone, p.warp, render::ZoneOrigin{p.datasetZone, p.range}});
   return volumes;
 }
 

@@ -105,7 +105,11 @@ Result<void> Playback::showVolumes(const std::vector<std::shared_ptr<const grid:
                                    const std::vector<std::shared_ptr<const warp::Warp>>& warps) {
   if (zones.size() == 1) return mRenderer->setVolume(zones[0], warps[0]);
   std::vector<render::ZoneVolume> volumes;
-  for (std::size_t k = 0; k < zones.size(); ++k) volumes.push_back({zones[k], warps[k]});
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    // A moving grid's zones are whole dataset zones (seam splits are of fixed grids).
+    volumes.push_back(
+        {zones[k], warps[k], render::ZoneOrigin{mZoneIndices[k], grid::NodeRange::whole(zones[k]->dims())}});
+  }
   return mRenderer->setVolumes(std::move(volumes));
 }
 

@@ -128,6 +128,22 @@ Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const 
   }
   if (auto r = checkRange("resampled_resolution", scene.resampledResolution, 2, limits.maxResampledResolution); !r)
     return r;
+  // The surfaces' zones and planes are checked against the zones' dims where those are known
+  // (checkSurfaces); here only their count.
+  if (scene.surfaces.size() > kMaxSurfaces) {
+    return makeError(ErrorCode::LimitExceeded, "scene.surfaces: " + std::to_string(scene.surfaces.size()) +
+                                                   " surfaces, at most " + std::to_string(kMaxSurfaces));
+  }
+  for (std::size_t n = 0; n < scene.surfaces.size(); ++n) {
+    const Surface& f = scene.surfaces[n];
+    for (int c = 0; c < 3; ++c) {
+      if (!(f.color[c] >= 0.0 && f.color[c] <= 1.0)) {
+        return makeError(ErrorCode::InvalidArgument, "scene.surfaces[" + std::to_string(n) + "].color[" +
+                                                         std::to_string(c) + "]: " + num(f.color[c]) +
+                                                         " is outside 0..1");
+      }
+    }
+  }
 
   // The automatic distances come from the box, so an empty box leaves them 0: report the cause.
   const double diagonal = box.diagonal();

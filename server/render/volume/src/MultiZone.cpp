@@ -52,7 +52,10 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
   if (zones.empty()) return makeError(ErrorCode::InvalidArgument, "setVolumes: no zones");
   if (zones.size() == 1) {
     mMulti.reset();
-    return setVolume(std::move(zones[0].zone), std::move(zones[0].warp));
+    std::optional<ZoneOrigin> origin = zones[0].origin;
+    if (auto ok = setVolume(std::move(zones[0].zone), std::move(zones[0].warp)); !ok) return ok;
+    mOrigin = std::move(origin);
+    return {};
   }
   auto m = std::make_unique<MultiZone>();
   m->box = grid::Aabb::none();
@@ -64,6 +67,12 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
     }
     const std::string name = "zone " + std::to_string(z) + " '" + v.zone->name() + "'";
     if (auto ok = checkZoneVolume(*v.zone, *v.warp, name); !ok) return ok;
+    if (!v.origin) zones[z].origin = ZoneOrigin{z, grid::NodeRange::whole(v.zone->dims())};
+    if (zones[z].origin->range.dims() != v.zone->dims()) {
+      return makeError(ErrorCode::InvalidArgument, name + ": its origin's node range " +
+                                                       zones[z].origin->range.dims().toString() +
+                                                       " does not match its dims " + v.zone->dims().toString());
+    }
     m->box.extend(v.zone->bounds());
     m->bricks.push_back(occupiedBricks(*v.warp));
     warpBoxes.push_back(resOf(v.warp->res));

@@ -89,13 +89,24 @@ struct VolumeRenderer::Gpu {
   gl::Texture bounds{gl::NoCreate};
   gl::Framebuffer boundsFbo{gl::NoCreate};
   std::array<gl::Program, 2> brickPrograms{gl::Program(gl::NoCreate), gl::Program(gl::NoCreate)};
+  // Surfaces: the mesh (and the key of the scene parts it was built from), the pass's targets
+  // (the lit surfaces over the background, the rays' end t, its own depth buffer) and the slice
+  // resolve over them (resolveSurfaces).
+  std::string surfaceKey;
+  gl::Buffer surfaceVertices{gl::NoCreate}, surfaceIndices{gl::NoCreate};
+  gl::VertexArray surfaceVao{gl::NoCreate};
+  GLsizei surfaceTriangleIndices = 0, surfaceLineIndices = 0;
+  gl::Texture surfaceColor{gl::NoCreate}, surfaceT{gl::NoCreate};
+  gl::Renderbuffer surfaceDepth{gl::NoCreate};
+  gl::Framebuffer surfaceFbo{gl::NoCreate};
+  gl::Program resolveSurfaces{gl::NoCreate};
   int width = 0, height = 0;
   double uploadSeconds = 0.0;
 };
 
 // setVolumes with several zones: atlases of every zone, the visible zones' lookup grid.
 struct VolumeRenderer::MultiZone {
-  std::vector<ZoneVolume> zones;
+  std::vector<ZoneVolume> zones;  // origins filled in
   grid::Aabb box;                                   // of all zones: the camera's and the distances' box
   std::vector<detail::Bricks> bricks;               // per zone, relative to its own box
   std::vector<std::vector<float>> values;           // per zone: the step set by setScalars

@@ -17,12 +17,19 @@ const char* toString(Pass p) {
     case Pass::Raycast: return "raycast";
     case Pass::Slice: return "slice";
     case Pass::Resampled: return "resampled";
+    case Pass::Surface: return "surface";
   }
   return "?";
 }
 
 std::vector<gl::Define> ShaderFeatures::defines() const {
   std::vector<gl::Define> d;
+  if (pass == Pass::Surface) {
+    // Surfaces read node values, not samples: only the table's mapping and the projection apply.
+    if (logMapping) d.push_back({"LOG_MAPPING"});
+    if (orthographic) d.push_back({"ORTHOGRAPHIC"});
+    return d;
+  }
   // Resampled grids carry their own mask and plain values: no warp features apply.
   if (pass == Pass::Resampled) d.push_back({"RESAMPLED"});
   if (stencil && pass != Pass::Resampled) d.push_back({"STENCIL"});
@@ -40,6 +47,7 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (rayBounds && pass == Pass::Raycast) d.push_back({"RAY_BOUNDS"});
   if (multiZone && pass != Pass::Resampled) d.push_back({"MULTI_ZONE"});
   if (multiZone && overlap && pass != Pass::Resampled) d.push_back({"OVERLAP"});
+  if (surfaces) d.push_back({"SURFACES"});
   return d;
 }
 
@@ -51,17 +59,21 @@ std::string ShaderFeatures::key() const {
 
 namespace {
 const char* fragmentFile(const ShaderFeatures& features) {
-  return features.pass == Pass::Slice ? "slice.frag" : "raycast.frag";
+  switch (features.pass) {
+    case Pass::Slice: return "slice.frag";
+    case Pass::Surface: return "surface.frag";
+    default: return "raycast.frag";
+  }
 }
 }  // namespace
 
 Result<const gl::Program*> ProgramCache::get(const ShaderFeatures& features) {
   const std::string key = features.key();
   if (auto it = mPrograms.find(key); it != mPrograms.end()) return it->second.get();
-  // The vertex stage has no features: only the fragment stage gets the defines.
+  // The vertex stages have no features: only the fragment stage gets the defines.
   const std::vector<gl::Define> defines = features.defines();
-  auto program =
-      shaders::buildProgram("volume.vert", {"sample.glsl", fragmentFile(features)}, defines, "volume " + key);
+  const char* vertex = features.pass == Pass::Surface ? "surface.vert" : "volume.vert";
+  auto program = shaders::buildProgram(vertex, {"sample.glsl", fragmentFile(features)}, defines, "volume " + key);
   if (!program) return program.error();
   ++mCompiles;
   auto owned = std::make_unique<gl::Program>(std::move(*program));

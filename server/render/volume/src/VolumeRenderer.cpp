@@ -93,12 +93,14 @@ void VolumeRenderer::clearVolumeState(bool keepScalarStorage) {
   mGpu->resampledStep.reset();
   mGpu->bricks.reset();
   mGpu->brickBuffer = gl::Buffer(gl::NoCreate);
+  mGpu->surfaceKey.clear();  // the surfaces' mesh was of the old zones
 }
 
 Result<void> VolumeRenderer::setVolume(std::shared_ptr<const grid::Zone> zone, std::shared_ptr<const warp::Warp> warp) {
   if (!zone || !warp) return makeError(ErrorCode::InvalidArgument, "setVolume: zone and warp are required");
   if (auto ok = detail::checkZoneVolume(*zone, *warp, "zone '" + zone->name() + "'"); !ok) return ok;
   mMulti.reset();
+  mOrigin.reset();
   // A moving grid keeps its dims from step to step: the scalar texture's storage stays.
   const bool sameDims = mZone && mZone->dims() == zone->dims();
   mZone = std::move(zone);
@@ -331,6 +333,10 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     g.accumulationFbo = gl::Framebuffer(gl::NoCreate);
     g.bounds = gl::Texture(gl::NoCreate);
     g.boundsFbo = gl::Framebuffer(gl::NoCreate);
+    g.surfaceFbo = gl::Framebuffer(gl::NoCreate);
+    g.surfaceColor = gl::Texture(gl::NoCreate);
+    g.surfaceT = gl::Texture(gl::NoCreate);
+    g.surfaceDepth = gl::Renderbuffer(gl::NoCreate);
     g.width = width;
     g.height = height;
   }
@@ -345,6 +351,11 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     auto program = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, {}, "slice resolve");
     if (!program) return program.error();
     g.resolve = std::move(*program);
+    const std::vector<gl::Define> surfaces{{"SURFACES"}};
+    auto withSurfaces =
+        shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, surfaces, "slice resolve (surfaces)");
+    if (!withSurfaces) return withSurfaces.error();
+    g.resolveSurfaces = std::move(*withSurfaces);
   }
   return gl::checkError("allocating render targets");
 }
@@ -421,6 +432,7 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.logMapping = scene.transfer.mapping == Mapping::Log;
   f.orthographic = scene.camera.projection == Projection::Orthographic;
   f.countSamples = mOptions.countSamples;
+  f.surfaces = !scene.surfaces.empty() || scene.outline;
   // Empty-space skipping pays where bricks are empty, and is exact only while the camera is
   // outside every occupied brick (a ray starting inside one would skip to its first exit).
   // Bricks of exterior voxels are empty only because the stencil cuts them: without the stencil
@@ -478,6 +490,12 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
     if (auto ok = ensureZoneTextures(scene, features); !ok) return ok.error();
   } else if (resampled) {
     if (auto ok = ensureResampled(scene.resampledResolution); !ok) return ok.error();
+    // Surfaces coloured by the scalar read the node values from the scalar texture.
+    const bool nodeValues =
+        std::any_of(scene.surfaces.begin(), scene.surfaces.end(), [](const Surface& s) { return s.byScalar; });
+    if (nodeValues) {
+      if (auto ok = ensureScalars(scene.scalarPrecision); !ok) return ok.error();
+    }
   } else {
     if (auto ok = ensureWarp(scene.warpPrecision); !ok) return ok.error();
     if (auto ok = ensureScalars(scene.scalarPrecision); !ok) return ok.error();
@@ -560,6 +578,12 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
 
   const auto t0 = Clock::now();
   const bool visible = dmax > 0.0;
+  bool surfaces = false;
+  if (features.surfaces && visible) {
+    auto drawn = drawSurfaces(scene, glm::mat4(projection * view), toVec3(eye), toVec3(frame.forward));
+    if (!drawn) return drawn.error();
+    surfaces = *drawn;
+  }
   if (features.rayBounds && visible) {
     if (auto ok = drawRayBounds(scene, glm::mat4(projection * view), toVec3(eye), toVec3(frame.forward)); !ok) {
       return ok.error();
@@ -578,8 +602,14 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
   } else {
+    // Every pixel is written (the proxy covers the box; outside it the clear shows): with
+    // surfaces, the clear is their colour too, from a copy of the surface target.
     const glm::vec4 bg(scene.background);
     glClearNamedFramebufferfv(g.fbo.id(), GL_COLOR, 0, &bg.x);
+    if (surfaces) {
+      glBlitNamedFramebuffer(g.surfaceFbo.id(), g.fbo.id(), 0, 0, scene.width, scene.height, 0, 0, scene.width,
+                             scene.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
     glDisable(GL_BLEND);
   }
   if (features.countSamples && !slice) {
@@ -591,6 +621,8 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   glBindTextureUnit(1, resampled ? 0 : g.scalar.id());
   glBindTextureUnit(2, g.table.id());
   glBindTextureUnit(3, features.rayBounds ? g.bounds.id() : 0);
+  glBindTextureUnit(6, surfaces ? g.surfaceColor.id() : 0);
+  glBindTextureUnit(7, surfaces ? g.surfaceT.id() : 0);
   if (mMulti) setZoneUniforms((*program)->id());
   glUseProgram((*program)->id());
   glBindVertexArray(g.vao.id());
@@ -602,9 +634,10 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   if (slice) {
     // The background under the accumulated slices, into the RGBA8 target.
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo.id());
-    glUseProgram(g.resolve.id());
+    const GLuint resolve = surfaces ? g.resolveSurfaces.id() : g.resolve.id();
+    glUseProgram(resolve);
     const glm::vec4 bg(scene.background);
-    glProgramUniform4f(g.resolve.id(), glGetUniformLocation(g.resolve.id(), "uBackground"), bg.r, bg.g, bg.b, bg.a);
+    glProgramUniform4f(resolve, glGetUniformLocation(resolve, "uBackground"), bg.r, bg.g, bg.b, bg.a);
     glBindTextureUnit(0, g.accumulation.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }

@@ -5,6 +5,7 @@
 // the automatic values from the volume's box.
 
 #include <warpvis/render/Camera.h>
+#include <warpvis/render/Surfaces.h>
 #include <warpvis/render/TransferFunction.h>
 
 #include <glm/vec4.hpp>
@@ -54,6 +55,10 @@ struct Scene {
   Precision warpPrecision = Precision::Unorm16;
   Precision scalarPrecision = Precision::Float32;
   int resampledResolution = 256;  // Resampled mode: voxels along the box's longest side
+  // Opaque surfaces drawn with the volume (Surfaces.h); the rays end at them.
+  std::vector<Surface> surfaces;
+  // The visible zones' boundary edges (the grid lines along each zone's 12 edges) as lines.
+  bool outline = false;
 };
 
 struct SceneLimits {

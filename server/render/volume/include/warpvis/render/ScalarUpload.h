@@ -28,7 +28,8 @@ struct UploadCounters {
   std::uint64_t warpUploads = 0, scalarUploads = 0, resampledUploads = 0;
   std::uint64_t warpBytes = 0, scalarBytes = 0, resampledBytes = 0;
   double warpSeconds = 0.0, scalarSeconds = 0.0;
-  double resampledSeconds = 0.0;  // the CPU resampling and its upload
+  double resampledSeconds = 0.0;    // the CPU resampling and its upload
+  std::uint64_t surfaceMeshes = 0;  // surface meshes built and uploaded (a new step builds none)
   std::uint64_t bytes() const { return warpBytes + scalarBytes + resampledBytes; }
 };
 

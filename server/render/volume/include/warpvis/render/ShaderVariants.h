@@ -15,7 +15,8 @@
 
 namespace warpvis::render {
 
-enum class Pass { Raycast, Slice, Resampled };
+// Surface: the surfaces and outline of a scene (surface.vert/.frag), drawn before the volume.
+enum class Pass { Raycast, Slice, Resampled, Surface };
 const char* toString(Pass p);
 
 struct ShaderFeatures {
@@ -33,6 +34,9 @@ struct ShaderFeatures {
   // Several zones in one pass: each sample tests the zones a lookup grid lists for it.
   bool multiZone = false;
   bool overlap = false;  // multiZone with zones overlapping in volume: the overlap rule ranks them
+  // The scene has surfaces: rays (and slices) end where the surface pass says and composite
+  // over its colour instead of the background (SURFACES).
+  bool surfaces = false;
 
   std::vector<gl::Define> defines() const;
   std::string key() const;  // e.g. "raycast+STENCIL+RAY_BOUNDS"

@@ -8,6 +8,7 @@
 // the transfer-function table is rebuilt only when the function, the step length or the mode's
 // opacity convention changes. All calls must be made on the thread that owns the context.
 
+#include <warpvis/grid/ZonePiece.h>
 #include <warpvis/image/Image.h>
 #include <warpvis/render/Resampler.h>
 #include <warpvis/render/ScalarUpload.h>
@@ -52,10 +53,18 @@ struct RendererOptions {
   std::shared_ptr<ProgramCache> programs = nullptr;
 };
 
+// Where a rendered zone comes from: its dataset zone and its nodes there (a seam piece is part
+// of one). Scenes name surfaces in dataset zones and their node indices.
+struct ZoneOrigin {
+  std::size_t datasetZone = 0;
+  grid::NodeRange range;
+};
+
 // One zone of a multi-zone volume: its geometry and the warp built for it.
 struct ZoneVolume {
   std::shared_ptr<const grid::Zone> zone;
   std::shared_ptr<const warp::Warp> warp;
+  std::optional<ZoneOrigin> origin = std::nullopt;  // absent: dataset zone = its index, all of its nodes
 };
 
 // GPU memory a zone holds in the atlases (texels of its own box; the atlases' packing slack is
@@ -139,10 +148,16 @@ class VolumeRenderer {
   Result<void> drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
                              const glm::vec3& forward);
 
+  // The surface pass (SurfaceMesh.h): the mesh of the scene's surfaces and outline over the
+  // visible zones, drawn into the surface targets; false when the scene has none.
+  Result<bool> drawSurfaces(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
+                            const glm::vec3& forward);
+
   RendererOptions mOptions;
   std::shared_ptr<const grid::Zone> mZone;
   std::shared_ptr<const warp::Warp> mWarp;
-  std::vector<float> mScalars;  // the current step, kept for precision changes and resampling
+  std::optional<ZoneOrigin> mOrigin;  // the one zone's, when setVolumes gave it
+  std::vector<float> mScalars;        // the current step, kept for precision changes and resampling
   std::optional<std::uint64_t> mStep;
   bool mUploaded = false;  // the scalar texture holds a ScalarUpload (mScalars is empty)
   UploadCounters mCounters;
