@@ -73,6 +73,22 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   s.slices = r.integer("slices", 1, 1 << 20);
   s.resampled = r.integer("resampled", 2, 1 << 14);
   s.background = r.numbers<3>("background");
+  if (const json* surfaces = r.raw("surfaces")) {
+    // The daemon reads each text (naming the one that is wrong); here only its shape.
+    if (!surfaces->is_array() || surfaces->size() > 64) {
+      ObjectReader::fail(r.path("surfaces"), "expected an array of surface texts such as \"k=0\" ([]: none)");
+    }
+    std::vector<std::string> texts;
+    for (const json& t : *surfaces) {
+      if (!t.is_string() || t.get<std::string>().size() > 128) {
+        ObjectReader::fail(r.path("surfaces") + "[" + std::to_string(texts.size()) + "]",
+                           "expected a surface text of at most 128 characters (boundary, i=N, j=N, k=N)");
+      }
+      texts.push_back(t.get<std::string>());
+    }
+    s.surfaces = std::move(texts);
+  }
+  s.outline = r.boolean("outline");
   if (auto q = r.object("quality")) s.quality = readQuality(*q);
   s.follow = r.boolean("follow");
   return s;
@@ -275,6 +291,8 @@ json bodyJson(const SceneUpdate& s) {
   put(j, "slices", s.slices);
   put(j, "resampled", s.resampled);
   put(j, "background", s.background);
+  put(j, "surfaces", s.surfaces);
+  put(j, "outline", s.outline);
   if (s.quality) {
     json q = json::object();
     put(q, "format", s.quality->format);

@@ -293,6 +293,12 @@ int run(const RenderOptions& o) {
     return 2;
   }
   render::Scene scene = *sceneOr;
+  std::vector<grid::Dims> zoneDims;
+  for (const grid::Zone& z : data.zones()) zoneDims.push_back(z.dims());
+  if (auto ok = render::checkSurfaces(scene.surfaces, zoneDims); !ok) {
+    std::cerr << cmd << ": --surface: " << ok.error().message << '\n';
+    return 2;
+  }
   if (auto ok = render::validateScene(scene, {}, set.box, 1, data.steps().size()); !ok) {
     std::cerr << cmd << ": " << ok.error().message << '\n';
     return 2;

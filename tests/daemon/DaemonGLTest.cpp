@@ -140,7 +140,10 @@ image::Image directRender(const std::filesystem::path& descriptor, const ViewSta
 ViewContext contextOf(const std::filesystem::path& descriptor) {
   auto ds = dataset::openDataset(descriptor);
   ViewContext c;
-  for (const auto& z : (*ds)->zones()) c.zoneBoxes.push_back(z.bounds());
+  for (const auto& z : (*ds)->zones()) {
+    c.zoneBoxes.push_back(z.bounds());
+    c.zoneDims.push_back(z.dims());
+  }
   for (const auto& f : (*ds)->fields()) c.fields.push_back(f.name);
   c.steps = (*ds)->steps().size();
   return c;
@@ -374,6 +377,53 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
   expectError(R"({"type":"scene","id":24,"quality":{"jpeg_quality":0}})", "bad_message", "jpeg_quality");
   Frame f = answerFrame(*c, req(pngScene(40, 30)));
   EXPECT_EQ(f.header.width, 40);
+}
+
+// Sends raw text; the answer must be an error whose message holds `words`.
+void expectErrorOn(Connection& c, const std::string& text, const std::string& words) {
+  ASSERT_TRUE(c.sendText(text));
+  auto m = c.read(30s);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(client::isError(*m)) << client::describe(*m);
+  const json& j = std::get<json>(*m);
+  EXPECT_NE(j["message"].get<std::string>().find(words), std::string::npos) << j.dump();
+}
+
+TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
+  auto c = connectTo(*daemon);
+  const json openedJson = answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  auto opened = protocol::openedFromJson(openedJson);
+  ASSERT_TRUE(opened) << openedJson.dump();
+  protocol::SceneUpdate u = pngScene(96, 72);
+  u.surfaces = std::vector<std::string>{"k=0", "i=-1:0.8,0.7,0.6"};
+  u.outline = true;
+  Frame f = answerFrame(*c, req(u));
+  auto got = f.decode();
+  ASSERT_TRUE(got) << got.error().message;
+  // The state the daemon echoes carries them, in the text form.
+  json state = opened->scene;
+  state["surfaces"] = json::array({"k=0", "i=-1:0.8,0.7,0.6"});
+  state["outline"] = true;
+  const ViewContext ctx = contextOf(descriptorOf(*data, "shell"));
+  ViewState view = viewFrom(state, ctx);
+  view.scene.width = 96;
+  view.scene.height = 72;
+  ASSERT_EQ(view.scene.surfaces.size(), 2u);
+  const image::Image expected = directRender(descriptorOf(*data, "shell"), view);
+  auto cmp = image::compareImages(*got, expected);
+  ASSERT_TRUE(cmp);
+  EXPECT_EQ(cmp->maxError, 0) << "RMSE " << cmp->rmse;
+  ViewState bare = view;
+  bare.scene.surfaces.clear();
+  bare.scene.outline = false;
+  EXPECT_GT(image::compareImages(*got, directRender(descriptorOf(*data, "shell"), bare))->maxError, 50)
+      << "the surfaces must show";
+  EXPECT_EQ(toJson(view, ctx)["surfaces"], state["surfaces"]);
+
+  expectErrorOn(*c, R"({"type":"scene","id":30,"surfaces":["k=99"]})", "scene.surfaces[0] 'k=99': zone 0");
+  expectErrorOn(*c, R"({"type":"scene","id":31,"surfaces":["x=0"]})", "scene.surfaces[0]: surface 'x=0'");
+  expectErrorOn(*c, R"({"type":"scene","id":32,"surfaces":"k=0"})", "scene.surfaces: expected an array");
+  expectErrorOn(*c, R"({"type":"scene","id":33,"surfaces":["k=0@4"]})", "zone 4 is outside 0..0");
 }
 
 TEST_F(DaemonGLTest, AMessageOverTheHardLimitClosesOnlyThatConnection) {

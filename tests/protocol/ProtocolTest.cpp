@@ -38,6 +38,8 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   s.mode = "slice";
   s.slices = 200;
   s.background = std::array<double, 3>{0.1, 0.2, 0.3};
+  s.surfaces = std::vector<std::string>{"k=0", "boundary@1:0.5,0.5,0.5"};
+  s.outline = true;
   s.quality = Quality{"jpeg", 90, "444"};
   Play p;
   p.fps = 24;
@@ -69,6 +71,9 @@ TEST(ProtocolTest, MalformedRequestsAreRefusedNamingWhatIsWrong) {
   EXPECT_EQ(parseBad(R"({"type":"scene","step":-1})").error.message, "scene.step: -1 is outside 0..2147483648");
   EXPECT_EQ(parseBad(R"({"type":"scene","quality":{"jpeg_quality":101}})").error.message,
             "scene.quality.jpeg_quality: 101 is outside 1..100");
+  EXPECT_EQ(parseBad(R"({"type":"scene","surfaces":[3]})").error.message,
+            "scene.surfaces[0]: expected a surface text of at most 128 characters (boundary, i=N, j=N, k=N)");
+  EXPECT_EQ(parseBad(R"({"type":"scene","outline":1})").error.message, "scene.outline: expected true or false");
   EXPECT_EQ(parseBad(R"({"type":"play","fps":0})").error.message, "play.fps: 0.000000 is outside (0, 240]");
   EXPECT_EQ(parseBad(R"({"type":"hello","id":-4})").error.message, "message.id: -4 is outside 0..9007199254740991");
   EXPECT_EQ(parseBad(std::string(100, ' '), 50).error.code, ErrorCode::LimitExceeded);

@@ -320,10 +320,13 @@ TEST(SurfacesGLTest, BadSurfacesAreRefusedNamingThem) {
   ASSERT_FALSE(f);
   EXPECT_NE(f.error().message.find("scene.surfaces[1] 'j=17': zone 0: the zone has nodes j = 0..16"), std::string::npos)
       << f.error().message;
-  s.surfaces = {surface("k=0@3")};
+  // A surface of a zone that is not shown is hidden with it.
+  s.surfaces = {surface("k=0@3:1,0,0")};
+  s.transfer.opacity = {{0.0, 0.0}, {1.0, 0.0}};
   f = r->render(s);
-  ASSERT_FALSE(f);
-  EXPECT_NE(f.error().message.find("zone 3 is not a visible zone"), std::string::npos) << f.error().message;
+  ASSERT_TRUE(f) << f.error().message;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) ASSERT_TRUE(isBackground(f->image, x, y, s.background)) << x << "," << y;
   s.surfaces.assign(kMaxSurfaces + 1, surface("k=0"));
   f = r->render(s);
   ASSERT_FALSE(f);

@@ -194,6 +194,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   // out with a note); their warps come from one budget shared by all, through the cache below.
   for (const grid::Zone& zone : zones) {
     ds->context.zoneBoxes.push_back(zone.bounds());
+    ds->context.zoneDims.push_back(zone.dims());
     ds->nodeWeights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(zone)));
   }
   progress({"warp", 0.0, "looking for seams in " + std::to_string(zones.size()) + " zone(s)"});

@@ -285,6 +285,7 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   ds->context.fields = live.fields;
   for (const auto& z : live.readyZones) {
     ds->context.zoneBoxes.push_back(z->bounds());
+    ds->context.zoneDims.push_back(z->dims());
     ds->nodeWeights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*z)));
   }
   ds->context.steps = live.times.size();

@@ -122,6 +122,21 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   if (u.background) {
     s.background = {(*u.background)[0], (*u.background)[1], (*u.background)[2], 1.0};
   }
+  if (u.surfaces) {
+    std::vector<render::Surface> surfaces;
+    for (std::size_t n = 0; n < u.surfaces->size(); ++n) {
+      auto surface = render::parseSurface((*u.surfaces)[n]);
+      if (!surface) {
+        return makeError(surface.error().code, "scene.surfaces[" + std::to_string(n) + "]: " + surface.error().message);
+      }
+      surfaces.push_back(*surface);
+    }
+    s.surfaces = std::move(surfaces);
+  }
+  if (u.outline) s.outline = *u.outline;
+  if (u.surfaces && !context.zoneDims.empty()) {
+    if (auto ok = render::checkSurfaces(s.surfaces, context.zoneDims); !ok) return ok.error();
+  }
   if (u.camera) {
     auto c = render::cameraFromJson(*u.camera, s.camera);
     if (!c) return makeError(c.error().code, "scene.camera: " + c.error().message);
@@ -164,6 +179,14 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   return v;
 }
 
+namespace {
+json surfaceTexts(const std::vector<render::Surface>& surfaces) {
+  json texts = json::array();
+  for (const render::Surface& f : surfaces) texts.push_back(render::toString(f));
+  return texts;
+}
+}  // namespace
+
 grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones) {
   grid::Aabb box = grid::Aabb::none();
   for (std::size_t z = 0; z < context.zoneBoxes.size(); ++z) {
@@ -192,6 +215,8 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"slices", s.slices},
           {"resampled", s.resampledResolution},
           {"background", {s.background.r, s.background.g, s.background.b}},
+          {"surfaces", surfaceTexts(s.surfaces)},
+          {"outline", s.outline},
           {"quality",
            {{"format", encode::toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},

@@ -97,6 +97,10 @@ struct SceneUpdate {
   std::optional<double> opacityUnitDistance;
   std::optional<std::int64_t> slices, resampled;
   std::optional<std::array<double, 3>> background;
+  // Opaque surfaces in the text form of server/render Surfaces.h ("k=0", "boundary@2:0.8,0.8,0.8");
+  // [] none. `outline`: the visible zones' edges.
+  std::optional<std::vector<std::string>> surfaces;
+  std::optional<bool> outline;
   std::optional<Quality> quality;
   // Follow the newest step of a live dataset: the session re-renders whenever a step arrives
   // (frames carry the step). Any other dataset: the session shows its last step.

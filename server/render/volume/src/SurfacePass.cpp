@@ -71,22 +71,18 @@ Result<bool> VolumeRenderer::drawSurfaces(const Scene& scene, const glm::mat4& v
     const ZoneOrigin o = mOrigin.value_or(ZoneOrigin{scene.zone, grid::NodeRange::whole(mZone->dims())});
     zones.push_back({mZone.get(), o.datasetZone, o.range, o.range, glm::ivec3(0)});
   }
-  // Each surface names a zone of this volume and a plane every zone it applies to has.
+  // A plane must exist in every visible zone it applies to. A surface of a hidden zone is hidden
+  // with it (whether the zone exists is the caller's to check: checkSurfaces on the dataset).
   for (std::size_t n = 0; n < scene.surfaces.size(); ++n) {
     const Surface& s = scene.surfaces[n];
-    const std::string where = "scene.surfaces[" + std::to_string(n) + "] '" + toString(s) + "': ";
-    bool named = !s.zone;
+    if (s.kind != SurfaceKind::Plane) continue;
     for (const SurfaceZone& z : zones) {
       if (s.zone && *s.zone != z.datasetZone) continue;
-      named = true;
-      if (s.kind != SurfaceKind::Plane) continue;
       if (auto i = planeIndex(s, z.datasetRange.dims()); !i) {
-        return makeError(ErrorCode::InvalidArgument,
-                         where + "zone " + std::to_string(z.datasetZone) + ": " + i.error().message);
+        return makeError(ErrorCode::InvalidArgument, "scene.surfaces[" + std::to_string(n) + "] '" + toString(s) +
+                                                         "': zone " + std::to_string(z.datasetZone) + ": " +
+                                                         i.error().message);
       }
-    }
-    if (!named) {
-      return makeError(ErrorCode::NotFound, where + "zone " + std::to_string(*s.zone) + " is not a visible zone");
     }
   }
 

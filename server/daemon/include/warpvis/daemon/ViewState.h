@@ -25,6 +25,7 @@ struct ViewState {
 struct ViewContext {
   std::vector<std::string> fields;
   std::vector<grid::Aabb> zoneBoxes;  // the dataset's zones (scene.zones indexes them)
+  std::vector<grid::Dims> zoneDims;   // their node dims (scene.surfaces name planes in them)
   std::size_t steps = 0;
   render::SceneLimits limits;
 };
