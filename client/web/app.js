@@ -26,6 +26,8 @@ const view = {
   dataset: null, field: null, step: 0, camera: null,
   mode: 'raycast', samples: 0, warpVoxels: 0, warpMethod: 'trilinear',
   zones: null, // the visible zones (indices into opened.zones); null: all of them
+  surfaces: [], // the daemon's surface texts ("k=0", "boundary@1:0.8,0.8,0.8")
+  outline: false,
 };
 let haveRange = false; // the editor's range is chosen (from the URL or the user), keep it on open
 let info = null; // the `opened` message of the dataset shown
@@ -120,6 +122,8 @@ function buildScene() {
   const scene = { type: 'scene', size: frameSize(reduced), mode: view.mode };
   if (view.field) scene.field = view.field;
   scene.zones = view.zones ?? []; // [] is every zone
+  scene.surfaces = view.surfaces;
+  scene.outline = view.outline;
   if (view.camera) scene.camera = view.camera;
   // Following a live dataset: the daemon picks the newest step and renders again when one
   // arrives; an explicit step would stop that.
@@ -686,6 +690,15 @@ $('mode').addEventListener('change', () => {
   view.mode = $('mode').value;
   requestFrame();
 });
+// Surfaces are typed as the daemon reads them, separated by spaces (a colour's commas stay).
+$('surfaces').addEventListener('change', () => {
+  view.surfaces = $('surfaces').value.split(/[\s;]+/).filter(Boolean);
+  requestFrame();
+});
+$('outline').addEventListener('change', () => {
+  view.outline = $('outline').checked;
+  requestFrame();
+});
 $('samples').addEventListener('change', () => {
   view.samples = Number($('samples').value);
   requestFrame();
@@ -753,6 +766,8 @@ function saveHashSoon() {
 function applyHash(h) {
   if (h.mode) view.mode = ['raycast', 'slice', 'resampled'].includes(h.mode) ? h.mode : 'raycast';
   if (h.samples !== undefined) view.samples = h.samples;
+  if (h.surfaces) view.surfaces = h.surfaces;
+  if (h.outline !== undefined) view.outline = h.outline;
   if (h.warpVoxels !== undefined) view.warpVoxels = h.warpVoxels;
   if (h.warpMethod) view.warpMethod = h.warpMethod === 'tetra' ? 'tetra' : 'trilinear';
   if (h.field) view.field = h.field;
@@ -764,6 +779,8 @@ function applyHash(h) {
   if (h.range) haveRange = true;
   $('mode').value = view.mode;
   $('samples').value = String(view.samples);
+  $('surfaces').value = view.surfaces.join(' ');
+  $('outline').checked = view.outline;
   $('warp-voxels').value = String(view.warpVoxels);
   $('warp-method').value = view.warpMethod;
 }

@@ -1,7 +1,7 @@
 // The whole view in the URL's hash, so a link reopens the same view:
 //   #dataset=demo&field=density&step=3&camera=px,py,pz,fx,fy,fz,ux,uy,uz
 //    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500
-//    &warp=2097152&method=trilinear
+//    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1
 // Only what differs from the defaults needs to be there; unknown keys are ignored.
 import { cameraFromText, cameraToText } from './camera.js';
 
@@ -27,6 +27,8 @@ export function readHash(hash = location.hash) {
   if (num('samples') !== undefined) out.samples = num('samples');
   if (num('warp') !== undefined) out.warpVoxels = num('warp');
   if (p.get('method')) out.warpMethod = p.get('method');
+  if (p.get('surfaces')) out.surfaces = p.get('surfaces').split(/[\s;]+/).filter(Boolean);
+  if (p.has('outline')) out.outline = p.get('outline') === '1';
   return out;
 }
 
@@ -45,6 +47,9 @@ export function writeHash(v) {
   if (v.samples) p.set('samples', String(v.samples));
   if (v.warpVoxels) p.set('warp', String(v.warpVoxels));
   if (v.warpMethod && v.warpMethod !== 'trilinear') p.set('method', v.warpMethod);
+  if (v.surfaces && v.surfaces.length) p.set('surfaces', v.surfaces.join(' '));
+  if (v.outline) p.set('outline', '1');
   // URLSearchParams escapes ',' and ':'; they are safe in a fragment and keep the link readable.
-  return '#' + p.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%2F/g, '/');
+  return '#' + p.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%2F/g, '/').replace(/%40/g, '@')
+    .replace(/%3D/g, '=');
 }

@@ -74,6 +74,49 @@ test('a colour-map preset changes the colours', async () => {
   assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
 });
 
+// The share of the view's pixels that are a pure, lit red (the test surface's colour).
+function redFraction(page) {
+  return page.evaluate(() => {
+    const c = document.getElementById('view');
+    const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+    let red = 0;
+    for (let i = 0; i < data.length; i += 4) red += data[i] > 60 && data[i + 1] < data[i] / 4 && data[i + 2] < data[i] / 4;
+    return red / (data.length / 4);
+  });
+}
+
+test('an opaque surface hides the volume behind it, and the outline draws the zone\'s edges', async () => {
+  const before_ = await signature(page);
+  const red0 = await redFraction(page);
+  let frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.fill('#surfaces', 'boundary:1,0,0');
+  await page.dispatchEvent('#surfaces', 'change');
+  await settled(page, { after: frames });
+  await screenshot(page, '3b-boundary');
+  const red = await redFraction(page);
+  // The whole shell turns to its red boundary: the volume inside it cannot show through.
+  assert.ok(red > before_.litFraction * 0.8, `red covers ${(100 * red).toFixed(1)} % of the view, the volume ${(100 * before_.litFraction).toFixed(1)} %`);
+  assert.ok(red0 < red / 10, 'the volume alone should hold little pure red');
+  assert.deepEqual((await page.evaluate(() => window.warpvis.view)).surfaces, ['boundary:1,0,0']);
+  assert.match(await page.evaluate(() => location.hash), /surfaces=boundary:1,0,0/);
+  // A plane instead: the volume shows again, around it.
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.fill('#surfaces', '');
+  await page.dispatchEvent('#surfaces', 'change');
+  await page.check('#outline');
+  await settled(page, { after: frames });
+  await screenshot(page, '3c-outline');
+  const outlined = await signature(page);
+  assert.ok(await redFraction(page) < red / 10, 'the surface is gone');
+  assert.ok(difference(before_, outlined) > 0.2, 'the outline should add lines');
+  assert.ok(difference(before_, outlined) < difference(before_, await signature(page)) + 5, 'outline only');
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.uncheck('#outline');
+  await settled(page, { after: frames });
+  assert.ok(difference(before_, await signature(page)) < 0.5, 'without surfaces and outline the view is as before');
+  assert.deepEqual(page.problems, []);
+});
+
 test('the scalar bar labels the transfer function\'s range with round ticks', async () => {
   const read = () => page.evaluate(() => ({ bar: window.warpvis.scalarBar, tf: window.warpvis.transfer, view: window.warpvis.view }));
   let { bar, tf, view } = await read();
