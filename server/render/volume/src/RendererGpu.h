@@ -106,7 +106,7 @@ struct VolumeRenderer::Gpu {
 
 // setVolumes with several zones: atlases of every zone, the visible zones' lookup grid.
 struct VolumeRenderer::MultiZone {
-  std::vector<ZoneVolume> zones;  // origins filled in
+  std::vector<ZoneVolume> zones;                    // origins filled in
   grid::Aabb box;                                   // of all zones: the camera's and the distances' box
   std::vector<detail::Bricks> bricks;               // per zone, relative to its own box
   std::vector<std::vector<float>> values;           // per zone: the step set by setScalars
