@@ -9,8 +9,9 @@ trap 'rm -rf "$dir"' EXIT
 "$warpvis" make-grid shell --dims 24x20x12 --steps 2 -o "$dir" >/dev/null
 common=(--size 64x48 --warp-voxels 32768 --threads 2 --range 0,0.3)
 for mode in raycast slice resampled reference; do
+  # A failing run prints what it said before the script stops (set -e would stop it silently).
   out=$("$warpvis" render "$dir/shell.json" "${common[@]}" --mode "$mode" --slices 200 --resampled 48 \
-        --step 1 -o "$dir/$mode.png" 2>&1)
+        --step 1 -o "$dir/$mode.png" 2>&1) || { echo "$out"; echo "render --mode $mode failed"; exit 1; }
   echo "$out"
   grep -q "field 'density', step 1" <<<"$out"
   grep -q "wrote $dir/$mode.png (64x48)" <<<"$out"

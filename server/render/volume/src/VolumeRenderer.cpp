@@ -351,11 +351,6 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     auto program = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, {}, "slice resolve");
     if (!program) return program.error();
     g.resolve = std::move(*program);
-    const std::vector<gl::Define> surfaces{{"SURFACES"}};
-    auto withSurfaces =
-        shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, surfaces, "slice resolve (surfaces)");
-    if (!withSurfaces) return withSurfaces.error();
-    g.resolveSurfaces = std::move(*withSurfaces);
   }
   return gl::checkError("allocating render targets");
 }
@@ -634,6 +629,13 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   if (slice) {
     // The background under the accumulated slices, into the RGBA8 target.
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo.id());
+    if (surfaces && !g.resolveSurfaces) {
+      // Compiled on first use: a renderer that never shows surfaces never builds it.
+      const std::vector<gl::Define> defines{{"SURFACES"}};
+      auto linked = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, defines, "slice resolve (surfaces)");
+      if (!linked) return linked.error();
+      g.resolveSurfaces = std::move(*linked);
+    }
     const GLuint resolve = surfaces ? g.resolveSurfaces.id() : g.resolve.id();
     glUseProgram(resolve);
     const glm::vec4 bg(scene.background);
