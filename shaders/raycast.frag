@@ -10,6 +10,7 @@
 //                  kept are the same t_k, and those skipped lie where no voxel is inside, so the
 //                  image is the same bit for bit
 //   MULTI_ZONE     samples go to sampleZones (sample.glsl) in box-relative space
+//   SHADING        each sample with opacity is lit (sample.glsl shadeSample*)
 //   SURFACES       the surface pass (surface.frag) ran first: a ray ends at the surface's t and
 //                  the volume composites over the surface pass's colour, not the background
 
@@ -116,9 +117,21 @@ void main() {
     }
     if (held && classifyZoneSampleAt(zoneScalarScale, zoneScalarBias, warped, s)) {
 #elif defined(MULTI_ZONE)
-    if (sampleZones(firstP + float(k - first) * stepP, s)) {
+    int holder;
+    if (sampleZones(firstP + float(k - first) * stepP, s, holder)) {
 #else
     if (sampleVolume(firstTc + float(k - first) * dirTc, s)) {
+#endif
+#ifdef SHADING
+      if (s.a > 0.0) {
+#if defined(MULTI_ZONE) && !defined(OVERLAP)
+        s.rgb = shadeSampleInZone(s.rgb, zone, firstP + kf * stepP, -dir);
+#elif defined(MULTI_ZONE)
+        s.rgb = shadeSampleInZone(s.rgb, holder, firstP + float(k - first) * stepP, -dir);
+#else
+        s.rgb = shadeSample(s.rgb, firstTc + float(k - first) * dirTc, -dir);
+#endif
+      }
 #endif
       // The table holds alpha already corrected for the step h (the step is fixed per frame).
       const float w = (1.0 - alpha) * s.a;

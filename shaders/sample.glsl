@@ -22,6 +22,9 @@
 //                    a point; the first zone (ascending) that holds the sample gives its scalar
 //   OVERLAP          MULTI_ZONE where zones overlap in volume: every listed zone is tested and
 //                    the lowest cell rank wins (warp/ZoneRule.h; ties to the lower zone index)
+//   SHADING          the sample's colour lit by the headlight, its normal the scalar's gradient
+//                    in physical space: central differences at p ± δ along each world axis, each
+//                    value found through the warp as the sample's own (shadeSample*)
 //
 // Decodes that are affine are folded into the constants instead of compiled in: a 16-bit warp
 // texel w stands for (s,t,r) = bias + scale · w, so the range test compares w itself against
@@ -95,6 +98,17 @@ bool fetchScalarOrMissing(vec3 u, out float value) {
 }
 #endif
 
+// The headlight of render/Lighting.h (uLight: ambient, diffuse, specular, shininess) on colour
+// `base` with normal direction `normal` (any length; 0: unlit) seen from unit direction `toEye`:
+// two-sided Lambert diffuse and a Blinn-Phong highlight whose half vector is toEye itself.
+uniform vec4 uLight;
+vec3 headlit(vec3 base, vec3 normal, vec3 toEye) {
+  const float n2 = dot(normal, normal);
+  if (!(n2 > 0.0)) return base;
+  const float d = abs(dot(normal * inversesqrt(n2), toEye));
+  return min(base * (uLight.x + uLight.y * d) + vec3(uLight.z * pow(d, uLight.w)), vec3(1.0));
+}
+
 // Where box-relative point p lies in the warp (or resampled) texture: texture coordinates, the
 // texel centres at (i + 0.5) / n. Affine in p, so a ray maps to a ray: raycast.frag maps its
 // origin and direction once and steps in texture space.
@@ -149,6 +163,52 @@ bool sampleVolume(vec3 tc, out vec4 rgba) {
   rgba = classify(value);
   return true;
 }
+
+#if defined(SHADING) && !defined(RESAMPLED)
+uniform float uGradientStep;  // δ, world units
+
+// The scalar texel at warp texture coordinate tc of a zone (its texel box tcMin..tcMax, its
+// range test and scalar transform), or `outside` where tc is not in the grid. Raw texel units:
+// the gradient's direction is all shading needs, and a unorm decode only scales it.
+float rawValueAt(vec3 tc, vec3 tcMin, vec3 tcMax, vec3 warpLo, vec3 warpHi, vec3 scalarScale, vec3 scalarBias,
+                 float outside) {
+  if (any(lessThan(tc, tcMin)) || any(greaterThan(tc, tcMax))) return outside;
+  const vec4 w = fetchLattice(tc);
+#ifdef STENCIL
+  if (w.a <= uStencilCut) return outside;
+#endif
+  if (any(lessThan(w.xyz, warpLo)) || any(greaterThan(w.xyz, warpHi))) return outside;
+  const float v = texture(uScalar, w.xyz * scalarScale + scalarBias).r;
+#ifdef SCALAR_MISSING
+  if (v == 0.0) return outside;
+#endif
+  return isnan(v) ? outside : v;
+}
+
+// The sample's colour lit with the gradient at warp texture coordinate tc; tcPerWorld maps a
+// world step to a texture step. Where a neighbour point is outside the grid its value is the
+// centre's: a one-sided difference at the boundary.
+vec3 shadeAt(vec3 rgb, vec3 tc, vec3 tcPerWorld, vec3 tcMin, vec3 tcMax, vec3 warpLo, vec3 warpHi, vec3 scalarScale,
+             vec3 scalarBias, vec3 toEye) {
+  const float c = rawValueAt(tc, tcMin, tcMax, warpLo, warpHi, scalarScale, scalarBias, 0.0);
+  vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    vec3 step = vec3(0.0);
+    step[a] = uGradientStep * tcPerWorld[a];
+    g[a] = rawValueAt(tc + step, tcMin, tcMax, warpLo, warpHi, scalarScale, scalarBias, c) -
+           rawValueAt(tc - step, tcMin, tcMax, warpLo, warpHi, scalarScale, scalarBias, c);
+  }
+  return headlit(rgb, g, toEye);
+}
+
+#ifndef MULTI_ZONE
+// One zone: tc = latticeCoord(p), the sample's own texture coordinate.
+vec3 shadeSample(vec3 rgb, vec3 tc, vec3 toEye) {
+  return shadeAt(rgb, tc, uLatticeScale * uTexelSize, vec3(0.0), vec3(1.0), uWarpLo, uWarpHi, uScalarScale,
+                 uScalarBias, toEye);
+}
+#endif
+#endif
 
 #ifdef MULTI_ZONE
 // One zone's constants (server/render/volume ZoneParamsGpu), positions relative to the dataset
@@ -233,12 +293,13 @@ int findZone(vec3 p, int skip, out vec4 w) {
 
 // sampleVolume for a dataset of several zones, p relative to the dataset box's lo corner:
 // without OVERLAP the first listed zone that holds p gives the scalar; with it every listed zone
-// is tested and the lowest cell rank wins (ties: the lower zone index, listed first).
-bool sampleZones(vec3 p, out vec4 rgba) {
+// is tested and the lowest cell rank wins (ties: the lower zone index, listed first). `zone`:
+// the zone that gave it.
+bool sampleZones(vec3 p, out vec4 rgba, out int zone) {
   vec4 w;
 #ifndef OVERLAP
-  const int z = findZone(p, -1, w);
-  return z >= 0 && classifyZoneSample(uZones[z], w, rgba);
+  zone = findZone(p, -1, w);
+  return zone >= 0 && classifyZoneSample(uZones[zone], w, rgba);
 #else
   const uvec2 list = zonesAt(p);
   float best = 3.0e38;
@@ -256,7 +317,22 @@ bool sampleZones(vec3 p, out vec4 rgba) {
     holder = int(z);
     holderW = w;
   }
+  zone = holder;
   return holder >= 0 && classifyZoneSample(uZones[holder], holderW, rgba);
 #endif
 }
+
+bool sampleZones(vec3 p, out vec4 rgba) {
+  int zone;
+  return sampleZones(p, rgba, zone);
+}
+
+#ifdef SHADING
+// The sample at box-relative p, given by `zone`, lit with the gradient in that zone's warp.
+vec3 shadeSampleInZone(vec3 rgb, int zone, vec3 p, vec3 toEye) {
+  const ZoneParams c = uZones[zone];
+  return shadeAt(rgb, p * c.tcScale.xyz + c.tcBias.xyz, c.tcScale.xyz, c.tcMin.xyz, c.tcMax.xyz, c.warpLo.xyz,
+                 c.warpHi.xyz, c.scalarScale.xyz, c.scalarBias.xyz, toEye);
+}
+#endif
 #endif

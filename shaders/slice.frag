@@ -5,6 +5,7 @@
 // puts the background under it.
 //
 //   ORTHOGRAPHIC   parallel rays, as in raycast.frag
+//   SHADING        the sample is lit, as in raycast.frag
 //   SURFACES       a slice sample at or behind the surface its ray meets (surface.frag's t) is
 //                  hidden by it; the resolve pass puts the surfaces' colour under the slices
 
@@ -43,9 +44,16 @@ void main() {
 #endif
   vec4 s;
 #ifdef MULTI_ZONE
-  if (!sampleZones(p, s)) discard;
+  int zone;
+  if (!sampleZones(p, s, zone)) discard;
+#ifdef SHADING
+  if (s.a > 0.0) s.rgb = shadeSampleInZone(s.rgb, zone, p, -dir);
+#endif
 #else
   if (!sampleVolume(latticeCoord(p), s)) discard;
+#ifdef SHADING
+  if (s.a > 0.0) s.rgb = shadeSample(s.rgb, latticeCoord(p), -dir);
+#endif
 #endif
   // The segment this slice stands for along the ray is spacing / cos.
   const float alpha = s.a >= 1.0 ? 1.0 : 1.0 - pow(1.0 - s.a, uSliceSpacing / (cosine * uUnitDistance));

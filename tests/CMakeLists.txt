@@ -100,7 +100,7 @@ if(WARPVIS_BUILD_GL_TESTS)
     SOURCES render/VolumeRendererGLTest.cpp render/VolumeAccuracyGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_dataset warpvis::warpvis_image)
   warpvis_add_test(warpvis_multizone_tests LABEL gl
-    SOURCES render/MultiZoneGLTest.cpp render/SurfacesGLTest.cpp render/VolumeTestScenes.cpp
+    SOURCES render/MultiZoneGLTest.cpp render/SurfacesGLTest.cpp render/ShadingGLTest.cpp render/VolumeTestScenes.cpp
     LIBS warpvis::warpvis_volume warpvis::warpvis_reference warpvis::warpvis_pipeline warpvis::warpvis_image)
   warpvis_add_test(warpvis_warp_probe_tests LABEL gl
     SOURCES render/WarpProbeGLTest.cpp
@@ -161,6 +161,11 @@ set(WARPVIS_SHADER_CASES
   "surface.frag|-|sample.glsl:surface.frag"
   "surface.frag.all|LOG_MAPPING,ORTHOGRAPHIC|sample.glsl:surface.frag"
   "raycast.frag.surfaces|SURFACES,STENCIL,RAY_BOUNDS|sample.glsl:raycast.frag"
+  "raycast.frag.shading|SHADING,STENCIL,SCALAR_UNORM8,SCALAR_MISSING,LOG_MAPPING|sample.glsl:raycast.frag"
+  "raycast.frag.multi_zone_shading|MULTI_ZONE,SHADING,STENCIL,RAY_BOUNDS|sample.glsl:raycast.frag"
+  "raycast.frag.overlap_shading|MULTI_ZONE,OVERLAP,SHADING,MANUAL_FILTER|sample.glsl:raycast.frag"
+  "slice.frag.shading|SHADING,STENCIL|sample.glsl:slice.frag"
+  "slice.frag.multi_zone_shading|MULTI_ZONE,OVERLAP,SHADING|sample.glsl:slice.frag"
   "raycast.frag.multi_zone_surfaces|MULTI_ZONE,SURFACES,ORTHOGRAPHIC|sample.glsl:raycast.frag"
   "bricks.vert|-|bricks.vert"
   "bricks.frag|-|bricks.frag"

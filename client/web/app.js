@@ -28,6 +28,7 @@ const view = {
   zones: null, // the visible zones (indices into opened.zones); null: all of them
   surfaces: [], // the daemon's surface texts ("k=0", "boundary@1:0.8,0.8,0.8")
   outline: false,
+  shading: false, // gradient lighting (the daemon refuses it in resampled mode)
 };
 let haveRange = false; // the editor's range is chosen (from the URL or the user), keep it on open
 let info = null; // the `opened` message of the dataset shown
@@ -124,6 +125,7 @@ function buildScene() {
   scene.zones = view.zones ?? []; // [] is every zone
   scene.surfaces = view.surfaces;
   scene.outline = view.outline;
+  scene.shading = view.shading && view.mode !== 'resampled';
   if (view.camera) scene.camera = view.camera;
   // Following a live dataset: the daemon picks the newest step and renders again when one
   // arrives; an explicit step would stop that.
@@ -699,6 +701,10 @@ $('outline').addEventListener('change', () => {
   view.outline = $('outline').checked;
   requestFrame();
 });
+$('shading').addEventListener('change', () => {
+  view.shading = $('shading').checked;
+  requestFrame();
+});
 $('samples').addEventListener('change', () => {
   view.samples = Number($('samples').value);
   requestFrame();
@@ -768,6 +774,7 @@ function applyHash(h) {
   if (h.samples !== undefined) view.samples = h.samples;
   if (h.surfaces) view.surfaces = h.surfaces;
   if (h.outline !== undefined) view.outline = h.outline;
+  if (h.shading !== undefined) view.shading = h.shading;
   if (h.warpVoxels !== undefined) view.warpVoxels = h.warpVoxels;
   if (h.warpMethod) view.warpMethod = h.warpMethod === 'tetra' ? 'tetra' : 'trilinear';
   if (h.field) view.field = h.field;
@@ -781,6 +788,7 @@ function applyHash(h) {
   $('samples').value = String(view.samples);
   $('surfaces').value = view.surfaces.join(' ');
   $('outline').checked = view.outline;
+  $('shading').checked = view.shading;
   $('warp-voxels').value = String(view.warpVoxels);
   $('warp-method').value = view.warpMethod;
 }

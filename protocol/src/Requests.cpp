@@ -89,6 +89,7 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
     s.surfaces = std::move(texts);
   }
   s.outline = r.boolean("outline");
+  s.shading = r.boolean("shading");
   if (auto q = r.object("quality")) s.quality = readQuality(*q);
   s.follow = r.boolean("follow");
   return s;
@@ -293,6 +294,7 @@ json bodyJson(const SceneUpdate& s) {
   put(j, "background", s.background);
   put(j, "surfaces", s.surfaces);
   put(j, "outline", s.outline);
+  put(j, "shading", s.shading);
   if (s.quality) {
     json q = json::object();
     put(q, "format", s.quality->format);

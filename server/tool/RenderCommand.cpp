@@ -54,6 +54,7 @@ struct RenderOptions {
   std::string background = "0,0,0";
   std::vector<std::string> surfaces;
   bool outline = false;
+  bool shading = false;
   std::string output;
   bool compareReference = false;
   std::string diff;
@@ -132,6 +133,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
     s.surfaces.push_back(*surface);
   }
   s.outline = o.outline;
+  s.shading = o.shading;
 
   // Camera: explicit JSON, else fitted to the box from --view azimuth,elevation.
   render::Projection projection = render::Projection::Perspective;
@@ -486,6 +488,8 @@ Runner addRenderCommand(CLI::App& app) {
                   "An opaque surface, repeatable: WHERE[@ZONE][:COLOR], WHERE boundary or i=N, j=N, k=N (node "
                   "index, -1 the last), COLOR scalar or R,G,B (e.g. k=0, boundary@2:0.8,0.8,0.8)");
   cmd->add_flag("--outline", o->outline, "Draw the visible zones' edges");
+  cmd->add_flag("--shading", o->shading,
+                "Light the volume with a headlight, normals from the scalar's gradient (raycast, slice, reference)");
   cmd->add_flag("--compare-reference", o->compareReference,
                 "Also render the exact CPU reference and print the image error and its prediction");
   cmd->add_option("--diff", o->diff, "With --compare-reference: write the difference image (x8) here");

@@ -85,7 +85,7 @@ function redFraction(page) {
   });
 }
 
-test('an opaque surface hides the volume behind it, and the outline draws the zone\'s edges', async () => {
+test('an opaque surface hides the volume behind it, the outline draws the zone\'s edges, shading lights it', async () => {
   const before_ = await signature(page);
   const red0 = await redFraction(page);
   let frames = await page.evaluate(() => window.warpvis.framesDrawn);
@@ -114,6 +114,17 @@ test('an opaque surface hides the volume behind it, and the outline draws the zo
   await page.uncheck('#outline');
   await settled(page, { after: frames });
   assert.ok(difference(before_, await signature(page)) < 0.5, 'without surfaces and outline the view is as before');
+  // Shading lights the volume: the frame changes, and turning it off gives the frame back.
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.check('#shading');
+  await settled(page, { after: frames });
+  await screenshot(page, '3d-shading');
+  assert.ok(difference(before_, await signature(page)) > 0.5, 'shading should change the frame');
+  assert.match(await page.evaluate(() => location.hash), /shading=1/);
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.uncheck('#shading');
+  await settled(page, { after: frames });
+  assert.ok(difference(before_, await signature(page)) < 0.5, 'unshaded again');
   assert.deepEqual(page.problems, []);
 });
 

@@ -389,7 +389,7 @@ void expectErrorOn(Connection& c, const std::string& text, const std::string& wo
   EXPECT_NE(j["message"].get<std::string>().find(words), std::string::npos) << j.dump();
 }
 
-TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
+TEST_F(DaemonGLTest, SurfacesOutlineAndShadingAreDrawnAsADirectRenderDrawsThem) {
   auto c = connectTo(*daemon);
   const json openedJson = answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
   auto opened = protocol::openedFromJson(openedJson);
@@ -397,6 +397,7 @@ TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
   protocol::SceneUpdate u = pngScene(96, 72);
   u.surfaces = std::vector<std::string>{"k=0", "i=-1:0.8,0.7,0.6"};
   u.outline = true;
+  u.shading = true;
   Frame f = answerFrame(*c, req(u));
   auto got = f.decode();
   ASSERT_TRUE(got) << got.error().message;
@@ -404,6 +405,7 @@ TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
   json state = opened->scene;
   state["surfaces"] = json::array({"k=0", "i=-1:0.8,0.7,0.6"});
   state["outline"] = true;
+  state["shading"] = true;
   const ViewContext ctx = contextOf(descriptorOf(*data, "shell"));
   ViewState view = viewFrom(state, ctx);
   view.scene.width = 96;
@@ -416,6 +418,7 @@ TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
   ViewState bare = view;
   bare.scene.surfaces.clear();
   bare.scene.outline = false;
+  bare.scene.shading = false;
   EXPECT_GT(image::compareImages(*got, directRender(descriptorOf(*data, "shell"), bare))->maxError, 50)
       << "the surfaces must show";
   EXPECT_EQ(toJson(view, ctx)["surfaces"], state["surfaces"]);
@@ -424,6 +427,7 @@ TEST_F(DaemonGLTest, SurfacesAndOutlineAreDrawnAsADirectRenderDrawsThem) {
   expectErrorOn(*c, R"({"type":"scene","id":31,"surfaces":["x=0"]})", "scene.surfaces[0]: surface 'x=0'");
   expectErrorOn(*c, R"({"type":"scene","id":32,"surfaces":"k=0"})", "scene.surfaces: expected an array");
   expectErrorOn(*c, R"({"type":"scene","id":33,"surfaces":["k=0@4"]})", "zone 4 is outside 0..0");
+  expectErrorOn(*c, R"({"type":"scene","id":34,"mode":"resampled"})", "scene.shading: resampled mode is not shaded");
 }
 
 TEST_F(DaemonGLTest, AMessageOverTheHardLimitClosesOnlyThatConnection) {

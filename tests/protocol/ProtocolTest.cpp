@@ -40,6 +40,7 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   s.background = std::array<double, 3>{0.1, 0.2, 0.3};
   s.surfaces = std::vector<std::string>{"k=0", "boundary@1:0.5,0.5,0.5"};
   s.outline = true;
+  s.shading = true;
   s.quality = Quality{"jpeg", 90, "444"};
   Play p;
   p.fps = 24;

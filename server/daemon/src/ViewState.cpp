@@ -134,6 +134,10 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     s.surfaces = std::move(surfaces);
   }
   if (u.outline) s.outline = *u.outline;
+  if (u.shading) s.shading = *u.shading;
+  if (s.shading && s.mode == render::RenderMode::Resampled) {
+    return invalid("scene.shading: resampled mode is not shaded; ray casting and slicing are (mode raycast or slice)");
+  }
   if (u.surfaces && !context.zoneDims.empty()) {
     if (auto ok = render::checkSurfaces(s.surfaces, context.zoneDims); !ok) return ok.error();
   }
@@ -217,6 +221,7 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"background", {s.background.r, s.background.g, s.background.b}},
           {"surfaces", surfaceTexts(s.surfaces)},
           {"outline", s.outline},
+          {"shading", s.shading},
           {"quality",
            {{"format", encode::toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},

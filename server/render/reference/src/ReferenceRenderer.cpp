@@ -1,5 +1,6 @@
 #include <warpvis/core/Parallel.h>
 #include <warpvis/render/Compositing.h>
+#include <warpvis/render/Lighting.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/warp/CellInverse.h>
 
@@ -258,7 +259,12 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
           }
           prevInside = true;
           prevZone = zone;
-          acc.add(glm::dvec3(c), alpha);
+          // Shading: the exact physical gradient of the trilinear scalar in the located cell.
+          const glm::dvec3 rgb =
+              scene.shading && alpha > 0.0
+                  ? headlit(glm::dvec3(c), scalarGradient(g, rz.scalars, hit.i, hit.j, hit.k, hit.uvw), -ray.dir)
+                  : glm::dvec3(c);
+          acc.add(rgb, alpha);
           if (acc.done()) {
             terminated = true;
             break;

@@ -48,6 +48,7 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (multiZone && pass != Pass::Resampled) d.push_back({"MULTI_ZONE"});
   if (multiZone && overlap && pass != Pass::Resampled) d.push_back({"OVERLAP"});
   if (surfaces) d.push_back({"SURFACES"});
+  if (shading && pass != Pass::Resampled) d.push_back({"SHADING"});
   return d;
 }
 

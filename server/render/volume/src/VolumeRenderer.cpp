@@ -1,5 +1,6 @@
 #include <warpvis/gl/Gl.h>
 #include <warpvis/render/Compositing.h>
+#include <warpvis/render/Lighting.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/shaders/Program.h>
 
@@ -428,6 +429,7 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.orthographic = scene.camera.projection == Projection::Orthographic;
   f.countSamples = mOptions.countSamples;
   f.surfaces = !scene.surfaces.empty() || scene.outline;
+  f.shading = scene.shading;
   // Empty-space skipping pays where bricks are empty, and is exact only while the camera is
   // outside every occupied brick (a ray starting inside one would skip to its first exit).
   // Bricks of exterior voxels are empty only because the stencil cuts them: without the stencil
@@ -465,6 +467,11 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   const Scene scene = resolveScene(sceneIn, box);
   Gpu& g = *mGpu;
   g.uploadSeconds = 0.0;
+  if (scene.shading && scene.mode == RenderMode::Resampled) {
+    return makeError(
+        ErrorCode::InvalidArgument,
+        "scene.shading: resampled mode is not shaded; ray casting and slicing are (mode raycast or slice)");
+  }
   if (mMulti) {
     if (scene.mode == RenderMode::Resampled) {
       return makeError(ErrorCode::InvalidArgument, "mode 'resampled' renders one zone; a volume of " +
@@ -544,6 +551,10 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   const double entries = mOptions.tableEntries;
   u.set("uTableTexture", glm::vec2(float((entries - 1.0) / entries), float(0.5 / entries)));
   u.set("uUnitDistance", static_cast<float>(scene.opacityUnitDistance));
+  // Shading: central differences over one sample distance, under a cell of any usable grid.
+  u.set("uGradientStep", static_cast<float>(scene.sampleDistance));
+  u.set("uLight", glm::vec4(float(kHeadlight.ambient), float(kHeadlight.diffuse), float(kHeadlight.specular),
+                            float(kHeadlight.shininess)));
 
   // The proxy's projection: the camera's own, with near and far planes around the box.
   double dmin = 0.0, dmax = 0.0;

@@ -8,7 +8,9 @@
 // k of samplesOnRay, p_k = origin + t_k·dir with t_k = (k + 0.5)·h, located with the previous
 // sample's cell as the walk's hint; outside samples are skipped; inside ones give
 // v = grid::interpolateScalar(str), (rgb, a) = evaluate(tf, v), α = correctOpacity(a, h, unit)
-// into an Accumulator until done(); pixel = over(background), each component toUnorm8.
+// into an Accumulator until done(); pixel = over(background), each component toUnorm8. With
+// Scene::shading, rgb = headlit(rgb, ∇S, -dir) (Lighting.h), ∇S the exact physical gradient of
+// the trilinear scalar in the located cell (the predicted bound below does not cover shading).
 // Rows run on several threads; each pixel depends on nothing but its ray, so the image is
 // bit-identical for any thread count.
 //

@@ -59,6 +59,9 @@ struct Scene {
   std::vector<Surface> surfaces;
   // The visible zones' boundary edges (the grid lines along each zone's 12 edges) as lines.
   bool outline = false;
+  // Light the volume's samples with the headlight (Lighting.h), the normal the scalar's gradient
+  // in physical space. Ray casting, slicing and the reference; not resampled mode.
+  bool shading = false;
 };
 
 struct SceneLimits {

@@ -37,6 +37,8 @@ struct ShaderFeatures {
   // The scene has surfaces: rays (and slices) end where the surface pass says and composite
   // over its colour instead of the background (SURFACES).
   bool surfaces = false;
+  // Gradient lighting of the volume's samples (SHADING; warp-texture passes, not resampled).
+  bool shading = false;
 
   std::vector<gl::Define> defines() const;
   std::string key() const;  // e.g. "raycast+STENCIL+RAY_BOUNDS"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Cost of surfaces per frame: `warpvis render` still frames (the second frame: nothing compiled
-# or uploaded) of each dataset with no surface, with the grid plane k = 0 coloured by the scalar
-# and the zones' outline, and with every zone's boundary (opaque: the rays end where they enter).
+# Cost of what a scene adds to the volume, per frame: `warpvis render` still frames (the second
+# frame: nothing compiled or uploaded) of each dataset as the volume alone, with the grid plane
+# k = 0 coloured by the scalar and the zones' outline, with every zone's boundary (opaque: the
+# rays end where they enter), and with gradient shading.
 # Median of RUNS runs each, side by side in one run of this script. The generated demo shell
 # always; the real datasets of $WARPVIS_DATA (default ../shared/data) when present.
 #
-#   bench/surfaces.sh [--save]      knobs: BUILD [build/dev]  RUNS [3]  SIZE [640x480]
+#   bench/scene-cost.sh [--save]      knobs: BUILD [build/dev]  RUNS [3]  SIZE [640x480]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${BUILD:-$ROOT/build/dev}"
@@ -22,7 +23,7 @@ if [ -d "$DATA" ]; then
            "LOx post|$DATA/lox-post/postxyz.bin --q $DATA/lox-post/postq.bin"
            "multi-element airfoil (4 zones)|$DATA/multielement-airfoil-cgns/multi_hdf5.cgns.gz")
 else
-  echo "surfaces.sh: $DATA is absent (set WARPVIS_DATA): the demo shell only" >&2
+  echo "scene-cost.sh: $DATA is absent (set WARPVIS_DATA): the demo shell only" >&2
 fi
 median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 frame() {  # "dataset [its flags]", extra flags...: the median still-frame seconds
@@ -33,25 +34,27 @@ frame() {  # "dataset [its flags]", extra flags...: the median still-frame secon
       sed -n 's/.* frame \([0-9.]*\) s (draw.*/\1/p'
   done | median
 }
-table="| dataset | volume only s | + plane k=0 and outline s | ratio | + every boundary (opaque) s | ratio |
-|---|---|---|---|---|---|"
+table="| dataset | volume only s | + plane k=0 and outline s | ratio | + every boundary (opaque) s | ratio | + shading s | ratio |
+|---|---|---|---|---|---|---|---|"
 for entry in "${inputs[@]}"; do
   name=${entry%%|*}
   data=${entry#*|}
-  [ -e "${data%% *}" ] || { echo "surfaces.sh: ${data%% *} is absent, skipped" >&2; continue; }
+  [ -e "${data%% *}" ] || { echo "scene-cost.sh: ${data%% *} is absent, skipped" >&2; continue; }
   base=$(frame "$data")
   plane=$(frame "$data" --surface k=0 --outline)
   boundary=$(frame "$data" --surface boundary)
-  table+=$'\n'"| $name | $base | $plane | $(awk -v a="$plane" -v b="$base" 'BEGIN {printf "%.2f", a / b}') | $boundary | $(awk -v a="$boundary" -v b="$base" 'BEGIN {printf "%.2f", a / b}') |"
+  shaded=$(frame "$data" --shading)
+  ratio() { awk -v a="$1" -v b="$base" 'BEGIN {printf "%.2f", a / b}'; }
+  table+=$'\n'"| $name | $base | $plane | $(ratio "$plane") | $boundary | $(ratio "$boundary") | $shaded | $(ratio "$shaded") |"
 done
 renderer=$("$warpvis" info 2>/dev/null | grep -m1 -o 'llvmpipe[^|]*\|NVIDIA[^|]*' || echo "?")
 echo "$table"
 if [ "${1:-}" = "--save" ]; then
   {
-    echo "# Surfaces: cost per still frame ($SIZE, median of $RUNS, warp budget 2097152 voxels)"
+    echo "# Surfaces and shading: cost per still frame ($SIZE, median of $RUNS, warp budget 2097152 voxels)"
     echo
-    echo "\`bench/surfaces.sh --save\` on $renderer, $(nproc) cores, $(date -u +%Y-%m-%d)."
+    echo "\`bench/scene-cost.sh --save\` on $renderer, $(nproc) cores, $(date -u +%Y-%m-%d)."
     echo
     echo "$table"
-  } >"$ROOT/bench/results/surfaces-llvmpipe.md"
+  } >"$ROOT/bench/results/scene-cost-llvmpipe.md"
 fi
