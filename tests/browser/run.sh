@@ -19,9 +19,16 @@ chromium=${CHROMIUM:-/usr/bin/chromium}
 [ -x "$chromium" ] || { echo "run.sh: no browser at $chromium (apt-get install chromium, or scripts/install-deps.sh)"; exit 1; }
 command -v node >/dev/null || { echo "run.sh: node is not installed"; exit 1; }
 
-if [ ! -d "$here/node_modules/playwright-core" ]; then
-  (cd "$here" && npm ci --no-audit --no-fund)
-fi
+# One install for all the browser tests, which CTest may start at once on a fresh clone: under a
+# lock, and judged by a mark written after npm has finished (a half-installed node_modules, which
+# another run is still writing, would pass a test for the directory).
+(
+  flock 9
+  if [ ! -f "$here/node_modules/.warpvis-installed" ]; then
+    (cd "$here" && npm ci --no-audit --no-fund) >&2
+    touch "$here/node_modules/.warpvis-installed"
+  fi
+) 9>"$here/.npm-install.lock"
 
 artifacts=${WARPVIS_ARTIFACTS:-$(dirname "$warpvisd")/browser-artifacts}
 mkdir -p "$artifacts"
