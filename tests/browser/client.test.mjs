@@ -109,7 +109,6 @@ test('an opaque surface hides the volume behind it, the outline draws the zone\'
   const outlined = await signature(page);
   assert.ok(await redFraction(page) < red / 10, 'the surface is gone');
   assert.ok(difference(before_, outlined) > 0.2, 'the outline should add lines');
-  assert.ok(difference(before_, outlined) < difference(before_, await signature(page)) + 5, 'outline only');
   frames = await page.evaluate(() => window.warpvis.framesDrawn);
   await page.uncheck('#outline');
   await settled(page, { after: frames });

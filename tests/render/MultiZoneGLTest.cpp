@@ -55,11 +55,6 @@ struct Rendered {
   double allowed() const { return 2.0 * predicted + 1.0; }
 };
 
-ZonePtr own(Result<grid::Zone> z) {
-  EXPECT_TRUE(z) << z.error().message;
-  return std::make_shared<const grid::Zone>(std::move(*z));
-}
-
 // Warps from one shared budget, built by the pipeline (the zones as they are: no seam splits).
 std::vector<WarpPtr> warpsFor(const std::vector<ZonePtr>& zones, std::int64_t voxels) {
   std::vector<grid::Zone> copies;
@@ -79,7 +74,7 @@ std::vector<WarpPtr> warpsFor(const std::vector<ZonePtr>& zones, std::int64_t vo
 Volume cut(const ZonePtr& zone, const std::vector<float>& values, std::array<int, 3> parts, std::int64_t voxels) {
   Volume v;
   for (const grid::NodeRange& r : grid::cutRange(grid::NodeRange::whole(zone->dims()), parts)) {
-    v.zones.push_back(own(grid::subZone(*zone, r, zone->name() + " piece")));
+    v.zones.push_back(test::ownOrDie(grid::subZone(*zone, r, zone->name() + " piece")));
     v.values.push_back(grid::slicePieceScalars(zone->dims(), values, r));
   }
   v.warps = warpsFor(v.zones, voxels);
@@ -174,7 +169,7 @@ TEST_P(SplitInvariance, ACutShellRendersLikeTheUncutShell) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::ShellSectorParams p;
   p.dims = {40, 40, 20};
-  auto whole = own(grid::makeShellSector(p));
+  auto whole = test::ownOrDie(grid::makeShellSector(p));
   const auto values = wave(*whole, whole->bounds());
   const std::int64_t voxels = 64 * 64 * 64;
   Volume uncut{{whole}, warpsFor({whole}, voxels), {values}};
@@ -215,7 +210,7 @@ TEST(MultiZoneGLTest, AClosedOGridRendersLikeItsSeamFreePieces) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::TaperedCylinderParams p;
   p.dims = {48, 24, 12};
-  auto cylinder = own(grid::makeTaperedCylinder(p));
+  auto cylinder = test::ownOrDie(grid::makeTaperedCylinder(p));
   const auto values = wave(*cylinder, cylinder->bounds());
   const std::int64_t voxels = 64 * 64 * 64;
 
@@ -258,7 +253,7 @@ Overlapping overlappingBoxes(bool fineIsFringe) {
   a.spacing = {0.25, 0.25, 0.25};
   a.shearXY = 0.0;
   a.shearXZ = 0.0;
-  auto coarse = own(grid::makeShearedBox(a));
+  auto coarse = test::ownOrDie(grid::makeShearedBox(a));
   std::vector<glm::dvec3> coords;
   const grid::Dims d{21, 11, 11};
   std::vector<std::int32_t> iblank;
@@ -268,7 +263,7 @@ Overlapping overlappingBoxes(bool fineIsFringe) {
         coords.emplace_back(0.5 + 1.0 * double(i) / 20.0, 0.1 + 0.8 * double(j) / 10.0, 0.1 + 0.8 * double(k) / 10.0);
         iblank.push_back(fineIsFringe ? -1 : 1);
       }
-  auto fine = own(grid::Zone::create("fine", d, coords, iblank));
+  auto fine = test::ownOrDie(grid::Zone::create("fine", d, coords, iblank));
   Overlapping o;
   o.coarse = coarse;
   o.fine = fine;
@@ -326,7 +321,7 @@ struct HalvedShell {
 HalvedShell halvedShell() {
   grid::ShellSectorParams p;
   p.dims = {24, 24, 12};
-  auto whole = own(grid::makeShellSector(p));
+  auto whole = test::ownOrDie(grid::makeShellSector(p));
   const auto values = wave(*whole, whole->bounds());
   return {cut(whole, values, {2, 1, 1}, 32 * 32 * 32), sceneFor(whole->bounds(), {values})};
 }
@@ -419,7 +414,7 @@ TEST(MultiZoneGLTest, AWarpBuiltForAnotherZoneIsRefusedNamingTheZone) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::ShellSectorParams p;
   p.dims = {16, 16, 8};
-  auto whole = own(grid::makeShellSector(p));
+  auto whole = test::ownOrDie(grid::makeShellSector(p));
   const Volume pieces = cut(whole, wave(*whole, whole->bounds()), {2, 1, 1}, 16 * 16 * 16);
   auto r = VolumeRenderer::create();
   ASSERT_TRUE(r);
@@ -432,7 +427,7 @@ TEST(MultiZoneGLTest, RenderersOnOneContextShareTheirCompiledVariants) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::ShellSectorParams p;
   p.dims = {16, 16, 8};
-  auto whole = own(grid::makeShellSector(p));
+  auto whole = test::ownOrDie(grid::makeShellSector(p));
   const auto values = wave(*whole, whole->bounds());
   const Volume a = cut(whole, values, {2, 1, 1}, 16 * 16 * 16);
   const Volume b = cut(whole, values, {1, 2, 1}, 16 * 16 * 16);

@@ -26,9 +26,7 @@ constexpr int kWidth = test::kAccuracyWidth, kHeight = test::kAccuracyHeight;
 std::shared_ptr<const grid::Zone> shell() {
   grid::ShellSectorParams p;
   p.dims = {40, 36, 24};
-  auto z = grid::makeShellSector(p);
-  EXPECT_TRUE(z);
-  return std::make_shared<const grid::Zone>(std::move(*z));
+  return test::ownOrDie(grid::makeShellSector(p));
 }
 
 // Smooth blobs with clear iso-surfaces: shading has gradients to show.
@@ -74,10 +72,10 @@ TEST(ShadingGLTest, TheGradientThroughTheWarpLightsLikeTheExactGradient) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shell();
   const std::vector<float> values = test::nodeField(*zone, blobs);
-  auto r = VolumeRenderer::create();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r);
-  ASSERT_TRUE((*r)->setVolume(zone, test::buildWarpOrDie(*zone, 96)));
-  ASSERT_TRUE((*r)->setScalars(values, 0));
+  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 96)));
+  ASSERT_TRUE(r->setScalars(values, 0));
   auto locator = PointLocator::build(*zone, 0);
   ASSERT_TRUE(locator);
   const std::vector<ReferenceZone> zones{{&*locator, values, {}, nullptr}};
@@ -86,7 +84,7 @@ TEST(ShadingGLTest, TheGradientThroughTheWarpLightsLikeTheExactGradient) {
     Scene m = s;
     m.mode = mode;
     m.slices = 600;
-    const Pair p = compareWithReference(**r, zones, m);
+    const Pair p = compareWithReference(*r, zones, m);
     std::printf("%s: RMSE against the reference, unshaded %.2f, shaded %.2f; shading changes pixels by up to %d\n",
                 toString(mode), p.unshaded, p.shaded, p.shadingChange);
     EXPECT_GT(p.shadingChange, 40) << "the lighting must show";
@@ -104,19 +102,17 @@ TEST(ShadingGLTest, ZonesAreShadedEachThroughItsOwnWarp) {
   std::vector<PointLocator> locators;
   const auto ranges = grid::halveRange(grid::NodeRange::whole(zone->dims()), 1);
   for (const grid::NodeRange& range : ranges) {
-    auto piece = grid::subZone(*zone, range, "piece");
-    ASSERT_TRUE(piece);
-    auto owned = std::make_shared<const grid::Zone>(std::move(*piece));
+    auto owned = test::ownOrDie(grid::subZone(*zone, range, "piece"));
     values.push_back(test::nodeField(*owned, blobs));
     volumes.push_back({owned, test::buildWarpOrDie(*owned, 64), ZoneOrigin{0, range}});
     auto locator = PointLocator::build(*owned, 0);
     ASSERT_TRUE(locator);
     locators.push_back(std::move(*locator));
   }
-  auto r = VolumeRenderer::create();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r);
-  ASSERT_TRUE((*r)->setVolumes(volumes));
-  for (std::size_t z = 0; z < 2; ++z) ASSERT_TRUE((*r)->setScalars(z, values[z], 0));
+  ASSERT_TRUE(r->setVolumes(volumes));
+  for (std::size_t z = 0; z < 2; ++z) ASSERT_TRUE(r->setScalars(z, values[z], 0));
   // Abutting halves: equal cell ranks everywhere, the earlier zone wins ties.
   std::vector<std::vector<float>> ranks(2);
   std::vector<ReferenceZone> zones;
@@ -125,7 +121,7 @@ TEST(ShadingGLTest, ZonesAreShadedEachThroughItsOwnWarp) {
     ranks[z].assign(std::size_t((d.ni - 1) * (d.nj - 1) * (d.nk - 1)), 0.0f);
     zones.push_back({&locators[z], values[z], ranks[z], nullptr});
   }
-  const Pair p = compareWithReference(**r, zones, shadedScene(zone->bounds()));
+  const Pair p = compareWithReference(*r, zones, shadedScene(zone->bounds()));
   std::printf("two zones: RMSE unshaded %.2f, shaded %.2f; shading changes pixels by up to %d\n", p.unshaded, p.shaded,
               p.shadingChange);
   EXPECT_GT(p.shadingChange, 40);
@@ -135,15 +131,15 @@ TEST(ShadingGLTest, ZonesAreShadedEachThroughItsOwnWarp) {
 TEST(ShadingGLTest, ResampledModeIsRefusedRatherThanDrawnUnlit) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shell();
-  auto r = VolumeRenderer::create();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r);
-  ASSERT_TRUE((*r)->setVolume(zone, test::buildWarpOrDie(*zone, 24)));
-  ASSERT_TRUE((*r)->setScalars(test::nodeField(*zone, blobs), 0));
+  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 24)));
+  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, blobs), 0));
   Scene s = shadedScene(zone->bounds());
   s.shading = true;
   s.mode = RenderMode::Resampled;
   s.resampledResolution = 32;
-  auto f = (*r)->render(s);
+  auto f = r->render(s);
   ASSERT_FALSE(f);
   EXPECT_NE(f.error().message.find("scene.shading: resampled mode is not shaded"), std::string::npos)
       << f.error().message;

@@ -24,23 +24,12 @@ namespace {
 
 using ZonePtr = std::shared_ptr<const grid::Zone>;
 
-std::unique_ptr<VolumeRenderer> makeRenderer() {
-  auto r = VolumeRenderer::create();
-  EXPECT_TRUE(r) << (r ? "" : r.error().message);
-  return r ? std::move(*r) : nullptr;
-}
-
-ZonePtr own(Result<grid::Zone> z) {
-  EXPECT_TRUE(z) << (z ? "" : z.error().message);
-  return std::make_shared<const grid::Zone>(std::move(*z));
-}
-
 ZonePtr shearedBox(double shear = 0.3) {
   grid::ShearedBoxParams p;
   p.dims = {25, 17, 13};
   p.shearXY = shear;
   p.shearXZ = 0.0;
-  return own(grid::makeShearedBox(p));
+  return test::ownOrDie(grid::makeShearedBox(p));
 }
 
 Surface surface(const std::string& text) {
@@ -100,7 +89,7 @@ TEST(SurfacesTest, TheTextFormReadsBackAndBadTextIsNamed) {
 TEST(SurfacesGLTest, AnOpaqueBoundaryHidesTheVolumeInEveryMode) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = makeRenderer();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
   ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
   Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 96, 72);
@@ -138,9 +127,9 @@ TEST(SurfacesGLTest, APlaneEndsTheRaysWhereItCutsTheVolume) {
   auto zone = shearedBox(0.1);
   grid::NodeRange front = grid::NodeRange::whole(zone->dims());
   front.hi[0] = 12;
-  auto half = own(grid::subZone(*zone, front, "front half"));
+  auto half = test::ownOrDie(grid::subZone(*zone, front, "front half"));
   auto field = [](const glm::dvec3& p) { return 0.5 + 0.5 * std::sin(0.4 * p.y) * std::cos(0.3 * p.z); };
-  auto full = makeRenderer(), reference = makeRenderer();
+  auto full = test::makeRenderer(), reference = test::makeRenderer();
   ASSERT_TRUE(full->setVolume(zone, test::buildWarpOrDie(*zone, 48)));
   ASSERT_TRUE(full->setScalars(test::nodeField(*zone, field), 0));
   ASSERT_TRUE(reference->setVolume(half, test::buildWarpOrDie(*half, 48)));
@@ -212,7 +201,7 @@ TEST(SurfacesGLTest, APlaneColouredByTheScalarShowsTheNodeValuesLit) {
     EXPECT_EQ(wrong, 0) << what;
   };
   {
-    auto r = makeRenderer();
+    auto r = test::makeRenderer();
     ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 24)));
     ASSERT_TRUE(r->setScalars(test::nodeField(*zone, field), 0));
     check(renderOrDie(*r, s), "one zone, float32");
@@ -221,11 +210,11 @@ TEST(SurfacesGLTest, APlaneColouredByTheScalarShowsTheNodeValuesLit) {
     check(renderOrDie(*r, u), "one zone, unorm16 (decoded in the vertex stage)");
   }
   // Two zones: each reads its own region of the scalar atlas.
-  auto r = makeRenderer();
+  auto r = test::makeRenderer();
   std::vector<ZoneVolume> volumes;
   std::vector<std::vector<float>> values;
   for (const grid::NodeRange& range : grid::halveRange(grid::NodeRange::whole(zone->dims()), 0)) {
-    auto piece = own(grid::subZone(*zone, range, "piece"));
+    auto piece = test::ownOrDie(grid::subZone(*zone, range, "piece"));
     values.push_back(test::nodeField(*piece, field));
     volumes.push_back({piece, test::buildWarpOrDie(*piece, 16), ZoneOrigin{0, range}});
   }
@@ -237,7 +226,7 @@ TEST(SurfacesGLTest, APlaneColouredByTheScalarShowsTheNodeValuesLit) {
 TEST(SurfacesGLTest, TheMeshFollowsTheSceneNotTheTimeStep) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = makeRenderer();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 24)));
   Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 64, 48);
   s.surfaces = {surface("k=0")};
@@ -268,16 +257,16 @@ TEST(SurfacesGLTest, SeamPiecesDrawTheirZonesOutlineAndNoCutFaces) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::TaperedCylinderParams p;
   p.dims = {40, 12, 10};
-  auto cylinder = own(grid::makeTaperedCylinder(p));
+  auto cylinder = test::ownOrDie(grid::makeTaperedCylinder(p));
   auto split0 = warp::splitAtSeams(*cylinder);
   ASSERT_TRUE(split0) << split0.error().message;
   ASSERT_GE(split0->pieces.size(), 2u);
   std::vector<ZoneVolume> pieces;
   for (const grid::NodeRange& range : split0->pieces) {
-    auto piece = own(grid::subZone(*cylinder, range, "piece"));
+    auto piece = test::ownOrDie(grid::subZone(*cylinder, range, "piece"));
     pieces.push_back({piece, test::buildWarpOrDie(*piece, 16), ZoneOrigin{0, range}});
   }
-  auto split = makeRenderer(), whole = makeRenderer();
+  auto split = test::makeRenderer(), whole = test::makeRenderer();
   ASSERT_TRUE(split->setVolumes(pieces));
   for (std::size_t z = 0; z < pieces.size(); ++z)
     ASSERT_TRUE(split->setScalars(z, std::vector<float>(std::size_t(pieces[z].zone->dims().nodes()), 0.5f), 0));
@@ -311,7 +300,7 @@ TEST(SurfacesGLTest, SeamPiecesDrawTheirZonesOutlineAndNoCutFaces) {
 TEST(SurfacesGLTest, BadSurfacesAreRefusedNamingThem) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = makeRenderer();
+  auto r = test::makeRenderer();
   ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 16)));
   ASSERT_TRUE(r->setScalars(std::vector<float>(std::size_t(zone->dims().nodes()), 0.5f), 0));
   Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 32, 24);

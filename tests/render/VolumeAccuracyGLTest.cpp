@@ -110,11 +110,6 @@ void expectWithinBound(const std::string& what, const Outcome& o) {
               o.predicted, psnrBound);
 }
 
-std::shared_ptr<const grid::Zone> own(Result<grid::Zone> z) {
-  EXPECT_TRUE(z) << z.error().message;
-  return std::make_shared<const grid::Zone>(std::move(*z));
-}
-
 TEST(VolumeAccuracyGLTest, SyntheticGridsStayWithinTheWarpErrorBound) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::ShellSectorParams shell;
@@ -125,10 +120,10 @@ TEST(VolumeAccuracyGLTest, SyntheticGridsStayWithinTheWarpErrorBound) {
   wall.dims = {32, 24, 24};
   grid::ShearedBoxParams box;
   const std::vector<std::pair<std::string, std::shared_ptr<const grid::Zone>>> zones = {
-      {"shell sector", own(grid::makeShellSector(shell))},
-      {"tapered cylinder", own(grid::makeTaperedCylinder(cylinder))},
-      {"wall-bounded", own(grid::makeWallBounded(wall))},
-      {"sheared box", own(grid::makeShearedBox(box))}};
+      {"shell sector", test::ownOrDie(grid::makeShellSector(shell))},
+      {"tapered cylinder", test::ownOrDie(grid::makeTaperedCylinder(cylinder))},
+      {"wall-bounded", test::ownOrDie(grid::makeWallBounded(wall))},
+      {"sheared box", test::ownOrDie(grid::makeShearedBox(box))}};
   for (const auto& [name, zone] : zones) {
     const glm::dvec3 c = (zone->bounds().lo + zone->bounds().hi) * 0.5, size = zone->bounds().size();
     const auto values = test::nodeField(*zone, [&](const glm::dvec3& p) {
@@ -143,7 +138,7 @@ TEST(VolumeAccuracyGLTest, ACoarseWarpBreaksTheBoundOfAFineOne) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   grid::ShellSectorParams shell;
   shell.dims = {48, 48, 24};
-  auto zone = own(grid::makeShellSector(shell));
+  auto zone = test::ownOrDie(grid::makeShellSector(shell));
   const auto values = test::nodeField(*zone, [](const glm::dvec3& p) { return std::sin(3.0 * p.x) + p.y; });
   const Outcome fine = compareWithReference(zone, values, 64 * 64 * 64);
   const Outcome coarse = compareWithReference(zone, values, 12 * 12 * 12, 64 * 64 * 64);

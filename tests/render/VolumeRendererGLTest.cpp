@@ -19,12 +19,7 @@ namespace warpvis::render {
 namespace {
 
 using test::fittedScene;
-
-std::unique_ptr<VolumeRenderer> makeRenderer(RendererOptions options = {}) {
-  auto r = VolumeRenderer::create(options);
-  EXPECT_TRUE(r) << (r ? "" : r.error().message);
-  return r ? std::move(*r) : nullptr;
-}
+using test::makeRenderer;
 
 std::shared_ptr<const grid::Zone> shell() {
   grid::ShellSectorParams p;

@@ -37,6 +37,20 @@ std::shared_ptr<const warp::Warp> buildWarpOrDie(const grid::Zone& zone, int res
   return std::make_shared<const warp::Warp>(std::move(*w));
 }
 
+std::shared_ptr<const grid::Zone> ownOrDie(Result<grid::Zone> zone) {
+  if (!zone) {
+    ADD_FAILURE() << zone.error().message;
+    std::abort();
+  }
+  return std::make_shared<const grid::Zone>(std::move(*zone));
+}
+
+std::unique_ptr<render::VolumeRenderer> makeRenderer(const render::RendererOptions& options) {
+  auto r = render::VolumeRenderer::create(options);
+  EXPECT_TRUE(r) << (r ? "" : r.error().message);
+  return r ? std::move(*r) : nullptr;
+}
+
 render::Scene fittedScene(const grid::Aabb& box, double lo, double hi, int width, int height, glm::dvec3 direction,
                           render::Projection projection) {
   render::Scene s;

@@ -3,6 +3,7 @@
 
 #include <warpvis/grid/CurvilinearGrid.h>
 #include <warpvis/render/Scene.h>
+#include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/warp/Warp.h>
 
 #include <memory>
@@ -31,6 +32,12 @@ std::vector<float> nodeField(const grid::Zone& zone, F&& f) {
 }
 
 std::shared_ptr<const warp::Warp> buildWarpOrDie(const grid::Zone& zone, int res);
+
+// The zone, shared; a zone that could not be made fails the test and stops it.
+std::shared_ptr<const grid::Zone> ownOrDie(Result<grid::Zone> zone);
+
+// A renderer on the current context, or null after a test failure naming why.
+std::unique_ptr<render::VolumeRenderer> makeRenderer(const render::RendererOptions& options = {});
 
 // A scene looking at the whole box from `direction` with a grey ramp over [lo, hi].
 render::Scene fittedScene(const grid::Aabb& box, double lo, double hi, int width, int height,

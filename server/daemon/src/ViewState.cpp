@@ -138,7 +138,7 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   if (s.shading && s.mode == render::RenderMode::Resampled) {
     return invalid("scene.shading: resampled mode is not shaded; ray casting and slicing are (mode raycast or slice)");
   }
-  if (u.surfaces && !context.zoneDims.empty()) {
+  if (u.surfaces) {
     if (auto ok = render::checkSurfaces(s.surfaces, context.zoneDims); !ok) return ok.error();
   }
   if (u.camera) {

@@ -103,20 +103,28 @@ Result<std::int64_t> planeIndex(const Surface& s, const grid::Dims& dims) {
                                                    std::to_string(n - 1) + " (or -" + std::to_string(n) + "..-1)");
 }
 
+Result<void> checkSurfaceInZone(const Surface& s, std::size_t n, std::size_t zone, const grid::Dims& dims) {
+  if (s.kind != SurfaceKind::Plane) return {};
+  if (auto i = planeIndex(s, dims); !i) {
+    return makeError(ErrorCode::InvalidArgument, "scene.surfaces[" + std::to_string(n) + "] '" + toString(s) +
+                                                     "': zone " + std::to_string(zone) + ": " + i.error().message);
+  }
+  return {};
+}
+
 Result<void> checkSurfaces(const std::vector<Surface>& surfaces, const std::vector<grid::Dims>& zoneDims) {
   for (std::size_t n = 0; n < surfaces.size(); ++n) {
     const Surface& s = surfaces[n];
     const std::string where = "scene.surfaces[" + std::to_string(n) + "] '" + toString(s) + "': ";
     if (s.zone && *s.zone >= zoneDims.size()) {
-      return makeError(ErrorCode::NotFound, where + "zone " + std::to_string(*s.zone) + " is outside 0.." +
-                                                std::to_string(zoneDims.size() - 1));
+      return makeError(ErrorCode::NotFound,
+                       where + "zone " + std::to_string(*s.zone) +
+                           (zoneDims.empty() ? std::string(": the dataset has no zones")
+                                             : " is outside 0.." + std::to_string(zoneDims.size() - 1)));
     }
-    if (s.kind != SurfaceKind::Plane) continue;
     for (std::size_t z = 0; z < zoneDims.size(); ++z) {
       if (s.zone && *s.zone != z) continue;
-      if (auto i = planeIndex(s, zoneDims[z]); !i) {
-        return makeError(ErrorCode::InvalidArgument, where + "zone " + std::to_string(z) + ": " + i.error().message);
-      }
+      if (auto ok = checkSurfaceInZone(s, n, z, zoneDims[z]); !ok) return ok;
     }
   }
   return {};

@@ -75,14 +75,9 @@ Result<bool> VolumeRenderer::drawSurfaces(const Scene& scene, const glm::mat4& v
   // with it (whether the zone exists is the caller's to check: checkSurfaces on the dataset).
   for (std::size_t n = 0; n < scene.surfaces.size(); ++n) {
     const Surface& s = scene.surfaces[n];
-    if (s.kind != SurfaceKind::Plane) continue;
     for (const SurfaceZone& z : zones) {
       if (s.zone && *s.zone != z.datasetZone) continue;
-      if (auto i = planeIndex(s, z.datasetRange.dims()); !i) {
-        return makeError(ErrorCode::InvalidArgument, "scene.surfaces[" + std::to_string(n) + "] '" + toString(s) +
-                                                         "': zone " + std::to_string(z.datasetZone) + ": " +
-                                                         i.error().message);
-      }
+      if (auto ok = checkSurfaceInZone(s, n, z.datasetZone, z.datasetRange.dims()); !ok) return ok.error();
     }
   }
 

@@ -45,6 +45,10 @@ std::string toString(const Surface& s);
 // error naming the surface and the zone's index range.
 Result<std::int64_t> planeIndex(const Surface& s, const grid::Dims& dims);
 
+// Whether zone `zone` of `dims` has the plane of surface `surfaces[n]` (always, for a boundary);
+// the error reads "scene.surfaces[n] 'TEXT': zone Z: the zone has nodes k = 0..M (or -N..-1)".
+Result<void> checkSurfaceInZone(const Surface& s, std::size_t n, std::size_t zone, const grid::Dims& dims);
+
 // Each surface against the dataset's zones (their node dims): the zone exists, and a plane's
 // index lies in every zone it applies to (validateScene checks their count and colours). Errors
 // start "scene.surfaces[n] 'TEXT': ".
