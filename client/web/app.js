@@ -134,6 +134,12 @@ function buildScene() {
   const still = view.samples > 0 ? diagonal() / view.samples : 0;
   scene.sample_distance = reduced ? Math.max(still, diagonal() / INTERACTIVE.samplesAlongDiagonal) : still;
   scene.quality = { format: 'jpeg', jpeg_quality: reduced ? INTERACTIVE.jpeg : STILL_JPEG, subsampling: '420' };
+  if (saving) {
+    // The image to save: full quality (PNG, or JPEG without chroma subsampling) at its size.
+    scene.size = saving.size;
+    scene.sample_distance = still;
+    scene.quality = saving.format === 'png' ? { format: 'png' } : { format: 'jpeg', jpeg_quality: SAVE_JPEG, subsampling: '444' };
+  }
   const problem = editor.problem();
   $('hist-note').classList.toggle('bad', Boolean(problem));
   if (problem) $('hist-note').textContent = `Not sent: ${problem}.`;
@@ -162,9 +168,11 @@ function updateOverlays() {
 function flush() {
   if (!dirty || opening || !info || !conn.isOpen) return;
   if (inflight && performance.now() - inflight.at < SCENE_TIMEOUT_MS) return;
+  if (saving?.id) return; // the image to save comes first; the view follows it
   dirty = false;
   const id = conn.send(buildScene());
   inflight = id === null ? null : { id, at: performance.now() };
+  if (saving) saving.id = id;
   if (id !== null) window.warpvis.lastSceneId = id;
   saveHashSoon();
 }
@@ -474,6 +482,11 @@ conn.addEventListener('frame', async (e) => {
     timeline.setStep(header.step);
     saveHashSoon();
   }
+  if (saving?.id !== null && saving?.id !== undefined && !header.playing && header.request_id === saving.id) {
+    inflight = null;
+    savedFrameArrived(header);
+    return;
+  }
   answered(header.playing ? null : header.request_id);
   const drawn = await display.show(header);
   if (drawn) {
@@ -486,9 +499,10 @@ conn.addEventListener('message', (e) => {
   const m = e.detail;
   if (m.type === 'error') {
     if (inflight && m.id === inflight.id) {
-      showError(errorText(m, 'The daemon refused the view'));
+      showError(errorText(m, saving?.id === m.id ? 'The image could not be saved' : 'The daemon refused the view'));
       inflight = null;
-      flush();
+      if (saving?.id === m.id) savedFrameArrived(null);
+      else flush();
     } else if (m.id === null) showError(errorText(m, 'The daemon reported a problem'));
   } else if (m.type === 'play_state') {
     playing = m.playing;
@@ -617,40 +631,87 @@ for (const b of document.querySelectorAll('[data-axis]')) {
   b.addEventListener('click', () => box && view.camera && setCamera(cam.axisView(b.dataset.axis, box, view.camera, aspect())));
 }
 
-// Saves the frame as PNG at the size the daemon rendered it, with the scalar bar and the axes
-// drawn into it where they are on screen (scaled to the frame).
+// Save image: the view at the chosen size (the view's shape, so the same framing: the camera's
+// angle is vertical) as PNG or JPEG, with the scalar bar and the axes drawn into it where they are
+// on screen (scaled to the image). The frame on screen is saved as it is when it already has that
+// size and the format is PNG; otherwise the daemon renders the view once more at that size (its
+// limits cap it, and the note says so) and the next frame returns to the view's size.
+let saving = null; // {name, format, size, id}: an image the daemon is rendering to be saved
+const SAVE_JPEG = 95;
+
+function saveSize() {
+  const [w, h] = frameSize(false);
+  const choice = $('save-size').value;
+  const wanted = choice.startsWith('w') ? Number(choice.slice(1)) / w : Number(choice);
+  const cap = Math.min(limits.max_width / w, limits.max_height / h, Math.sqrt(limits.max_pixels / (w * h)));
+  const k = Math.min(wanted, cap);
+  return { size: [Math.max(16, Math.round(w * k)), Math.max(16, Math.round(h * k))], capped: wanted > cap * (1 + 1e-9) };
+}
+
 function saveImage() {
   const name = `warpvis-${(view.dataset ?? 'view').replace(/[^\w.-]+/g, '-')}-${view.field ?? ''}-step${view.step}`;
-  const frame = display.bitmap;
-  if (!frame) {
+  if (!display.bitmap || !info) {
     showError('There is no image to save yet.');
     return;
   }
+  if (saving) return; // one at a time
+  const format = $('save-format').value === 'jpeg' ? 'jpeg' : 'png';
+  const { size, capped } = saveSize();
+  window.warpvis.saveNote = capped ? `The image is ${size[0]}×${size[1]}: the daemon renders at most that at this shape.` : '';
+  if (capped) showError(window.warpvis.saveNote);
+  const frame = display.bitmap;
+  if (format === 'png' && frame.width === size[0] && frame.height === size[1] && !interacting) {
+    writeImage(frame, name, format);
+    return;
+  }
+  saving = { name, format, size, id: null };
+  dirty = true;
+  flush();
+}
+
+// The frame the daemon rendered for `saving` has arrived (or failed: header null).
+async function savedFrameArrived(header) {
+  const s = saving;
+  saving = null;
+  if (header) {
+    try {
+      const bitmap = await createImageBitmap(new Blob([header.payload], { type: header.encoding === 'png' ? 'image/png' : 'image/jpeg' }));
+      writeImage(bitmap, s.name, s.format);
+      bitmap.close();
+    } catch (err) {
+      showError(`The image could not be decoded (${err.message}).`);
+    }
+  }
+  requestFrame(); // back to the view's size
+}
+
+function writeImage(frame, name, format) {
   const out = document.createElement('canvas');
   out.width = frame.width;
   out.height = frame.height;
   const ctx = out.getContext('2d');
   ctx.drawImage(frame, 0, 0);
   const viewRect = $('view').getBoundingClientRect();
-  const k = frame.width / Math.max(viewRect.width, 1);  // frame pixels per CSS pixel
+  const k = frame.width / Math.max(viewRect.width, 1);  // image pixels per CSS pixel
   const place = (el) => {
     const r = el.getBoundingClientRect();
     return [(r.left - viewRect.left) * k, (r.top - viewRect.top) * k, r.width * k, r.height * k];
   };
-  if (scalarBar.state) scalarBar.paint(ctx, ...place($('scalar-bar')), k);
+  const bar = scalarBar.state ? scalarBar.paint(ctx, ...place($('scalar-bar')), k) : null;
   if (orientation.axes) orientation.paint(ctx, ...place($('orientation')), k);
+  const type = format === 'jpeg' ? 'image/jpeg' : 'image/png';
   out.toBlob((blob) => {
     if (!blob) return showError('The image could not be encoded.');
-    window.warpvis.saved = { width: out.width, height: out.height, bytes: blob.size };
+    window.warpvis.saved = { width: out.width, height: out.height, bytes: blob.size, type, scalarBar: bar };
     const url = URL.createObjectURL(blob);
     const a = document.createElement('a');
     a.href = url;
-    a.download = `${name}.png`;
+    a.download = `${name}.${format === 'jpeg' ? 'jpg' : 'png'}`;
     document.body.append(a);
     a.click();
     a.remove();
     setTimeout(() => URL.revokeObjectURL(url), 1000);
-  }, 'image/png');
+  }, type, format === 'jpeg' ? SAVE_JPEG / 100 : undefined);
 }
 $('save').addEventListener('click', saveImage);
 

@@ -102,6 +102,6 @@ export class ScalarBar {
       if (Math.abs(ty - yOf(lo)) > 1.2 * font && Math.abs(ty - yOf(hi)) > 1.2 * font) mark(v, formatNumber(v));
     }
     ctx.restore();
-    return { title, preset, range: [lo, hi], mapping, ticks: ticks.sort((a, b) => a.value - b.value) };
+    return { title, preset, range: [lo, hi], mapping, ticks: ticks.sort((a, b) => a.value - b.value), bar: { x: barX, y: top, width: barW, height: bottom - top } };
   }
 }

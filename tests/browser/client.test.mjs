@@ -231,6 +231,51 @@ test('Save image writes a PNG of the frame\'s size', async () => {
   assert.match(download.suggestedFilename(), /^warpvis-demo-density-step\d+\.png$/);
 });
 
+// The size of a JPEG from its first start-of-frame marker (SOF0..SOF2).
+function jpegSize(jpg) {
+  assert.equal(jpg.readUInt16BE(0), 0xffd8, 'not a JPEG');
+  for (let at = 2; at + 9 < jpg.length;) {
+    const marker = jpg.readUInt16BE(at);
+    if (marker >= 0xffc0 && marker <= 0xffc2) return [jpg.readUInt16BE(at + 7), jpg.readUInt16BE(at + 5)];
+    at += 2 + jpg.readUInt16BE(at + 2);
+  }
+  assert.fail('a JPEG without a frame header');
+}
+
+test('Save image renders the view again at a chosen size, as PNG or JPEG, with the scalar bar', async () => {
+  const { readFileSync } = await import('node:fs');
+  const last = await page.evaluate(() => window.warpvis.lastFrame);
+  await page.selectOption('#save-size', '2');
+  let [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
+  const png = readFileSync(await download.path());
+  assert.equal(png.subarray(1, 4).toString('latin1'), 'PNG');
+  assert.deepEqual([png.readUInt32BE(16), png.readUInt32BE(20)], [2 * last.width, 2 * last.height]);
+  const saved = await page.evaluate(() => window.warpvis.saved);
+  assert.deepEqual([saved.width, saved.height, saved.type], [2 * last.width, 2 * last.height, 'image/png']);
+  // The scalar bar is drawn into the image (the daemon's frame has none): the middle of its colour
+  // ramp in the saved PNG has the colour map's colour half way up the range.
+  const b = saved.scalarBar.bar;
+  const [got, want] = await page.evaluate(async ({ data, x, y, preset }) => {
+    const bytes = Uint8Array.from(atob(data), (c) => c.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
+    const c = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
+    c.drawImage(bitmap, 0, 0);
+    const { colorAt } = await import('./colormaps.js');
+    return [[...c.getImageData(x, y, 1, 1).data.slice(0, 3)], colorAt(preset, 0.5).map((v) => Math.round(255 * v))];
+  }, { data: png.toString('base64'), x: Math.round(b.x + b.width / 2), y: Math.round(b.y + b.height / 2), preset: saved.scalarBar.preset });
+  for (let i = 0; i < 3; i++) assert.ok(Math.abs(got[i] - want[i]) <= 8, `bar colour ${got} against ${want}`);
+  await page.selectOption('#save-format', 'jpeg');
+  await page.selectOption('#save-size', '1');
+  [download] = await Promise.all([page.waitForEvent('download'), page.click('#save')]);
+  assert.match(download.suggestedFilename(), /\.jpg$/);
+  assert.deepEqual(jpegSize(readFileSync(await download.path())), [last.width, last.height]);
+  // The view goes back to its own size after the saved frame.
+  await settled(page);
+  const after = await page.evaluate(() => window.warpvis.lastFrame);
+  assert.deepEqual([after.width, after.height], [last.width, last.height]);
+  await page.selectOption('#save-format', 'png');
+});
+
 test('playback says the rate it achieves against the rate asked', async () => {
   await page.locator('#play').scrollIntoViewIfNeeded();
   await page.selectOption('#speed', '60');
