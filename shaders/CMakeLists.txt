@@ -6,6 +6,8 @@ set(WARPVIS_SHADER_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/sample.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/raycast.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/slice.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/background.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/background.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/resolve.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/bricks.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/bricks.frag

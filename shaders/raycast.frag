@@ -12,7 +12,8 @@
 //   MULTI_ZONE     samples go to sampleZones (sample.glsl) in box-relative space
 //   SHADING        each sample with opacity is lit (sample.glsl shadeSample*)
 //   SURFACES       the surface pass (surface.frag) ran first: a ray ends at the surface's t and
-//                  the volume composites over the surface pass's colour, not the background
+//                  the volume composites over the surfaces (background.glsl underAt)
+//   BACKGROUND_GRADIENT  the background is a vertical gradient (background.glsl)
 
 layout(location = 0) out vec4 outColor;
 
@@ -23,7 +24,6 @@ uniform vec3 uStepUp;
 uniform vec2 uViewport;   // W, H
 uniform vec3 uBoxSize;
 uniform float uStep;      // h, world units
-uniform vec4 uBackground;
 #ifdef COUNT_SAMPLES
 layout(std430, binding = 0) buffer SampleCount { uint uSampleCount; };
 #endif
@@ -31,8 +31,7 @@ layout(std430, binding = 0) buffer SampleCount { uint uSampleCount; };
 layout(binding = 3) uniform sampler2D uRayBounds;  // (first entry t, -last exit t) per pixel
 #endif
 #ifdef SURFACES
-layout(binding = 6) uniform sampler2D uSurfaceColor;  // the surfaces over the background
-layout(binding = 7) uniform sampler2D uSurfaceT;      // where the ray meets a surface (3e38: none)
+layout(binding = 7) uniform sampler2D uSurfaceT;  // where the ray meets a surface (3e38: none)
 #endif
 
 const float kEarlyTerminationAlpha = 0.99;  // Compositing.h
@@ -62,11 +61,10 @@ void main() {
 #ifdef SURFACES
   // Samples at t_k < t_surface are in front of the surface; the rest are hidden by it.
   const float tEnd = min(tFar, texelFetch(uSurfaceT, ivec2(gl_FragCoord.xy), 0).r);
-  const vec4 under = texelFetch(uSurfaceColor, ivec2(gl_FragCoord.xy), 0);
 #else
   const float tEnd = tFar;
-  const vec4 under = uBackground;
 #endif
+  const vec4 under = underAt(gl_FragCoord.xy);
 
   vec3 color = vec3(0.0);
   float alpha = 0.0;

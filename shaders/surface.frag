@@ -1,4 +1,4 @@
-// Surfaces and outlines, pass 1 of a scene with surfaces: the lit colour over the background
+// Surfaces and outlines, pass 1 of a scene with surfaces: the lit colour (on a transparent clear)
 // and, for the rays of the volume pass, the distance t at which they end here (as bricks.frag:
 // perspective, from the camera; orthographic, from the image plane through it). Lighting is
 // sample.glsl's headlit (render/Lighting.h); outlines and degenerate normals are unlit.

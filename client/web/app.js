@@ -29,6 +29,8 @@ const view = {
   surfaces: [], // the daemon's surface texts ("k=0", "boundary@1:0.8,0.8,0.8")
   outline: false,
   shading: false, // gradient lighting (the daemon refuses it in resampled mode)
+  background: '#000000', // CSS hex; with backgroundTop a vertical gradient from it (bottom) to that (top)
+  backgroundTop: null,
 };
 let haveRange = false; // the editor's range is chosen (from the URL or the user), keep it on open
 let info = null; // the `opened` message of the dataset shown
@@ -126,6 +128,8 @@ function buildScene() {
   scene.surfaces = view.surfaces;
   scene.outline = view.outline;
   scene.shading = view.shading && view.mode !== 'resampled';
+  const rgb = (hex) => [1, 3, 5].map((i) => Number((parseInt(hex.slice(i, i + 2), 16) / 255).toFixed(4)));
+  scene.background = view.backgroundTop ? { bottom: rgb(view.background), top: rgb(view.backgroundTop) } : rgb(view.background);
   if (view.camera) scene.camera = view.camera;
   // Following a live dataset: the daemon picks the newest step and renders again when one
   // arrives; an explicit step would stop that.
@@ -766,6 +770,13 @@ $('shading').addEventListener('change', () => {
   view.shading = $('shading').checked;
   requestFrame();
 });
+function backgroundChanged() {
+  view.background = $('background').value;
+  view.backgroundTop = $('gradient').checked ? $('background-top').value : null;
+  $('background-top').disabled = !$('gradient').checked;
+  requestFrame();
+}
+for (const id of ['background', 'gradient', 'background-top']) $(id).addEventListener('input', backgroundChanged);
 $('samples').addEventListener('change', () => {
   view.samples = Number($('samples').value);
   requestFrame();
@@ -836,6 +847,8 @@ function applyHash(h) {
   if (h.surfaces) view.surfaces = h.surfaces;
   if (h.outline !== undefined) view.outline = h.outline;
   if (h.shading !== undefined) view.shading = h.shading;
+  if (h.background) view.background = h.background;
+  if (h.backgroundTop !== undefined) view.backgroundTop = h.backgroundTop;
   if (h.warpVoxels !== undefined) view.warpVoxels = h.warpVoxels;
   if (h.warpMethod) view.warpMethod = h.warpMethod === 'tetra' ? 'tetra' : 'trilinear';
   if (h.field) view.field = h.field;
@@ -850,6 +863,10 @@ function applyHash(h) {
   $('surfaces').value = view.surfaces.join(' ');
   $('outline').checked = view.outline;
   $('shading').checked = view.shading;
+  $('background').value = view.background;
+  $('gradient').checked = Boolean(view.backgroundTop);
+  if (view.backgroundTop) $('background-top').value = view.backgroundTop;
+  $('background-top').disabled = !view.backgroundTop;
   $('warp-voxels').value = String(view.warpVoxels);
   $('warp-method').value = view.warpMethod;
 }

@@ -1,7 +1,7 @@
 // The whole view in the URL's hash, so a link reopens the same view:
 //   #dataset=demo&field=density&step=3&camera=px,py,pz,fx,fy,fz,ux,uy,uz
 //    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500
-//    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1&shading=1
+//    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1&shading=1&bg=000000&bg2=52576e
 // Only what differs from the defaults needs to be there; unknown keys are ignored.
 import { cameraFromText, cameraToText } from './camera.js';
 
@@ -30,6 +30,9 @@ export function readHash(hash = location.hash) {
   if (p.get('surfaces')) out.surfaces = p.get('surfaces').split(/[\s;]+/).filter(Boolean);
   if (p.has('outline')) out.outline = p.get('outline') === '1';
   if (p.has('shading')) out.shading = p.get('shading') === '1';
+  const hex = (k) => (/^[0-9a-f]{6}$/i.test(p.get(k) ?? '') ? `#${p.get(k).toLowerCase()}` : undefined);
+  if (hex('bg')) out.background = hex('bg');
+  if (p.has('bg2')) out.backgroundTop = hex('bg2') ?? null;
   return out;
 }
 
@@ -51,6 +54,8 @@ export function writeHash(v) {
   if (v.surfaces && v.surfaces.length) p.set('surfaces', v.surfaces.join(' '));
   if (v.outline) p.set('outline', '1');
   if (v.shading) p.set('shading', '1');
+  if (v.background && v.background !== '#000000') p.set('bg', v.background.slice(1));
+  if (v.backgroundTop) p.set('bg2', v.backgroundTop.slice(1));
   // URLSearchParams escapes ',' and ':'; they are safe in a fragment and keep the link readable.
   return '#' + p.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%2F/g, '/').replace(/%40/g, '@')
     .replace(/%3D/g, '=');

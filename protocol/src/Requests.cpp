@@ -72,7 +72,20 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   s.opacityUnitDistance = r.number("opacity_unit_distance");
   s.slices = r.integer("slices", 1, 1 << 20);
   s.resampled = r.integer("resampled", 2, 1 << 14);
-  s.background = r.numbers<3>("background");
+  if (const json* bg = r.raw("background")) {
+    if (bg->is_object()) {
+      ObjectReader b(*bg, r.path("background"));
+      const auto bottom = b.numbers<3>("bottom");
+      const auto top = b.numbers<3>("top");
+      if (!bottom || !top) {
+        ObjectReader::fail(r.path("background"), "a gradient needs \"bottom\" and \"top\", each [r, g, b]");
+      }
+      b.finish();
+      s.background = Background{*bottom, *top};
+    } else {
+      s.background = Background{*r.numbers<3>("background"), std::nullopt};
+    }
+  }
   if (const json* surfaces = r.raw("surfaces")) {
     // The daemon reads each text (naming the one that is wrong); here only its shape.
     if (!surfaces->is_array() || surfaces->size() > 64) {
@@ -291,7 +304,11 @@ json bodyJson(const SceneUpdate& s) {
   put(j, "opacity_unit_distance", s.opacityUnitDistance);
   put(j, "slices", s.slices);
   put(j, "resampled", s.resampled);
-  put(j, "background", s.background);
+  if (s.background && s.background->top) {
+    j["background"] = {{"bottom", s.background->bottom}, {"top", *s.background->top}};
+  } else if (s.background) {
+    j["background"] = s.background->bottom;
+  }
   put(j, "surfaces", s.surfaces);
   put(j, "outline", s.outline);
   put(j, "shading", s.shading);

@@ -124,9 +124,16 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
   s.sampleDistance = o.sampleDistance;
   s.opacityUnitDistance = o.unitDistance;
   s.resampledResolution = o.resampled;
-  auto bg = numbers(o.background, 3, "--background");
+  // R,G,B or BOTTOM:TOP (each R,G,B): one colour or a vertical gradient.
+  const std::size_t colon = o.background.find(':');
+  auto bg = numbers(o.background.substr(0, colon), 3, "--background");
   if (!bg) return bg.error();
   s.background = {(*bg)[0], (*bg)[1], (*bg)[2], 1.0};
+  if (colon != std::string::npos) {
+    auto top = numbers(o.background.substr(colon + 1), 3, "--background (the top colour, after ':')");
+    if (!top) return top.error();
+    s.backgroundTop = glm::dvec4((*top)[0], (*top)[1], (*top)[2], 1.0);
+  }
   for (const std::string& text : o.surfaces) {
     auto surface = render::parseSurface(text);
     if (!surface) return makeError(surface.error().code, "--surface: " + surface.error().message);
@@ -483,7 +490,8 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--sample-distance", o->sampleDistance, "World units between ray samples (default diagonal/500)");
   cmd->add_option("--unit-distance", o->unitDistance, "Opacity unit distance (default diagonal/60)");
   cmd->add_option("--resampled", o->resampled, "Resampled grid points along the longest side (default 256)");
-  cmd->add_option("--background", o->background, "R,G,B in 0..1 (default 0,0,0)");
+  cmd->add_option("--background", o->background,
+                  "R,G,B in 0..1 (default 0,0,0), or BOTTOM:TOP (R,G,B:R,G,B) for a vertical gradient");
   cmd->add_option("--surface", o->surfaces,
                   "An opaque surface, repeatable: WHERE[@ZONE][:COLOR], WHERE boundary or i=N, j=N, k=N (node "
                   "index, -1 the last), COLOR scalar or R,G,B (e.g. k=0, boundary@2:0.8,0.8,0.8)");

@@ -127,6 +127,37 @@ test('an opaque surface hides the volume behind it, the outline draws the zone\'
   assert.deepEqual(page.problems, []);
 });
 
+test('the background takes a colour and a vertical gradient', async () => {
+  const corner = (y) => page.evaluate((fy) => {
+    const c = document.getElementById('view');
+    return [...c.getContext('2d').getImageData(3, Math.round(fy * (c.height - 1)), 1, 1).data.slice(0, 3)];
+  }, y);
+  const near = (got, want, what) => {
+    for (let i = 0; i < 3; i++) assert.ok(Math.abs(got[i] - want[i]) <= 14, `${what}: ${got} against ${want}`);
+  };
+  let frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#background').fill('#204060');
+  await page.check('#gradient');
+  await page.locator('#background-top').fill('#e0c080');
+  await settled(page, { after: frames });
+  await screenshot(page, '3e-gradient');
+  // The canvas's first and last rows: the top colour and the bottom colour (JPEG's rounding).
+  near(await corner(0), [0xe0, 0xc0, 0x80], 'top row');
+  near(await corner(1), [0x20, 0x40, 0x60], 'bottom row');
+  near(await corner(0.5), [0x80, 0x80, 0x70], 'middle row');
+  // The URL keeps it (written a moment after the change).
+  await page.waitForFunction(() => /bg=204060&bg2=e0c080/.test(location.hash), null, { timeout: 10000 });
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.uncheck('#gradient');
+  await settled(page, { after: frames });
+  near(await corner(0), [0x20, 0x40, 0x60], 'one colour, top row');
+  frames = await page.evaluate(() => window.warpvis.framesDrawn);
+  await page.locator('#background').fill('#000000');
+  await settled(page, { after: frames });
+  near(await corner(0), [0, 0, 0], 'black again');
+  assert.deepEqual(page.problems, []);
+});
+
 test('the scalar bar labels the transfer function\'s range with round ticks', async () => {
   const read = () => page.evaluate(() => ({ bar: window.warpvis.scalarBar, tf: window.warpvis.transfer, view: window.warpvis.view }));
   let { bar, tf, view } = await read();

@@ -37,7 +37,7 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   s.size = std::array<std::int64_t, 2>{640, 480};
   s.mode = "slice";
   s.slices = 200;
-  s.background = std::array<double, 3>{0.1, 0.2, 0.3};
+  s.background = Background{{0.1, 0.2, 0.3}, std::nullopt};
   s.surfaces = std::vector<std::string>{"k=0", "boundary@1:0.5,0.5,0.5"};
   s.outline = true;
   s.shading = true;
@@ -46,8 +46,11 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   p.fps = 24;
   p.first = 2;
   p.loop = false;
-  const std::vector<RequestBody> bodies = {Hello{1, "t"}, ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},   s, p,
-                                           Pause{},       StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
+  SceneUpdate gradient;
+  gradient.background = Background{{0.0, 0.0, 0.1}, std::array<double, 3>{0.4, 0.5, 0.6}};
+  const std::vector<RequestBody> bodies = {Hello{1, "t"},  ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},
+                                           s,              gradient,       p,
+                                           Pause{},        StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
   for (const RequestBody& body : bodies) {
     Request r{7, body};
     const std::string text = toJson(r).dump();
@@ -75,6 +78,12 @@ TEST(ProtocolTest, MalformedRequestsAreRefusedNamingWhatIsWrong) {
   EXPECT_EQ(parseBad(R"({"type":"scene","surfaces":[3]})").error.message,
             "scene.surfaces[0]: expected a surface text of at most 128 characters (boundary, i=N, j=N, k=N)");
   EXPECT_EQ(parseBad(R"({"type":"scene","outline":1})").error.message, "scene.outline: expected true or false");
+  EXPECT_EQ(parseBad(R"({"type":"scene","background":{"bottom":[0,0,0]}})").error.message,
+            "scene.background: a gradient needs \"bottom\" and \"top\", each [r, g, b]");
+  EXPECT_EQ(parseBad(R"({"type":"scene","background":{"bottom":[0,0,0],"top":[1,1],"x":1}})").error.message,
+            "scene.background.top: expected 3 numbers");
+  EXPECT_EQ(parseBad(R"({"type":"scene","background":{"bottom":[0,0,0],"top":[1,1,1],"x":1}})").error.message,
+            "scene.background.x: unknown key");
   EXPECT_EQ(parseBad(R"({"type":"play","fps":0})").error.message, "play.fps: 0.000000 is outside (0, 240]");
   EXPECT_EQ(parseBad(R"({"type":"hello","id":-4})").error.message, "message.id: -4 is outside 0..9007199254740991");
   EXPECT_EQ(parseBad(std::string(100, ' '), 50).error.code, ErrorCode::LimitExceeded);

@@ -22,6 +22,17 @@ grep -q "raycast+STENCIL+RAY_BOUNDS on" <<<"$("$warpvis" render "$dir/shell.json
 out=$("$warpvis" render "$dir/shell.json" "${common[@]}" --compare-reference --diff "$dir/diff.png" -o "$dir/c.png" 2>&1)
 grep -Eq "against the reference .*: rmse [0-9.]+, psnr [0-9.inf]+ dB, max [0-9]+; predicted rmse" <<<"$out"
 [ -s "$dir/diff.png" ]
+# A vertical gradient, BOTTOM:TOP: the ray caster and the reference composite over the same rows,
+# and it is not the default black.
+for mode in raycast reference; do
+  "$warpvis" render "$dir/shell.json" "${common[@]}" --mode "$mode" --step 1 --background 0,0,0.2:0.9,0.9,1 \
+    -o "$dir/gradient-$mode.png" >/dev/null
+done
+"$warpvis" compare "$dir/gradient-raycast.png" "$dir/gradient-reference.png" --max-rmse 2
+if "$warpvis" compare "$dir/gradient-raycast.png" "$dir/raycast.png" --max-rmse 2 >/dev/null 2>&1; then
+  echo "the gradient background did not change the image"
+  exit 1
+fi
 # Explicit camera and transfer function as JSON, ParaView's names.
 "$warpvis" render "$dir/shell.json" --size 32x24 --warp-voxels 32768 -o "$dir/json.png" \
   --camera '{"position": [8, 6, 12], "focal_point": [0, 0, 0], "view_up": [0, 1, 0], "view_angle": 40}' \
@@ -45,6 +56,8 @@ refuse "unknown preset\|known presets\|viridis" --tf rainbow
 refuse "focal_point" --camera '{"position": [0, 0, 1], "focal_point": [0, 0, 1]}'
 refuse "view_up" --camera '{"view_up": [0, 0]}'
 refuse "mode" --mode ultra
+refuse "the top colour, after ':'" --background 0,0,0:1,1
+refuse "background.top\[2\]: 2 is outside 0..1" --background 0,0,0:1,1,2
 refuse "opacity" --tf '{"color": [[0, 0, 0, 0]], "opacity": [[1, 0.5], [0, 0.2]]}'
 refuse "out of range" --step 7
 refuse "needs --compare-reference" --diff "$dir/d.png"

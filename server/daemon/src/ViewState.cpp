@@ -120,7 +120,9 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   if (u.slices) s.slices = static_cast<int>(*u.slices);
   if (u.resampled) s.resampledResolution = static_cast<int>(*u.resampled);
   if (u.background) {
-    s.background = {(*u.background)[0], (*u.background)[1], (*u.background)[2], 1.0};
+    const auto rgba = [](const std::array<double, 3>& c) { return glm::dvec4(c[0], c[1], c[2], 1.0); };
+    s.background = rgba(u.background->bottom);
+    s.backgroundTop = u.background->top ? std::optional(rgba(*u.background->top)) : std::nullopt;
   }
   if (u.surfaces) {
     std::vector<render::Surface> surfaces;
@@ -189,6 +191,13 @@ json surfaceTexts(const std::vector<render::Surface>& surfaces) {
   for (const render::Surface& f : surfaces) texts.push_back(render::toString(f));
   return texts;
 }
+
+// As the scene key reads it: [r, g, b], or {"bottom", "top"} for a gradient.
+json backgroundJson(const render::Scene& s) {
+  const auto rgb = [](const glm::dvec4& c) { return json::array({c.r, c.g, c.b}); };
+  if (s.backgroundTop) return {{"bottom", rgb(s.background)}, {"top", rgb(*s.backgroundTop)}};
+  return rgb(s.background);
+}
 }  // namespace
 
 grid::Aabb boxOfZones(const ViewContext& context, const std::vector<std::size_t>& zones) {
@@ -218,7 +227,7 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"opacity_unit_distance", s.opacityUnitDistance},
           {"slices", s.slices},
           {"resampled", s.resampledResolution},
-          {"background", {s.background.r, s.background.g, s.background.b}},
+          {"background", backgroundJson(s)},
           {"surfaces", surfaceTexts(s.surfaces)},
           {"outline", s.outline},
           {"shading", s.shading},

@@ -77,6 +77,14 @@ struct Quality {
   std::optional<std::string> subsampling;  // "420" (default), "422", "444", "gray"
 };
 
+// A scene's background: one colour (`top` absent) or a gradient from `bottom` (the bottom row)
+// to `top` (the top row).
+struct Background {
+  std::array<double, 3> bottom{};
+  std::optional<std::array<double, 3>> top;
+  bool operator==(const Background&) const = default;
+};
+
 // A scene delta: every key present replaces that part of the session's scene; absent keys keep
 // their values. `camera` may itself be partial (ParaView names, see SceneJson.h); `view`
 // [azimuth, elevation] refits the camera to the visible zones from that direction; `fit` refits
@@ -96,7 +104,8 @@ struct SceneUpdate {
   std::optional<double> sampleDistance;  // world units; 0: automatic
   std::optional<double> opacityUnitDistance;
   std::optional<std::int64_t> slices, resampled;
-  std::optional<std::array<double, 3>> background;
+  // `[r, g, b]`: one colour; `{"bottom": [r, g, b], "top": [r, g, b]}`: a vertical gradient.
+  std::optional<Background> background;
   // Opaque surfaces in the text form of server/render Surfaces.h ("k=0", "boundary@2:0.8,0.8,0.8");
   // [] none. `outline`: the visible zones' edges.
   std::optional<std::vector<std::string>> surfaces;

@@ -185,7 +185,6 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
   if (withBound) out.bound.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0.0f);
   const RayFrame frame = makeRayFrame(scene.camera, width, height);
   const TransferFunction& tf = scene.transfer;
-  const glm::dvec4 background = scene.background;
   std::vector<RowStats> rows(static_cast<std::size_t>(height));
 
   parallelFor(height, options.threads, [&](std::int64_t row) {
@@ -273,7 +272,7 @@ Result<ReferenceImage> renderReference(const Scene& scene, std::span<const Refer
         // The last sample looked at was inside and its successor lies beyond the box.
         if (withBound && prevInside && (!terminated || k + 1 == range.end)) bound += prevEdge;
       }
-      const glm::dvec4 px = acc.over(background);
+      const glm::dvec4 px = acc.over(backgroundAt(scene, y));
       std::uint8_t* dst = out.image.pixel(x, y);
       for (int ch = 0; ch < 4; ++ch) dst[ch] = image::toUnorm8(px[ch]);
       if (withBound) {

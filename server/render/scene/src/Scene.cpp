@@ -2,6 +2,7 @@
 
 #include "Format.h"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <string>
@@ -121,6 +122,12 @@ Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const 
       return makeError(ErrorCode::InvalidArgument,
                        "scene.background[" + std::to_string(c) + "]: " + num(v) + " is outside 0..1");
     }
+    if (!scene.backgroundTop) continue;
+    const double top = (*scene.backgroundTop)[c];
+    if (!(top >= 0.0 && top <= 1.0)) {
+      return makeError(ErrorCode::InvalidArgument,
+                       "scene.background.top[" + std::to_string(c) + "]: " + num(top) + " is outside 0..1");
+    }
   }
   if (!std::isfinite(scene.errorTarget) || !(scene.errorTarget >= 0.0)) {
     return makeError(ErrorCode::InvalidArgument, "scene.error_target: " + num(scene.errorTarget) +
@@ -164,6 +171,13 @@ Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const 
                      "scene.opacity_unit_distance: " + num(resolved.opacityUnitDistance) + " is not positive");
   }
   return {};
+}
+
+glm::dvec4 backgroundAt(const Scene& scene, int row) {
+  if (!scene.backgroundTop) return scene.background;
+  // The GPU's gl_FragCoord.y - 0.5 is the row from the bottom: height - 1 - row.
+  const double fromBottom = double(scene.height - 1 - row) / double(std::max(scene.height - 1, 1));
+  return scene.background + std::clamp(fromBottom, 0.0, 1.0) * (*scene.backgroundTop - scene.background);
 }
 
 Scene resolveScene(const Scene& scene, const grid::Aabb& box) {

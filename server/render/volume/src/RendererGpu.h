@@ -11,6 +11,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <optional>
@@ -50,6 +51,13 @@ struct Uniforms {
   void set(const char* name, const glm::mat4& m) const {
     glProgramUniformMatrix4fv(program, at(name), 1, GL_FALSE, glm::value_ptr(m));
   }
+  // background.glsl's uniforms (those a variant left out are ignored: location -1).
+  void setBackground(const Scene& scene) const {
+    set("uBackground", glm::vec4(scene.background));
+    if (!scene.backgroundTop) return;
+    set("uBackgroundTop", glm::vec4(*scene.backgroundTop));
+    set("uBackgroundRows", static_cast<float>(std::max(scene.height - 1, 1)));
+  }
 };
 
 // What setVolume and setVolumes check of a zone and its warp; `name` names the zone in errors.
@@ -80,7 +88,6 @@ struct VolumeRenderer::Gpu {
   gl::Framebuffer fbo{gl::NoCreate}, accumulationFbo{gl::NoCreate};
   gl::Buffer pbo{gl::NoCreate};
   gl::Buffer counter{gl::NoCreate};
-  gl::Program resolve{gl::NoCreate};
   // Empty-space skipping: occupied bricks (per zone), their instance buffer, the per-pixel
   // (entry, -exit) target and the programs that draw it (perspective, orthographic).
   std::optional<detail::Bricks> bricks;
@@ -89,9 +96,8 @@ struct VolumeRenderer::Gpu {
   gl::Texture bounds{gl::NoCreate};
   gl::Framebuffer boundsFbo{gl::NoCreate};
   std::array<gl::Program, 2> brickPrograms{gl::Program(gl::NoCreate), gl::Program(gl::NoCreate)};
-  // Surfaces: the mesh (and the key of the scene parts it was built from), the pass's targets
-  // (the lit surfaces over the background, the rays' end t, its own depth buffer) and the slice
-  // resolve over them (resolveSurfaces).
+  // Surfaces: the mesh (and the key of the scene parts it was built from) and the pass's targets
+  // (the lit surfaces on transparent, the rays' end t, its own depth buffer).
   std::string surfaceKey;
   gl::Buffer surfaceVertices{gl::NoCreate}, surfaceIndices{gl::NoCreate};
   gl::VertexArray surfaceVao{gl::NoCreate};
@@ -99,7 +105,6 @@ struct VolumeRenderer::Gpu {
   gl::Texture surfaceColor{gl::NoCreate}, surfaceT{gl::NoCreate};
   gl::Renderbuffer surfaceDepth{gl::NoCreate};
   gl::Framebuffer surfaceFbo{gl::NoCreate};
-  gl::Program resolveSurfaces{gl::NoCreate};
   int width = 0, height = 0;
   double uploadSeconds = 0.0;
 };

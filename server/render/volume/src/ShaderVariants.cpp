@@ -1,6 +1,8 @@
 #include <warpvis/render/ShaderVariants.h>
 #include <warpvis/shaders/Program.h>
 
+#include <span>
+
 namespace warpvis::render {
 
 const char* toString(ScalarFormat f) {
@@ -18,12 +20,20 @@ const char* toString(Pass p) {
     case Pass::Slice: return "slice";
     case Pass::Resampled: return "resampled";
     case Pass::Surface: return "surface";
+    case Pass::Resolve: return "resolve";
+    case Pass::Background: return "background";
   }
   return "?";
 }
 
 std::vector<gl::Define> ShaderFeatures::defines() const {
   std::vector<gl::Define> d;
+  if (pass == Pass::Resolve || pass == Pass::Background) {
+    // What lies under the volume: background.glsl's features only.
+    if (surfaces) d.push_back({"SURFACES"});
+    if (backgroundGradient) d.push_back({"BACKGROUND_GRADIENT"});
+    return d;
+  }
   if (pass == Pass::Surface) {
     // Surfaces read node values, not samples: only the table's mapping and the projection apply.
     if (logMapping) d.push_back({"LOG_MAPPING"});
@@ -49,6 +59,8 @@ std::vector<gl::Define> ShaderFeatures::defines() const {
   if (multiZone && overlap && pass != Pass::Resampled) d.push_back({"OVERLAP"});
   if (surfaces) d.push_back({"SURFACES"});
   if (shading && pass != Pass::Resampled) d.push_back({"SHADING"});
+  // Slices composite over the background in the resolve pass, not in slice.frag.
+  if (backgroundGradient && pass != Pass::Slice) d.push_back({"BACKGROUND_GRADIENT"});
   return d;
 }
 
@@ -59,12 +71,20 @@ std::string ShaderFeatures::key() const {
 }
 
 namespace {
-const char* fragmentFile(const ShaderFeatures& features) {
+// Each pass's stages: the vertex file and the fragment files joined in order.
+Result<gl::Program> buildPass(const ShaderFeatures& features, std::span<const gl::Define> defines,
+                              const std::string& name) {
   switch (features.pass) {
-    case Pass::Slice: return "slice.frag";
-    case Pass::Surface: return "surface.frag";
-    default: return "raycast.frag";
+    case Pass::Slice: return shaders::buildProgram("volume.vert", {"sample.glsl", "slice.frag"}, defines, name);
+    case Pass::Surface: return shaders::buildProgram("surface.vert", {"sample.glsl", "surface.frag"}, defines, name);
+    case Pass::Resolve:
+      return shaders::buildProgram("fullscreen.vert", {"background.glsl", "resolve.frag"}, defines, name);
+    case Pass::Background:
+      return shaders::buildProgram("fullscreen.vert", {"background.glsl", "background.frag"}, defines, name);
+    case Pass::Raycast:
+    case Pass::Resampled: break;
   }
+  return shaders::buildProgram("volume.vert", {"background.glsl", "sample.glsl", "raycast.frag"}, defines, name);
 }
 }  // namespace
 
@@ -73,8 +93,7 @@ Result<const gl::Program*> ProgramCache::get(const ShaderFeatures& features) {
   if (auto it = mPrograms.find(key); it != mPrograms.end()) return it->second.get();
   // The vertex stages have no features: only the fragment stage gets the defines.
   const std::vector<gl::Define> defines = features.defines();
-  const char* vertex = features.pass == Pass::Surface ? "surface.vert" : "volume.vert";
-  auto program = shaders::buildProgram(vertex, {"sample.glsl", fragmentFile(features)}, defines, "volume " + key);
+  auto program = buildPass(features, defines, "volume " + key);
   if (!program) return program.error();
   ++mCompiles;
   auto owned = std::make_unique<gl::Program>(std::move(*program));

@@ -1,6 +1,6 @@
 // The surface pass of VolumeRenderer: the scene's surfaces and outline as meshes of the grid's
 // nodes (SurfaceMesh.h), drawn with depth test into the two targets the volume pass reads: the
-// lit surfaces over the background (the colour the rays and slices composite over) and the
+// lit surfaces on transparent (the passes after it put the background under them) and the
 // distance t at which each pixel's ray meets a surface (where the ray ends, and behind which
 // slices are hidden). The mesh is rebuilt only when the surfaces, the outline or the visible
 // zones change; the colour by scalar comes from the volume's scalar texture, so a new time step
@@ -81,7 +81,9 @@ Result<bool> VolumeRenderer::drawSurfaces(const Scene& scene, const glm::mat4& v
     }
   }
 
-  const glm::vec3 lineColor = lineColorFor(scene.background);
+  // A gradient's middle decides (lines run across it).
+  const glm::vec3 lineColor =
+      lineColorFor(scene.backgroundTop ? 0.5 * (scene.background + *scene.backgroundTop) : scene.background);
   std::string key = scene.outline ? "outline" : "";
   for (const Surface& s : scene.surfaces) key += "|" + toString(s);
   // The zones by position in the volume (a new volume clears the key: clearVolumeState).
@@ -136,10 +138,12 @@ Result<bool> VolumeRenderer::drawSurfaces(const Scene& scene, const glm::mat4& v
     glNamedFramebufferDrawBuffers(g.surfaceFbo.id(), 2, buffers);
     if (auto ok = g.surfaceFbo.checkComplete(); !ok) return ok.error();
   }
-  const glm::vec4 bg(scene.background);
+  // Transparent where no surface is: the passes after it put the background under it there
+  // (background.glsl underAt), one colour or a gradient.
+  const float transparent[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   const float none[4] = {kNoSurface, 0.0f, 0.0f, 0.0f};
   const float far = 1.0f;
-  glClearNamedFramebufferfv(g.surfaceFbo.id(), GL_COLOR, 0, &bg.x);
+  glClearNamedFramebufferfv(g.surfaceFbo.id(), GL_COLOR, 0, transparent);
   glClearNamedFramebufferfv(g.surfaceFbo.id(), GL_COLOR, 1, none);
   glClearNamedFramebufferfv(g.surfaceFbo.id(), GL_DEPTH, 0, &far);
   if (g.surfaceTriangleIndices + g.surfaceLineIndices == 0) return true;

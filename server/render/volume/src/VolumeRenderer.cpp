@@ -348,12 +348,19 @@ Result<void> VolumeRenderer::ensureTargets(int width, int height, bool accumulat
     g.accumulationFbo.attach(GL_COLOR_ATTACHMENT0, g.accumulation);
     if (auto ok = g.accumulationFbo.checkComplete(); !ok) return ok.error();
   }
-  if (accumulation && !g.resolve) {
-    auto program = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, {}, "slice resolve");
-    if (!program) return program.error();
-    g.resolve = std::move(*program);
-  }
   return gl::checkError("allocating render targets");
+}
+
+Result<GLuint> VolumeRenderer::underProgram(Pass pass, const Scene& scene, bool surfaces) {
+  ShaderFeatures f;
+  f.pass = pass;
+  f.surfaces = surfaces;
+  f.backgroundGradient = scene.backgroundTop.has_value();
+  auto program = mPrograms->get(f);
+  if (!program) return program.error();
+  const GLuint id = (*program)->id();
+  Uniforms{id}.setBackground(scene);
+  return id;
 }
 
 Result<void> VolumeRenderer::drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
@@ -430,6 +437,7 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.countSamples = mOptions.countSamples;
   f.surfaces = !scene.surfaces.empty() || scene.outline;
   f.shading = scene.shading;
+  f.backgroundGradient = scene.backgroundTop.has_value();
   // Empty-space skipping pays where bricks are empty, and is exact only while the camera is
   // outside every occupied brick (a ray starting inside one would skip to its first exit).
   // Bricks of exterior voxels are empty only because the stencil cuts them: without the stencil
@@ -518,7 +526,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   u.set("uStepUp", toVec3(frame.stepUp));
   u.set("uViewport", glm::vec2(float(scene.width), float(scene.height)));
   u.set("uStep", static_cast<float>(scene.sampleDistance));
-  u.set("uBackground", glm::vec4(scene.background));
+  u.setBackground(scene);
   if (!mMulti) {
     // The warp's decode str = bias + scale · w folded into the range test and the scalar texture
     // coordinate (str + 0.5) / dims (sample.glsl); double here, one rounding to float.
@@ -608,15 +616,22 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
     glEnable(GL_BLEND);
     glBlendFuncSeparate(GL_ONE_MINUS_DST_ALPHA, GL_ONE, GL_ONE_MINUS_DST_ALPHA, GL_ONE);
   } else {
-    // Every pixel is written (the proxy covers the box; outside it the clear shows): with
-    // surfaces, the clear is their colour too, from a copy of the surface target.
-    const glm::vec4 bg(scene.background);
-    glClearNamedFramebufferfv(g.fbo.id(), GL_COLOR, 0, &bg.x);
-    if (surfaces) {
-      glBlitNamedFramebuffer(g.surfaceFbo.id(), g.fbo.id(), 0, 0, scene.width, scene.height, 0, 0, scene.width,
-                             scene.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
+    // Every pixel is written (the proxy covers the box; outside it what lies under the volume
+    // shows): one colour is a clear; a gradient or surfaces are drawn.
     glDisable(GL_BLEND);
+    if (surfaces || features.backgroundGradient) {
+      auto under = underProgram(Pass::Background, scene, surfaces);
+      if (!under) return under.error();
+      glDisable(GL_CULL_FACE);
+      glBindTextureUnit(6, surfaces ? g.surfaceColor.id() : 0);
+      glUseProgram(*under);
+      glBindVertexArray(g.vao.id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glEnable(GL_CULL_FACE);
+    } else {
+      const glm::vec4 bg(scene.background);
+      glClearNamedFramebufferfv(g.fbo.id(), GL_COLOR, 0, &bg.x);
+    }
   }
   if (features.countSamples && !slice) {
     const GLuint zero = 0;
@@ -640,17 +655,9 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   if (slice) {
     // The background under the accumulated slices, into the RGBA8 target.
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, g.fbo.id());
-    if (surfaces && !g.resolveSurfaces) {
-      // Compiled on first use: a renderer that never shows surfaces never builds it.
-      const std::vector<gl::Define> defines{{"SURFACES"}};
-      auto linked = shaders::buildProgram("fullscreen.vert", {"resolve.frag"}, defines, "slice resolve (surfaces)");
-      if (!linked) return linked.error();
-      g.resolveSurfaces = std::move(*linked);
-    }
-    const GLuint resolve = surfaces ? g.resolveSurfaces.id() : g.resolve.id();
-    glUseProgram(resolve);
-    const glm::vec4 bg(scene.background);
-    glProgramUniform4f(resolve, glGetUniformLocation(resolve, "uBackground"), bg.r, bg.g, bg.b, bg.a);
+    auto resolve = underProgram(Pass::Resolve, scene, surfaces);
+    if (!resolve) return resolve.error();
+    glUseProgram(*resolve);
     glBindTextureUnit(0, g.accumulation.id());
     glDrawArrays(GL_TRIANGLES, 0, 3);
   }

@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct Scene {
   int slices = 800;                  // slice mode (the paper's count)
   double opacityUnitDistance = 0.0;  // world units; 0: box diagonal / 60 (the peers' setting)
   glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+  // Set: the background is a vertical gradient, `background` on the bottom row and this on the
+  // top row (ParaView's Background / Background2), linear in the row (backgroundAt).
+  std::optional<glm::dvec4> backgroundTop;
   RenderMode mode = RenderMode::Raycast;
   Filter filter = Filter::Auto;
   double errorTarget = 0.0;  // acceptable warp error in texels for Filter::Auto; 0: 1/256 (hardware suffices)
@@ -78,6 +82,10 @@ struct SceneLimits {
 // list that is not ascending and distinct.
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
                            std::size_t steps);
+
+// The background of image row `row` (0 at the top, as images are stored) of a scene `height`
+// rows high: `background`, or with a gradient the mix from the bottom row's to the top row's.
+glm::dvec4 backgroundAt(const Scene& scene, int row);
 
 // The scene with its automatic values (sampleDistance, opacityUnitDistance) filled in for a
 // volume with this box.

@@ -16,7 +16,10 @@
 namespace warpvis::render {
 
 // Surface: the surfaces and outline of a scene (surface.vert/.frag), drawn before the volume.
-enum class Pass { Raycast, Slice, Resampled, Surface };
+// Resolve: the background (and surfaces) under the slices' accumulation (resolve.frag).
+// Background: the ray caster's target filled with what the volume composites over, where that is
+// more than one colour (background.frag; one colour is a clear).
+enum class Pass { Raycast, Slice, Resampled, Surface, Resolve, Background };
 const char* toString(Pass p);
 
 struct ShaderFeatures {
@@ -39,6 +42,8 @@ struct ShaderFeatures {
   bool surfaces = false;
   // Gradient lighting of the volume's samples (SHADING; warp-texture passes, not resampled).
   bool shading = false;
+  // The background is a vertical gradient (BACKGROUND_GRADIENT; the passes that draw it).
+  bool backgroundGradient = false;
 
   std::vector<gl::Define> defines() const;
   std::string key() const;  // e.g. "raycast+STENCIL+RAY_BOUNDS"

@@ -148,6 +148,10 @@ class VolumeRenderer {
   Result<void> drawRayBounds(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
                              const glm::vec3& forward);
 
+  // The program of a pass that puts what the volume composites over (the background, the
+  // surfaces) on screen (Pass::Background, Pass::Resolve), its background uniforms set.
+  Result<GLuint> underProgram(Pass pass, const Scene& scene, bool surfaces);
+
   // The surface pass (SurfaceMesh.h): the mesh of the scene's surfaces and outline over the
   // visible zones, drawn into the surface targets; false when the scene has none.
   Result<bool> drawSurfaces(const Scene& scene, const glm::mat4& viewProjection, const glm::vec3& eye,
