@@ -8,6 +8,7 @@ import { ScalarBar } from './scalarbar.js';
 import { Interaction } from './interaction.js';
 import { Timeline } from './timeline.js';
 import { TransferEditor, formatNumber } from './transfer.js';
+import { stopsOf } from './colormaps.js';
 import { Stats } from './stats.js';
 import { SHORTCUTS, bindKeyboard } from './keyboard.js';
 import { readHash, writeHash } from './urlstate.js';
@@ -56,7 +57,8 @@ const orientation = new OrientationAxes($('orientation'));
 const stats = new Stats($('stats'));
 const timeline = new Timeline({ slider: $('time'), play: $('play'), speed: $('speed'), prev: $('prev'), next: $('next'), label: $('time-label') });
 const editor = new TransferEditor({
-  preset: $('preset'), lo: $('range-lo'), hi: $('range-hi'), dataRange: $('data-range'), log: $('log'),
+  preset: $('preset'), invert: $('invert'), importFile: $('cmap-import'), importNote: $('cmap-note'),
+  stops: $('cmap-stops'), addStop: $('cmap-add'), lo: $('range-lo'), hi: $('range-hi'), dataRange: $('data-range'), log: $('log'),
   curve: $('curve'), colorbar: $('colorbar'), histNote: $('hist-note'),
 });
 
@@ -164,7 +166,7 @@ function requestFrame() {
 function updateOverlays() {
   const t = editor.getState();
   scalarBar.set(info && view.field && !editor.problem()
-    ? { title: view.field, preset: t.preset, range: [...t.range], mapping: t.mapping }
+    ? { title: view.field, stops: stopsOf(t), range: [...t.range], mapping: t.mapping }
     : null);
   orientation.set(info ? view.camera : null);
 }
@@ -836,6 +838,7 @@ function saveHashSoon() {
     const tf = editor.getState();
     lastHash = writeHash({
       ...view, preset: tf.preset, range: haveRange ? tf.range : undefined, mapping: tf.mapping, points: tf.points,
+      invert: tf.invert, colors: tf.colors, colorName: tf.colorName,
     });
     if (lastHash !== location.hash) history.replaceState(null, '', lastHash);
   }, 250);
@@ -855,7 +858,7 @@ function applyHash(h) {
   if (h.step !== undefined) view.step = h.step;
   if (h.camera) view.camera = h.camera;
   const tf = {};
-  for (const k of ['preset', 'range', 'mapping', 'points']) if (h[k] !== undefined) tf[k] = h[k];
+  for (const k of ['preset', 'range', 'mapping', 'points', 'invert', 'colors', 'colorName']) if (h[k] !== undefined) tf[k] = h[k];
   editor.setState(tf);
   if (h.range) haveRange = true;
   $('mode').value = view.mode;

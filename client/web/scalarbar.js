@@ -31,7 +31,7 @@ export function ticksFor(lo, hi, mapping, count = 5) {
 export class ScalarBar {
   constructor(canvas) {
     this.canvas = canvas;
-    this.state = null; // {title, preset, range, mapping}
+    this.state = null; // {title, stops (colormaps.js), range, mapping}
     this.layout = null; // the last drawing: {title, ticks: [{value, label, y}], ...}
   }
 
@@ -60,7 +60,7 @@ export class ScalarBar {
   // Paints the bar into the box (x, y, w, h) of ctx, `scale` device pixels per CSS pixel;
   // returns what it drew (the tests read it from window.warpvis.scalarBar).
   paint(ctx, x, y, w, h, scale) {
-    const { title, preset, range, mapping } = this.state;
+    const { title, stops, range, mapping } = this.state;
     const [lo, hi] = range;
     const font = 11 * scale;
     const barW = 14 * scale, pad = 6 * scale;
@@ -74,7 +74,7 @@ export class ScalarBar {
     // The colours, hi at the top.
     const rows = Math.max(1, Math.round(bottom - top));
     for (let r = 0; r < rows; r++) {
-      ctx.fillStyle = cssColor(colorAt(preset, 1 - r / Math.max(rows - 1, 1)));
+      ctx.fillStyle = cssColor(colorAt(stops, 1 - r / Math.max(rows - 1, 1)));
       ctx.fillRect(barX, top + r, barW, 1.5);
     }
     ctx.strokeStyle = 'rgba(255, 255, 255, 0.8)';
@@ -102,6 +102,6 @@ export class ScalarBar {
       if (Math.abs(ty - yOf(lo)) > 1.2 * font && Math.abs(ty - yOf(hi)) > 1.2 * font) mark(v, formatNumber(v));
     }
     ctx.restore();
-    return { title, preset, range: [lo, hi], mapping, ticks: ticks.sort((a, b) => a.value - b.value), bar: { x: barX, y: top, width: barW, height: bottom - top } };
+    return { title, stops, range: [lo, hi], mapping, ticks: ticks.sort((a, b) => a.value - b.value), bar: { x: barX, y: top, width: barW, height: bottom - top } };
   }
 }

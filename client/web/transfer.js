@@ -1,10 +1,15 @@
-// The transfer-function editor: a colour-map preset, the scalar range, linear/log mapping and an
-// opacity curve of draggable control points drawn over the field's histogram.
+// The transfer-function editor: the colour map (a preset, inverted or not; stops edited by hand
+// or imported from ParaView's JSON), the scalar range, linear/log mapping and an opacity curve of
+// draggable control points drawn over the field's histogram.
 //
-// Opacity points are kept as [t, alpha] with t in [0, 1] across the range in mapping space (so a
-// range change keeps the curve's shape); toScene() turns them into the daemon's value points.
+// Opacity points and colour stops are kept with t in [0, 1] across the range in mapping space (so
+// a range change keeps their shape); toScene() turns them into the daemon's value points. A
+// preset goes to the daemon by name (it renders with its own full table); edited or imported
+// stops go as colour points.
 // Events: 'change' {interactive} — interactive while a point is being dragged.
-import { PRESET_NAMES, colorAt, cssColor, cssGradient } from './colormaps.js';
+import {
+  PRESET_NAMES, colorAt, cssColor, cssGradient, fromHex, parseParaViewColorMaps, stopsOf, toHex,
+} from './colormaps.js';
 
 const HIT_PX = 9;
 export const DEFAULT_POINTS = [[0, 0], [1, 0.8]];
@@ -20,18 +25,40 @@ export function formatNumber(v) {
 }
 
 export class TransferEditor extends EventTarget {
-  // els: {preset, lo, hi, dataRange, log, curve (canvas), colorbar, histNote}
+  // els: {preset, invert, importFile, importNote, stops, addStop, lo, hi, dataRange, log, curve
+  // (canvas), colorbar, histNote}
   constructor(els) {
     super();
     this.els = els;
-    this.state = { preset: 'viridis', range: [0, 1], mapping: 'linear', points: DEFAULT_POINTS.map((p) => [...p]) };
+    // colors: null (the preset) or custom stops [[t, [r, g, b]], …]; colorName names them.
+    this.state = {
+      preset: 'viridis', invert: false, colors: null, colorName: null,
+      range: [0, 1], mapping: 'linear', points: DEFAULT_POINTS.map((p) => [...p]),
+    };
+    this.imported = new Map(); // name -> stops, from ParaView JSON files
     this.data = null; // {lo, hi, positiveLo}
     this.histogram = null;
     this.selected = -1;
     this.dragging = -1;
 
-    for (const name of PRESET_NAMES) els.preset.add(new Option(name, name));
-    els.preset.addEventListener('change', () => this.update({ preset: els.preset.value }));
+    this.fillMapChoices();
+    els.preset.addEventListener('change', () => {
+      const v = els.preset.value;
+      if (v.startsWith('imported:')) {
+        const name = v.slice('imported:'.length);
+        this.update({ colors: this.imported.get(name), colorName: name });
+      } else if (PRESET_NAMES.includes(v)) this.update({ preset: v, colors: null, colorName: null });
+    });
+    els.invert.addEventListener('change', () => this.update({ invert: els.invert.checked }));
+    els.importFile.addEventListener('change', async () => {
+      const file = els.importFile.files[0];
+      els.importFile.value = '';
+      if (file) this.importColorMaps(await file.text(), file.name);
+    });
+    els.addStop.addEventListener('click', () => this.addStop());
+    els.stops.addEventListener('focusout', (e) => {
+      if (!els.stops.contains(e.relatedTarget)) setTimeout(() => this.renderStops(), 0);
+    });
     const onRange = () => {
       const lo = Number(els.lo.value);
       const hi = Number(els.hi.value);
@@ -54,24 +81,38 @@ export class TransferEditor extends EventTarget {
     return null;
   }
 
-  // The `transfer` of a scene request: the preset over the range with our opacity points.
+  // The `transfer` of a scene request: the preset (by name) or the colour stops over the range,
+  // with our opacity points.
   toScene() {
-    const { preset, range, mapping, points } = this.state;
+    const { preset, invert, colors, range, mapping, points } = this.state;
     const [lo, hi] = range;
     const mlo = mapValue(mapping, lo);
     const mhi = mapValue(mapping, hi);
-    let last = lo;
-    const opacity = points.map(([t, a], i) => {
-      let v = i === 0 ? lo : i === points.length - 1 ? hi : unmapValue(mapping, mlo + t * (mhi - mlo));
-      v = Math.min(Math.max(v, last, lo), hi); // sorted and inside the range despite rounding
-      last = v;
-      return [v, Math.round(a * 1000) / 1000];
-    });
-    return { preset, range: [lo, hi], mapping, opacity };
+    // Values of t across the range, sorted and inside it despite rounding; the ends exact.
+    const valuesOf = (ts) => {
+      let last = lo;
+      return ts.map((t, i) => {
+        let v = t <= 0 && i === 0 ? lo : t >= 1 && i === ts.length - 1 ? hi : unmapValue(mapping, mlo + t * (mhi - mlo));
+        v = Math.min(Math.max(v, last, lo), hi);
+        last = v;
+        return v;
+      });
+    };
+    const ov = valuesOf(points.map(([t], i) => (i === 0 ? 0 : i === points.length - 1 ? 1 : t)));
+    const opacity = points.map(([, a], i) => [ov[i], Math.round(a * 1000) / 1000]);
+    if (!colors) return { preset, invert, range: [lo, hi], mapping, opacity };
+    const stops = stopsOf(this.state);
+    const cv = valuesOf(stops.map(([t]) => t));
+    const color = stops.map(([, c], i) => [cv[i], ...c.map((x) => Math.round(x * 1e4) / 1e4)]);
+    return { color, opacity, mapping };
   }
 
   getState() {
-    return { ...this.state, range: [...this.state.range], points: this.state.points.map((p) => [...p]) };
+    const s = this.state;
+    return {
+      ...s, range: [...s.range], points: s.points.map((p) => [...p]),
+      colors: s.colors ? s.colors.map(([t, c]) => [t, [...c]]) : null,
+    };
   }
 
   // Replaces the state (from the URL or a restore) without emitting 'change'.
@@ -79,9 +120,91 @@ export class TransferEditor extends EventTarget {
     const next = { ...this.state, ...s };
     if (!PRESET_NAMES.includes(next.preset)) next.preset = 'viridis';
     if (next.mapping !== 'log') next.mapping = 'linear';
+    next.invert = Boolean(next.invert);
     next.points = normalizePoints(next.points);
+    next.colors = normalizeStops(next.colors);
+    if (!next.colors) next.colorName = null;
     this.state = next;
     this.render();
+  }
+
+  // --- the colour map -------------------------------------------------------------------------
+
+  fillMapChoices() {
+    const { preset } = this.els;
+    const options = PRESET_NAMES.map((n) => new Option(n, n));
+    for (const name of this.imported.keys()) options.push(new Option(`${name} (imported)`, `imported:${name}`));
+    options.push(new Option('custom (edited)', 'custom'));
+    preset.replaceChildren(...options);
+    preset.lastElementChild.hidden = true;
+  }
+
+  // Adds the usable maps of a ParaView JSON file to the choices and shows the first; what could
+  // not be used is said in the note under them.
+  importColorMaps(text, fileName) {
+    const note = this.els.importNote;
+    let result;
+    try {
+      result = parseParaViewColorMaps(text);
+    } catch (err) {
+      note.textContent = `${fileName}: ${err.message}.`;
+      note.classList.add('bad');
+      return false;
+    }
+    for (const m of result.maps) this.imported.set(m.name, m.stops);
+    this.fillMapChoices();
+    const first = result.maps[0];
+    note.textContent = `${fileName}: ${result.maps.length} map${result.maps.length > 1 ? 's' : ''} imported` +
+      (result.notes.length ? `; ${result.notes.join('; ')}` : '') + '.';
+    note.classList.toggle('bad', false);
+    this.update({ colors: first.stops, colorName: first.name, invert: false });
+    return true;
+  }
+
+  // Editing starts from the map shown (inversion included) and makes it a custom map.
+  editStops(change) {
+    const stops = stopsOf(this.state).map(([t, c]) => [t, [...c]]);
+    change(stops);
+    stops.sort((a, b) => a[0] - b[0]);
+    this.update({ colors: stops, colorName: 'custom', invert: false });
+  }
+
+  // A new stop in the middle of the widest gap, with the colour the map has there.
+  addStop() {
+    this.editStops((stops) => {
+      let at = 0;
+      for (let i = 1; i < stops.length - 1; i++) if (stops[i + 1][0] - stops[i][0] > stops[at + 1][0] - stops[at][0]) at = i;
+      const t = (stops[at][0] + stops[at + 1][0]) / 2;
+      stops.splice(at + 1, 0, [t, colorAt(stops, t)]);
+    });
+  }
+
+  // The stops as rows: position, colour and a remove button (at least two stay). Not rebuilt
+  // while one of its inputs has the focus (a colour picker would close under the user's hand):
+  // when the focus leaves the list instead.
+  renderStops() {
+    const list = this.els.stops;
+    const active = document.activeElement;
+    if (list.contains(active) && active.tagName === 'INPUT') return;
+    const stops = stopsOf(this.state);
+    list.replaceChildren(...stops.map(([t, c], i) => {
+      const row = document.createElement('div');
+      row.className = 'stop';
+      const pos = Object.assign(document.createElement('input'), { type: 'number', min: 0, max: 1, step: 0.01, value: String(Number(t.toFixed(4))) });
+      pos.setAttribute('aria-label', `Stop ${i + 1} position (0..1 across the range)`);
+      pos.addEventListener('change', () => {
+        const v = Number(pos.value);
+        if (Number.isFinite(v)) this.editStops((s) => { s[i][0] = Math.min(Math.max(v, 0), 1); });
+      });
+      const color = Object.assign(document.createElement('input'), { type: 'color', value: toHex(c) });
+      color.setAttribute('aria-label', `Stop ${i + 1} colour`);
+      color.addEventListener('input', () => this.editStops((s) => { s[i][1] = fromHex(color.value); }));
+      const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: '×', disabled: stops.length <= 2 });
+      remove.setAttribute('aria-label', `Remove stop ${i + 1}`);
+      remove.addEventListener('click', () => this.editStops((s) => s.splice(i, 1)));
+      row.append(pos, color, remove);
+      return row;
+    }));
   }
 
   // The field's range (from a linear histogram) and its smallest positive value (from a log one).
@@ -120,11 +243,15 @@ export class TransferEditor extends EventTarget {
 
   render() {
     const { els, state } = this;
-    els.preset.value = state.preset;
+    const custom = state.colors && !this.imported.has(state.colorName);
+    els.preset.lastElementChild.hidden = !custom;
+    els.preset.value = !state.colors ? state.preset : custom ? 'custom' : `imported:${state.colorName}`;
+    els.invert.checked = state.invert;
     if (document.activeElement !== els.lo) els.lo.value = formatNumber(state.range[0]);
     if (document.activeElement !== els.hi) els.hi.value = formatNumber(state.range[1]);
     els.log.checked = state.mapping === 'log';
-    els.colorbar.style.background = cssGradient(state.preset);
+    els.colorbar.style.background = cssGradient(stopsOf(state));
+    this.renderStops();
     this.draw();
   }
 
@@ -270,7 +397,8 @@ export class TransferEditor extends EventTarget {
     // The curve, filled with the colour map's colours weighted by opacity.
     const pts = this.state.points.map((_, i) => this.canvasPoint(i));
     const grad = ctx.createLinearGradient(0, 0, w, 0);
-    for (let k = 0; k <= 10; k++) grad.addColorStop(k / 10, cssColor(colorAt(this.state.preset, k / 10), 0.55));
+    const stops = stopsOf(this.state);
+    for (let k = 0; k <= 10; k++) grad.addColorStop(k / 10, cssColor(colorAt(stops, k / 10), 0.55));
     ctx.beginPath();
     ctx.moveTo(0, h);
     for (const [x, y] of pts) ctx.lineTo(x, y);
@@ -334,4 +462,15 @@ export function normalizePoints(points) {
   clean[0][0] = 0;
   clean[clean.length - 1][0] = 1;
   return clean;
+}
+
+// Sorted colour stops [t, [r, g, b]] in [0, 1] (at least two); null when unusable or absent.
+export function normalizeStops(stops) {
+  if (!Array.isArray(stops)) return null;
+  const clean = stops
+    .filter((s) => Array.isArray(s) && s.length === 2 && Number.isFinite(s[0]) && Array.isArray(s[1]) &&
+      s[1].length === 3 && s[1].every(Number.isFinite))
+    .map(([t, c]) => [Math.min(Math.max(t, 0), 1), c.map((v) => Math.min(Math.max(v, 0), 1))])
+    .sort((a, b) => a[0] - b[0]);
+  return clean.length >= 2 ? clean : null;
 }

@@ -2,6 +2,7 @@
 //   #dataset=demo&field=density&step=3&camera=px,py,pz,fx,fy,fz,ux,uy,uz
 //    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500
 //    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1&shading=1&bg=000000&bg2=52576e
+//    &invert=1&colors=0:000080,0.5:ffffff,1:800000&cmap=Name (edited or imported stops)
 // Only what differs from the defaults needs to be there; unknown keys are ignored.
 import { cameraFromText, cameraToText } from './camera.js';
 
@@ -30,6 +31,16 @@ export function readHash(hash = location.hash) {
   if (p.get('surfaces')) out.surfaces = p.get('surfaces').split(/[\s;]+/).filter(Boolean);
   if (p.has('outline')) out.outline = p.get('outline') === '1';
   if (p.has('shading')) out.shading = p.get('shading') === '1';
+  if (p.has('invert')) out.invert = p.get('invert') === '1';
+  if (p.get('colors')) {
+    const stops = p.get('colors').split(',').map((s) => s.split(':'))
+      .filter((q) => q.length === 2 && Number.isFinite(Number(q[0])) && /^[0-9a-f]{6}$/i.test(q[1]))
+      .map(([t, h]) => [Number(t), [0, 2, 4].map((i) => parseInt(h.slice(i, i + 2), 16) / 255)]);
+    if (stops.length >= 2) {
+      out.colors = stops;
+      out.colorName = p.get('cmap') || 'custom';
+    }
+  }
   const hex = (k) => (/^[0-9a-f]{6}$/i.test(p.get(k) ?? '') ? `#${p.get(k).toLowerCase()}` : undefined);
   if (hex('bg')) out.background = hex('bg');
   if (p.has('bg2')) out.backgroundTop = hex('bg2') ?? null;
@@ -54,6 +65,12 @@ export function writeHash(v) {
   if (v.surfaces && v.surfaces.length) p.set('surfaces', v.surfaces.join(' '));
   if (v.outline) p.set('outline', '1');
   if (v.shading) p.set('shading', '1');
+  if (v.invert) p.set('invert', '1');
+  if (v.colors) {
+    const h2 = (x) => Math.round(x * 255).toString(16).padStart(2, '0');
+    p.set('colors', v.colors.map(([t, c]) => `${r(t.toFixed(4))}:${c.map(h2).join('')}`).join(','));
+    if (v.colorName && v.colorName !== 'custom') p.set('cmap', v.colorName);
+  }
   if (v.background && v.background !== '#000000') p.set('bg', v.background.slice(1));
   if (v.backgroundTop) p.set('bg2', v.backgroundTop.slice(1));
   // URLSearchParams escapes ',' and ':'; they are safe in a fragment and keep the link readable.

@@ -43,6 +43,7 @@ struct RenderOptions {
   std::string range;
   std::optional<double> maxOpacity;  // given: exactly this at the top; else the default, scaled
   bool log = false;
+  bool invert = false;  // the preset's colours end for end
   std::string size = "640x480";
   std::string mode = "raycast";
   std::string warpRes;
@@ -168,11 +169,11 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
 
   // Transfer function: JSON (inline or a file) or a preset name over --range or the data's range.
   if (o.tf.find_first_of("{[") != std::string::npos || o.tf.find(".json") != std::string::npos) {
-    if (!o.range.empty() || o.log) {
+    if (!o.range.empty() || o.log || o.invert) {
       // A JSON function states its own points and mapping; silently ignoring these would mislead.
-      return makeError(
-          ErrorCode::InvalidArgument,
-          "--range and --log apply to a preset; a JSON transfer function states its points and \"mapping\"");
+      return makeError(ErrorCode::InvalidArgument,
+                       "--range, --log and --invert apply to a preset; a JSON transfer function states its points, "
+                       "\"mapping\" and \"invert\"");
     }
     auto j = jsonArgument(o.tf, "--tf");
     if (!j) return j.error();
@@ -196,6 +197,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
                                       o.maxOpacity ? 0.0 : render::typicalPathUnits(box, summary));
     if (!tf) return tf.error();
     s.transfer = *tf;
+    if (o.invert) render::reverseColors(s.transfer);
   }
   return s;
 }
@@ -473,7 +475,9 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--projection", o->projection, "perspective (default) or orthographic, for the fitted camera");
   cmd->add_option("--view-angle", o->viewAngle, "Vertical view angle in degrees (default 30)");
   cmd->add_option("--tf", o->tf,
-                  "Transfer function: a preset (viridis, cool-warm, grey, hue) or JSON {color, opacity, mapping}");
+                  "Transfer function: a preset (viridis, cool-warm, grey, hue, jet, hot, blue-white-red) or JSON "
+                  "{color, opacity, mapping} / {preset, range, invert, ...}");
+  cmd->add_flag("--invert", o->invert, "The preset's colours end for end (ParaView's Invert)");
   cmd->add_option("--range", o->range, "LO,HI of a preset (default: the field's range)");
   cmd->add_option("--max-opacity", o->maxOpacity,
                   "A preset's largest opacity, exactly (default: 0.8, scaled down so a typical ray stays see-through)");

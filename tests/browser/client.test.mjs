@@ -74,6 +74,64 @@ test('a colour-map preset changes the colours', async () => {
   assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
 });
 
+test('the colour map inverts, imports ParaView JSON and edits its stops', async () => {
+  const frameAfter = async (action) => {
+    const frames = await page.evaluate(() => window.warpvis.framesDrawn);
+    await action();
+    await settled(page, { after: frames });
+    return signature(page);
+  };
+  const hue = await signature(page);
+  // Invert: the bar runs red to blue, the daemon renders it so, the URL keeps it.
+  const inverted = await frameAfter(() => page.check('#invert'));
+  let bar = await page.evaluate(() => window.warpvis.scalarBar);
+  assert.deepEqual([bar.stops[0][1], bar.stops[bar.stops.length - 1][1]], [[1, 0, 0], [0, 0, 1]]);
+  assert.ok(difference(hue, inverted) > 0.5, 'inverting did not change the frame');
+  await page.waitForFunction(() => /invert=1/.test(location.hash), null, { timeout: 10000 });
+  assert.ok(difference(hue, await frameAfter(() => page.uncheck('#invert'))) < 0.5, 'upright again');
+
+  // A ParaView file with a usable map, a categorical one and a broken one: the first is shown
+  // (the daemon renders its colour points: magenta has no green), the others are named.
+  await page.click('#cmap-edit summary');
+  const file = JSON.stringify([
+    { Name: 'Solid Magenta', ColorSpace: 'RGB', RGBPoints: [-1, 1, 0, 1, 1, 1, 0, 1] },
+    { Name: 'Categories', IndexedColors: [1, 0, 0, 0, 1, 0] },
+    { Name: 'Broken', RGBPoints: [0, 0, 0, 2, 1, 1, 1, 1] },
+  ]);
+  const magenta = await frameAfter(() => page.setInputFiles('#cmap-import', { name: 'maps.json', mimeType: 'application/json', buffer: Buffer.from(file) }));
+  const note = await page.textContent('#cmap-note');
+  assert.match(note, /maps\.json: 1 map imported/);
+  assert.match(note, /Categories: a categorical map/);
+  assert.match(note, /Broken: point 1 has a colour outside 0\.\.1/);
+  assert.equal(await page.inputValue('#preset'), 'imported:Solid Magenta');
+  const [r, g, b] = magenta.meanLit;
+  assert.ok(g < 0.2 * r && Math.abs(r - b) < 0.2 * r, `the frame is not magenta: mean ${magenta.meanLit}`);
+  // Editing a stop makes the map custom: the first stop turned green shows green.
+  const green = await frameAfter(async () => {
+    await page.locator('#cmap-stops input[type="color"]').first().fill('#00ff00');
+    await page.locator('#cmap-stops input[type="color"]').last().fill('#00ff00');
+  });
+  assert.equal(await page.inputValue('#preset'), 'custom');
+  assert.ok(green.meanLit[1] > 2 * green.meanLit[0], `the frame is not green: mean ${green.meanLit}`);
+  bar = await page.evaluate(() => window.warpvis.scalarBar);
+  assert.deepEqual(bar.stops[0][1], [0, 1, 0]);
+  await page.waitForFunction(() => /colors=0:00ff00,1:00ff00/.test(location.hash), null, { timeout: 10000 });
+  // A stop added in the middle, then removed again.
+  await page.click('#cmap-add');
+  assert.equal(await page.locator('#cmap-stops .stop').count(), 3);
+  await page.locator('#cmap-stops button').nth(1).click();
+  assert.equal(await page.locator('#cmap-stops .stop').count(), 2);
+  // Not JSON: said, and the map stays.
+  await page.setInputFiles('#cmap-import', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{nope') });
+  assert.match(await page.textContent('#cmap-note'), /bad\.json: not JSON/);
+  assert.equal(await page.inputValue('#preset'), 'custom');
+  // Back to the preset the later tests expect.
+  const back = await frameAfter(() => page.selectOption('#preset', 'hue'));
+  assert.ok(difference(hue, back) < 0.5, 'the preset again');
+  await page.click('#cmap-edit summary');
+  assert.deepEqual(page.problems, []);
+});
+
 // The share of the view's pixels that are a pure, lit red (the test surface's colour).
 function redFraction(page) {
   return page.evaluate(() => {
@@ -98,7 +156,8 @@ test('an opaque surface hides the volume behind it, the outline draws the zone\'
   assert.ok(red > before_.litFraction * 0.8, `red covers ${(100 * red).toFixed(1)} % of the view, the volume ${(100 * before_.litFraction).toFixed(1)} %`);
   assert.ok(red0 < red / 10, 'the volume alone should hold little pure red');
   assert.deepEqual((await page.evaluate(() => window.warpvis.view)).surfaces, ['boundary:1,0,0']);
-  assert.match(await page.evaluate(() => location.hash), /surfaces=boundary:1,0,0/);
+  // The URL is written a moment after a change.
+  await page.waitForFunction(() => /surfaces=boundary:1,0,0/.test(location.hash), null, { timeout: 10000 });
   // A plane instead: the volume shows again, around it.
   frames = await page.evaluate(() => window.warpvis.framesDrawn);
   await page.fill('#surfaces', '');
@@ -119,7 +178,7 @@ test('an opaque surface hides the volume behind it, the outline draws the zone\'
   await settled(page, { after: frames });
   await screenshot(page, '3d-shading');
   assert.ok(difference(before_, await signature(page)) > 0.5, 'shading should change the frame');
-  assert.match(await page.evaluate(() => location.hash), /shading=1/);
+  await page.waitForFunction(() => /shading=1/.test(location.hash), null, { timeout: 10000 });
   frames = await page.evaluate(() => window.warpvis.framesDrawn);
   await page.uncheck('#shading');
   await settled(page, { after: frames });
@@ -163,7 +222,8 @@ test('the scalar bar labels the transfer function\'s range with round ticks', as
   let { bar, tf, view } = await read();
   assert.ok(bar, 'no scalar bar');
   assert.equal(bar.title, view.field);
-  assert.equal(bar.preset, 'hue');
+  assert.equal(tf.preset, 'hue');
+  assert.deepEqual([bar.stops[0][1], bar.stops[bar.stops.length - 1][1]], [[0, 0, 1], [1, 0, 0]]);
   assert.deepEqual(bar.range, tf.range);
   const check = (b) => {
     const values = b.ticks.map((t) => t.value);
@@ -286,14 +346,14 @@ test('Save image renders the view again at a chosen size, as PNG or JPEG, with t
   // The scalar bar is drawn into the image (the daemon's frame has none): the middle of its colour
   // ramp in the saved PNG has the colour map's colour half way up the range.
   const b = saved.scalarBar.bar;
-  const [got, want] = await page.evaluate(async ({ data, x, y, preset }) => {
+  const [got, want] = await page.evaluate(async ({ data, x, y, stops }) => {
     const bytes = Uint8Array.from(atob(data), (c) => c.charCodeAt(0));
     const bitmap = await createImageBitmap(new Blob([bytes], { type: 'image/png' }));
     const c = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d');
     c.drawImage(bitmap, 0, 0);
     const { colorAt } = await import('./colormaps.js');
-    return [[...c.getImageData(x, y, 1, 1).data.slice(0, 3)], colorAt(preset, 0.5).map((v) => Math.round(255 * v))];
-  }, { data: png.toString('base64'), x: Math.round(b.x + b.width / 2), y: Math.round(b.y + b.height / 2), preset: saved.scalarBar.preset });
+    return [[...c.getImageData(x, y, 1, 1).data.slice(0, 3)], colorAt(stops, 0.5).map((v) => Math.round(255 * v))];
+  }, { data: png.toString('base64'), x: Math.round(b.x + b.width / 2), y: Math.round(b.y + b.height / 2), stops: saved.scalarBar.stops });
   for (let i = 0; i < 3; i++) assert.ok(Math.abs(got[i] - want[i]) <= 8, `bar colour ${got} against ${want}`);
   await page.selectOption('#save-format', 'jpeg');
   await page.selectOption('#save-size', '1');

@@ -127,6 +127,15 @@ TEST(SceneJsonTest, TransferFunctionFromAPreset) {
   ASSERT_EQ(withOpacity->opacity.size(), 2u);
   EXPECT_EQ(withOpacity->opacity[0].alpha, 0.5);
   EXPECT_NEAR(evaluate(*withOpacity, 10.0).r, 0.5, 1e-15);  // grey, halfway in log10
+
+  // Inverted: the grey ramp runs white to black, the opacity as before.
+  auto inverted = transferFunctionFromJson(parsed(R"({"preset": "grey", "range": [0, 4], "invert": true})"));
+  ASSERT_TRUE(inverted) << inverted.error().message;
+  EXPECT_NEAR(evaluate(*inverted, 1.0).r, 0.75, 1e-15);
+  EXPECT_NEAR(evaluate(*inverted, 1.0).a, 0.25, 1e-15);
+  auto upright = transferFunctionFromJson(parsed(R"({"preset": "grey", "range": [0, 4], "invert": false})"));
+  ASSERT_TRUE(upright);
+  EXPECT_NEAR(evaluate(*upright, 1.0).r, 0.25, 1e-15);
 }
 
 TEST(SceneJsonTest, TransferFunctionErrorsNameTheField) {
@@ -148,7 +157,7 @@ TEST(SceneJsonTest, TransferFunctionErrorsNameTheField) {
   expectError(transferFunctionFromJson(parsed(R"({"color": [[0, 0, 2, 0], [1, 1, 1, 1]], "opacity": [[0, 1]]})")),
               w + "color[0]:");
   // Preset form.
-  expectError(transferFunctionFromJson(parsed(R"({"preset": "jet", "range": [0, 1]})")), w + "preset: 'jet'",
+  expectError(transferFunctionFromJson(parsed(R"({"preset": "rainbow", "range": [0, 1]})")), w + "preset: 'rainbow'",
               ErrorCode::NotFound);
   expectError(transferFunctionFromJson(parsed(R"({"preset": 3, "range": [0, 1]})")), w + "preset:");
   expectError(transferFunctionFromJson(parsed(R"({"preset": "grey"})")), w + "range: missing");
@@ -163,6 +172,10 @@ TEST(SceneJsonTest, TransferFunctionErrorsNameTheField) {
   expectError(transferFunctionFromJson(parsed(R"({"color": [[0, 0, 0, 0]], "opacity": [[0, 1]], "range": [0, 1]})")),
               w + "range: only allowed with a preset");
   expectError(transferFunctionFromJson(parsed(R"("viridis")")), "transfer_function: expected an object");
+  expectError(transferFunctionFromJson(parsed(R"({"preset": "grey", "range": [0, 1], "invert": 1})")),
+              w + "invert: expected true or false");
+  expectError(transferFunctionFromJson(parsed(R"({"color": [[0, 0, 0, 0]], "opacity": [[0, 1]], "invert": true})")),
+              w + "invert: only allowed with a preset");
 }
 
 TEST(SceneJsonTest, ParseJsonTextReportsThePosition) {

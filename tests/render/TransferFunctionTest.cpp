@@ -224,6 +224,40 @@ TEST(TransferFunctionTest, PresetsHaveTheirColoursAndRamp) {
   expectRgba(evaluate(hue, 0.75), 1.0, 1.0, 0.0, 0.75, 1e-15);  // 60°: yellow
   expectRgba(evaluate(hue, 1.0), 1.0, 0.0, 0.0, 1.0, 1e-15);
   expectRgba(evaluate(hue, 1.0 / 12.0), 0.0, 1.0 / 3.0, 1.0, 1.0 / 12.0, 1e-15);  // 220°
+
+  // MATLAB's jet: dark blue, blue at 1/8, cyan at 3/8, yellow at 5/8, red at 7/8, dark red.
+  auto jet = *preset("jet", 0.0, 8.0);
+  expectRgba(evaluate(jet, 0.0), 0.0, 0.0, 0.5, 0.0, 1e-15);
+  expectRgba(evaluate(jet, 0.5), 0.0, 0.0, 0.75, 0.0625, 1e-15);
+  expectRgba(evaluate(jet, 3.0), 0.0, 1.0, 1.0, 0.375, 1e-15);
+  expectRgba(evaluate(jet, 4.0), 0.5, 1.0, 0.5, 0.5, 1e-15);
+  expectRgba(evaluate(jet, 7.0), 1.0, 0.0, 0.0, 0.875, 1e-15);
+  expectRgba(evaluate(jet, 8.0), 0.5, 0.0, 0.0, 1.0, 1e-15);
+  // hot: red ramps up to 3/8, green to 6/8, blue to 1.
+  auto hot = *preset("hot", 0.0, 8.0);
+  expectRgba(evaluate(hot, 1.5), 0.5, 0.0, 0.0, 1.5 / 8.0, 1e-15);
+  expectRgba(evaluate(hot, 4.5), 1.0, 0.5, 0.0, 4.5 / 8.0, 1e-15);
+  expectRgba(evaluate(hot, 7.0), 1.0, 1.0, 0.5, 7.0 / 8.0, 1e-15);
+  auto bwr = *preset("blue-white-red", -1.0, 1.0);
+  expectRgba(evaluate(bwr, -0.5), 0.5, 0.5, 1.0, 0.25, 1e-15);
+  expectRgba(evaluate(bwr, 0.0), 1.0, 1.0, 1.0, 0.5, 1e-15);
+}
+
+TEST(TransferFunctionTest, ReversedColoursMirrorTheMapAndKeepTheOpacity) {
+  for (const std::string& name : presetNames()) {
+    const auto tf = *preset(name, -1.0, 3.0, 0.7);
+    auto reversed = tf;
+    reverseColors(reversed);
+    for (double v : {-1.0, -0.3, 0.5, 1.0, 2.2, 3.0}) {
+      const glm::dvec4 a = evaluate(reversed, v), b = evaluate(tf, 2.0 - v);  // mirrored about the middle, 1
+      EXPECT_NEAR(a.r, b.r, 1e-12) << name << " at " << v;
+      EXPECT_NEAR(a.g, b.g, 1e-12) << name << " at " << v;
+      EXPECT_NEAR(a.b, b.b, 1e-12) << name << " at " << v;
+      EXPECT_EQ(a.a, evaluate(tf, v).a) << name;
+    }
+    reverseColors(reversed);
+    for (std::size_t i = 0; i < tf.color.size(); ++i) EXPECT_EQ(reversed.color[i].g, tf.color[i].g) << name;
+  }
 }
 
 TEST(TransferFunctionTest, LogPresetSpreadsPointsInLogSpace) {
@@ -244,7 +278,7 @@ TEST(TransferFunctionTest, LogPresetSpreadsPointsInLogSpace) {
 }
 
 TEST(TransferFunctionTest, PresetRefusesBadArguments) {
-  auto unknown = preset("jet", 0.0, 1.0);
+  auto unknown = preset("rainbow", 0.0, 1.0);
   ASSERT_FALSE(unknown);
   EXPECT_EQ(unknown.error().code, ErrorCode::NotFound);
   for (const std::string& name : presetNames())

@@ -33,6 +33,22 @@ if "$warpvis" compare "$dir/gradient-raycast.png" "$dir/raycast.png" --max-rmse 
   echo "the gradient background did not change the image"
   exit 1
 fi
+# --invert (and the JSON form's "invert") turn the preset end for end: not the upright map.
+for tf in jet '{"preset": "jet", "range": [0, 0.3], "max_opacity": 0.8}'; do
+  "$warpvis" render "$dir/shell.json" --size 64x48 --warp-voxels 32768 --threads 2 -o "$dir/upright.png" \
+    --tf "$tf" >/dev/null
+  if [ "$tf" = jet ]; then
+    "$warpvis" render "$dir/shell.json" --size 64x48 --warp-voxels 32768 --threads 2 -o "$dir/inverted.png" \
+      --tf jet --invert >/dev/null
+  else
+    "$warpvis" render "$dir/shell.json" --size 64x48 --warp-voxels 32768 --threads 2 -o "$dir/inverted.png" \
+      --tf "${tf/\"preset\"/\"invert\": true, \"preset\"}" >/dev/null
+  fi
+  if "$warpvis" compare "$dir/inverted.png" "$dir/upright.png" --max-rmse 2 >/dev/null 2>&1; then
+    echo "invert did not change the colours of $tf"
+    exit 1
+  fi
+done
 # Explicit camera and transfer function as JSON, ParaView's names.
 "$warpvis" render "$dir/shell.json" --size 32x24 --warp-voxels 32768 -o "$dir/json.png" \
   --camera '{"position": [8, 6, 12], "focal_point": [0, 0, 0], "view_up": [0, 1, 0], "view_angle": 40}' \
@@ -64,5 +80,6 @@ refuse "needs --compare-reference" --diff "$dir/d.png"
 refuse "already reference" --mode reference --compare-reference
 refuse "needs a --range above 0" --log --range 0,1
 refuse "apply to a preset" --tf '{"color": [[0, 0, 0, 1]], "opacity": [[0, 0.5]]}' --range 0,1
+refuse "invert. apply to a preset\|--invert apply" --tf '{"color": [[0, 0, 0, 1]], "opacity": [[0, 0.5]]}' --invert
 [ ! -e "$dir/bad.png" ]
 echo ok

@@ -148,7 +148,13 @@ json toJson(const Camera& camera) {
 
 Result<TransferFunction> transferFunctionFromJson(const json& j) {
   const std::string w = "transfer_function";
-  if (auto r = checkKeys(j, w, {"color", "opacity", "mapping", "preset", "range", "max_opacity"}); !r) return r.error();
+  if (auto r = checkKeys(j, w, {"color", "opacity", "mapping", "preset", "range", "max_opacity", "invert"}); !r)
+    return r.error();
+  bool invert = false;
+  if (j.contains("invert")) {
+    if (!j.at("invert").is_boolean()) return bad(w + ".invert", "expected true or false");
+    invert = j.at("invert").get<bool>();
+  }
   Mapping mapping = Mapping::Linear;
   if (j.contains("mapping")) {
     auto m = mappingFromJson(j.at("mapping"), w + ".mapping");
@@ -192,9 +198,10 @@ Result<TransferFunction> transferFunctionFromJson(const json& j) {
     auto made = preset(name, lo, hi, maxAlpha, mapping);
     if (!made) return made.error();
     tf = std::move(*made);
+    if (invert) reverseColors(tf);
     if (opacity) tf.opacity = std::move(*opacity);
   } else {
-    for (const char* key : {"range", "max_opacity"}) {
+    for (const char* key : {"range", "max_opacity", "invert"}) {
       if (j.contains(key)) return bad(w + "." + key, "only allowed with a preset");
     }
     if (!j.contains("color")) return bad(w + ".color", "missing; give colour points or a preset");

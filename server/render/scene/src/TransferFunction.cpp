@@ -144,6 +144,18 @@ std::vector<Rgb> presetColors(const std::string& name) {
     for (int i = 0; i <= 12; ++i) out.push_back(hueColor(240.0 - 20.0 * i));
     return out;
   }
+  // MATLAB's jet and hot are piecewise linear with kinks at multiples of 1/8: stops every 1/8
+  // reproduce them exactly.
+  if (name == "jet") {
+    return {{0.0, 0.0, 0.5}, {0.0, 0.0, 1.0}, {0.0, 0.5, 1.0}, {0.0, 1.0, 1.0}, {0.5, 1.0, 0.5},
+            {1.0, 1.0, 0.0}, {1.0, 0.5, 0.0}, {1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
+  }
+  if (name == "hot") {
+    const double t = 1.0 / 3.0;
+    return {{0.0, 0.0, 0.0}, {t, 0.0, 0.0},     {2 * t, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.0, t, 0.0},
+            {1.0, 2 * t, 0.0}, {1.0, 1.0, 0.0}, {1.0, 1.0, 0.5},   {1.0, 1.0, 1.0}};
+  }
+  if (name == "blue-white-red") return {{0.0, 0.0, 1.0}, {1.0, 1.0, 1.0}, {1.0, 0.0, 0.0}};
   return {};
 }
 
@@ -251,7 +263,7 @@ double correctOpacity(double alpha, double h, double unitDistance) {
 }
 
 const std::vector<std::string>& presetNames() {
-  static const std::vector<std::string> names{"viridis", "cool-warm", "grey", "hue"};
+  static const std::vector<std::string> names{"viridis", "cool-warm", "grey", "hue", "jet", "hot", "blue-white-red"};
   return names;
 }
 
@@ -281,6 +293,17 @@ Result<TransferFunction> preset(const std::string& name, double lo, double hi, d
   }
   tf.opacity = {{lo, 0.0}, {hi, maxAlpha}};
   return tf;
+}
+
+void reverseColors(TransferFunction& tf) {
+  const std::size_t n = tf.color.size();
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    ColorPoint& a = tf.color[i];
+    ColorPoint& b = tf.color[n - 1 - i];
+    std::swap(a.r, b.r);
+    std::swap(a.g, b.g);
+    std::swap(a.b, b.b);
+  }
 }
 
 }  // namespace warpvis::render
