@@ -106,7 +106,13 @@ int run(int argc, char** argv) {
     if (!c) return fail(1, c.error().message);
     auto l = (*c)->list();
     if (!l) return fail(1, l.error().message);
-    for (const auto& d : *l) std::cout << d.name << "\t" << d.description << "\n";
+    // NAME, TAB, what it is; the same data under other names, or why it cannot open.
+    for (const auto& d : *l) {
+      std::cout << d.name << "\t" << d.description;
+      for (std::size_t n = 0; n < d.also.size(); ++n) std::cout << (n ? ", " : "; also as ") << d.also[n];
+      if (!d.openable) std::cout << ": " << d.reason;
+      std::cout << "\n";
+    }
     return 0;
   }
 

@@ -433,15 +433,31 @@ async function startSession() {
     $('connection').textContent = `connected · ${hello.server}`;
     $('connection').title = `renderer: ${hello.renderer}`;
     const list = await conn.request({ type: 'list_datasets' }, 'datasets');
-    const names = list.datasets.map((d) => d.name);
+    // What each dataset is; the same data under other names (which open too) in its line; files
+    // that can never open listed, greyed, with the reason.
+    const openable = list.datasets.filter((d) => d.openable !== false);
+    const names = openable.flatMap((d) => [d.name, ...(d.also ?? [])]);
     window.warpvis.datasets = names;
-    $('dataset').replaceChildren(...list.datasets.map((d) => new Option(d.description ? `${d.name} — ${d.description}` : d.name, d.name)));
-    let name = view.dataset ?? names[0];
+    window.warpvis.listing = list.datasets;
+    $('dataset').replaceChildren(...list.datasets.map((d) => {
+      const also = d.also?.length ? ` (also as ${d.also.join(', ')})` : '';
+      const text = d.openable === false ? `${d.name} — cannot be opened: ${d.reason}`
+        : `${d.name}${d.description ? ` — ${d.description}` : ''}${also}`;
+      const o = new Option(text, d.name);
+      o.title = text;
+      o.disabled = d.openable === false;
+      return o;
+    }));
+    let name = view.dataset ?? openable[0]?.name;
     if (!name) {
       showError('The daemon serves no datasets (start it with --demo, --dataset or --data-root).');
       return;
     }
-    if (!names.includes(name)) {
+    const sameAs = openable.find((d) => d.also?.includes(name));
+    if (sameAs) {
+      // A link to the same data under its other name: that name, opened as asked.
+      $('dataset').append(new Option(`${name} — the same data as ${sameAs.name}`, name));
+    } else if (!names.includes(name)) {
       // Keep an unknown name selectable so the error below says which one it was.
       $('dataset').append(new Option(`${name} (unknown)`, name));
     }

@@ -153,7 +153,15 @@ json publishedJson(std::optional<std::int64_t> id, const Published& p) {
 
 json datasetsJson(std::optional<std::int64_t> id, const std::vector<DatasetSummary>& datasets) {
   json list = json::array();
-  for (const DatasetSummary& d : datasets) list.push_back({{"name", d.name}, {"description", d.description}});
+  for (const DatasetSummary& d : datasets) {
+    json item{{"name", d.name}, {"description", d.description}};
+    if (!d.also.empty()) item["also"] = d.also;
+    if (!d.openable) {
+      item["openable"] = false;
+      item["reason"] = d.reason;
+    }
+    list.push_back(std::move(item));
+  }
   return withId({{"datasets", list}}, "datasets", id);
 }
 
@@ -264,6 +272,15 @@ Result<std::vector<DatasetSummary>> datasetsFromJson(const json& j) {
       DatasetSummary s;
       s.name = requiredString(dr, "name");
       s.description = dr.string("description").value_or("");
+      if (const json* also = dr.raw("also")) {
+        if (!also->is_array()) ObjectReader::fail("datasets.datasets[].also", "expected an array of names");
+        for (const json& n : *also) {
+          if (!n.is_string()) ObjectReader::fail("datasets.datasets[].also[]", "expected a name");
+          s.also.push_back(n.get<std::string>());
+        }
+      }
+      s.openable = dr.boolean("openable").value_or(true);
+      s.reason = dr.string("reason").value_or("");
       dr.finish();
       out.push_back(std::move(s));
     }

@@ -59,6 +59,23 @@ async function readable(name) {
   return s;
 }
 
+test('the dataset list says what each dataset is, shows the same data once and the 2D grid as unopenable', async () => {
+  const options = await page.$$eval('#dataset option', (os) => os.map((o) => ({ value: o.value, text: o.textContent, disabled: o.disabled })));
+  const by = (v) => options.find((o) => o.value === v);
+  assert.match(by('blunt-fin/bluntfin')?.text ?? '', /PLOT3D · 1 zone 40×32×32 · 10 fields \(density, .*\) · 1 step/);
+  // The channel in ADF and HDF5 is one entry naming the other; the delta wing's CGNS copy
+  // stands under its PLOT3D entry.
+  assert.match(by('constricting-channel-cgns/sqnz_s.adf')?.text ?? '', /also as constricting-channel-cgns\/sqnz_s\.hdf/);
+  assert.equal(by('constricting-channel-cgns/sqnz_s.hdf'), undefined);
+  assert.match(by('delta-wing/plot3d/delta')?.text ?? '', /also as delta-wing\/delta_vertex/);
+  // The 2D PLOT3D grid: listed, not choosable, with the reason and no path of the server's.
+  const flat = by('vtk-plot3d-format-tests/multi-bin-2D');
+  assert.ok(flat?.disabled, JSON.stringify(flat));
+  assert.match(flat.text, /cannot be opened: .*2D/);
+  for (const o of options) assert.doesNotMatch(o.text, /(^|[\s:(])\/[a-z]/, `a server path in ${o.text}`);
+  assert.deepEqual(options.filter((o) => o.disabled).map((o) => o.value), ['vtk-plot3d-format-tests/multi-bin-2D']);
+});
+
 test('the LOx post opens on a field that is not constant, saying why', async () => {
   const r = await open('lox-post/post');
   assert.equal(r.view.field, 'momentum-x');

@@ -2,6 +2,7 @@
 // and every listed entry opens.
 
 #include <warpvis/catalog/Catalog.h>
+#include <warpvis/catalog/Listing.h>
 
 #include "SharedData.h"
 
@@ -74,6 +75,44 @@ TEST(CatalogRealData, VerifyLeavesOutWhatDoesNotOpen) {
   EXPECT_TRUE(std::any_of(c->notes().begin(), c->notes().end(), [](const std::string& n) {
     return n.find("multi-bin-2D") != std::string::npos;
   })) << joined(c->notes());
+}
+
+TEST(CatalogRealData, TheListDescribesEachDatasetOnceAndTheOneThatCannotOpen) {
+  WARPVIS_SHARED_DATA(root, "");
+  if (!std::filesystem::exists(root / "blunt-fin")) GTEST_SKIP() << "real datasets absent under " << root;
+  auto c = Catalog::scan(root);
+  ASSERT_TRUE(c) << c.error().message;
+  const Listing l = Listing::build(*c);
+  std::printf("%zu entries listed as %zu in %.2f s:\n", c->entries().size(), l.datasets().size(), l.seconds());
+  const ListedDataset* adf = nullptr;
+  const ListedDataset* twoD = nullptr;
+  std::size_t closed = 0;
+  for (const ListedDataset& d : l.datasets()) {
+    std::printf("  %s: %s%s%s\n", d.name.c_str(), d.description.c_str(), d.openable ? "" : ": ", d.reason.c_str());
+    for (const std::string& a : d.also) std::printf("    also as %s\n", a.c_str());
+    if (d.name == "constricting-channel-cgns/sqnz_s.adf") adf = &d;
+    if (d.name == "vtk-plot3d-format-tests/multi-bin-2D") twoD = &d;
+    closed += !d.openable;
+    EXPECT_EQ(d.reason.find(c->root().string()), std::string::npos) << d.reason;
+  }
+  // The channel in ADF and HDF5 is one grid: listed once, the other name under it.
+  ASSERT_TRUE(adf);
+  EXPECT_EQ(adf->also, std::vector<std::string>{"constricting-channel-cgns/sqnz_s.hdf"});
+  EXPECT_EQ(adf->description.rfind("CGNS · 12 zones", 0), 0u) << adf->description;
+  // The delta wing in CGNS and PLOT3D: the same grid and density, listed once under the name
+  // with more fields (PLOT3D derives ten from Q).
+  bool delta = false;
+  for (const ListedDataset& d : l.datasets()) {
+    EXPECT_NE(d.name, "delta-wing/delta_vertex");
+    if (d.name != "delta-wing/plot3d/delta") continue;
+    delta = true;
+    EXPECT_EQ(d.also, std::vector<std::string>{"delta-wing/delta_vertex"});
+  }
+  EXPECT_TRUE(delta);
+  // The 2D PLOT3D grid is the one that can never open.
+  ASSERT_TRUE(twoD);
+  EXPECT_FALSE(twoD->openable);
+  EXPECT_EQ(closed, 1u);
 }
 
 }  // namespace

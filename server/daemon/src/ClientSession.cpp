@@ -83,7 +83,9 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
           send(protocol::helloJson(id, mContext.hello));
         } else if constexpr (std::is_same_v<T, protocol::ListDatasets>) {
           std::vector<protocol::DatasetSummary> list;
-          for (const catalog::Entry& e : mContext.store.catalog().entries()) list.push_back({e.name, e.description});
+          for (const catalog::ListedDataset& e : mContext.listing.datasets()) {
+            list.push_back({e.name, e.description, e.also, e.openable, e.reason});
+          }
           for (auto& e : mContext.store.live().list()) list.push_back(std::move(e));
           send(protocol::datasetsJson(id, list));
         } else if constexpr (std::is_same_v<T, protocol::Open> || std::is_same_v<T, protocol::SceneUpdate> ||

@@ -20,6 +20,18 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   if (catalog->entries().empty()) {
     log::warn("catalog: no datasets found under " + catalog->root().string());
   }
+  // Every entry opened once, so the list says what each is and which can never open.
+  d->mListing = std::make_unique<catalog::Listing>(catalog::Listing::build(*catalog));
+  {
+    std::size_t same = 0, closed = 0;
+    for (const catalog::ListedDataset& l : d->mListing->datasets()) {
+      same += l.also.size();
+      closed += !l.openable;
+    }
+    log::info("catalog: " + std::to_string(catalog->entries().size()) + " entries described in " +
+              std::to_string(d->mListing->seconds()) + " s; " + std::to_string(same) +
+              " the same data as another, " + std::to_string(closed) + " cannot be opened");
+  }
   d->mStore = std::make_unique<DatasetStore>(std::move(*catalog), options.store, options.sceneLimits, d->mMetrics);
 
   // The renderer first: a machine that cannot render says so before anything listens.
@@ -42,7 +54,7 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
                   static_cast<double>(options.sessionIdle.count()),
                   static_cast<std::int64_t>(options.maxPublishBytes)};
   d->mSessionContext = std::unique_ptr<SessionContext>(new SessionContext{
-      *d->mStore, *d->mRender, d->mMetrics, hello, options.maxMessageBytes, options.maxPublishBytes});
+      *d->mStore, *d->mListing, *d->mRender, d->mMetrics, hello, options.maxMessageBytes, options.maxPublishBytes});
 
   Daemon* self = d.get();
   std::map<std::string, service::Handler> routes;

@@ -331,9 +331,11 @@ std::vector<protocol::DatasetSummary> LiveRegistry::list() const {
   for (const auto& [name, live] : mLive) {
     std::string fields;
     for (const auto& f : live->fields) fields += (fields.empty() ? "" : ", ") + f;
-    out.push_back({name, "live: " + std::to_string(live->times.size()) + " steps" +
-                             (fields.empty() ? "" : " of " + fields) +
-                             (live->readyGeneration ? "" : " (warp building)")});
+    protocol::DatasetSummary d;
+    d.name = name;
+    d.description = "live: " + std::to_string(live->times.size()) + " steps" + (fields.empty() ? "" : " of " + fields) +
+                    (live->readyGeneration ? "" : " (warp building)");
+    out.push_back(std::move(d));
   }
   return out;
 }

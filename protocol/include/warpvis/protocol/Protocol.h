@@ -200,6 +200,9 @@ struct HelloReply {
 
 struct DatasetSummary {
   std::string name, description;
+  std::vector<std::string> also;  // the same data under other names (other formats); they open too
+  bool openable = true;           // false: a file that can never open, `reason` says why
+  std::string reason;
 };
 
 struct Progress {

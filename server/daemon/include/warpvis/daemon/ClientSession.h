@@ -3,6 +3,7 @@
 // encoding) and hands render work to the RenderService. Requests are answered in the order
 // they arrive; a bad request gets an `error` naming what is wrong and changes nothing.
 
+#include <warpvis/catalog/Listing.h>
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/RenderService.h>
 #include <warpvis/service/WebSocket.h>
@@ -14,6 +15,7 @@ namespace warpvis::daemon {
 
 struct SessionContext {
   DatasetStore& store;
+  const catalog::Listing& listing;  // what list_datasets answers of the catalog
   RenderService& render;
   Metrics& metrics;
   protocol::HelloReply hello;

@@ -3,6 +3,7 @@
 // WebSocket server wired together. main() parses flags into DaemonOptions and waits for a
 // signal; tests start a Daemon in-process on a free port.
 
+#include <warpvis/catalog/Listing.h>
 #include <warpvis/daemon/ClientSession.h>
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/Metrics.h>
@@ -48,6 +49,7 @@ class Daemon {
   Daemon() = default;
   DaemonOptions mOptions;
   Metrics mMetrics;
+  std::unique_ptr<catalog::Listing> mListing;
   std::unique_ptr<DatasetStore> mStore;
   std::unique_ptr<RenderService> mRender;
   std::unique_ptr<SessionContext> mSessionContext;
