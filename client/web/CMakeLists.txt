@@ -11,6 +11,7 @@ set(WARPVIS_WEB_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/interaction.js
   ${CMAKE_CURRENT_SOURCE_DIR}/keyboard.js
   ${CMAKE_CURRENT_SOURCE_DIR}/orientation.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/playquality.js
   ${CMAKE_CURRENT_SOURCE_DIR}/scalarbar.js
   ${CMAKE_CURRENT_SOURCE_DIR}/protocol.js
   ${CMAKE_CURRENT_SOURCE_DIR}/stats.js

@@ -9,6 +9,7 @@ import { Interaction } from './interaction.js';
 import { Timeline } from './timeline.js';
 import { TransferEditor, formatNumber } from './transfer.js';
 import { stopsOf } from './colormaps.js';
+import { nextPlayScale } from './playquality.js';
 import { Stats } from './stats.js';
 import { SHORTCUTS, bindKeyboard } from './keyboard.js';
 import { readHash, writeHash } from './urlstate.js';
@@ -48,6 +49,10 @@ let reconnects = 0;
 // stills (which sample the rays about 3× as densely).
 const msPerPixel = { drag: 0, still: 0 };
 let dragScale = INTERACTIVE.maxScale;
+// Playback: the played frames' scale (1: full quality) and their smoothed cost per pixel.
+let playScale = 1;
+let playMsPerPixel = 0;
+let playAdjustedAt = 0;
 let sessions = 0;
 
 const conn = new Connection(socketUrl(location));
@@ -104,27 +109,31 @@ function diagonal() {
   return Math.hypot(box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]) || 1;
 }
 
-// The frame size: the canvas in device pixels, within the daemon's limits; halved while dragging.
-function frameSize(reduced) {
+// The frame size: the canvas in device pixels, within the daemon's limits, times `scale` (below 1
+// while dragging or while playback cannot keep up at full quality).
+function frameSize(scale = 1) {
   let [w, h] = display.deviceSize();
   const k = Math.min(1, limits.max_width / w, limits.max_height / h, Math.sqrt(limits.max_pixels / (w * h)));
-  w *= k;
-  h *= k;
-  if (reduced) {
-    w *= dragScale;
-    h *= dragScale;
-  }
+  w *= k * scale;
+  h *= k * scale;
   return [Math.max(16, Math.floor(w)), Math.max(16, Math.floor(h))];
 }
 
 function aspect() {
-  const [w, h] = frameSize(false);
+  const [w, h] = frameSize();
   return w / h;
 }
 
+// The scale of the frames asked for now: a drag's, playback's (1 when full quality keeps up).
+function currentScale() {
+  if (interacting) return dragScale;
+  return playing ? playScale : 1;
+}
+
 function buildScene() {
-  const reduced = interacting;
-  const scene = { type: 'scene', size: frameSize(reduced), mode: view.mode };
+  const scale = currentScale();
+  const reduced = scale < 1;
+  const scene = { type: 'scene', size: frameSize(scale), mode: view.mode };
   if (view.field) scene.field = view.field;
   scene.zones = view.zones ?? []; // [] is every zone
   scene.surfaces = view.surfaces;
@@ -488,6 +497,10 @@ conn.addEventListener('frame', async (e) => {
   const { header } = e.detail;
   stats.record(e.detail);
   const cost = header.render_ms + header.readback_ms + header.encode_ms;
+  if (header.playing && header.render_ms > 0) {
+    const perPixel = cost / (header.width * header.height);
+    playMsPerPixel = playMsPerPixel > 0 ? 0.7 * playMsPerPixel + 0.3 * perPixel : perPixel;
+  }
   if (!header.playing && header.render_ms > 0) {
     const perPixel = cost / (header.width * header.height);
     const kind = header.width < 0.75 * display.canvas.width ? 'drag' : 'still';
@@ -529,6 +542,10 @@ conn.addEventListener('message', (e) => {
   } else if (m.type === 'play_state') {
     playing = m.playing;
     timeline.setPlaying(m.playing);
+    if (!m.playing && playScale < 1) {
+      playScale = 1; // the still after playback: full quality
+      requestFrame();
+    }
     if (!m.playing) {
       view.step = m.step;
       timeline.setStep(m.step);
@@ -559,8 +576,20 @@ setInterval(() => {
   }
   if (playing) {
     const achieved = stats.fps(now);
-    window.warpvis.playRate = { asked: askedFps, achieved };
+    // Once a second: the played frames' size for the rate asked (playquality.js).
+    if ($('play-quality').value === 'adapt' && now - playAdjustedAt > 1000 && stats.last?.playing) {
+      playAdjustedAt = now;
+      const [w, h] = frameSize();
+      const next = nextPlayScale({ scale: playScale, askedFps, achievedFps: achieved, msPerPixel: playMsPerPixel, pixels: w * h });
+      if (Math.abs(next - playScale) > 1e-3) {
+        playScale = next;
+        playMsPerPixel = 0; // measured again at the new size
+        requestFrame();
+      }
+    }
+    window.warpvis.playRate = { asked: askedFps, achieved, scale: playScale };
     $('play-rate').textContent = `Playing ${achieved.toFixed(1)} of ${askedFps} frames/s asked` +
+      (playScale < 1 ? ` at reduced quality (${Math.round(100 * playScale)} % size)` : '') +
       (lastSeconds !== undefined && achieved < 0.9 * askedFps ? `: each frame takes ${(1000 * lastSeconds).toFixed(0)} ms to render` : '');
   } else {
     $('play-rate').textContent = '';
@@ -575,6 +604,9 @@ function startPlay(fps) {
   }
   playing = true;
   askedFps = fps;
+  playScale = 1; // each playback starts at full quality and adapts after a second
+  playMsPerPixel = 0;
+  playAdjustedAt = performance.now();
   timeline.setPlaying(true);
   conn.request({ type: 'play', fps, loop: true }, 'play_state').catch((err) => {
     if (err.code !== 'disconnected') showError(errorText(err, 'Playback could not start'));
@@ -592,6 +624,12 @@ timeline.addEventListener('play', (e) => startPlay(e.detail.fps));
 timeline.addEventListener('pause', () => {
   playing = false;
   pause();
+});
+$('play-quality').addEventListener('change', () => {
+  if ($('play-quality').value === 'full' && playScale < 1) {
+    playScale = 1;
+    requestFrame();
+  }
 });
 $('follow').addEventListener('change', () => {
   following = $('follow').checked;
@@ -625,7 +663,7 @@ editor.addEventListener('mapping', (e) => {
 });
 
 function chooseDragScale() {
-  const [w, h] = frameSize(false);
+  const [w, h] = frameSize();
   const { maxScale, minScale, targetMs } = INTERACTIVE;
   const perPixel = msPerPixel.drag || msPerPixel.still / 3;
   dragScale = perPixel > 0 ? Math.min(maxScale, Math.max(minScale, Math.sqrt(targetMs / (perPixel * w * h)))) : maxScale;
@@ -662,7 +700,7 @@ let saving = null; // {name, format, size, id}: an image the daemon is rendering
 const SAVE_JPEG = 95;
 
 function saveSize() {
-  const [w, h] = frameSize(false);
+  const [w, h] = frameSize();
   const choice = $('save-size').value;
   const wanted = choice.startsWith('w') ? Number(choice.slice(1)) / w : Number(choice);
   const cap = Math.min(limits.max_width / w, limits.max_height / h, Math.sqrt(limits.max_pixels / (w * h)));

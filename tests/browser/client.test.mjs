@@ -391,6 +391,64 @@ test('playback says the rate it achieves against the rate asked', async () => {
   await page.selectOption('#speed', '10');
 });
 
+test('playback that cannot keep up plays smaller frames; a pause, or asking for full quality, gives full frames', async () => {
+  // The rule, on exact inputs (budget = 80 % of the frame interval).
+  const rule = await page.evaluate(async () => {
+    const { nextPlayScale } = await import('./playquality.js');
+    return [
+      nextPlayScale({ scale: 1, askedFps: 10, achievedFps: 3, msPerPixel: 1e-3, pixels: 1e5 }),    // sqrt(80 / 100)
+      nextPlayScale({ scale: 1, askedFps: 10, achievedFps: 1, msPerPixel: 1e-1, pixels: 1e5 }),    // floor 0.25
+      nextPlayScale({ scale: 0.5, askedFps: 10, achievedFps: 10, msPerPixel: 1e-4, pixels: 1e5 }), // sqrt(8): full
+      nextPlayScale({ scale: 0.5, askedFps: 10, achievedFps: 10, msPerPixel: 2e-3, pixels: 1e5 }), // sqrt(0.4) = 0.632
+      nextPlayScale({ scale: 0.6, askedFps: 10, achievedFps: 10, msPerPixel: 2e-3, pixels: 1e5 }), // 0.632 < 1.15 × 0.6: stays
+      nextPlayScale({ scale: 1, askedFps: 10, achievedFps: 10, msPerPixel: 1, pixels: 1e5 }),      // keeping up: stays
+    ];
+  });
+  const want = [Math.sqrt(0.8), 0.25, 1, Math.sqrt(0.4), 0.6, 1];
+  rule.forEach((v, i) => assert.ok(Math.abs(v - want[i]) < 1e-12, `case ${i}: ${v} against ${want[i]}`));
+
+  // The app: frames that cost far more than 1/240 s (fine sampling, shading) at 240 frames/s.
+  const full = await page.evaluate(() => [document.getElementById('view').width, document.getElementById('view').height]);
+  await page.selectOption('#samples', '2000');
+  await page.check('#shading');
+  await settled(page);
+  const played = [];
+  await page.exposeFunction('notePlayed', (w) => played.push(w));
+  await page.evaluate(() => window.warpvis.conn.addEventListener('frame', (e) => {
+    if (e.detail.header.playing) window.notePlayed(e.detail.header.width);
+  }));
+  await page.selectOption('#speed', '240');
+  await page.click('#play');
+  await page.waitForFunction(() => window.warpvis.playRate?.scale < 1, null, { timeout: 60000, polling: 100 });
+  const count = played.length;
+  await page.waitForFunction((n) => window.warpvis.lastFrame?.playing && window.warpvis.lastFrame.width < n, full[0], { timeout: 60000, polling: 100 });
+  assert.ok(played.length > count && played[played.length - 1] < full[0], JSON.stringify(played));
+  assert.match(await page.textContent('#play-rate'), /at reduced quality \(\d+ % size\)/);
+  await page.click('#play');  // pause: the still is full size
+  await page.waitForFunction(() => !window.warpvis.playing, null, { timeout: 10000 });
+  await settled(page);
+  assert.deepEqual(await page.evaluate(() => [window.warpvis.lastFrame.width, window.warpvis.lastFrame.height]), full);
+
+  // "full": every played frame at the view's size, however slow.
+  await page.selectOption('#play-quality', 'full');
+  played.length = 0;
+  await page.click('#play');
+  await page.waitForFunction(() => window.warpvis.playing, null, { timeout: 10000 });
+  const until = Date.now() + 60000;
+  while (played.length < 3 && Date.now() < until) await page.waitForTimeout(100);
+  assert.ok(played.length >= 3, `only ${played.length} played frames`);
+  assert.ok(played.every((w) => w === full[0]), JSON.stringify(played));
+  assert.equal(await page.evaluate(() => window.warpvis.playRate.scale), 1);
+  await page.click('#play');
+  await page.waitForFunction(() => !window.warpvis.playing, null, { timeout: 10000 });
+  await page.selectOption('#play-quality', 'adapt');
+  await page.selectOption('#speed', '10');
+  await page.uncheck('#shading');
+  await page.selectOption('#samples', '0');
+  await settled(page);
+  assert.deepEqual(page.problems, []);
+});
+
 test('the time slider changes the frame', async () => {
   const before_ = await signature(page);
   const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
