@@ -27,6 +27,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(pugixml REQUIRED)
+find_package(Freetype REQUIRED)
 find_library(CGNS_LIBRARY cgns REQUIRED)  # Debian's libcgns-dev ships no CMake config
 find_path(CGNS_INCLUDE_DIR cgnslib.h REQUIRED)
 find_package(CLI11 CONFIG QUIET)

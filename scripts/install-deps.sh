@@ -36,6 +36,8 @@ packages=(
   libcli11-dev              # command-line parsing
   # grid readers (CGNS over HDF5/ADF, VTK XML, compression) and PNG frames
   libcgns-dev libhdf5-dev libpugixml-dev zlib1g-dev libpng-dev
+  # scalar bars burned into frames: glyphs and the font they come from
+  libfreetype-dev fonts-dejavu-core
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
   chromium                  # the web client's browser tests (tests/browser, playwright-core)

@@ -6,6 +6,7 @@ add_subdirectory(render/egl)
 add_subdirectory(render/gl)
 add_subdirectory(render/selftest)
 add_subdirectory(render/scene)
+add_subdirectory(render/overlay)
 add_subdirectory(render/reference)
 add_subdirectory(service)
 add_subdirectory(dataset)
@@ -23,5 +24,6 @@ add_executable(warpvis tool/main.cpp tool/InfoCommand.cpp tool/MakeGridCommand.c
 target_link_libraries(warpvis PRIVATE warpvis::build_options warpvis::warpvis_egl warpvis::warpvis_selftest
   warpvis::warpvis_grid warpvis::warpvis_grid_cgns warpvis::warpvis_grid_vtk warpvis::warpvis_dataset
   warpvis::warpvis_warp warpvis::warpvis_image warpvis::warpvis_volume warpvis::warpvis_playback warpvis::warpvis_reference
-  warpvis::warpvis_report warpvis::warpvis_encode warpvis::warpvis_pipeline nlohmann_json::nlohmann_json CLI11::CLI11)
+  warpvis::warpvis_report warpvis::warpvis_encode warpvis::warpvis_pipeline warpvis::warpvis_overlay
+  nlohmann_json::nlohmann_json CLI11::CLI11)
 install(TARGETS warpvis RUNTIME DESTINATION bin)

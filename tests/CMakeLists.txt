@@ -62,8 +62,8 @@ warpvis_add_test(warpvis_zones_tests
 
 warpvis_add_test(warpvis_scene_tests
   SOURCES render/SceneTest.cpp render/CameraTest.cpp render/TransferFunctionTest.cpp render/SceneJsonTest.cpp
-          render/DefaultSceneTest.cpp
-  LIBS warpvis::warpvis_scene)
+          render/DefaultSceneTest.cpp render/ScalarBarTest.cpp
+  LIBS warpvis::warpvis_scene warpvis::warpvis_overlay)
 
 warpvis_add_test(warpvis_reference_tests
   SOURCES render/PointLocatorTest.cpp render/ReferenceRendererTest.cpp

@@ -77,6 +77,8 @@ int run(int argc, char** argv) {
   frames->add_option("--warp-voxels", job.warpVoxels, "Warp budget for the open");
   frames->add_option("--scene", sceneFile, "JSON file of scene keys (transfer, mode, camera, ...)");
   frames->add_option("-o,--output", job.output, "Output pattern, %05d is the frame number")->required();
+  bool scalarBar = false;
+  frames->add_flag("--scalar-bar", scalarBar, "Burn a scalar bar into the frames (scene key scalar_bar)");
   for (auto* sub : {frames}) {
     sub->add_flag("--progress", progress, "Progress bar even when stderr is not a terminal");
     sub->add_flag("--no-progress", noProgress, "No progress bar");
@@ -133,6 +135,7 @@ int run(int argc, char** argv) {
       job.scene = nlohmann::json::parse(in, nullptr, false);
       if (job.scene.is_discarded()) return fail(2, "--scene " + sceneFile + ": not valid JSON");
     }
+    if (scalarBar && job.scene.is_object()) job.scene["scalar_bar"] = true;
     b.jobs.push_back(job);
   } else {
     std::ifstream in(batchFile);

@@ -103,6 +103,7 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   }
   s.outline = r.boolean("outline");
   s.shading = r.boolean("shading");
+  s.scalarBar = r.boolean("scalar_bar");
   if (auto q = r.object("quality")) s.quality = readQuality(*q);
   s.follow = r.boolean("follow");
   return s;
@@ -312,6 +313,7 @@ json bodyJson(const SceneUpdate& s) {
   put(j, "surfaces", s.surfaces);
   put(j, "outline", s.outline);
   put(j, "shading", s.shading);
+  put(j, "scalar_bar", s.scalarBar);
   if (s.quality) {
     json q = json::object();
     put(q, "format", s.quality->format);

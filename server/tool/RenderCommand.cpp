@@ -8,6 +8,7 @@
 #include <warpvis/image/Png.h>
 #include <warpvis/pipeline/FieldChoice.h>
 #include <warpvis/pipeline/ZoneRender.h>
+#include <warpvis/render/ScalarBar.h>
 #include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/render/SceneJson.h>
@@ -55,6 +56,7 @@ struct RenderOptions {
   std::string background = "0,0,0";
   std::vector<std::string> surfaces;
   bool outline = false;
+  bool scalarBar = false;  // burned into the written image
   bool shading = false;
   std::string output;
   bool compareReference = false;
@@ -447,6 +449,13 @@ int run(const RenderOptions& o) {
       }
     }
   }
+  // After the comparison: the reference has no bar, and the bar is not the renderer's error.
+  if (o.scalarBar) {
+    if (auto bar = render::drawScalarBar(out, scene.transfer, data.fields()[field].name); !bar) {
+      std::cerr << cmd << ": " << bar.error().message << '\n';
+      return bar.error().code == ErrorCode::InvalidArgument ? 2 : 1;  // a size too small for it: an option error
+    }
+  }
   if (auto ok = image::writePng(o.output, out); !ok) {
     std::cerr << cmd << ": " << ok.error().message << '\n';
     return 1;
@@ -500,6 +509,7 @@ Runner addRenderCommand(CLI::App& app) {
                   "An opaque surface, repeatable: WHERE[@ZONE][:COLOR], WHERE boundary or i=N, j=N, k=N (node "
                   "index, -1 the last), COLOR scalar or R,G,B (e.g. k=0, boundary@2:0.8,0.8,0.8)");
   cmd->add_flag("--outline", o->outline, "Draw the visible zones' edges");
+  cmd->add_flag("--scalar-bar", o->scalarBar, "Burn a scalar bar (field, colours, range, ticks) into the image");
   cmd->add_flag("--shading", o->shading,
                 "Light the volume with a headlight, normals from the scalar's gradient (raycast, slice, reference)");
   cmd->add_flag("--compare-reference", o->compareReference,

@@ -7,6 +7,7 @@
 #include <warpvis/grid/DemoDataset.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/image/Png.h>
+#include <warpvis/render/ScalarBar.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/warp/Warp.h>
 
@@ -152,6 +153,38 @@ TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
   EXPECT_NE(r.err.find("1 frames written, 2 already there"), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::exists(out / "f001.png"));
   EXPECT_EQ(std::filesystem::last_write_time(out / "f000.png"), kept);
+}
+
+TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
+  const auto out = dir.path() / "bar";
+  CliRun r = runCli(dir.path(), "frames --url " + url +
+                                    " --dataset shell/demo-shell --steps 1 --size 320x240 --format png --scalar-bar -o " +
+                                    (out / "f%03d.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto c = client::Client::connect(url);
+  ASSERT_TRUE(c);
+  auto opened = (*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt});
+  ASSERT_TRUE(opened) << opened.error().message;
+  auto ds = dataset::openDataset(descriptor());
+  ASSERT_TRUE(ds);
+  daemon::ViewContext ctx;
+  ctx.zoneBoxes.push_back((*ds)->zones()[0].bounds());
+  for (const auto& f : (*ds)->fields()) ctx.fields.push_back(f.name);
+  ctx.steps = (*ds)->steps().size();
+  protocol::SceneUpdate u;
+  u.step = 1;
+  u.view = std::array<double, 2>{30.0, 20.0};
+  u.size = std::array<std::int64_t, 2>{320, 240};
+  const daemon::ViewState view = viewOf(*opened, ctx, u);
+  image::Image expected = directRender(**ds, view);
+  const image::Image bare = expected;
+  auto bar = render::drawScalarBar(expected, view.scene.transfer, ctx.fields[view.field]);
+  ASSERT_TRUE(bar) << bar.error().message;
+  const std::string bytes = slurp(out / "f000.png");
+  auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), "f000.png");
+  ASSERT_TRUE(got) << got.error().message;
+  EXPECT_EQ(image::compareImages(*got, expected)->maxError, 0);
+  EXPECT_GT(image::compareImages(*got, bare)->maxError, 100) << "the bar must show";
 }
 
 TEST_F(ClientCliGLTest, ABatchRunsItsJobsAndABadSceneFailsWithAClearMessage) {

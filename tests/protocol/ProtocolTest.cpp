@@ -41,6 +41,7 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   s.surfaces = std::vector<std::string>{"k=0", "boundary@1:0.5,0.5,0.5"};
   s.outline = true;
   s.shading = true;
+  s.scalarBar = true;
   s.quality = Quality{"jpeg", 90, "444"};
   Play p;
   p.fps = 24;

@@ -49,6 +49,13 @@ for tf in jet '{"preset": "jet", "range": [0, 0.3], "max_opacity": 0.8}'; do
     exit 1
   fi
 done
+# --scalar-bar burns the bar into the image: the right part changes, nothing else does.
+"$warpvis" render "$dir/shell.json" --size 160x120 --warp-voxels 32768 --threads 2 -o "$dir/plain.png" >/dev/null
+"$warpvis" render "$dir/shell.json" --size 160x120 --warp-voxels 32768 --threads 2 --scalar-bar -o "$dir/bar.png" >/dev/null
+if "$warpvis" compare "$dir/plain.png" "$dir/bar.png" --max-rmse 1 >/dev/null 2>&1; then
+  echo "--scalar-bar drew nothing"
+  exit 1
+fi
 # Explicit camera and transfer function as JSON, ParaView's names.
 "$warpvis" render "$dir/shell.json" --size 32x24 --warp-voxels 32768 -o "$dir/json.png" \
   --camera '{"position": [8, 6, 12], "focal_point": [0, 0, 0], "view_up": [0, 1, 0], "view_angle": 40}' \
@@ -72,6 +79,7 @@ refuse "unknown preset\|known presets\|viridis" --tf rainbow
 refuse "focal_point" --camera '{"position": [0, 0, 1], "focal_point": [0, 0, 1]}'
 refuse "view_up" --camera '{"view_up": [0, 0]}'
 refuse "mode" --mode ultra
+refuse "too small for one" --size 40x30 --scalar-bar
 refuse "the top colour, after ':'" --background 0,0,0:1,1
 refuse "background.top\[2\]: 2 is outside 0..1" --background 0,0,0:1,1,2
 refuse "opacity" --tf '{"color": [[0, 0, 0, 0]], "opacity": [[1, 0.5], [0, 0.2]]}'

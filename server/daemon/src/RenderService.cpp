@@ -1,5 +1,6 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/daemon/RenderService.h>
+#include <warpvis/render/ScalarBar.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/selftest/TestPattern.h>
 
@@ -402,6 +403,10 @@ void RenderService::serve(Slot& s, std::unique_lock<std::mutex>& lock) {
   scene.zones = visible.size() == dataset->zones.size() ? std::vector<std::size_t>{} : visible;
   auto frame = renderer.render(scene, dataset->context.limits);
   if (!frame) return fail(frame.error());
+  if (scene.scalarBar) {
+    auto bar = render::drawScalarBar(frame->image, scene.transfer, dataset->data->fields()[view.field].name);
+    if (!bar) return fail(bar.error());
+  }
   const double renderSeconds = frame->stats.uploadSeconds + frame->stats.drawSeconds + frame->stats.readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
   mMetrics.queueSeconds.observe(seconds(started - received));

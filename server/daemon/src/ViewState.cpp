@@ -137,6 +137,7 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   }
   if (u.outline) s.outline = *u.outline;
   if (u.shading) s.shading = *u.shading;
+  if (u.scalarBar) s.scalarBar = *u.scalarBar;
   if (s.shading && s.mode == render::RenderMode::Resampled) {
     return invalid("scene.shading: resampled mode is not shaded; ray casting and slicing are (mode raycast or slice)");
   }
@@ -231,6 +232,7 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"surfaces", surfaceTexts(s.surfaces)},
           {"outline", s.outline},
           {"shading", s.shading},
+          {"scalar_bar", s.scalarBar},
           {"quality",
            {{"format", encode::toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},

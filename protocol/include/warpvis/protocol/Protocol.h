@@ -111,6 +111,7 @@ struct SceneUpdate {
   std::optional<std::vector<std::string>> surfaces;
   std::optional<bool> outline;
   std::optional<bool> shading;  // gradient lighting of the volume (raycast and slice modes)
+  std::optional<bool> scalarBar;  // a scalar bar burned into the frame
   std::optional<Quality> quality;
   // Follow the newest step of a live dataset: the session re-renders whenever a step arrives
   // (frames carry the step). Any other dataset: the session shows its last step.

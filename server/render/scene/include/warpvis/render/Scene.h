@@ -66,6 +66,10 @@ struct Scene {
   // Light the volume's samples with the headlight (Lighting.h), the normal the scalar's gradient
   // in physical space. Ray casting, slicing and the reference; not resampled mode.
   bool shading = false;
+  // A scalar bar burned into the frame after it is rendered (render/ScalarBar.h): the field's
+  // name, the colour map over the transfer function's range, round ticks. Drawn by the daemon and
+  // `warpvis render`, not by the volume renderer.
+  bool scalarBar = false;
 };
 
 struct SceneLimits {
