@@ -8,9 +8,9 @@
 #include <warpvis/image/Png.h>
 #include <warpvis/pipeline/FieldChoice.h>
 #include <warpvis/pipeline/ZoneRender.h>
-#include <warpvis/render/ScalarBar.h>
 #include <warpvis/render/DefaultScene.h>
 #include <warpvis/render/ReferenceRenderer.h>
+#include <warpvis/render/ScalarBar.h>
 #include <warpvis/render/SceneJson.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/warp/WarpError.h>

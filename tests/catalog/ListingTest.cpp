@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-
 namespace warpvis::catalog {
 namespace {
 
@@ -96,7 +95,8 @@ TEST(Listing, AFingerprintIgnoresTheStoragePrecisionButNotTheData) {
 }
 
 TEST(Listing, WithoutRootLeavesNoServerPath) {
-  EXPECT_EQ(withoutRoot("/srv/data/x/y.q: bad header; see /srv/data", "/srv/data"), "x/y.q: bad header; see the data root");
+  EXPECT_EQ(withoutRoot("/srv/data/x/y.q: bad header; see /srv/data", "/srv/data"),
+            "x/y.q: bad header; see the data root");
   EXPECT_EQ(withoutRoot("nothing to remove", "/srv/data"), "nothing to remove");
 }
 

@@ -157,9 +157,10 @@ TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
 
 TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
   const auto out = dir.path() / "bar";
-  CliRun r = runCli(dir.path(), "frames --url " + url +
-                                    " --dataset shell/demo-shell --steps 1 --size 320x240 --format png --scalar-bar -o " +
-                                    (out / "f%03d.png").string());
+  CliRun r =
+      runCli(dir.path(), "frames --url " + url +
+                             " --dataset shell/demo-shell --steps 1 --size 320x240 --format png --scalar-bar -o " +
+                             (out / "f%03d.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
   auto c = client::Client::connect(url);
   ASSERT_TRUE(c);

@@ -49,9 +49,9 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   p.loop = false;
   SceneUpdate gradient;
   gradient.background = Background{{0.0, 0.0, 0.1}, std::array<double, 3>{0.4, 0.5, 0.6}};
-  const std::vector<RequestBody> bodies = {Hello{1, "t"},  ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},
-                                           s,              gradient,       p,
-                                           Pause{},        StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
+  const std::vector<RequestBody> bodies = {
+      Hello{1, "t"}, ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},   s, gradient, p,
+      Pause{},       StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
   for (const RequestBody& body : bodies) {
     Request r{7, body};
     const std::string text = toJson(r).dump();

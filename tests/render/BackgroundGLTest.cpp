@@ -60,7 +60,7 @@ TEST(BackgroundTest, AGradientRunsFromTheBottomRowToTheTopRow) {
   s.background = {0.0, 0.2, 1.0, 1.0};
   EXPECT_EQ(backgroundAt(s, 0), s.background);  // one colour: every row
   s.backgroundTop = glm::dvec4(1.0, 0.6, 0.0, 1.0);
-  EXPECT_EQ(backgroundAt(s, 4), s.background);        // image rows count from the top
+  EXPECT_EQ(backgroundAt(s, 4), s.background);  // image rows count from the top
   EXPECT_EQ(backgroundAt(s, 0), *s.backgroundTop);
   EXPECT_NEAR(backgroundAt(s, 1).r, 0.75, 1e-15);
   EXPECT_NEAR(backgroundAt(s, 2).g, 0.4, 1e-15);
@@ -98,8 +98,8 @@ TEST(BackgroundGLTest, AGradientIsTheSameRowForRowInEveryMode) {
 TEST(BackgroundGLTest, AVolumeCompositesOverTheGradientAsTheReferenceDoes) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  const std::vector<float> values =
-      test::nodeField(*zone, [](const glm::dvec3& p) { return 0.5 + 0.45 * std::sin(0.35 * p.x) * std::cos(0.4 * p.y); });
+  const std::vector<float> values = test::nodeField(
+      *zone, [](const glm::dvec3& p) { return 0.5 + 0.45 * std::sin(0.35 * p.x) * std::cos(0.4 * p.y); });
   auto r = test::makeRenderer();
   ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 64)));
   ASSERT_TRUE(r->setScalars(values, 0));

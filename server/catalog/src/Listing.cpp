@@ -121,8 +121,8 @@ Listing Listing::build(const Catalog& catalog, const ListingOptions& options) {
     d.item.name = e.name;
     const auto prefixed = [&](std::string text) { return e.description.empty() ? text : e.description + " — " + text; };
     if (entryBytes(e) > options.maxDescribeBytes) {
-      d.item.description =
-          prefixed(std::string(dataset::toString(dataset::classifyGridFile(e.path))) + " (large: described when opened)");
+      d.item.description = prefixed(std::string(dataset::toString(dataset::classifyGridFile(e.path))) +
+                                    " (large: described when opened)");
     } else if (auto opened = dataset::openDataset(e.path, e.open); !opened) {
       d.item.openable = false;
       d.item.reason = withoutRoot(opened.error().message, catalog.root());

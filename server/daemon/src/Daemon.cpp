@@ -29,8 +29,8 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
       closed += !l.openable;
     }
     log::info("catalog: " + std::to_string(catalog->entries().size()) + " entries described in " +
-              std::to_string(d->mListing->seconds()) + " s; " + std::to_string(same) +
-              " the same data as another, " + std::to_string(closed) + " cannot be opened");
+              std::to_string(d->mListing->seconds()) + " s; " + std::to_string(same) + " the same data as another, " +
+              std::to_string(closed) + " cannot be opened");
   }
   d->mStore = std::make_unique<DatasetStore>(std::move(*catalog), options.store, options.sceneLimits, d->mMetrics);
 

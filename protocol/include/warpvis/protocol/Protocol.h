@@ -110,7 +110,7 @@ struct SceneUpdate {
   // [] none. `outline`: the visible zones' edges.
   std::optional<std::vector<std::string>> surfaces;
   std::optional<bool> outline;
-  std::optional<bool> shading;  // gradient lighting of the volume (raycast and slice modes)
+  std::optional<bool> shading;    // gradient lighting of the volume (raycast and slice modes)
   std::optional<bool> scalarBar;  // a scalar bar burned into the frame
   std::optional<Quality> quality;
   // Follow the newest step of a live dataset: the session re-renders whenever a step arrives

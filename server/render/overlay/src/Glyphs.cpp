@@ -116,7 +116,8 @@ Result<int> drawText(image::Image& image, std::string_view text, int x, int base
         const unsigned cover = bm.buffer[r * static_cast<unsigned>(bm.pitch) + c];
         if (cover == 0) continue;
         std::uint8_t* p = image.pixel(px, y);
-        for (int ch = 0; ch < 3; ++ch) p[ch] = static_cast<std::uint8_t>((p[ch] * (255 - cover) + 255 * cover + 127) / 255);
+        for (int ch = 0; ch < 3; ++ch)
+          p[ch] = static_cast<std::uint8_t>((p[ch] * (255 - cover) + 255 * cover + 127) / 255);
       }
     }
   });

@@ -120,7 +120,8 @@ Result<ScalarBarLayout> drawScalarBar(image::Image& image, const TransferFunctio
     }
   }
   // The title, then the ends and the round values far enough from them to be read.
-  if (auto ok = detail::drawText(image, title, l.boxX + l.boxWidth - pad, l.boxY + pad + font, font, detail::Align::Right);
+  if (auto ok =
+          detail::drawText(image, title, l.boxX + l.boxWidth - pad, l.boxY + pad + font, font, detail::Align::Right);
       !ok) {
     return ok.error();
   }

@@ -14,7 +14,7 @@ namespace warpvis::catalog {
 
 struct ListedDataset {
   std::string name;
-  std::string description;   // "PLOT3D · 1 zone 40×32×32 · 5 fields · 1 step"; the catalog file's when it has one
+  std::string description;  // "PLOT3D · 1 zone 40×32×32 · 5 fields · 1 step"; the catalog file's when it has one
   std::vector<std::string> also;  // names of the same data in other formats (they still open)
   bool openable = true;
   std::string reason;  // !openable: why, with paths relative to the data root

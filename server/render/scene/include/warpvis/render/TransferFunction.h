@@ -71,8 +71,8 @@ double correctOpacity(double alpha, double h, double unitDistance);
 // (Moreland's diverging map, ParaView's default), "grey" (black to white), "hue" (a full-
 // saturation hue ramp from blue through green to red, the colouring of the paper's Figure 5),
 // "jet" (MATLAB's rainbow, dark blue to dark red), "hot" (black, red at 3/8, yellow at 6/8,
-// white), "blue-white-red" (a plain diverging map). The opacity is a linear ramp from 0 at lo to `maxAlpha` at hi. NotFound names the known
-// presets when `name` is not one of them.
+// white), "blue-white-red" (a plain diverging map). The opacity is a linear ramp from 0 at lo
+// to `maxAlpha` at hi. NotFound names the known presets when `name` is not one of them.
 Result<TransferFunction> preset(const std::string& name, double lo, double hi, double maxAlpha = 1.0,
                                 Mapping mapping = Mapping::Linear);
 const std::vector<std::string>& presetNames();
