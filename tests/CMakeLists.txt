@@ -51,6 +51,9 @@ warpvis_add_test(warpvis_encode_tests
 warpvis_add_test(warpvis_catalog_tests
   SOURCES catalog/CatalogTest.cpp catalog/CatalogRealDataTest.cpp catalog/ListingTest.cpp
   LIBS warpvis::warpvis_catalog)
+warpvis_add_test(warpvis_store_tests
+  SOURCES daemon/DatasetStoreTest.cpp
+  LIBS warpvis::warpvis_daemon warpvis::warpvis_grid)
 
 warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp

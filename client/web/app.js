@@ -483,6 +483,11 @@ conn.addEventListener('state', (e) => {
   el.className = `state ${state}`;
   $('retry').hidden = state !== 'waiting';
   window.warpvis.connection = state;
+  if (saving && (state === 'waiting' || state === 'closed')) {
+    // An image being saved is lost with the connection: say so, and let the view's frames flow.
+    saving = null;
+    showError('The image was not saved: the connection to the daemon was lost.');
+  }
   if (state === 'connecting') el.textContent = attempt ? `reconnecting (attempt ${attempt})…` : 'connecting…';
   else if (state === 'waiting') {
     window.warpvis.wasPlaying = playing || window.warpvis.wasPlaying;

@@ -108,6 +108,7 @@ ErrorCode fromCoreError(warpvis::ErrorCode code) {
     case warpvis::ErrorCode::LimitExceeded: return ErrorCode::LimitExceeded;
     case warpvis::ErrorCode::Unavailable: return ErrorCode::Unavailable;
     case warpvis::ErrorCode::Internal: return ErrorCode::Internal;
+    case warpvis::ErrorCode::Cancelled: return ErrorCode::Unavailable;  // work stopped (a shutdown, nobody waiting)
   }
   return ErrorCode::Internal;
 }

@@ -412,17 +412,21 @@ test('playback that cannot keep up plays smaller frames; a pause, or asking for 
   await page.selectOption('#samples', '2000');
   await page.check('#shading');
   await settled(page);
+  // Played frames as [play request id, width]: a frame of an earlier playback still in the
+  // encoder when it was paused must not count for the next one.
   const played = [];
-  await page.exposeFunction('notePlayed', (w) => played.push(w));
+  await page.exposeFunction('notePlayed', (id, w) => played.push([id, w]));
   await page.evaluate(() => window.warpvis.conn.addEventListener('frame', (e) => {
-    if (e.detail.header.playing) window.notePlayed(e.detail.header.width);
+    if (e.detail.header.playing) window.notePlayed(e.detail.header.request_id, e.detail.header.width);
   }));
+  const widthsOfLatestPlay = () => {
+    const id = Math.max(...played.map(([i]) => i));
+    return played.filter(([i]) => i === id).map(([, w]) => w);
+  };
   await page.selectOption('#speed', '240');
   await page.click('#play');
   await page.waitForFunction(() => window.warpvis.playRate?.scale < 1, null, { timeout: 60000, polling: 100 });
-  const count = played.length;
   await page.waitForFunction((n) => window.warpvis.lastFrame?.playing && window.warpvis.lastFrame.width < n, full[0], { timeout: 60000, polling: 100 });
-  assert.ok(played.length > count && played[played.length - 1] < full[0], JSON.stringify(played));
   assert.match(await page.textContent('#play-rate'), /at reduced quality \(\d+ % size\)/);
   await page.click('#play');  // pause: the still is full size
   await page.waitForFunction(() => !window.warpvis.playing, null, { timeout: 10000 });
@@ -431,13 +435,15 @@ test('playback that cannot keep up plays smaller frames; a pause, or asking for 
 
   // "full": every played frame at the view's size, however slow.
   await page.selectOption('#play-quality', 'full');
-  played.length = 0;
+  const before = played.length ? Math.max(...played.map(([i]) => i)) : -1;
   await page.click('#play');
   await page.waitForFunction(() => window.warpvis.playing, null, { timeout: 10000 });
   const until = Date.now() + 60000;
-  while (played.length < 3 && Date.now() < until) await page.waitForTimeout(100);
-  assert.ok(played.length >= 3, `only ${played.length} played frames`);
-  assert.ok(played.every((w) => w === full[0]), JSON.stringify(played));
+  const fresh = () => (played.some(([i]) => i > before) ? widthsOfLatestPlay() : []);
+  while (fresh().length < 3 && Date.now() < until) await page.waitForTimeout(100);
+  const widths = fresh();
+  assert.ok(widths.length >= 3, `only ${widths.length} played frames: ${JSON.stringify(played)}`);
+  assert.ok(widths.every((w) => w === full[0]), JSON.stringify(widths));
   assert.equal(await page.evaluate(() => window.warpvis.playRate.scale), 1);
   await page.click('#play');
   await page.waitForFunction(() => !window.warpvis.playing, null, { timeout: 10000 });

@@ -11,6 +11,8 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -151,6 +153,36 @@ TEST(WarpRobustnessTest, ProgressRisesToOne) {
   ASSERT_FALSE(seen.empty());
   for (size_t i = 1; i < seen.size(); ++i) EXPECT_GE(seen[i], seen[i - 1]);
   EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+}
+
+TEST(WarpRobustnessTest, ACancelledBuildStopsAtItsNextTaskAndReturnsNoWarp) {
+  auto shell = grid::makeShellSector({grid::Dims{12, 10, 8}});
+  const BuildParams base{Resolution{48, 48, 48}, Method::Trilinear, 2};
+  // Cancelled at its first progress report: the tasks after it skip their work.
+  std::atomic<bool> cancel{false};
+  BuildParams params = base;
+  params.cancel = &cancel;
+  double furthest = 0.0;
+  auto w = buildWarp(*shell, params, std::int64_t{1} << 30, [&](double f) {
+    furthest = std::max(furthest, f);
+    cancel = true;
+  });
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.error().code, ErrorCode::Cancelled);
+  EXPECT_NE(w.error().message.find("cancelled"), std::string::npos) << w.error().message;
+  // At most the tasks already running on the two threads finish: a few of 64 + 16.
+  EXPECT_LT(furthest, 0.1);
+  // Cancelled before it starts: nothing is done.
+  int reports = 0;
+  auto early = buildWarp(*shell, params, std::int64_t{1} << 30, [&](double) { ++reports; });
+  ASSERT_FALSE(early);
+  EXPECT_EQ(reports, 0);
+  // A flag that stays clear changes nothing: the same warp as without one.
+  cancel = false;
+  auto kept = buildWarp(*shell, params);
+  auto plain = buildWarp(*shell, base);
+  ASSERT_TRUE(kept && plain);
+  EXPECT_EQ(kept->str, plain->str);
 }
 
 }  // namespace

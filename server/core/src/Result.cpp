@@ -10,6 +10,7 @@ const char* toString(ErrorCode code) {
     case ErrorCode::LimitExceeded: return "limit exceeded";
     case ErrorCode::Unavailable: return "unavailable";
     case ErrorCode::Internal: return "internal error";
+    case ErrorCode::Cancelled: return "cancelled";
   }
   return "unknown error";
 }

@@ -3,6 +3,7 @@
 #include <warpvis/pipeline/FieldChoice.h>
 
 #include <cmath>
+#include <utility>
 
 namespace warpvis::daemon {
 
@@ -27,6 +28,12 @@ ClientSession::~ClientSession() {
 void ClientSession::onClose() {
   if (mClosed) return;
   mClosed = true;
+  DatasetStore::OpenTicket wanted;  // released after the lock: nobody here waits for the open any more
+  {
+    std::lock_guard lock(mMutex);
+    wanted = std::move(mOpenTicket);
+  }
+  wanted.reset();
   if (mLiveToken) mContext.store.live().unsubscribe(mLiveToken);
   mContext.render.removeSession(mSlot);
   mContext.metrics.sessions--;
@@ -129,7 +136,7 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open&
   }
   std::weak_ptr<ClientSession> weak = weak_from_this();
   auto field = open.field;
-  mContext.store.open(
+  DatasetStore::OpenTicket ticket = mContext.store.open(
       open.dataset, warp,
       [weak, id](const protocol::Progress& p) {
         if (auto self = weak.lock()) self->send(protocol::progressJson(id, p));
@@ -144,6 +151,13 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open&
         if (!ds) return self->sendError(id, protocol::fromCoreError(ds.error().code), ds.error().message);
         self->opened(id, std::move(*ds), field);
       });
+  // This session wants that open until it asks for another or closes: the previous ticket goes
+  // now (its build stops when no other session wants it), this one with the session.
+  DatasetStore::OpenTicket previous;
+  {
+    std::lock_guard lock(mMutex);
+    previous = std::exchange(mOpenTicket, std::move(ticket));
+  }
 }
 
 // On the builder thread: the dataset is open; make the starting view and tell the client.

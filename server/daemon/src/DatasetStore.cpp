@@ -121,21 +121,67 @@ std::optional<std::string> warpWarning(const grid::Zone& zone, const warp::Warp&
          (unreachable ? " to narrow it; cells this thin need a warp refined near them, which is not built yet" : "");
 }
 
+// One (dataset, warp) request's wanting: its tickets, and the flag its builds watch. A request
+// nobody wants any more is cancelled and forgotten; a later open of it starts afresh.
+struct DatasetStore::Demands {
+  struct Demand {
+    std::atomic<bool> cancel{false};
+    int holders = 0;  // guarded by Demands::mutex
+  };
+  std::mutex mutex;
+  std::map<std::string, std::shared_ptr<Demand>> byKey;
+  bool stopped = false;  // after stop(): every open is cancelled at once
+
+  std::shared_ptr<Demand> take(const std::string& key) {
+    std::lock_guard lock(mutex);
+    auto& d = byKey[key];
+    if (!d) d = std::make_shared<Demand>();
+    if (stopped) d->cancel = true;
+    ++d->holders;
+    return d;
+  }
+  void release(const std::string& key, const std::shared_ptr<Demand>& d) {
+    std::lock_guard lock(mutex);
+    if (--d->holders > 0) return;
+    d->cancel = true;
+    if (auto it = byKey.find(key); it != byKey.end() && it->second == d) byKey.erase(it);
+  }
+  void cancelAll() {
+    std::lock_guard lock(mutex);
+    stopped = true;
+    for (auto& [key, d] : byKey) d->cancel = true;
+  }
+};
+
+namespace {
+// The key of an open request in the open-dataset cache and the demand registry.
+std::string openKey(const std::string& name, const WarpRequest& warp) {
+  return name + "|" + std::to_string(warp.voxels) + "|" + warp::toString(warp.method);
+}
+}  // namespace
+
 DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics)
     : mCatalog(std::move(catalog)),
       mOptions(std::move(options)),
       mLimits(limits),
       mMetrics(metrics),
+      mDemands(std::make_shared<Demands>()),
       mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {}
 
 DatasetStore::~DatasetStore() = default;
 
 void DatasetStore::stop() {
+  cancelOpens();  // builds stop within a task: joining the builder is bounded
   mBuilder.stop();
   mReader.stop();
 }
 
-void DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done) {
+void DatasetStore::cancelOpens() {
+  mDemands->cancelAll();
+}
+
+DatasetStore::OpenTicket DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress,
+                                            OpenedFn done) {
   if (LiveRegistry::isLive(name)) {
     // After the warps queued before it: a grid published just now is ready by then.
     mBuilder.post([this, name, progress = std::move(progress), done = std::move(done)] {
@@ -149,21 +195,29 @@ void DatasetStore::open(const std::string& name, const WarpRequest& warp, Progre
       progress({"warp", 1.0, "ready"});
       done(std::move(snapshot));
     });
-    return;
+    return nullptr;  // a live dataset's warps are the registry's, built for every viewer
   }
-  mBuilder.post([this, name, warp, progress = std::move(progress), done = std::move(done)] {
-    done(openNow(name, warp, progress));
+  const std::string key = openKey(name, warp);
+  auto demand = mDemands->take(key);
+  mBuilder.post([this, name, warp, demand, progress = std::move(progress), done = std::move(done)] {
+    done(openNow(name, warp, progress, demand->cancel));
+  });
+  // The ticket releases the demand when its last copy goes, wherever that is.
+  return std::shared_ptr<const void>(new char(0), [demands = mDemands, key, demand](const void* p) {
+    delete static_cast<const char*>(p);
+    demands->release(key, demand);
   });
 }
 
 Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::string& name, const WarpRequest& warp,
-                                                                   const ProgressFn& progress) {
+                                                                   const ProgressFn& progress,
+                                                                   const std::atomic<bool>& cancel) {
   if (warp.voxels > mOptions.maxWarpVoxels) {
     return makeError(ErrorCode::LimitExceeded, "open.warp_voxels: " + std::to_string(warp.voxels) +
                                                    " is over the daemon's limit of " +
                                                    std::to_string(mOptions.maxWarpVoxels));
   }
-  const std::string key = name + "|" + std::to_string(warp.voxels) + "|" + warp::toString(warp.method);
+  const std::string key = openKey(name, warp);
   {
     std::lock_guard lock(mOpenMutex);
     for (auto it = mOpen.begin(); it != mOpen.end(); ++it) {
@@ -173,6 +227,11 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
       }
     }
   }
+  const auto cancelled = [&] {
+    mMetrics.warpBuildsCancelled++;
+    return makeError(ErrorCode::Cancelled, name + ": the open was cancelled (nobody waits for it)");
+  };
+  if (cancel) return cancelled();  // abandoned while it waited in the queue
   auto entry = mCatalog.find(name);
   if (!entry) return entry.error();
   progress({"reading", 0.0, "reading " + (*entry)->path.filename().string()});
@@ -215,6 +274,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     warp::BuildParams params;
     params.resolution = resolutions[z];
     params.method = warp.method;
+    params.cancel = &cancel;
     const double zoneShare = 1.0 / double(ds->zones.size());
     auto report = [&, z](double f) {
       progress({"warp", (double(z) + f) * zoneShare,
@@ -225,6 +285,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     ZoneWarp zw;
     if (cache) {
       auto lookup = cache->get(*zone, params, warp::Storage::Float32, {100'000, 1, 0}, report);
+      if (!lookup && lookup.error().code == ErrorCode::Cancelled) return cancelled();
       if (!lookup) return lookup.error();
       auto w = warp::warpFromStored(lookup->warp);
       if (!w) return w.error();
@@ -235,6 +296,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
       (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
     } else {
       auto w = warp::buildWarp(*zone, params, std::int64_t{8} << 30, report);
+      if (!w && w.error().code == ErrorCode::Cancelled) return cancelled();
       if (!w) return w.error();
       zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
       mMetrics.warpCacheMisses++;

@@ -85,6 +85,7 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_bytes_sent_total", "Frame bytes sent (headers included).", bytesSent);
   counter("warpvis_warp_cache_hits_total", "Warps loaded from the disk cache.", warpCacheHits);
   counter("warpvis_warp_cache_misses_total", "Warps built.", warpCacheMisses);
+  counter("warpvis_warp_builds_cancelled_total", "Opens stopped because nobody waited for them.", warpBuildsCancelled);
   counter("warpvis_gpu_cache_hits_total", "Frames whose volume was already resident on the GPU.", gpuCacheHits);
   counter("warpvis_gpu_cache_misses_total", "Volumes uploaded to the GPU.", gpuCacheMisses);
   counter("warpvis_gpu_evictions_total", "Volumes evicted from the GPU to stay under the memory budget.", gpuEvictions);

@@ -57,6 +57,14 @@ struct Builder {
   std::int64_t tasksDone = 0;  // guarded by progressMutex
   std::int64_t tasksTotal = 1;
 
+  // Whether the build was cancelled: from then on tasks skip their work, and the warp is not
+  // returned (sticky, so a flag cleared again cannot let a half-built warp out).
+  std::atomic<bool> skipping{false};
+  bool cancelled() {
+    if (params.cancel && params.cancel->load(std::memory_order_relaxed)) skipping = true;
+    return skipping.load(std::memory_order_relaxed);
+  }
+
   // Reports progress after a task; the callback runs under a mutex, one call at a time.
   void taskDone() {
     if (!progress) return;
@@ -175,6 +183,7 @@ struct Builder {
         slabCells[size_t(s)].push_back(static_cast<std::int32_t>(c));
     }
     parallelFor(slabs, params.threads, [&](std::int64_t s) {
+      if (cancelled()) return;
       int z0 = 0;
       while (slabOf(z0) < s) ++z0;
       int z1 = z0;
@@ -384,6 +393,7 @@ struct Builder {
     std::vector<std::int32_t> outCell(warp.str.size(), -1);
     std::vector<std::uint8_t> isBoundary(warp.str.size(), 0);
     parallelFor(nz, params.threads, [&](std::int64_t zz) {
+      if (cancelled()) return;
       const int z = static_cast<int>(zz);
       for (int y = 0; y < warp.res.ny; ++y)
         for (int x = 0; x < warp.res.nx; ++x) {
@@ -480,11 +490,19 @@ Result<Warp> buildWarp(const grid::Zone& zone, const BuildParams& params, std::i
 
   Builder b(zone, params, progress, warp);
   b.tasksTotal = std::min(res.nz, 8 * threadCount(params.threads)) + res.nz;
+  const auto cancelled = [&] {
+    return makeError(ErrorCode::Cancelled,
+                     "warp " + res.toString() + " of zone '" + zone.name() + "': cancelled (nobody waits for it)");
+  };
+  if (b.cancelled()) return cancelled();
   b.markCells();
   b.classifyInterior();
+  if (b.cancelled()) return cancelled();
   b.countSeamCrossings();
   const auto interiorDone = std::chrono::steady_clock::now();
   b.extrapolateBoundary();
+  // Skipped tasks leave voxels unset: a warp cancelled at any point is never returned.
+  if (b.cancelled()) return cancelled();
   log::debug("warp " + res.toString() + " of zone '" + zone.name() + "': interior " +
              std::to_string(std::chrono::duration<double>(interiorDone - start).count()) + " s, boundary " +
              std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - interiorDone).count()) +

@@ -18,6 +18,7 @@ enum class ErrorCode {
   LimitExceeded,    // a size or memory limit would be exceeded
   Unavailable,      // a system facility (EGL device, GL version) is missing
   Internal,         // a bug or an unexpected failure of a library call
+  Cancelled,        // stopped on request: nobody waits for the result any more
 };
 
 const char* toString(ErrorCode code);

@@ -62,7 +62,8 @@ class ClientSession : public service::WsSession,
   std::mutex mMutex;  // the view and the counters below (network, builder, render, encoder threads)
   std::shared_ptr<const OpenedDataset> mDataset;
   ViewState mView;
-  std::uint64_t mOpenGeneration = 0;  // a later open supersedes an earlier one still building
+  std::uint64_t mOpenGeneration = 0;     // a later open supersedes an earlier one still building
+  DatasetStore::OpenTicket mOpenTicket;  // the open this session wants (DatasetStore::open)
   std::uint64_t mFrames = 0, mFrameBytes = 0, mReused = 0, mErrors = 0;
   double mLastRenderMs = 0, mLastEncodeMs = 0, mLastQueueMs = 0;
   std::uint64_t mLiveToken = 0;           // subscription to the open live dataset (0: none)

@@ -13,6 +13,7 @@
 #include <warpvis/protocol/Protocol.h>
 #include <warpvis/warp/Warp.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -108,8 +109,11 @@ class DatasetStore {
 
   const catalog::Catalog& catalog() const { return mCatalog; }
   // Finishes the queued jobs and joins the builder and reader threads; the store stays valid
-  // for the sessions that are still being destroyed. Idempotent.
+  // for the sessions that are still being destroyed. Idempotent. Opens still building are
+  // cancelled first (cancelOpens), so the join is bounded by one task of a warp build.
   void stop();
+  // Cancels every open queued or building, and every later one.
+  void cancelOpens();
   const StoreOptions& options() const { return mOptions; }
 
   using ProgressFn = std::function<void(const protocol::Progress&)>;
@@ -117,7 +121,11 @@ class DatasetStore {
   // Opens on the builder thread (reused when already open with the same warp request); `done`
   // is called there. Names are checked by the catalog (inside the data root only); "live/…"
   // names are the live registry's (its newest snapshot, after any warp still being built).
-  void open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
+  // The ticket says the open is still wanted: when the last ticket of the same (dataset, warp)
+  // request is dropped — its sessions closed or opened something else — or the store stops, the
+  // warp build stops within one of its tasks and `done` gets ErrorCode::Cancelled.
+  using OpenTicket = std::shared_ptr<const void>;
+  [[nodiscard]] OpenTicket open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
 
   // A step's scalars for one rendered zone (OpenedDataset::zones): the cached array, or nullptr after queueing the read
   // (then `ready` is called on the reader thread when it is in — or has failed: see stepError).
@@ -138,12 +146,16 @@ class DatasetStore {
 
  private:
   Result<std::shared_ptr<const OpenedDataset>> openNow(const std::string& name, const WarpRequest& warp,
-                                                       const ProgressFn& progress);
+                                                       const ProgressFn& progress, const std::atomic<bool>& cancel);
 
   catalog::Catalog mCatalog;
   StoreOptions mOptions;
   render::SceneLimits mLimits;
   Metrics& mMetrics;
+  // Who still wants each (dataset, warp) request; shared with the tickets, which may outlive
+  // the store (a session destroyed after it).
+  struct Demands;
+  std::shared_ptr<Demands> mDemands;
 
   std::mutex mOpenMutex;                                                          // the builder thread's own map
   std::list<std::pair<std::string, std::shared_ptr<const OpenedDataset>>> mOpen;  // most recent first

@@ -18,6 +18,7 @@
 
 #include <glm/vec3.hpp>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -48,6 +49,10 @@ struct BuildParams {
   Method method = Method::Trilinear;
   int threads = 0;        // 0: all hardware threads
   bool warnSeams = true;  // log a warning when the zone closes on itself (probes that split it: false)
+  // Set (by any thread) when nobody needs the warp any more: the build stops before its next
+  // task (a slab or a plane of voxels, each a small share of the whole) and fails with
+  // ErrorCode::Cancelled. Null: never cancelled.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Called with the fraction done (0..1), from the building threads, one call at a time.

@@ -1,0 +1,148 @@
+// Opens nobody waits for any more (DatasetStore::open's tickets): dropping the last ticket stops
+// the warp build within a task and frees the builder for the next open; another holder keeps it
+// running; an open abandoned while queued never starts; cancelOpens (shutdown) stops them all.
+// No GPU: the store reads and builds warps only.
+
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/grid/DemoDataset.h>
+
+#include "TempDir.h"
+
+#include <gtest/gtest.h>
+
+#include <future>
+#include <mutex>
+
+namespace warpvis::daemon {
+namespace {
+
+struct Fixture {
+  test::TempDir dir;
+  Metrics metrics;
+  std::unique_ptr<DatasetStore> store;
+  Fixture() {
+    grid::DemoParams p;
+    p.dims = {24, 20, 16};
+    p.steps = 1;
+    EXPECT_TRUE(grid::ensureDemoDataset(dir.path() / "data" / "shell", p));
+    auto c = catalog::Catalog::scan(dir.path() / "data");
+    EXPECT_TRUE(c) << (c ? "" : c.error().message);
+    StoreOptions o;  // no warp cache: every open builds
+    store = std::make_unique<DatasetStore>(std::move(*c), o, render::SceneLimits{}, metrics);
+  }
+  std::string name() const { return store->catalog().entries().front().name; }
+};
+
+using Opened = Result<std::shared_ptr<const OpenedDataset>>;
+
+// A warp build big enough to have many tasks (2 cores: each a small share).
+constexpr WarpRequest kBig{std::int64_t{160} * 160 * 160, warp::Method::Trilinear};
+constexpr WarpRequest kSmall{std::int64_t{16} * 16 * 16, warp::Method::Trilinear};
+
+bool buildingWarp(const protocol::Progress& p) {
+  return p.stage == "warp" && p.message.rfind("warp ", 0) == 0;
+}
+
+TEST(DatasetStoreTest, DroppingTheLastTicketStopsTheBuildAndFreesTheBuilder) {
+  Fixture f;
+  std::mutex gate;  // held until the ticket is stored, so the progress callback finds it
+  DatasetStore::OpenTicket ticket;
+  double furthest = 0.0;
+  std::promise<Opened> done;
+  {
+    std::lock_guard hold(gate);
+    ticket = f.store->open(
+        f.name(), kBig,
+        [&](const protocol::Progress& p) {
+          if (!buildingWarp(p)) return;
+          furthest = std::max(furthest, p.fraction);
+          std::lock_guard g(gate);
+          ticket.reset();  // the session closed while its warp builds
+        },
+        [&](Opened r) { done.set_value(std::move(r)); });
+  }
+  Opened r = done.get_future().get();
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::Cancelled) << r.error().message;
+  EXPECT_LT(furthest, 0.5) << "the build went on after its ticket was dropped";
+  EXPECT_EQ(f.metrics.warpBuildsCancelled.load(), 1u);
+  // The builder is free: the next open is served, in full.
+  std::promise<Opened> next;
+  auto t2 = f.store->open(
+      f.name(), kSmall, [](const protocol::Progress&) {}, [&](Opened o) { next.set_value(std::move(o)); });
+  Opened o = next.get_future().get();
+  ASSERT_TRUE(o) << o.error().message;
+  EXPECT_FALSE((*o)->warps.empty());
+}
+
+TEST(DatasetStoreTest, AnotherHolderKeepsTheBuildGoing) {
+  Fixture f;
+  std::mutex gate;
+  DatasetStore::OpenTicket first, second;
+  std::promise<Opened> a, b;
+  {
+    std::lock_guard hold(gate);
+    first = f.store->open(
+        f.name(), kSmall,
+        [&](const protocol::Progress& p) {
+          if (!buildingWarp(p)) return;
+          std::lock_guard g(gate);
+          first.reset();  // one session leaves; the other still waits for the same warp
+        },
+        [&](Opened r) { a.set_value(std::move(r)); });
+    second = f.store->open(
+        f.name(), kSmall, [](const protocol::Progress&) {}, [&](Opened r) { b.set_value(std::move(r)); });
+  }
+  Opened ra = a.get_future().get(), rb = b.get_future().get();
+  ASSERT_TRUE(ra) << ra.error().message;
+  ASSERT_TRUE(rb) << rb.error().message;
+  EXPECT_EQ((*ra)->id, (*rb)->id) << "the second open reuses the first's dataset";
+  EXPECT_EQ(f.metrics.warpBuildsCancelled.load(), 0u);
+}
+
+TEST(DatasetStoreTest, AnOpenAbandonedInTheQueueNeverStarts) {
+  Fixture f;
+  std::mutex gate;
+  std::promise<Opened> a, b;
+  bool queuedSawProgress = false;
+  DatasetStore::OpenTicket running, queued;
+  {
+    std::lock_guard hold(gate);
+    running = f.store->open(
+        f.name(), kSmall,
+        [&](const protocol::Progress&) { std::lock_guard g(gate); },  // waits until the second is dropped
+        [&](Opened r) { a.set_value(std::move(r)); });
+    queued = f.store->open(
+        f.name(), WarpRequest{kSmall.voxels * 2, warp::Method::Trilinear},
+        [&](const protocol::Progress&) { queuedSawProgress = true; }, [&](Opened r) { b.set_value(std::move(r)); });
+    queued.reset();  // the session asked for something else before this one started
+  }
+  ASSERT_TRUE(a.get_future().get());
+  Opened rb = b.get_future().get();
+  ASSERT_FALSE(rb);
+  EXPECT_EQ(rb.error().code, ErrorCode::Cancelled);
+  EXPECT_FALSE(queuedSawProgress) << "an abandoned open must not read or build";
+}
+
+TEST(DatasetStoreTest, CancelOpensStopsEveryBuildAndEveryLaterOpen) {
+  Fixture f;
+  std::promise<Opened> a, b;
+  auto t = f.store->open(
+      f.name(), kBig,
+      [&](const protocol::Progress& p) {
+        if (buildingWarp(p)) f.store->cancelOpens();  // a shutdown while the warp builds
+      },
+      [&](Opened r) { a.set_value(std::move(r)); });
+  Opened ra = a.get_future().get();
+  ASSERT_FALSE(ra);
+  EXPECT_EQ(ra.error().code, ErrorCode::Cancelled);
+  auto later = f.store->open(
+      f.name(), kSmall, [](const protocol::Progress&) {}, [&](Opened r) { b.set_value(std::move(r)); });
+  Opened rb = b.get_future().get();
+  ASSERT_FALSE(rb);
+  EXPECT_EQ(rb.error().code, ErrorCode::Cancelled);
+  f.store->stop();
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
