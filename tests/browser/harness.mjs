@@ -151,3 +151,9 @@ export async function startDaemon(port, index = 2) {
   }
   throw new Error('warpvisd printed no address after the restart');
 }
+
+// The median of a list of numbers (NaN when empty): the measure scripts' statistic.
+export function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.floor(s.length / 2)] : NaN;
+}

@@ -5,7 +5,7 @@
 //
 //   WARPVIS_URL=http://127.0.0.1:PORT/ node tests/browser/measure-play.mjs [WxH …] [--fps N]
 // or, starting a daemon of its own: tests/browser/run.sh path/to/warpvisd tests/browser/measure-play.mjs
-import { launch, openViewer, settled } from './harness.mjs';
+import { launch, median, openViewer, settled } from './harness.mjs';
 
 const args = process.argv.slice(2);
 const sizes = args.filter((a) => /^\d+x\d+$/.test(a));
@@ -13,11 +13,6 @@ if (!sizes.length) sizes.push('480x360', '1280x800');
 const fps = Number(args[args.indexOf('--fps') + 1]) || 24;
 const SETTLE_MS = 3000;   // the adaptation's first steps
 const MEASURE_MS = 8000;
-
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length ? s[Math.floor(s.length / 2)] : NaN;
-};
 
 const browser = await launch();
 const results = [];

@@ -4,17 +4,12 @@
 //
 //   WARPVIS_URL=http://127.0.0.1:PORT/ node tests/browser/measure.mjs [WxH …]
 // or, starting a daemon of its own: tests/browser/run.sh path/to/warpvisd tests/browser/measure.mjs
-import { drag, launch, openViewer, settled } from './harness.mjs';
+import { drag, launch, median, openViewer, settled } from './harness.mjs';
 
 const sizes = process.argv.slice(2).filter((a) => /^\d+x\d+$/.test(a));
 if (!sizes.length) sizes.push('480x360', '1280x800');
 const DRAG_MS = 6000;
 const STILLS = 5;
-
-const median = (xs) => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length ? s[Math.floor(s.length / 2)] : NaN;
-};
 
 const browser = await launch();
 const results = [];

@@ -60,23 +60,6 @@ TEST(CatalogRealData, ListsTheDatasetsAndEachOpens) {
   }
 }
 
-// With verify, the catalog leaves out what does not open, and what remains opens.
-TEST(CatalogRealData, VerifyLeavesOutWhatDoesNotOpen) {
-  WARPVIS_SHARED_DATA(root, "vtk-plot3d-format-tests");
-  CatalogOptions o;
-  o.verify = true;
-  auto c = Catalog::scan(root, o);
-  ASSERT_TRUE(c) << c.error().message;
-  ASSERT_GE(c->entries().size(), 4u);
-  for (const Entry& e : c->entries()) {
-    EXPECT_NE(e.name, "multi-bin-2D");
-    EXPECT_TRUE(dataset::openDataset(e.path, e.open)) << e.name;
-  }
-  EXPECT_TRUE(std::any_of(c->notes().begin(), c->notes().end(), [](const std::string& n) {
-    return n.find("multi-bin-2D") != std::string::npos;
-  })) << joined(c->notes());
-}
-
 TEST(CatalogRealData, TheListDescribesEachDatasetOnceAndTheOneThatCannotOpen) {
   WARPVIS_SHARED_DATA(root, "");
   if (!std::filesystem::exists(root / "blunt-fin")) GTEST_SKIP() << "real datasets absent under " << root;

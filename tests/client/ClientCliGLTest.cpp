@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 #include <sys/wait.h>
 
 namespace warpvis {
@@ -87,6 +88,29 @@ daemon::ViewState viewOf(const protocol::Opened& opened, const daemon::ViewConte
   return *v;
 }
 
+// What the daemon opened for the CLI (the scene it started from) and the dataset read here, with
+// the view context built from it as the daemon builds its own.
+struct OpenedDemo {
+  protocol::Opened opened;
+  std::unique_ptr<dataset::Dataset> data;
+  daemon::ViewContext ctx;
+};
+std::optional<OpenedDemo> openDemo(const std::string& url, const std::filesystem::path& descriptor) {
+  auto c = client::Client::connect(url);
+  EXPECT_TRUE(c);
+  if (!c) return std::nullopt;
+  auto opened = (*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt});
+  EXPECT_TRUE(opened) << (opened ? "" : opened.error().message);
+  auto ds = dataset::openDataset(descriptor);
+  EXPECT_TRUE(ds);
+  if (!opened || !ds) return std::nullopt;
+  OpenedDemo out{std::move(*opened), std::move(*ds), {}};
+  out.ctx.zoneBoxes.push_back(out.data->zones()[0].bounds());
+  for (const auto& f : out.data->fields()) out.ctx.fields.push_back(f.name);
+  out.ctx.steps = out.data->steps().size();
+  return out;
+}
+
 image::Image directRender(const dataset::Dataset& ds, const daemon::ViewState& view) {
   auto zone = std::make_shared<const grid::Zone>(ds.zones()[0]);
   warp::BuildParams p;
@@ -114,16 +138,8 @@ TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
   EXPECT_NE(r.err.find("3 frames written, 0 already there"), std::string::npos) << r.err;
 
   // The opened scene (as the CLI got it) to rebuild each frame's scene.
-  auto c = client::Client::connect(url);
-  ASSERT_TRUE(c);
-  auto opened = (*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt});
-  ASSERT_TRUE(opened) << opened.error().message;
-  auto ds = dataset::openDataset(descriptor());
-  ASSERT_TRUE(ds);
-  daemon::ViewContext ctx;
-  ctx.zoneBoxes.push_back((*ds)->zones()[0].bounds());
-  for (const auto& f : (*ds)->fields()) ctx.fields.push_back(f.name);
-  ctx.steps = (*ds)->steps().size();
+  auto demo = openDemo(url, descriptor());
+  ASSERT_TRUE(demo);
   for (int i = 0; i < 3; ++i) {
     const auto file = out / ("f00" + std::to_string(i) + ".png");
     const std::string bytes = slurp(file);
@@ -134,7 +150,7 @@ TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
     u.step = 1 + i;
     u.view = std::array<double, 2>{30.0 + 90.0 * i / 3.0, 20.0};
     u.size = std::array<std::int64_t, 2>{64, 48};
-    const image::Image expected = directRender(**ds, viewOf(*opened, ctx, u));
+    const image::Image expected = directRender(*demo->data, viewOf(demo->opened, demo->ctx, u));
     auto cmp = image::compareImages(*got, expected);
     ASSERT_TRUE(cmp);
     EXPECT_EQ(cmp->maxError, 0) << "frame " << i << " RMSE " << cmp->rmse;
@@ -162,24 +178,16 @@ TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
                              " --dataset shell/demo-shell --steps 1 --size 320x240 --format png --scalar-bar -o " +
                              (out / "f%03d.png").string());
   ASSERT_EQ(r.code, 0) << r.err;
-  auto c = client::Client::connect(url);
-  ASSERT_TRUE(c);
-  auto opened = (*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt});
-  ASSERT_TRUE(opened) << opened.error().message;
-  auto ds = dataset::openDataset(descriptor());
-  ASSERT_TRUE(ds);
-  daemon::ViewContext ctx;
-  ctx.zoneBoxes.push_back((*ds)->zones()[0].bounds());
-  for (const auto& f : (*ds)->fields()) ctx.fields.push_back(f.name);
-  ctx.steps = (*ds)->steps().size();
+  auto demo = openDemo(url, descriptor());
+  ASSERT_TRUE(demo);
   protocol::SceneUpdate u;
   u.step = 1;
   u.view = std::array<double, 2>{30.0, 20.0};
   u.size = std::array<std::int64_t, 2>{320, 240};
-  const daemon::ViewState view = viewOf(*opened, ctx, u);
-  image::Image expected = directRender(**ds, view);
+  const daemon::ViewState view = viewOf(demo->opened, demo->ctx, u);
+  image::Image expected = directRender(*demo->data, view);
   const image::Image bare = expected;
-  auto bar = render::drawScalarBar(expected, view.scene.transfer, ctx.fields[view.field]);
+  auto bar = render::drawScalarBar(expected, view.scene.transfer, demo->ctx.fields[view.field]);
   ASSERT_TRUE(bar) << bar.error().message;
   const std::string bytes = slurp(out / "f000.png");
   auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), "f000.png");

@@ -28,6 +28,15 @@ std::shared_ptr<const grid::Zone> shearedBox() {
   return test::ownOrDie(grid::makeShearedBox(p));
 }
 
+// A renderer holding the box with the scalar x / 30 (0 .. 1 across it), its warp at 32³.
+std::unique_ptr<VolumeRenderer> rampRenderer(const std::shared_ptr<const grid::Zone>& zone) {
+  auto r = test::makeRenderer();
+  if (!r) return r;
+  EXPECT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
+  EXPECT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  return r;
+}
+
 image::Image renderOrDie(VolumeRenderer& r, const Scene& s) {
   auto f = r.render(s);
   EXPECT_TRUE(f) << (f ? "" : f.error().message);
@@ -79,9 +88,8 @@ TEST(BackgroundTest, AGradientRunsFromTheBottomRowToTheTopRow) {
 TEST(BackgroundGLTest, AGradientIsTheSameRowForRowInEveryMode) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = test::makeRenderer();
-  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
-  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto r = rampRenderer(zone);
+  ASSERT_TRUE(r);
   Scene s = gradientScene(zone->bounds());
   s.transfer.opacity = {{0.0, 0.0}, {1.0, 0.0}};  // a volume that shows nothing
   for (RenderMode mode : {RenderMode::Raycast, RenderMode::Slice, RenderMode::Resampled}) {
@@ -127,9 +135,8 @@ TEST(BackgroundGLTest, AVolumeCompositesOverTheGradientAsTheReferenceDoes) {
 TEST(BackgroundGLTest, OpaqueSurfacesHideTheGradientAndItShowsAroundThem) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = test::makeRenderer();
-  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
-  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto r = rampRenderer(zone);
+  ASSERT_TRUE(r);
   Scene s = gradientScene(zone->bounds());
   s.transfer.opacity = {{0.0, 0.0}, {1.0, 0.4}};
   auto boundary = parseSurface("boundary:0.6,0.3,0.2");

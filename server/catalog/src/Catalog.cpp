@@ -511,13 +511,6 @@ Result<Catalog> Catalog::scan(const fs::path& root, const CatalogOptions& option
                           " is taken by another file");
       continue;
     }
-    if (options.verify) {
-      auto opened = dataset::openDataset(cand.entry.path, cand.entry.open);
-      if (!opened) {
-        s.notes().push_back("left out " + inQuotes(cand.fullName) + ": " + opened.error().message);
-        continue;
-      }
-    }
     c.mEntries.push_back(std::move(cand.entry));
   }
   c.mNotes = std::move(s.notes());

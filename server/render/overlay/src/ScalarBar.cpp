@@ -73,13 +73,13 @@ Result<ScalarBarLayout> drawScalarBar(image::Image& image, const TransferFunctio
   const int pad = std::max(3, font / 2), barW = std::max(6, font);
   ScalarBarLayout l;
   std::vector<ScalarBarLayout::Tick> ticks;
-  const auto label = [](double v) { return formatTickValue(v); };
   // The widest label decides the box's width.
   int labelW = 0;
+  const std::vector<double> round = scalarBarTicks(lo, hi, tf.mapping);
   std::vector<double> values{lo, hi};
-  for (double v : scalarBarTicks(lo, hi, tf.mapping)) values.push_back(v);
+  values.insert(values.end(), round.begin(), round.end());
   for (double v : values) {
-    auto w = detail::textWidth(label(v), font);
+    auto w = detail::textWidth(formatTickValue(v), font);
     if (!w) return w.error();
     labelW = std::max(labelW, *w);
   }
@@ -131,15 +131,17 @@ Result<ScalarBarLayout> drawScalarBar(image::Image& image, const TransferFunctio
       std::uint8_t* p = image.pixel(x, y);
       p[0] = p[1] = p[2] = 255;
     }
-    if (auto ok = detail::drawText(image, label(v), l.barX - font / 2, y + font / 3, font, detail::Align::Right); !ok) {
+    if (auto ok =
+            detail::drawText(image, formatTickValue(v), l.barX - font / 2, y + font / 3, font, detail::Align::Right);
+        !ok) {
       return ok.error();
     }
-    ticks.push_back({v, label(v), y});
+    ticks.push_back({v, formatTickValue(v), y});
     return {};
   };
   if (auto ok = mark(hi); !ok) return ok.error();
   if (auto ok = mark(lo); !ok) return ok.error();
-  for (double v : scalarBarTicks(lo, hi, tf.mapping)) {
+  for (double v : round) {
     const int y = rowOf(v);
     if (std::abs(y - rowOf(lo)) > 1.2 * font && std::abs(y - rowOf(hi)) > 1.2 * font) {
       if (auto ok = mark(v); !ok) return ok.error();

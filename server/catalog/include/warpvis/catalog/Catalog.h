@@ -50,10 +50,7 @@ struct Entry {
 struct CatalogOptions {
   std::size_t maxEntries = 1000;  // scan stops there (with a note); a catalog file with more is refused
   int maxDepth = 4;               // folder levels below the root that are searched (files in the root: 0)
-  // Open every discovered entry with dataset::openDataset and leave out, with a note, the ones
-  // that fail (a 2D PLOT3D grid, a corrupt file). Costs a full read of every dataset, so it is
-  // off by default; catalog-file entries are never opened here.
-  bool verify = false;
+  // Whether an entry opens is Listing's to find out (Listing.h): the scan only names files.
 };
 
 class Catalog {
