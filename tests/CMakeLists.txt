@@ -52,7 +52,7 @@ warpvis_add_test(warpvis_catalog_tests
   SOURCES catalog/CatalogTest.cpp catalog/CatalogRealDataTest.cpp catalog/ListingTest.cpp
   LIBS warpvis::warpvis_catalog)
 warpvis_add_test(warpvis_store_tests
-  SOURCES daemon/DatasetStoreTest.cpp
+  SOURCES daemon/DatasetStoreTest.cpp daemon/FrameSchedulerTest.cpp
   LIBS warpvis::warpvis_daemon warpvis::warpvis_grid)
 
 warpvis_add_test(warpvis_warp_tests

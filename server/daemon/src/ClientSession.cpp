@@ -12,7 +12,7 @@ using nlohmann::json;
 std::shared_ptr<ClientSession> ClientSession::create(SessionContext& context,
                                                      std::weak_ptr<service::WsConnection> connection) {
   std::shared_ptr<ClientSession> s(new ClientSession(context, std::move(connection)));
-  s->mSlot = context.render.addSession(s);
+  s->mSlot = context.scheduler.addSession(s);
   context.metrics.sessions++;
   context.metrics.sessionsTotal++;
   return s;
@@ -35,7 +35,7 @@ void ClientSession::onClose() {
   }
   wanted.reset();
   if (mLiveToken) mContext.store.live().unsubscribe(mLiveToken);
-  mContext.render.removeSession(mSlot);
+  mContext.scheduler.removeSession(mSlot);
   mContext.metrics.sessions--;
 }
 
@@ -99,7 +99,7 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
                              std::is_same_v<T, protocol::Play> || std::is_same_v<T, protocol::HistogramRequest>) {
           handle(id, body);
         } else if constexpr (std::is_same_v<T, protocol::Pause>) {
-          const auto step = mContext.render.pause(mSlot, id);
+          const auto step = mContext.scheduler.pause(mSlot);
           std::lock_guard lock(mMutex);
           if (step) mView.scene.step = *step;
           send(protocol::playStateJson(id, {false, 0.0, static_cast<std::int64_t>(mView.scene.step)}));
@@ -231,7 +231,7 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   }
   {
     std::lock_guard lock(mMutex);
-    mContext.render.pause(mSlot, std::nullopt);  // a new dataset ends playback of the old one
+    mContext.scheduler.pause(mSlot);  // a new dataset ends playback of the old one
     mDataset = std::move(ds);
     mView = view;
     mFollowId.reset();
@@ -254,7 +254,7 @@ void ClientSession::liveUpdated(const std::shared_ptr<const OpenedDataset>& snap
     view = mView;
     followId = mFollowId;
   }
-  mContext.render.submit(mSlot, snap, view, followId);
+  mContext.scheduler.submit(mSlot, snap, view, followId);
 }
 
 void ClientSession::handlePublish(std::optional<std::int64_t> id, protocol::RequestBody request) {
@@ -334,7 +334,7 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Scene
     mView = *next;
     if (update.follow || update.step) mFollowId = next->follow ? id : std::nullopt;
   }
-  mContext.render.submit(mSlot, ds, *next, id);
+  mContext.scheduler.submit(mSlot, ds, *next, id);
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play& play) {
@@ -358,7 +358,7 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play&
                      "play: steps " + std::to_string(p.first) + ".." + std::to_string(p.last) +
                          " are not a range within 0.." + std::to_string(steps - 1));
   }
-  mContext.render.play(mSlot, ds, view, p, id);
+  mContext.scheduler.play(mSlot, ds, view, p, id);
   send(protocol::playStateJson(id, {true, p.fps, static_cast<std::int64_t>(view.scene.step)}));
 }
 
@@ -436,7 +436,7 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Histo
 }
 
 json ClientSession::statsJson() {
-  const auto c = mContext.render.counters();
+  const auto c = mContext.scheduler.counters();
   auto conn = mConnection.lock();
   std::lock_guard lock(mMutex);
   return {{"session",

@@ -53,8 +53,9 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
                   static_cast<std::int64_t>(options.maxSessions),
                   static_cast<double>(options.sessionIdle.count()),
                   static_cast<std::int64_t>(options.maxPublishBytes)};
-  d->mSessionContext = std::unique_ptr<SessionContext>(new SessionContext{
-      *d->mStore, *d->mListing, *d->mRender, d->mMetrics, hello, options.maxMessageBytes, options.maxPublishBytes});
+  d->mSessionContext =
+      std::unique_ptr<SessionContext>(new SessionContext{*d->mStore, *d->mListing, d->mRender->scheduler(), d->mMetrics,
+                                                         hello, options.maxMessageBytes, options.maxPublishBytes});
 
   Daemon* self = d.get();
   std::map<std::string, service::Handler> routes;

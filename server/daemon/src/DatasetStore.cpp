@@ -374,6 +374,22 @@ std::shared_ptr<const std::vector<float>> DatasetStore::step(const std::shared_p
   return nullptr;
 }
 
+StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t stepIndex,
+                              const std::vector<std::size_t>& zones, const std::function<void()>& ready) {
+  StepFetch out;
+  bool all = true;
+  for (std::size_t z : zones) {
+    out.values.push_back(step(ds, field, stepIndex, z, ready));
+    all = all && out.values.back();
+  }
+  if (all) return out;
+  for (std::size_t n = 0; n < zones.size() && !out.error; ++n) {
+    if (!out.values[n]) out.error = takeStepError({ds->id, field, stepIndex, zones[n]});
+  }
+  out.values.clear();
+  return out;
+}
+
 std::optional<Error> DatasetStore::takeStepError(const StepKey& key) {
   std::lock_guard lock(mStepMutex);
   auto it = mStepErrors.find(key);

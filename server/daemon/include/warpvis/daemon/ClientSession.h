@@ -1,11 +1,11 @@
 #pragma once
 // One client's session: reads its protocol requests, keeps its view (dataset, field, scene,
-// encoding) and hands render work to the RenderService. Requests are answered in the order
+// encoding) and hands render work to the FrameScheduler. Requests are answered in the order
 // they arrive; a bad request gets an `error` naming what is wrong and changes nothing.
 
 #include <warpvis/catalog/Listing.h>
 #include <warpvis/daemon/DatasetStore.h>
-#include <warpvis/daemon/RenderService.h>
+#include <warpvis/daemon/FrameScheduler.h>
 #include <warpvis/service/WebSocket.h>
 
 #include <mutex>
@@ -16,7 +16,7 @@ namespace warpvis::daemon {
 struct SessionContext {
   DatasetStore& store;
   const catalog::Listing& listing;  // what list_datasets answers of the catalog
-  RenderService& render;
+  FrameScheduler& scheduler;
   Metrics& metrics;
   protocol::HelloReply hello;
   std::size_t maxMessageBytes = 64 * 1024;

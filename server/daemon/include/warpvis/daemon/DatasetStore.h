@@ -5,6 +5,7 @@
 // the disk).
 
 #include <warpvis/catalog/Catalog.h>
+#include <warpvis/daemon/FrameScheduler.h>
 #include <warpvis/daemon/LiveDatasets.h>
 #include <warpvis/daemon/Metrics.h>
 #include <warpvis/daemon/ViewState.h>
@@ -102,10 +103,10 @@ struct StoreOptions {
   LiveOptions live;  // published (in-situ) datasets
 };
 
-class DatasetStore {
+class DatasetStore final : public StepFeed {
  public:
   DatasetStore(catalog::Catalog catalog, StoreOptions options, render::SceneLimits limits, Metrics& metrics);
-  ~DatasetStore();
+  ~DatasetStore() override;
 
   const catalog::Catalog& catalog() const { return mCatalog; }
   // Finishes the queued jobs and joins the builder and reader threads; the store stays valid
@@ -135,6 +136,9 @@ class DatasetStore {
                                                  std::size_t step, std::size_t zone, std::function<void()> ready);
   // The error of a failed read (once: taking it clears it, so a later request retries).
   std::optional<Error> takeStepError(const StepKey& key);
+  // The steps of several rendered zones (the scheduler's StepFeed): step() for each.
+  StepFetch fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t step,
+                  const std::vector<std::size_t>& zones, const std::function<void()>& ready) override;
 
   // Runs `job` on the reader thread (histograms, ranges: work that reads data).
   void onReader(std::function<void()> job) { mReader.post(std::move(job)); }

@@ -38,6 +38,7 @@ struct EncodeOptions {
   Format format = Format::Jpeg;
   int quality = 80;                             // JPEG quality, kMinQuality..kMaxQuality; ignored for PNG
   Subsampling subsampling = Subsampling::S420;  // JPEG only
+  bool operator==(const EncodeOptions&) const = default;
 };
 
 // InvalidArgument whose message names the field and its range ("quality 0 is outside 1..100").

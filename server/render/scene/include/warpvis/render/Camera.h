@@ -39,6 +39,7 @@ struct Camera {
   double viewAngle = 30.0;     // vertical, degrees, perspective only (VTK's default)
   double parallelScale = 1.0;  // half the viewport height in world units, orthographic only
   Projection projection = Projection::Perspective;
+  bool operator==(const Camera&) const = default;
 };
 
 // Fails naming the field when the camera cannot define rays: a non-finite value, position equal

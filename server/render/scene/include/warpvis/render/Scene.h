@@ -70,6 +70,8 @@ struct Scene {
   // name, the colour map over the transfer function's range, round ticks. Drawn by the daemon and
   // `warpvis render`, not by the volume renderer.
   bool scalarBar = false;
+  // Every member: two equal scenes render the same picture of the same data.
+  bool operator==(const Scene&) const = default;
 };
 
 struct SceneLimits {

@@ -23,15 +23,18 @@ const char* toString(Mapping m);
 
 struct ColorPoint {
   double value = 0.0, r = 0.0, g = 0.0, b = 0.0;  // r, g, b in [0, 1]
+  bool operator==(const ColorPoint&) const = default;
 };
 struct OpacityPoint {
   double value = 0.0, alpha = 0.0;  // alpha in [0, 1]
+  bool operator==(const OpacityPoint&) const = default;
 };
 
 struct TransferFunction {
   std::vector<ColorPoint> color;      // sorted by value, ≥ 1 point
   std::vector<OpacityPoint> opacity;  // sorted by value, ≥ 1 point
   Mapping mapping = Mapping::Linear;
+  bool operator==(const TransferFunction&) const = default;
 
   double lo() const;  // smallest point value of both lists
   double hi() const;  // largest

@@ -1,0 +1,197 @@
+#pragma once
+// Which session's frame is rendered next, and what happens to it: the render service's policy,
+// apart from the GPU, the disk and the clock it drives, so unit tests run it on a fake clock,
+// steps they release by hand, a renderer that draws nothing and an encoder they complete in any
+// order — no EGL, no sockets, no threads.
+//
+// Policy. Each session has one slot holding its latest view; a new request replaces what is
+// waiting (latest wins: 100 camera updates in a burst render a few frames, the last with the
+// last camera). Slots are served round-robin, one frame at a time. A slot is skipped while its
+// time step is still being read (a finished read makes it ready again) and while
+// maxEncodesInFlightPerSession of its frames are being encoded, so no session builds a queue.
+// A request whose dataset, field, scene and encoding equal the last delivered frame's is
+// answered with that frame again (new request id), not re-rendered. Frames finish encoding out
+// of order on several threads: one older than a frame already delivered is dropped.
+//
+// Playback is a slot state: at 1/fps intervals of the clock the slot's step advances and it
+// becomes due. The next step is due one period after the last due time, or at once when that
+// has passed: playback slower than its fps runs as fast as frames render, and a frame late by
+// many periods does not bring the missed ones in a burst. A camera change
+// during playback applies to the next played frame. The step after the one rendered is asked
+// of the step feed while this one encodes (read-ahead).
+
+#include <warpvis/core/Result.h>
+#include <warpvis/daemon/Metrics.h>
+#include <warpvis/daemon/ViewState.h>
+#include <warpvis/encode/Encode.h>
+#include <warpvis/image/Image.h>
+#include <warpvis/protocol/Protocol.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+namespace warpvis::daemon {
+
+struct OpenedDataset;
+
+using SteadyClock = std::chrono::steady_clock;
+using TimePoint = SteadyClock::time_point;
+// The time the scheduler reads: steady_clock::now in the daemon, a fake clock in tests.
+using ClockFn = std::function<TimePoint()>;
+
+struct FrameReport {
+  std::optional<std::int64_t> requestId;
+  std::size_t step = 0;
+  double renderSeconds = 0, encodeSeconds = 0, queueSeconds = 0;
+  std::size_t bytes = 0;
+  bool reused = false;  // an unchanged scene: the last frame sent again
+  float warpErrorPx = 0;
+};
+
+// What the scheduler talks to: the session. Called from the render or encoder threads.
+class RenderClient {
+ public:
+  virtual ~RenderClient() = default;
+  virtual void frameReady(std::shared_ptr<const std::vector<std::uint8_t>> message, const FrameReport& report) = 0;
+  virtual void renderFailed(std::optional<std::int64_t> requestId, const protocol::ProtocolError& error) = 0;
+  virtual void playStateChanged(std::optional<std::int64_t> requestId, const protocol::PlayState& state) = 0;
+};
+
+struct PlayRequest {
+  double fps = 10.0;
+  std::size_t first = 0, last = 0;  // inclusive
+  std::size_t stride = 1;
+  bool loop = true;
+};
+
+// The scalars of some rendered zones at one (field, step).
+struct StepFetch {
+  std::vector<std::shared_ptr<const std::vector<float>>> values;  // one per zone asked, once all are in
+  std::optional<Error> error;                                     // a read failed
+  bool ready() const { return !error && !values.empty(); }
+};
+
+// Where the steps come from (DatasetStore in the daemon).
+class StepFeed {
+ public:
+  virtual ~StepFeed() = default;
+  // The values of `zones` (rendered zones of `dataset`) at (field, step) when all are in. Else
+  // the missing reads are queued and `ready` is called (on any thread) as each one finishes;
+  // `error` says a read failed (once: asking again retries).
+  virtual StepFetch fetch(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field, std::size_t step,
+                          const std::vector<std::size_t>& zones, const std::function<void()>& ready) = 0;
+};
+
+struct RenderedFrame {
+  image::Image image;
+  double drawSeconds = 0.0;      // uploads and the draw
+  double readbackSeconds = 0.0;  // the image back from the GPU
+};
+
+// Draws a frame on the render thread (GlFrameRenderer in the daemon).
+class FrameRenderer {
+ public:
+  virtual ~FrameRenderer() = default;
+  // `zones` are the rendered zones to draw (those of the view's visible dataset zones), `values`
+  // their scalars at the view's step, in the same order.
+  virtual Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view,
+                                       const std::vector<std::size_t>& zones,
+                                       const std::vector<std::shared_ptr<const std::vector<float>>>& values) = 0;
+};
+
+// Encodes frames off the render thread (the EncoderPool in the daemon). `done` is called once
+// per frame, on any thread.
+class FrameEncoder {
+ public:
+  virtual ~FrameEncoder() = default;
+  using Done = std::function<void(Result<encode::Encoded>)>;
+  virtual void submit(std::shared_ptr<const image::Image> image, const encode::EncodeOptions& options, Done done) = 0;
+};
+
+struct SchedulerOptions {
+  int maxEncodesInFlightPerSession = 2;
+};
+
+// The rendered zones whose dataset zone is listed in `zones` (ascending; empty: all).
+std::vector<std::size_t> visibleZones(const OpenedDataset& dataset, const std::vector<std::size_t>& zones);
+
+class FrameScheduler {
+ public:
+  // The feed and the encoder must outlive the scheduler (encodes still running call back into it).
+  FrameScheduler(StepFeed& steps, FrameEncoder& encoder, Metrics& metrics, ClockFn clock,
+                 SchedulerOptions options = {});
+  ~FrameScheduler();
+  FrameScheduler(const FrameScheduler&) = delete;
+  FrameScheduler& operator=(const FrameScheduler&) = delete;
+
+  // Any thread.
+  std::uint64_t addSession(std::weak_ptr<RenderClient> client);
+  void removeSession(std::uint64_t session);
+  // The latest view of a session (replaces one still waiting).
+  void submit(std::uint64_t session, std::shared_ptr<const OpenedDataset> dataset, const ViewState& view,
+              std::optional<std::int64_t> requestId);
+  // Starts playback from the view's step (or `first` when outside the range); due at once.
+  void play(std::uint64_t session, std::shared_ptr<const OpenedDataset> dataset, const ViewState& view,
+            const PlayRequest& request, std::optional<std::int64_t> requestId);
+  // Stops playback; returns the step it stopped at (nullopt when not playing).
+  std::optional<std::size_t> pause(std::uint64_t session);
+
+  struct Counters {
+    std::uint64_t rendered = 0, reused = 0, coalesced = 0;
+  };
+  Counters counters() const;
+
+  // The render thread. Serves the next ready slot — renders its frame (handing it to the
+  // encoder), sends the last frame again, reports its failure, or puts it back to wait for its
+  // step — and returns true; false when no slot is ready, with the time the next playback falls
+  // due in `nextDue` (nullopt: none).
+  bool serveOne(FrameRenderer& renderer, std::optional<TimePoint>* nextDue = nullptr);
+
+  // How the render thread idles. Changes whenever a slot may have become ready (a request, a
+  // finished read or encode, stop).
+  std::uint64_t workEpoch() const;
+  // Returns once workEpoch() differs from `seen`, or at `deadline` (steady clock), or after `cap`.
+  void waitForWork(std::uint64_t seen, std::optional<TimePoint> deadline, std::chrono::milliseconds cap);
+  // Wakes waitForWork for good (the render thread is stopping).
+  void stop();
+  bool stopped() const;
+
+  struct Slot;
+
+ private:
+  struct Job;
+  std::optional<Job> takeJob(std::optional<TimePoint>* nextDue);  // lock held
+  void serve(Job& job, FrameRenderer& renderer);
+  // After a played frame: the slot's next step, or the end of playback (told to the client
+  // unless announceEnd is false: then the caller tells it after the frame). Lock held.
+  void advancePlayback(const Job& job, std::unique_lock<std::mutex>& lock, bool announceEnd = true);
+  void resend(Job& job, TimePoint started);
+  void encoded(const std::shared_ptr<Slot>& slot, Result<encode::Encoded> result, protocol::FrameHeader header,
+               const Job& job, TimePoint started, double renderSeconds);
+  void bumpWork();  // a slot may be ready; lock not held
+  void stepRead();  // a step read finished; lock not held
+
+  StepFeed& mSteps;
+  FrameEncoder& mEncoder;
+  Metrics& mMetrics;
+  ClockFn mClock;
+  SchedulerOptions mOptions;
+
+  mutable std::mutex mMutex;
+  std::condition_variable mWake;
+  std::map<std::uint64_t, std::shared_ptr<Slot>> mSlots;
+  std::uint64_t mNextSession = 1, mLastServed = 0;
+  std::uint64_t mDataEpoch = 0;  // bumped whenever a step read finishes
+  std::uint64_t mWorkEpoch = 0;
+  bool mStopping = false;
+  Counters mCounters;
+};
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,436 @@
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/daemon/FrameScheduler.h>
+
+#include <algorithm>
+
+namespace warpvis::daemon {
+
+// The last frame delivered, for an unchanged scene.
+struct LastFrame {
+  std::uint64_t dataset = 0;
+  std::size_t field = 0;
+  render::Scene scene;
+  encode::EncodeOptions encode;
+  std::shared_ptr<const std::vector<std::uint8_t>> payload;
+  protocol::FrameHeader header;
+
+  bool same(std::uint64_t otherDataset, const ViewState& view) const {
+    return dataset == otherDataset && field == view.field && scene == view.scene && encode == view.encode;
+  }
+};
+
+struct FrameScheduler::Slot {
+  std::weak_ptr<RenderClient> client;
+  std::shared_ptr<const OpenedDataset> dataset;
+  ViewState view;
+  bool pending = false;
+  std::optional<std::int64_t> requestId;
+  TimePoint received;
+
+  bool playing = false;
+  PlayRequest play;
+  std::size_t playStep = 0;
+  std::optional<std::int64_t> playRequestId;
+  TimePoint nextDue;
+
+  bool fromTick = false;                      // the pending job is a playback step
+  std::optional<std::uint64_t> waitingEpoch;  // its step is being read (as of that data epoch)
+  std::atomic<int> encoding{0};               // frames of this slot in the encoder
+  std::atomic<std::uint32_t> sequence{0};     // frames produced
+  std::atomic<std::uint32_t> delivered{0};    // highest sequence handed to the client (+1)
+  std::optional<LastFrame> last;              // under the scheduler's mutex
+};
+
+// A slot's pending request, taken for serving (a request arriving meanwhile waits for the next round).
+struct FrameScheduler::Job {
+  std::shared_ptr<Slot> slot;
+  std::shared_ptr<const OpenedDataset> dataset;
+  ViewState view;
+  std::optional<std::int64_t> requestId;
+  TimePoint received;
+  bool fromTick = false;
+  std::uint64_t epoch = 0;  // the data epoch when taken
+  std::vector<std::size_t> visible;
+};
+
+namespace {
+
+double seconds(SteadyClock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+}  // namespace
+
+std::vector<std::size_t> visibleZones(const OpenedDataset& ds, const std::vector<std::size_t>& zones) {
+  std::vector<std::size_t> out;
+  for (std::size_t z = 0; z < ds.zones.size(); ++z) {
+    if (zones.empty() || std::binary_search(zones.begin(), zones.end(), ds.sources[z].datasetZone)) out.push_back(z);
+  }
+  return out;
+}
+
+FrameScheduler::FrameScheduler(StepFeed& steps, FrameEncoder& encoder, Metrics& metrics, ClockFn clock,
+                               SchedulerOptions options)
+    : mSteps(steps), mEncoder(encoder), mMetrics(metrics), mClock(std::move(clock)), mOptions(options) {}
+
+FrameScheduler::~FrameScheduler() = default;
+
+std::uint64_t FrameScheduler::addSession(std::weak_ptr<RenderClient> client) {
+  std::lock_guard lock(mMutex);
+  const std::uint64_t id = mNextSession++;
+  auto slot = std::make_shared<Slot>();
+  slot->client = std::move(client);
+  mSlots[id] = std::move(slot);
+  return id;
+}
+
+void FrameScheduler::removeSession(std::uint64_t session) {
+  std::lock_guard lock(mMutex);
+  mSlots.erase(session);  // a frame being rendered or encoded for it keeps its own reference
+}
+
+void FrameScheduler::bumpWork() {
+  {
+    std::lock_guard lock(mMutex);
+    ++mWorkEpoch;
+  }
+  mWake.notify_all();
+}
+
+void FrameScheduler::stepRead() {
+  {
+    std::lock_guard lock(mMutex);
+    ++mDataEpoch;
+    ++mWorkEpoch;
+  }
+  mWake.notify_all();
+}
+
+void FrameScheduler::submit(std::uint64_t session, std::shared_ptr<const OpenedDataset> dataset, const ViewState& view,
+                            std::optional<std::int64_t> requestId) {
+  {
+    std::lock_guard lock(mMutex);
+    auto it = mSlots.find(session);
+    if (it == mSlots.end()) return;
+    Slot& s = *it->second;
+    if (s.pending) {
+      mMetrics.requestsCoalesced++;
+      mCounters.coalesced++;
+    }
+    s.dataset = std::move(dataset);
+    s.view = view;
+    if (s.playing) s.view.scene.step = s.playStep;  // playback owns the step
+    s.pending = true;
+    s.fromTick = false;
+    s.waitingEpoch.reset();
+    s.requestId = requestId;
+    s.received = mClock();
+  }
+  bumpWork();
+}
+
+void FrameScheduler::play(std::uint64_t session, std::shared_ptr<const OpenedDataset> dataset, const ViewState& view,
+                          const PlayRequest& request, std::optional<std::int64_t> requestId) {
+  {
+    std::lock_guard lock(mMutex);
+    auto it = mSlots.find(session);
+    if (it == mSlots.end()) return;
+    Slot& s = *it->second;
+    s.dataset = std::move(dataset);
+    s.view = view;
+    s.play = request;
+    s.playing = true;
+    s.playRequestId = requestId;
+    s.playStep = view.scene.step >= request.first && view.scene.step <= request.last ? view.scene.step : request.first;
+    s.nextDue = mClock();
+  }
+  bumpWork();
+}
+
+std::optional<std::size_t> FrameScheduler::pause(std::uint64_t session) {
+  std::lock_guard lock(mMutex);
+  auto it = mSlots.find(session);
+  if (it == mSlots.end() || !it->second->playing) return std::nullopt;
+  it->second->playing = false;
+  return it->second->playStep;
+}
+
+FrameScheduler::Counters FrameScheduler::counters() const {
+  std::lock_guard lock(mMutex);
+  return mCounters;
+}
+
+std::uint64_t FrameScheduler::workEpoch() const {
+  std::lock_guard lock(mMutex);
+  return mWorkEpoch;
+}
+
+void FrameScheduler::waitForWork(std::uint64_t seen, std::optional<TimePoint> deadline, std::chrono::milliseconds cap) {
+  std::unique_lock lock(mMutex);
+  const TimePoint until = std::min(deadline.value_or(TimePoint::max()), SteadyClock::now() + cap);
+  mWake.wait_until(lock, until, [&] { return mStopping || mWorkEpoch != seen; });
+}
+
+void FrameScheduler::stop() {
+  {
+    std::lock_guard lock(mMutex);
+    mStopping = true;
+    ++mWorkEpoch;
+  }
+  mWake.notify_all();
+}
+
+bool FrameScheduler::stopped() const {
+  std::lock_guard lock(mMutex);
+  return mStopping;
+}
+
+std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoint>* nextDue) {
+  const TimePoint now = mClock();
+  std::optional<TimePoint> due;
+  // Playing slots that are due become pending with their next step.
+  for (auto& [id, slot] : mSlots) {
+    Slot& s = *slot;
+    if (!s.playing || s.pending) continue;
+    if (s.nextDue <= now) {
+      s.view.scene.step = s.playStep;
+      s.pending = true;
+      s.requestId = s.playRequestId;
+      s.received = now;
+      s.fromTick = true;
+      s.waitingEpoch.reset();
+    } else if (!due || s.nextDue < *due) {
+      due = s.nextDue;
+    }
+  }
+  if (nextDue) *nextDue = due;
+  // Round-robin: the first ready slot after the one served last.
+  auto ready = [&](const Slot& s) {
+    return s.pending && (!s.waitingEpoch || *s.waitingEpoch != mDataEpoch) &&
+           s.encoding.load() < mOptions.maxEncodesInFlightPerSession;
+  };
+  std::uint64_t chosen = 0;
+  for (auto it = mSlots.upper_bound(mLastServed); it != mSlots.end() && !chosen; ++it)
+    if (ready(*it->second)) chosen = it->first;
+  for (auto it = mSlots.begin(); it != mSlots.end() && !chosen && it->first <= mLastServed; ++it)
+    if (ready(*it->second)) chosen = it->first;
+  if (!chosen) return std::nullopt;
+  mLastServed = chosen;
+  Job job;
+  job.slot = mSlots[chosen];
+  Slot& s = *job.slot;
+  job.dataset = s.dataset;
+  job.view = s.view;
+  job.requestId = s.requestId;
+  job.received = s.received;
+  job.fromTick = s.fromTick;
+  job.epoch = mDataEpoch;
+  s.pending = false;
+  s.waitingEpoch.reset();
+  return job;
+}
+
+bool FrameScheduler::serveOne(FrameRenderer& renderer, std::optional<TimePoint>* nextDue) {
+  std::optional<Job> job;
+  {
+    std::lock_guard lock(mMutex);
+    job = takeJob(nextDue);
+  }
+  if (!job) return false;
+  serve(*job, renderer);
+  return true;
+}
+
+void FrameScheduler::advancePlayback(const Job& job, std::unique_lock<std::mutex>& lock, bool announceEnd) {
+  Slot& s = *job.slot;
+  if (!job.fromTick || !s.playing) return;
+  const PlayRequest& p = s.play;
+  std::size_t next = s.playStep + p.stride;
+  if (next > p.last) {
+    if (!p.loop) {
+      s.playing = false;
+      const protocol::PlayState state{false, p.fps, static_cast<std::int64_t>(s.playStep)};
+      if (!announceEnd) return;
+      const auto id = s.playRequestId;
+      lock.unlock();
+      if (auto c = s.client.lock()) c->playStateChanged(id, state);
+      lock.lock();
+      return;
+    }
+    next = p.first;
+  }
+  s.playStep = next;
+  const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(1.0 / p.fps));
+  s.nextDue = std::max(mClock(), s.nextDue + period);
+  lock.unlock();
+  mSteps.fetch(job.dataset, job.view.field, next, job.visible, [this] { stepRead(); });
+  lock.lock();
+}
+
+void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
+  Slot& s = *job.slot;
+  const TimePoint started = mClock();
+  const std::size_t stepIndex = job.view.scene.step;
+  std::unique_lock lock(mMutex, std::defer_lock);
+  auto fail = [&](const Error& e) {
+    if (auto c = s.client.lock()) c->renderFailed(job.requestId, protocol::fromCore(e));
+    lock.lock();
+    advancePlayback(job, lock);
+  };
+
+  // The rendered zones (seam pieces included) of the visible dataset zones, and their values.
+  job.visible = visibleZones(*job.dataset, job.view.scene.zones);
+  if (job.visible.empty()) {
+    if (auto c = s.client.lock()) {
+      c->renderFailed(job.requestId, {protocol::ErrorCode::InvalidArgument,
+                                      "scene.zones: the visible zones are flat (zero volume): nothing to render"});
+    }
+    return;
+  }
+  StepFetch step = mSteps.fetch(job.dataset, job.view.field, stepIndex, job.visible, [this] { stepRead(); });
+  if (step.error) {
+    // The step cannot be read: say so for this step; playback goes on with the next.
+    return fail(makeError(ErrorCode::Unavailable, "step " + std::to_string(stepIndex) + ": " + step.error->message));
+  }
+  if (!step.ready()) {
+    lock.lock();
+    if (!s.pending) {
+      // Put the job back until the read is in (unless a newer request has replaced it).
+      s.pending = true;
+      s.fromTick = job.fromTick;
+      s.waitingEpoch = job.epoch;
+    }
+    return;
+  }
+
+  lock.lock();
+  if (s.last && s.last->same(job.dataset->id, job.view)) {
+    lock.unlock();
+    return resend(job, started);
+  }
+  lock.unlock();
+
+  auto frame = renderer.render(*job.dataset, job.view, job.visible, step.values);
+  if (!frame) return fail(frame.error());
+  const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
+  mMetrics.renderSeconds.observe(renderSeconds);
+  mMetrics.queueSeconds.observe(seconds(started - job.received));
+
+  const ViewState& view = job.view;
+  protocol::FrameHeader header;
+  header.requestId = job.requestId.value_or(-1);
+  header.step = static_cast<std::uint32_t>(stepIndex);
+  header.width = static_cast<std::uint16_t>(view.scene.width);
+  header.height = static_cast<std::uint16_t>(view.scene.height);
+  header.encoding = view.encode.format == encode::Format::Png ? protocol::Encoding::Png : protocol::Encoding::Jpeg;
+  header.playing = job.fromTick;
+  header.time = job.dataset->data->steps()[stepIndex].time;
+  header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);
+  header.renderMs = static_cast<float>(frame->drawSeconds * 1e3);
+  header.readbackMs = static_cast<float>(frame->readbackSeconds * 1e3);
+  double warpErrorPx = 0.0;  // the worst of the visible zones
+  for (std::size_t z : job.visible) {
+    warpErrorPx = std::max(
+        warpErrorPx, errorInPixels(view.scene, job.dataset->zones[z]->bounds(), job.dataset->warps[z].maxErrorWorld));
+  }
+  header.warpErrorPx = static_cast<float>(warpErrorPx);
+  header.sequence = s.sequence++;
+
+  // The last frame of a playback without loop: the final play_state follows the frame.
+  std::optional<protocol::PlayState> endState;
+  lock.lock();
+  if (job.fromTick && s.playing && !s.play.loop && s.playStep + s.play.stride > s.play.last) {
+    endState = protocol::PlayState{false, s.play.fps, static_cast<std::int64_t>(s.playStep)};
+  }
+  const auto playId = s.playRequestId;
+  mCounters.rendered++;
+  s.encoding++;
+  lock.unlock();
+
+  auto image = std::make_shared<const image::Image>(std::move(frame->image));
+  std::shared_ptr<Slot> slot = job.slot;
+  mEncoder.submit(image, view.encode,
+                  [this, slot, header, job, started, renderSeconds, endState, playId](Result<encode::Encoded> result) {
+                    encoded(slot, std::move(result), header, job, started, renderSeconds);
+                    if (endState) {
+                      if (auto c = slot->client.lock()) c->playStateChanged(playId, *endState);
+                    }
+                    slot->encoding--;
+                    bumpWork();
+                  });
+  lock.lock();
+  advancePlayback(job, lock, /*announceEnd=*/!endState);
+}
+
+void FrameScheduler::resend(Job& job, TimePoint started) {
+  // Unchanged scene: the last frame again, under this request's id.
+  Slot& s = *job.slot;
+  protocol::FrameHeader header;
+  std::shared_ptr<const std::vector<std::uint8_t>> payload;
+  {
+    std::lock_guard lock(mMutex);
+    header = s.last->header;
+    payload = s.last->payload;
+  }
+  header.requestId = job.requestId.value_or(-1);
+  header.sequence = s.sequence++;
+  header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);
+  header.renderMs = header.readbackMs = header.encodeMs = 0.0f;
+  header.playing = job.fromTick;
+  auto message = std::make_shared<const std::vector<std::uint8_t>>(protocol::makeFrameMessage(header, *payload));
+  s.delivered = std::max(s.delivered.load(), header.sequence + 1);
+  mMetrics.framesReused++;
+  mMetrics.requestToFrameSeconds.observe(seconds(mClock() - job.received));
+  if (auto c = s.client.lock()) {
+    FrameReport r{job.requestId, job.view.scene.step, 0, 0, seconds(started - job.received), message->size(),
+                  true,          header.warpErrorPx};
+    c->frameReady(std::move(message), r);
+  }
+  std::unique_lock lock(mMutex);
+  mCounters.reused++;
+  advancePlayback(job, lock);
+}
+
+void FrameScheduler::encoded(const std::shared_ptr<Slot>& slot, Result<encode::Encoded> result,
+                             protocol::FrameHeader header, const Job& job, TimePoint started, double renderSeconds) {
+  Slot& s = *slot;
+  if (!result) {
+    if (auto c = s.client.lock()) c->renderFailed(job.requestId, protocol::fromCore(result.error()));
+    return;
+  }
+  mMetrics.encodeSeconds.observe(result->seconds);
+  header.encodeMs = static_cast<float>(result->seconds * 1e3);
+  auto payload = std::make_shared<const std::vector<std::uint8_t>>(std::move(result->bytes));
+  auto message = std::make_shared<const std::vector<std::uint8_t>>(protocol::makeFrameMessage(header, *payload));
+  // Never show an older frame after a newer one.
+  std::uint32_t seen = s.delivered.load();
+  bool newest = false;
+  while (header.sequence + 1 > seen) {
+    if (s.delivered.compare_exchange_weak(seen, header.sequence + 1)) {
+      newest = true;
+      break;
+    }
+  }
+  if (!newest) {
+    mMetrics.framesDropped++;
+    return;
+  }
+  {
+    std::lock_guard lock(mMutex);
+    s.last = LastFrame{job.dataset->id, job.view.field, job.view.scene, job.view.encode, payload, header};
+  }
+  mMetrics.requestToFrameSeconds.observe(seconds(mClock() - job.received));
+  if (auto c = s.client.lock()) {
+    FrameReport r{job.requestId,
+                  job.view.scene.step,
+                  renderSeconds,
+                  result->seconds,
+                  seconds(started - job.received),
+                  message->size(),
+                  false,
+                  header.warpErrorPx};
+    c->frameReady(std::move(message), r);
+  }
+}
+
+}  // namespace warpvis::daemon

@@ -1,0 +1,468 @@
+// The render service's policy (FrameScheduler.h) on a fake clock, steps released by hand, a
+// renderer that draws nothing and an encoder completed in any order: latest wins, round-robin,
+// the encode limit, unchanged scenes, out-of-order encodes, waiting and failed steps, playback
+// timing and read-ahead, and the GPU volume cache's eviction order. No EGL, no sockets, no
+// threads: every outcome follows from the calls, so nothing here depends on timing.
+
+#include <warpvis/daemon/ByteBudgetLru.h>
+#include <warpvis/daemon/DatasetStore.h>
+#include <warpvis/daemon/FrameScheduler.h>
+#include <warpvis/dataset/Dataset.h>
+#include <warpvis/grid/Synthetic.h>
+
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <set>
+
+namespace warpvis::daemon {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct FakeClock {
+  TimePoint now{};
+  void advance(SteadyClock::duration d) { now += d; }
+};
+
+// A dataset of `steps` steps at t = 0.5 · step (no values: the steps come from the feed).
+class TimesOnly final : public dataset::Dataset {
+ public:
+  explicit TimesOnly(std::size_t steps) : Dataset(contents(steps)) {}
+  Result<std::vector<float>> readScalars(std::size_t, std::size_t, std::size_t) const override {
+    return makeError(ErrorCode::Internal, "the test's steps come from its feed");
+  }
+
+ private:
+  static Contents contents(std::size_t steps) {
+    Contents c;
+    c.name = "times";
+    c.fields = {{"f"}};
+    for (std::size_t s = 0; s < steps; ++s) c.steps.push_back({0.5 * double(s)});
+    return c;
+  }
+};
+
+std::shared_ptr<const OpenedDataset> makeDataset(std::uint64_t id, std::size_t steps = 8) {
+  auto ds = std::make_shared<OpenedDataset>();
+  ds->id = id;
+  ds->name = "times";
+  ds->data = std::make_shared<TimesOnly>(steps);
+  grid::ShearedBoxParams p;
+  p.dims = {4, 4, 4};
+  ds->zones.push_back(std::make_shared<const grid::Zone>(*grid::makeShearedBox(p)));
+  ZoneWarp w;
+  w.maxErrorWorld = 0.0;
+  ds->warps.push_back(w);
+  ds->sources.push_back({0, grid::NodeRange::whole(p.dims), true});
+  ds->context.fields = {"f"};
+  ds->context.steps = steps;
+  return ds;
+}
+
+// Steps are ready once released; failed ones say so once.
+class ManualSteps final : public StepFeed {
+ public:
+  StepFetch fetch(const std::shared_ptr<const OpenedDataset>&, std::size_t, std::size_t step,
+                  const std::vector<std::size_t>& zones, const std::function<void()>& ready) override {
+    asked.push_back(step);
+    StepFetch out;
+    if (auto f = failures.find(step); f != failures.end()) {
+      out.error = makeError(ErrorCode::NotFound, f->second);
+      failures.erase(f);
+      return out;
+    }
+    if (!released.count(step)) {
+      if (ready) waiting.push_back(ready);
+      return out;
+    }
+    for (std::size_t n = 0; n < zones.size(); ++n)
+      out.values.push_back(std::make_shared<const std::vector<float>>(1, float(step)));
+    return out;
+  }
+  void release(std::size_t step) {
+    released.insert(step);
+    auto callbacks = std::move(waiting);
+    waiting.clear();
+    for (auto& cb : callbacks) cb();
+  }
+  std::set<std::size_t> released;
+  std::map<std::size_t, std::string> failures;
+  std::vector<std::function<void()>> waiting;
+  std::vector<std::size_t> asked;
+};
+
+struct Drawn {
+  std::size_t step = 0;
+  double cameraX = 0.0;
+};
+
+// Draws nothing: a 2×2 image, and a record of what it was asked.
+class NullRenderer final : public FrameRenderer {
+ public:
+  Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const std::vector<std::size_t>& zones,
+                               const std::vector<std::shared_ptr<const std::vector<float>>>& values) override {
+    EXPECT_EQ(zones.size(), values.size());
+    drawn.push_back({view.scene.step, view.scene.camera.position.x});
+    if (failNext) {
+      failNext = false;
+      return makeError(ErrorCode::Internal, "the GPU fell over");
+    }
+    RenderedFrame f;
+    f.image = image::Image::blank(2, 2);
+    return f;
+  }
+  std::vector<Drawn> drawn;
+  bool failNext = false;
+};
+
+// Holds every frame until the test completes it.
+class ManualEncoder final : public FrameEncoder {
+ public:
+  void submit(std::shared_ptr<const image::Image>, const encode::EncodeOptions&, Done done) override {
+    jobs.push_back(std::move(done));
+  }
+  void complete(std::size_t index) {
+    encode::Encoded e;
+    e.bytes = {0xff, 0xd8, std::uint8_t(index)};
+    e.seconds = 0.001;
+    auto done = std::move(jobs.at(index));
+    jobs.at(index) = nullptr;
+    done(std::move(e));
+  }
+  void completeAll() {
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+      if (jobs[i]) complete(i);
+  }
+  std::size_t open() const {
+    std::size_t n = 0;
+    for (const auto& j : jobs) n += j != nullptr;
+    return n;
+  }
+  std::vector<Done> jobs;
+};
+
+struct Received {
+  std::optional<std::int64_t> requestId;
+  std::size_t step = 0;
+  bool reused = false;
+  bool playing = false;
+  std::uint32_t sequence = 0;
+};
+
+class RecordingClient final : public RenderClient {
+ public:
+  void frameReady(std::shared_ptr<const std::vector<std::uint8_t>> message, const FrameReport& r) override {
+    auto header = protocol::readFrameHeader(*message);
+    ASSERT_TRUE(header) << header.error().message;
+    frames.push_back({r.requestId, r.step, r.reused, header->playing, header->sequence});
+    events.push_back("frame " + std::to_string(r.step));
+  }
+  void renderFailed(std::optional<std::int64_t>, const protocol::ProtocolError& error) override {
+    failures.push_back(error.message);
+    events.push_back("failed");
+  }
+  void playStateChanged(std::optional<std::int64_t>, const protocol::PlayState& state) override {
+    playStates.push_back(state);
+    events.push_back(state.playing ? "playing" : "stopped at " + std::to_string(state.step));
+  }
+  std::vector<Received> frames;
+  std::vector<std::string> failures;
+  std::vector<protocol::PlayState> playStates;
+  std::vector<std::string> events;
+};
+
+struct Fixture {
+  FakeClock clock;
+  ManualSteps steps;
+  NullRenderer renderer;
+  ManualEncoder encoder;
+  Metrics metrics;
+  FrameScheduler scheduler{steps, encoder, metrics, [this] { return clock.now; }};
+  std::shared_ptr<const OpenedDataset> dataset = makeDataset(1);
+
+  Fixture() {
+    for (std::size_t s = 0; s < 8; ++s) steps.release(s);
+  }
+  std::pair<std::uint64_t, std::shared_ptr<RecordingClient>> session() {
+    auto client = std::make_shared<RecordingClient>();
+    return {scheduler.addSession(client), client};
+  }
+  static ViewState view(double cameraX = 0.0, std::size_t step = 0) {
+    ViewState v;
+    v.scene.camera.position = {cameraX, 0.0, 10.0};
+    v.scene.step = step;
+    return v;
+  }
+  // Serves until nothing is ready, completing every encode as it goes.
+  int drain() {
+    int served = 0;
+    while (scheduler.serveOne(renderer)) {
+      ++served;
+      encoder.completeAll();
+    }
+    return served;
+  }
+};
+
+TEST(FrameSchedulerTest, ABurstOfRequestsRendersOnceWithTheLatestView) {
+  Fixture f;
+  auto [id, client] = f.session();
+  for (int n = 1; n <= 100; ++n) f.scheduler.submit(id, f.dataset, Fixture::view(double(n)), n);
+  EXPECT_EQ(f.drain(), 1);
+  ASSERT_EQ(f.renderer.drawn.size(), 1u);
+  EXPECT_EQ(f.renderer.drawn[0].cameraX, 100.0);
+  ASSERT_EQ(client->frames.size(), 1u);
+  EXPECT_EQ(client->frames[0].requestId, 100);
+  EXPECT_EQ(f.scheduler.counters().coalesced, 99u);
+  EXPECT_EQ(f.metrics.requestsCoalesced.load(), 99u);
+}
+
+TEST(FrameSchedulerTest, SessionsAreServedRoundRobin) {
+  Fixture f;
+  auto a = f.session(), b = f.session(), c = f.session();
+  for (auto* s : {&a, &b, &c}) f.scheduler.submit(s->first, f.dataset, Fixture::view(double(s->first)), 1);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));  // a
+  // a asks again at once: b and c come first.
+  f.scheduler.submit(a.first, f.dataset, Fixture::view(10.0 + double(a.first)), 2);
+  f.drain();
+  std::vector<double> order;
+  for (const Drawn& d : f.renderer.drawn) order.push_back(d.cameraX);
+  EXPECT_EQ(order, (std::vector<double>{double(a.first), double(b.first), double(c.first), 10.0 + double(a.first)}));
+}
+
+TEST(FrameSchedulerTest, ASessionWithTwoFramesEncodingWaitsForOne) {
+  Fixture f;
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, Fixture::view(1.0), 1);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));
+  f.scheduler.submit(id, f.dataset, Fixture::view(2.0), 2);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));
+  f.scheduler.submit(id, f.dataset, Fixture::view(3.0), 3);
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer)) << "a third frame in flight";
+  // Another session is not held up by it.
+  auto [other, otherClient] = f.session();
+  f.scheduler.submit(other, f.dataset, Fixture::view(9.0), 9);
+  EXPECT_TRUE(f.scheduler.serveOne(f.renderer));
+  const std::uint64_t before = f.scheduler.workEpoch();
+  f.encoder.complete(0);
+  EXPECT_NE(f.scheduler.workEpoch(), before) << "a finished encode wakes the render thread";
+  EXPECT_TRUE(f.scheduler.serveOne(f.renderer));
+  EXPECT_EQ(f.renderer.drawn.back().cameraX, 3.0);
+}
+
+TEST(FrameSchedulerTest, AnUnchangedSceneGetsTheLastFrameAgainAndAChangeRendersAnew) {
+  Fixture f;
+  auto [id, client] = f.session();
+  ViewState v = Fixture::view(1.0);
+  f.scheduler.submit(id, f.dataset, v, 1);
+  f.drain();
+  f.scheduler.submit(id, f.dataset, v, 2);
+  f.drain();
+  ASSERT_EQ(client->frames.size(), 2u);
+  EXPECT_TRUE(client->frames[1].reused);
+  EXPECT_EQ(client->frames[1].requestId, 2);
+  EXPECT_EQ(f.renderer.drawn.size(), 1u);
+  // Any change of scene, field, encoding or dataset renders.
+  ViewState tf = v;
+  tf.scene.transfer.opacity.push_back({1.0, 0.5});
+  ViewState quality = v;
+  quality.encode.quality = 50;
+  for (const ViewState& changed : {tf, quality}) {
+    f.scheduler.submit(id, f.dataset, changed, 3);
+    f.drain();
+  }
+  f.scheduler.submit(id, makeDataset(2), v, 4);
+  f.drain();
+  EXPECT_EQ(f.renderer.drawn.size(), 4u);
+  EXPECT_EQ(f.scheduler.counters().reused, 1u);
+  EXPECT_EQ(f.scheduler.counters().rendered, 4u);
+}
+
+TEST(FrameSchedulerTest, AFrameEncodedAfterANewerOneIsDropped) {
+  Fixture f;
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, Fixture::view(1.0), 1);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));
+  f.scheduler.submit(id, f.dataset, Fixture::view(2.0), 2);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));
+  f.encoder.complete(1);
+  f.encoder.complete(0);
+  ASSERT_EQ(client->frames.size(), 1u);
+  EXPECT_EQ(client->frames[0].requestId, 2);
+  EXPECT_EQ(f.metrics.framesDropped.load(), 1u);
+  // The delivered frame is what an unchanged request reuses, not the dropped one.
+  f.scheduler.submit(id, f.dataset, Fixture::view(2.0), 3);
+  f.drain();
+  ASSERT_EQ(client->frames.size(), 2u);
+  EXPECT_TRUE(client->frames[1].reused);
+}
+
+TEST(FrameSchedulerTest, AStepBeingReadWaitsAndAFailedStepIsReported) {
+  Fixture f;
+  f.steps.released.erase(5);
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, Fixture::view(0.0, 5), 1);
+  EXPECT_TRUE(f.scheduler.serveOne(f.renderer)) << "served: put back until the read is in";
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer)) << "waits for its step";
+  EXPECT_TRUE(f.renderer.drawn.empty());
+  f.steps.release(5);
+  EXPECT_EQ(f.drain(), 1);
+  ASSERT_EQ(client->frames.size(), 1u);
+  EXPECT_EQ(client->frames[0].step, 5u);
+
+  f.steps.failures[6] = "step file missing";
+  f.scheduler.submit(id, f.dataset, Fixture::view(0.0, 6), 2);
+  f.drain();
+  ASSERT_EQ(client->failures.size(), 1u);
+  EXPECT_EQ(client->failures[0], "step 6: step file missing");
+  EXPECT_EQ(f.renderer.drawn.size(), 1u);
+  // A render error reaches the client too, and the session goes on.
+  f.renderer.failNext = true;
+  f.scheduler.submit(id, f.dataset, Fixture::view(0.0, 7), 3);
+  f.drain();
+  ASSERT_EQ(client->failures.size(), 2u);
+  EXPECT_EQ(client->failures[1], "the GPU fell over");
+}
+
+TEST(FrameSchedulerTest, PlaybackAdvancesOnThePeriodReadsAheadAndEndsAfterItsLastFrame) {
+  Fixture f;
+  auto [id, client] = f.session();
+  PlayRequest p;
+  p.fps = 10.0;
+  p.first = 1;
+  p.last = 3;
+  p.loop = false;
+  f.scheduler.play(id, f.dataset, Fixture::view(0.0, 0), p, 7);
+  std::optional<TimePoint> due;
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer, &due));  // step 1 (0 is outside the range)
+  f.encoder.completeAll();
+  EXPECT_EQ(f.steps.asked.back(), 2u) << "the next step is read ahead while this one encodes";
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer, &due));
+  ASSERT_TRUE(due);
+  EXPECT_EQ(*due - f.clock.now, 100ms);
+  f.clock.advance(99ms);
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer));
+  f.clock.advance(1ms);
+  EXPECT_EQ(f.drain(), 1);
+  f.clock.advance(100ms);
+  EXPECT_EQ(f.drain(), 1);
+  f.clock.advance(100ms);
+  EXPECT_EQ(f.drain(), 0) << "no frame after the last step";
+  std::vector<std::size_t> played;
+  for (const Received& r : client->frames) {
+    played.push_back(r.step);
+    EXPECT_TRUE(r.playing);
+    EXPECT_EQ(r.requestId, 7);
+  }
+  EXPECT_EQ(played, (std::vector<std::size_t>{1, 2, 3}));
+  EXPECT_EQ(client->events.back(), "stopped at 3") << "the end comes after the last frame";
+  EXPECT_EQ(client->events[client->events.size() - 2], "frame 3");
+  EXPECT_FALSE(f.scheduler.pause(id)) << "no longer playing";
+}
+
+TEST(FrameSchedulerTest, ALateFrameDoesNotMakeTheNextOnesComeInABurst) {
+  Fixture f;
+  auto [id, client] = f.session();
+  PlayRequest p;
+  p.fps = 10.0;
+  p.last = 7;
+  f.scheduler.play(id, f.dataset, Fixture::view(), p, 1);
+  EXPECT_EQ(f.drain(), 1);
+  f.clock.advance(1s);  // the render thread was busy for ten periods
+  // The late step and the one after it (due at once: playback as fast as frames render), not
+  // the ten missed ones; then the period again.
+  EXPECT_EQ(f.drain(), 2);
+  std::optional<TimePoint> due;
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer, &due));
+  ASSERT_TRUE(due);
+  EXPECT_EQ(*due - f.clock.now, 100ms);
+  EXPECT_EQ(client->frames.size(), 3u);
+}
+
+TEST(FrameSchedulerTest, ACameraChangeDuringPlaybackAppliesToTheNextPlayedStep) {
+  Fixture f;
+  auto [id, client] = f.session();
+  PlayRequest p;
+  p.fps = 4.0;
+  p.last = 7;
+  f.scheduler.play(id, f.dataset, Fixture::view(1.0, 0), p, 1);
+  f.drain();                                                    // step 0
+  f.scheduler.submit(id, f.dataset, Fixture::view(2.0, 6), 2);  // asks for step 6: playback owns the step
+  f.drain();
+  EXPECT_EQ(f.renderer.drawn.back().step, 1u);
+  EXPECT_EQ(f.renderer.drawn.back().cameraX, 2.0);
+  // The tick's step 1 is the frame just rendered with that camera: sent again, not rendered.
+  f.clock.advance(250ms);
+  f.drain();
+  EXPECT_EQ(f.renderer.drawn.size(), 2u);
+  ASSERT_EQ(client->frames.size(), 3u);
+  EXPECT_TRUE(client->frames[2].reused);
+  EXPECT_TRUE(client->frames[2].playing);
+  f.clock.advance(250ms);
+  f.drain();
+  EXPECT_EQ(f.renderer.drawn.back().step, 2u);
+  EXPECT_EQ(f.renderer.drawn.back().cameraX, 2.0);
+  ASSERT_EQ(f.scheduler.pause(id), std::optional<std::size_t>(3));
+}
+
+TEST(FrameSchedulerTest, ALoopingPlaybackWrapsAroundAndPlaysTheStride) {
+  Fixture f;
+  auto [id, client] = f.session();
+  PlayRequest p;
+  p.fps = 1.0;
+  p.first = 2;
+  p.last = 7;
+  p.stride = 2;
+  f.scheduler.play(id, f.dataset, Fixture::view(0.0, 2), p, 1);
+  for (int n = 0; n < 5; ++n) {
+    f.drain();
+    f.clock.advance(1s);
+  }
+  std::vector<std::size_t> played;
+  for (const Received& r : client->frames) played.push_back(r.step);
+  EXPECT_EQ(played, (std::vector<std::size_t>{2, 4, 6, 2, 4}));
+}
+
+TEST(FrameSchedulerTest, AClosedSessionsFrameStillEncodingGoesNowhere) {
+  Fixture f;
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, Fixture::view(1.0), 1);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));
+  f.scheduler.removeSession(id);
+  client.reset();
+  f.encoder.completeAll();  // no client to tell: nothing happens
+  f.scheduler.submit(id, f.dataset, Fixture::view(2.0), 2);
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer)) << "a request for a closed session is ignored";
+}
+
+TEST(FrameSchedulerTest, StopWakesTheRenderThreadsWait) {
+  Fixture f;
+  const std::uint64_t seen = f.scheduler.workEpoch();
+  f.scheduler.stop();
+  EXPECT_TRUE(f.scheduler.stopped());
+  // Returns at once (the cap would be an hour).
+  f.scheduler.waitForWork(seen, std::nullopt, std::chrono::hours(1));
+}
+
+// The GPU volume cache's order: least recently used first out, the newest always kept.
+TEST(ByteBudgetLruTest, EvictsTheLeastRecentlyUsedAndKeepsTheNewest) {
+  ByteBudgetLru<int> lru(100);
+  EXPECT_EQ(lru.insert(1, std::make_unique<int>(1), 60), 0u);
+  EXPECT_EQ(lru.insert(2, std::make_unique<int>(2), 30), 0u);
+  ASSERT_NE(lru.find(1), nullptr);  // 1 is now the most recent
+  EXPECT_EQ(lru.insert(3, std::make_unique<int>(3), 30), 1u);
+  EXPECT_TRUE(lru.contains(1));
+  EXPECT_FALSE(lru.contains(2));
+  EXPECT_TRUE(lru.contains(3));
+  EXPECT_EQ(lru.bytes(), 90u);
+  EXPECT_EQ(lru.insert(4, std::make_unique<int>(4), 500), 2u) << "alone over budget, the newest stays";
+  EXPECT_EQ(lru.size(), 1u);
+  EXPECT_EQ(*lru.find(4), 4);
+  EXPECT_EQ(lru.find(1), nullptr);
+  EXPECT_EQ(lru.insert(4, std::make_unique<int>(5), 10), 0u) << "replaces the same key";
+  EXPECT_EQ(lru.bytes(), 10u);
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
