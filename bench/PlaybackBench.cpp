@@ -79,8 +79,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-Row playWarp(const Case& c, stream::ScalarFormat format, const warp::BuildParams& warpParams) {
-  Row row{std::string("raycast-warp ") + stream::toString(format)};
+Row playWarp(const Case& c, ScalarFormat format, const warp::BuildParams& warpParams) {
+  Row row{std::string("raycast-warp ") + toString(format)};
   auto r = render::VolumeRenderer::create();
   if (!r) std::abort();
   stream::PlaybackOptions o;
@@ -155,8 +155,7 @@ Row playResampled(const Case& c, int side, const warp::BuildParams& warpParams) 
 
 void runCase(const Case& c, const warp::BuildParams& warpParams) {
   std::vector<Row> rows;
-  for (stream::ScalarFormat f :
-       {stream::ScalarFormat::Float32, stream::ScalarFormat::Unorm16, stream::ScalarFormat::Unorm8}) {
+  for (ScalarFormat f : {ScalarFormat::Float32, ScalarFormat::Unorm16, ScalarFormat::Unorm8}) {
     rows.push_back(playWarp(c, f, warpParams));
   }
   rows.push_back(playResampled(c, 128, warpParams));

@@ -2,6 +2,7 @@
 // view the user wants (`view` + the transfer editor's state), which it sends as whole scenes and
 // restores after a reconnect.
 import { Connection, socketUrl } from './connection.js';
+import { PROTOCOL } from './protocol.js';
 import { Display } from './display.js';
 import { OrientationAxes } from './orientation.js';
 import { ScalarBar } from './scalarbar.js';
@@ -437,7 +438,7 @@ async function startSession() {
   display.resetSequence();
   inflight = null;
   try {
-    const hello = await conn.request({ type: 'hello', version: 1, client: 'warpvis-web 0.1' }, 'hello');
+    const hello = await conn.request({ type: 'hello', version: PROTOCOL.version, client: 'warpvis-web 0.1' }, 'hello');
     limits = { ...limits, ...hello.limits };
     $('connection').textContent = `connected · ${hello.server}`;
     $('connection').title = `renderer: ${hello.renderer}`;

@@ -127,12 +127,24 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
         "offset": 60,
         "size": 4,
         "type": "uint32"
+      },
+      {
+        "name": "scalar_error",
+        "offset": 64,
+        "size": 4,
+        "type": "float32"
+      },
+      {
+        "name": "reserved2",
+        "offset": 68,
+        "size": 4,
+        "type": "uint32"
       }
     ],
     "flags": {
       "playing": 1
     },
-    "header_bytes": 64,
+    "header_bytes": 72,
     "magic": "WVFR"
   },
   "messages": [
@@ -194,12 +206,12 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
     "publish_grid",
     "publish_step"
   ],
-  "version": 1
+  "version": 2
 } /* END PROTOCOL */;
 
 const FIELDS = Object.fromEntries(PROTOCOL.frame.fields.map((f) => [f.name, f]));
 
-// Reads the 64-byte little-endian header of a binary frame message (an ArrayBuffer) by the
+// Reads the little-endian header (PROTOCOL.frame.header_bytes) of a binary frame message (an ArrayBuffer) by the
 // layout above; throws an Error naming what is wrong, so a damaged frame is never drawn.
 export function parseFrameHeader(buffer) {
   const bytes = new Uint8Array(buffer);

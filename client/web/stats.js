@@ -1,6 +1,8 @@
 // The stats overlay: delivered frames per second, request-to-frame latency (measured here, from
 // sending a request to its frame's arrival, matched by request id), bytes per frame and the
-// daemon's own timings and warp error from the frame header.
+// daemon's own timings, warp error and scalar quantisation error from the frame header.
+
+import { PROTOCOL } from './protocol.js';
 
 const WINDOW_MS = 2000;
 
@@ -15,7 +17,7 @@ export class Stats {
 
   record({ header, sentAt, receivedAt }) {
     const latency = sentAt !== undefined && !header.playing ? receivedAt - sentAt : undefined;
-    this.frames.push({ at: receivedAt, bytes: header.payload_bytes + 64, latency });
+    this.frames.push({ at: receivedAt, bytes: header.payload_bytes + PROTOCOL.frame.header_bytes, latency });
     this.prune(receivedAt);
     this.last = header;
     if (latency !== undefined) this.lastLatency = latency;
@@ -40,11 +42,12 @@ export class Stats {
       fps: this.fps(),
       latencyMs: this.lastLatency,
       latencyMedianMs: lat.length ? lat[Math.floor(lat.length / 2)] : undefined,
-      bytes: h ? h.payload_bytes + 64 : undefined,
+      bytes: h ? h.payload_bytes + PROTOCOL.frame.header_bytes : undefined,
       size: h ? [h.width, h.height] : undefined,
       renderMs: h?.render_ms,
       serverMs: h ? h.queue_ms + h.render_ms + h.readback_ms + h.encode_ms : undefined,
       warpErrorPx: h?.warp_error_px,
+      scalarError: h?.scalar_error,
     };
   }
 
@@ -64,6 +67,8 @@ export class Stats {
       ['frame', s.bytes === undefined ? '–' : `${(s.bytes / 1024).toFixed(1)} KiB, ${s.size.join('×')}`],
       ['render', s.renderMs === undefined ? '–' : `${ms(s.renderMs)} (daemon total ${ms(s.serverMs)})`],
       ['warp error', s.warpErrorPx === undefined ? '–' : `${s.warpErrorPx.toFixed(2)} px`],
+      // The quantised scalars' bound (half a step, field units); 0: float32 scalars.
+      ['scalar error', !s.scalarError ? 'exact (float32)' : `± ${s.scalarError.toPrecision(3)}`],
     ];
     this.el.replaceChildren(
       ...rows.map(([k, v]) => {

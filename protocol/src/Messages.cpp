@@ -419,12 +419,13 @@ struct HeaderField {
   const char* type;
 };
 const HeaderField kHeaderFields[] = {
-    {"magic", 0, 4, "ascii"},        {"version", 4, 2, "uint16"},         {"header_bytes", 6, 2, "uint16"},
-    {"request_id", 8, 8, "int64"},   {"step", 16, 4, "uint32"},           {"width", 20, 2, "uint16"},
-    {"height", 22, 2, "uint16"},     {"encoding", 24, 1, "uint8"},        {"flags", 25, 1, "uint8"},
-    {"reserved", 26, 2, "uint16"},   {"sequence", 28, 4, "uint32"},       {"time", 32, 8, "float64"},
-    {"queue_ms", 40, 4, "float32"},  {"render_ms", 44, 4, "float32"},     {"readback_ms", 48, 4, "float32"},
-    {"encode_ms", 52, 4, "float32"}, {"warp_error_px", 56, 4, "float32"}, {"payload_bytes", 60, 4, "uint32"},
+    {"magic", 0, 4, "ascii"},           {"version", 4, 2, "uint16"},         {"header_bytes", 6, 2, "uint16"},
+    {"request_id", 8, 8, "int64"},      {"step", 16, 4, "uint32"},           {"width", 20, 2, "uint16"},
+    {"height", 22, 2, "uint16"},        {"encoding", 24, 1, "uint8"},        {"flags", 25, 1, "uint8"},
+    {"reserved", 26, 2, "uint16"},      {"sequence", 28, 4, "uint32"},       {"time", 32, 8, "float64"},
+    {"queue_ms", 40, 4, "float32"},     {"render_ms", 44, 4, "float32"},     {"readback_ms", 48, 4, "float32"},
+    {"encode_ms", 52, 4, "float32"},    {"warp_error_px", 56, 4, "float32"}, {"payload_bytes", 60, 4, "uint32"},
+    {"scalar_error", 64, 4, "float32"}, {"reserved2", 68, 4, "uint32"},
 };
 
 }  // namespace
@@ -449,6 +450,7 @@ std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& h, std::span<const
   putLE<float>(p + 52, h.encodeMs);
   putLE<float>(p + 56, h.warpErrorPx);
   putLE<std::uint32_t>(p + 60, static_cast<std::uint32_t>(payload.size()));
+  putLE<float>(p + 64, h.scalarError);
   if (!payload.empty()) std::memcpy(p + kFrameHeaderBytes, payload.data(), payload.size());
   return out;
 }
@@ -456,8 +458,8 @@ std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& h, std::span<const
 Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   using warpvis::ErrorCode;
   if (m.size() < kFrameHeaderBytes) {
-    return makeError(ErrorCode::BadData,
-                     "frame: " + std::to_string(m.size()) + " bytes is shorter than the 64-byte header");
+    return makeError(ErrorCode::BadData, "frame: " + std::to_string(m.size()) + " bytes is shorter than the " +
+                                             std::to_string(kFrameHeaderBytes) + "-byte header");
   }
   const std::uint8_t* p = m.data();
   if (std::memcmp(p, kFrameMagic.data(), 4) != 0) return makeError(ErrorCode::BadData, "frame: magic is not WVFR");
@@ -466,7 +468,7 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
                      "frame: version " + std::to_string(v) + ", expected " + std::to_string(kVersion));
   }
   if (getLE<std::uint16_t>(p + 6) != kFrameHeaderBytes)
-    return makeError(ErrorCode::BadData, "frame: header size is not 64");
+    return makeError(ErrorCode::BadData, "frame: header size is not " + std::to_string(kFrameHeaderBytes));
   if (p[24] > 1) return makeError(ErrorCode::BadData, "frame: unknown encoding " + std::to_string(p[24]));
   FrameHeader h;
   h.requestId = getLE<std::int64_t>(p + 8);
@@ -483,6 +485,7 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   h.encodeMs = getLE<float>(p + 52);
   h.warpErrorPx = getLE<float>(p + 56);
   h.payloadBytes = getLE<std::uint32_t>(p + 60);
+  h.scalarError = getLE<float>(p + 64);
   if (h.payloadBytes != m.size() - kFrameHeaderBytes) {
     return makeError(ErrorCode::BadData, "frame: header says " + std::to_string(h.payloadBytes) +
                                              " payload bytes, message has " +

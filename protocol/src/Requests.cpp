@@ -68,6 +68,7 @@ SceneUpdate readBody(ObjectReader& r, TypeTag<SceneUpdate>) {
   s.size = r.integers<2>("size", 1, 1 << 20);
   s.mode = r.string("mode");
   s.filter = r.string("filter");
+  s.scalarPrecision = r.string("scalar_precision");
   s.sampleDistance = r.number("sample_distance");
   s.opacityUnitDistance = r.number("opacity_unit_distance");
   s.slices = r.integer("slices", 1, 1 << 20);
@@ -301,6 +302,7 @@ json bodyJson(const SceneUpdate& s) {
   put(j, "size", s.size);
   put(j, "mode", s.mode);
   put(j, "filter", s.filter);
+  put(j, "scalar_precision", s.scalarPrecision);
   put(j, "sample_distance", s.sampleDistance);
   put(j, "opacity_unit_distance", s.opacityUnitDistance);
   put(j, "slices", s.slices);

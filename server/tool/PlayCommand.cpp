@@ -172,7 +172,7 @@ int run(const PlayOptions& o) {
     return status;
   };
   if (auto ok = checkPattern(o.output); !ok) return fail(2, ok.error().message);
-  auto format = stream::parseScalarFormat(o.format);
+  auto format = parseScalarFormat(o.format);
   if (!format) return fail(2, "--format: " + format.error().message);
   auto rangeMode = stream::parseRangeMode(o.rangeMode);
   if (!rangeMode) return fail(2, "--range-mode: " + rangeMode.error().message);
@@ -226,7 +226,7 @@ int run(const PlayOptions& o) {
   const pipeline::ZoneSet& set = *setOr;
   const double warpSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tWarp).count();
   const bool several = set.pieces.size() > 1;
-  if (several && *format == stream::ScalarFormat::Unorm8) {
+  if (several && *format == ScalarFormat::Unorm8) {
     return fail(2,
                 "--format unorm8 plays one zone (the multi-zone scalar atlas holds float32 or unorm16): pick "
                 "--zones N or --format unorm16");
@@ -240,7 +240,7 @@ int run(const PlayOptions& o) {
 
   stream::PlaybackOptions po;
   // Several zones upload float32 to the renderer, which packs unorm16 itself (scalarPrecision).
-  po.prefetch.format = several ? stream::ScalarFormat::Float32 : *format;
+  po.prefetch.format = several ? ScalarFormat::Float32 : *format;
   po.prefetch.rangeMode = *rangeMode;
   po.prefetch.memoryBudget = o.budgetMiB << 20;
   po.prefetch.firstStep = steps->first;
@@ -290,7 +290,7 @@ int run(const PlayOptions& o) {
   scene.width = w;
   scene.height = h;
   scene.transfer = *tf;
-  if (several && *format == stream::ScalarFormat::Unorm16) scene.scalarPrecision = render::Precision::Unorm16;
+  if (several && *format == ScalarFormat::Unorm16) scene.scalarPrecision = ScalarFormat::Unorm16;
   render::DefaultView dv;
   dv.elevation = (*view)[1];
   const std::size_t total = (steps->end - steps->first + steps->stride - 1) / steps->stride;
@@ -301,7 +301,7 @@ int run(const PlayOptions& o) {
       "%s: %zu of %zu zone(s) as %zu piece(s), field '%s', %zu steps (%zu:%zu:%zu), %s scalars (%s range), "
       "warps %lld voxels (%.2f s)\n",
       data->name().c_str(), shown, data->zones().size(), set.pieces.size(), data->fields()[field].name.c_str(), total,
-      steps->first, steps->end, steps->stride, stream::toString(*format), stream::toString(*rangeMode),
+      steps->first, steps->end, steps->stride, toString(*format), stream::toString(*rangeMode),
       static_cast<long long>(warpVoxels), warpSeconds);
   for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
   for (const std::string& note : fieldNotes) std::printf("  %s\n", note.c_str());
@@ -355,8 +355,8 @@ int run(const PlayOptions& o) {
       set.pieces.size(), warpSeconds, static_cast<unsigned long long>(up.warpUploads),
       static_cast<unsigned long long>(up.warpBytes), static_cast<unsigned long long>(pf.reads), pf.readSeconds,
       static_cast<unsigned long long>(pf.cancellations), pf.peakBytes, play.prefetcher().budget(), st.waitSeconds);
-  if (*format != stream::ScalarFormat::Float32 && !several) {
-    std::printf("  quantisation (%s): max error %g in field units (half a step: %g)\n", stream::toString(*format),
+  if (*format != ScalarFormat::Float32 && !several) {
+    std::printf("  quantisation (%s): max error %g in field units (half a step: %g)\n", toString(*format),
                 maxQuantError, quantBound);
   }
   if (!st.failed.empty()) {

@@ -117,7 +117,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
   auto wp = render::parsePrecision(o.warpPrecision);
   if (!wp) return wp.error();
   s.warpPrecision = *wp;
-  auto sp = render::parsePrecision(o.scalarPrecision);
+  auto sp = parseScalarFormat(o.scalarPrecision);
   if (!sp) return sp.error();
   s.scalarPrecision = *sp;
   auto f = render::parseFilter(o.filter);
@@ -497,7 +497,7 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--warp-voxels", o->warpVoxels,
                   "Warp voxel budget shared by the zones (default 128^3), the same voxel spacing in each");
   cmd->add_option("--warp-precision", o->warpPrecision, "unorm16 (default) or float32");
-  cmd->add_option("--scalar-precision", o->scalarPrecision, "float32 (default) or unorm16");
+  cmd->add_option("--scalar-precision", o->scalarPrecision, "float32 (default), unorm16 or unorm8");
   cmd->add_option("--filter", o->filter, "auto (default), hardware or manual warp filtering");
   cmd->add_option("--slices", o->slices, "Slices for --mode slice (default 800, the paper's)");
   cmd->add_option("--sample-distance", o->sampleDistance, "World units between ray samples (default diagonal/500)");

@@ -64,8 +64,10 @@ std::shared_ptr<const OpenedDataset> makeDataset(std::uint64_t id, std::size_t s
 class ManualSteps final : public StepFeed {
  public:
   StepFetch fetch(const std::shared_ptr<const OpenedDataset>&, std::size_t, std::size_t step,
-                  const std::vector<std::size_t>& zones, const std::function<void()>& ready) override {
+                  const std::vector<std::size_t>& zones, ScalarFormat format,
+                  const std::function<void()>& ready) override {
     asked.push_back(step);
+    formats.push_back(format);
     StepFetch out;
     if (auto f = failures.find(step); f != failures.end()) {
       out.error = makeError(ErrorCode::NotFound, f->second);
@@ -76,8 +78,14 @@ class ManualSteps final : public StepFeed {
       if (ready) waiting.push_back(ready);
       return out;
     }
-    for (std::size_t n = 0; n < zones.size(); ++n)
-      out.values.push_back(std::make_shared<const std::vector<float>>(1, float(step)));
+    // One value per zone, 0 and 1 alternating: the unorm formats' step is 1 / levels.
+    std::vector<float> values;
+    for (std::size_t n = 0; n < zones.size() + 1; ++n) values.push_back(float(n % 2));
+    auto prepared = stream::prepareStep(values, format, {0.0, 1.0});
+    EXPECT_TRUE(prepared);
+    prepared->step = step;
+    prepared->zones = zones;
+    out.step = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
     return out;
   }
   void release(std::size_t step) {
@@ -90,6 +98,7 @@ class ManualSteps final : public StepFeed {
   std::map<std::size_t, std::string> failures;
   std::vector<std::function<void()>> waiting;
   std::vector<std::size_t> asked;
+  std::vector<ScalarFormat> formats;
 };
 
 struct Drawn {
@@ -100,9 +109,8 @@ struct Drawn {
 // Draws nothing: a 2×2 image, and a record of what it was asked.
 class NullRenderer final : public FrameRenderer {
  public:
-  Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const std::vector<std::size_t>& zones,
-                               const std::vector<std::shared_ptr<const std::vector<float>>>& values) override {
-    EXPECT_EQ(zones.size(), values.size());
+  Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const stream::PreparedStep& step) override {
+    EXPECT_EQ(step.step, view.scene.step);
     drawn.push_back({view.scene.step, view.scene.camera.position.x});
     if (failNext) {
       failNext = false;
@@ -148,6 +156,7 @@ struct Received {
   bool reused = false;
   bool playing = false;
   std::uint32_t sequence = 0;
+  float scalarError = 0;
 };
 
 class RecordingClient final : public RenderClient {
@@ -155,7 +164,7 @@ class RecordingClient final : public RenderClient {
   void frameReady(std::shared_ptr<const std::vector<std::uint8_t>> message, const FrameReport& r) override {
     auto header = protocol::readFrameHeader(*message);
     ASSERT_TRUE(header) << header.error().message;
-    frames.push_back({r.requestId, r.step, r.reused, header->playing, header->sequence});
+    frames.push_back({r.requestId, r.step, r.reused, header->playing, header->sequence, header->scalarError});
     events.push_back("frame " + std::to_string(r.step));
   }
   void renderFailed(std::optional<std::int64_t>, const protocol::ProtocolError& error) override {
@@ -443,6 +452,31 @@ TEST(FrameSchedulerTest, StopWakesTheRenderThreadsWait) {
   EXPECT_TRUE(f.scheduler.stopped());
   // Returns at once (the cap would be an hour).
   f.scheduler.waitForWork(seen, std::nullopt, std::chrono::hours(1));
+}
+
+TEST(FrameSchedulerTest, StepsComeInTheScenesPrecisionAndFramesCarryTheirQuantisationBound) {
+  Fixture f;
+  auto [id, client] = f.session();
+  const std::vector<std::pair<ScalarFormat, double>> cases{
+      {ScalarFormat::Float32, 0.0}, {ScalarFormat::Unorm16, 0.5 / 65535.0}, {ScalarFormat::Unorm8, 0.5 / 255.0}};
+  for (const auto& [format, bound] : cases) {
+    ViewState v = Fixture::view();
+    v.scene.scalarPrecision = format;
+    f.scheduler.submit(id, f.dataset, v, 1);
+    f.drain();
+    EXPECT_EQ(f.steps.formats.back(), format);
+    ASSERT_FALSE(client->frames.empty());
+    EXPECT_FLOAT_EQ(client->frames.back().scalarError, float(bound)) << toString(format);
+    EXPECT_FALSE(client->frames.back().reused) << "another precision is another scene";
+  }
+  // Resampled mode resamples float values: its steps are float32 whatever the scene says.
+  ViewState r = Fixture::view();
+  r.scene.mode = render::RenderMode::Resampled;
+  r.scene.scalarPrecision = ScalarFormat::Unorm8;
+  f.scheduler.submit(id, f.dataset, r, 2);
+  f.drain();
+  EXPECT_EQ(f.steps.formats.back(), ScalarFormat::Float32);
+  EXPECT_EQ(client->frames.back().scalarError, 0.0f);
 }
 
 // The GPU volume cache's order: least recently used first out, the newest always kept.

@@ -387,7 +387,7 @@ TEST(MultiZoneGLTest, Unorm16ScalarsKeepTheirRangeUntilTheZonesOrStepsChange) {
   const HalvedShell shell = halvedShell();
   const Volume& pieces = shell.pieces;
   Scene s = shell.scene;
-  s.scalarPrecision = Precision::Unorm16;
+  s.scalarPrecision = ScalarFormat::Unorm16;
   auto r = VolumeRenderer::create();
   ASSERT_TRUE(r);
   ASSERT_TRUE(pipeline::loadZoneSet(**r, setOf(pieces), pieces.values, 0));
@@ -404,7 +404,7 @@ TEST(MultiZoneGLTest, Unorm16ScalarsKeepTheirRangeUntilTheZonesOrStepsChange) {
   ASSERT_TRUE(one);
   EXPECT_EQ((*r)->counters().scalarUploads, uploads + 1) << "zone 1 alone is packed with its own range";
   // Against the float frame of zone 1 alone: within the 16-bit quantisation (well under a byte).
-  s.scalarPrecision = Precision::Float32;
+  s.scalarPrecision = ScalarFormat::Float32;
   auto exact = (*r)->render(s);
   ASSERT_TRUE(exact);
   EXPECT_LT(rmse(one->image, exact->image), 0.5);

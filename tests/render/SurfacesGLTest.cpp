@@ -206,7 +206,7 @@ TEST(SurfacesGLTest, APlaneColouredByTheScalarShowsTheNodeValuesLit) {
     ASSERT_TRUE(r->setScalars(test::nodeField(*zone, field), 0));
     check(renderOrDie(*r, s), "one zone, float32");
     Scene u = s;
-    u.scalarPrecision = Precision::Unorm16;
+    u.scalarPrecision = ScalarFormat::Unorm16;
     check(renderOrDie(*r, u), "one zone, unorm16 (decoded in the vertex stage)");
   }
   // Two zones: each reads its own region of the scalar atlas.

@@ -212,7 +212,7 @@ TEST(VolumeRendererGLTest, VariantsLeaveOutWhatTheSceneDoesNotUse) {
   // Each feature asked for is compiled in.
   Scene all = s;
   all.warpPrecision = Precision::Unorm16;
-  all.scalarPrecision = Precision::Unorm16;
+  all.scalarPrecision = ScalarFormat::Unorm16;
   all.filter = Filter::Manual;
   auto log = preset("grey", 1.0, 12.0, 0.8, Mapping::Log);
   ASSERT_TRUE(log);
@@ -224,7 +224,7 @@ TEST(VolumeRendererGLTest, VariantsLeaveOutWhatTheSceneDoesNotUse) {
   EXPECT_GE(uniform(all, "uScalarDecode"), 0);
   // A 16-bit scalar under a linear mapping needs no decode: it is folded into the mapping.
   Scene linear16 = s;
-  linear16.scalarPrecision = Precision::Unorm16;
+  linear16.scalarPrecision = ScalarFormat::Unorm16;
   EXPECT_EQ(r->featuresFor(linear16).key(), "raycast");
   EXPECT_GE(uniform(all, "uWarpTexels"), 0);
 
@@ -367,21 +367,33 @@ TEST(VolumeRendererGLTest, DiagnosticsWithoutTheStencilMarchEveryBrick) {
   EXPECT_TRUE(normal->featuresFor(s).rayBounds);
 }
 
-TEST(VolumeRendererGLTest, SixteenBitScalarsRefuseMissingValues) {
+// Float values quantised by the renderer go through the one quantiser (stream/Quantize.h): a NaN
+// node takes code 0 and SCALAR_MISSING leaves its cells transparent, as a float texture does.
+TEST(VolumeRendererGLTest, QuantisedScalarsLeaveMissingValuesTransparentAsFloatDoes) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
   auto warp = test::buildWarpOrDie(*zone, 16);
   auto r = makeRenderer();
   ASSERT_TRUE(r->setVolume(zone, warp));
-  std::vector<float> values(static_cast<std::size_t>(zone->dims().nodes()), 0.5f);
-  values[7] = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> values(static_cast<std::size_t>(zone->dims().nodes()));
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = float(i % 7) / 6.0f;
+  for (std::size_t i = 0; i < values.size(); i += 97) values[i] = std::numeric_limits<float>::quiet_NaN();
   ASSERT_TRUE(r->setScalars(values, 0));
-  Scene s = fittedScene(zone->bounds(), 0.0, 1.0, 32, 24);
-  EXPECT_TRUE(r->render(s)) << "float32 keeps NaN (transparent)";
-  s.scalarPrecision = Precision::Unorm16;
-  auto refused = r->render(s);
-  ASSERT_FALSE(refused) << "16 bits would draw the NaN node as the field's minimum";
-  EXPECT_NE(refused.error().message.find("unorm16"), std::string::npos) << refused.error().message;
+  Scene s = fittedScene(zone->bounds(), 0.0, 1.0, 64, 48);
+  auto exact = r->render(s);
+  ASSERT_TRUE(exact) << exact.error().message;
+  for (ScalarFormat f : {ScalarFormat::Unorm16, ScalarFormat::Unorm8}) {
+    s.scalarPrecision = f;
+    auto q = r->render(s);
+    ASSERT_TRUE(q) << toString(f) << ": " << q.error().message;
+    EXPECT_NE(q->stats.variant.find("SCALAR_MISSING"), std::string::npos) << q->stats.variant;
+    // The codes are within half a step of the values (1/510 of the range at 8 bits): the colours
+    // and the opacities within a few levels of 255, never a missing cell drawn.
+    int worst = 0;
+    for (std::size_t i = 0; i < exact->image.rgba.size(); ++i)
+      worst = std::max(worst, std::abs(int(exact->image.rgba[i]) - int(q->image.rgba[i])));
+    EXPECT_LE(worst, f == ScalarFormat::Unorm8 ? 4 : 1) << toString(f);
+  }
 }
 
 TEST(VolumeRendererGLTest, RefusesAWarpOfAnotherZone) {

@@ -323,80 +323,85 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   return std::shared_ptr<const OpenedDataset>(ds);
 }
 
-std::shared_ptr<const std::vector<float>> DatasetStore::step(const std::shared_ptr<const OpenedDataset>& ds,
-                                                             std::size_t field, std::size_t stepIndex, std::size_t zone,
-                                                             std::function<void()> ready) {
-  const StepKey key{ds->id, field, stepIndex, zone};
+StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t stepIndex,
+                              const std::vector<std::size_t>& zones, ScalarFormat format,
+                              const std::function<void()>& ready) {
+  StepKey key{ds->id, field, stepIndex, format, zones};
+  StepFetch out;
   {
     std::lock_guard lock(mStepMutex);
     if (auto it = mSteps.find(key); it != mSteps.end()) {
       mStepLru.splice(mStepLru.begin(), mStepLru, it->second.lru);
-      return it->second.values;
+      out.step = it->second.step;
+      return out;
+    }
+    if (auto e = mStepErrors.find(key); e != mStepErrors.end()) {
+      out.error = std::move(e->second);
+      mStepErrors.erase(e);
+      return out;
     }
     auto& waiting = mInFlight[key];
     const bool first = waiting.empty();
-    if (ready) waiting.push_back(std::move(ready));
-    if (!first) return nullptr;                     // already being read
-    if (waiting.empty()) waiting.push_back([] {});  // mark in flight
+    waiting.push_back(ready ? ready : [] {});
+    if (!first) return out;  // already being read
   }
-  mReader.post([this, ds, key, field, stepIndex, zone] {
-    // A seam piece's values are its dataset zone's, sliced to the piece.
-    const ZoneSource& source = ds->sources[zone];
-    auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
-    if (values && !source.whole) {
-      values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
+  mReader.post([this, ds, key, field, stepIndex, zones, format] {
+    // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
+    // piece), then one conversion with one range over all of them.
+    Result<std::vector<float>> all = std::vector<float>{};
+    std::vector<std::size_t> offsets{0};
+    for (std::size_t zone : zones) {
+      const ZoneSource& source = ds->sources[zone];
+      auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
+      if (values && !source.whole) {
+        values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
+      }
+      if (!values) {
+        all = values.error();
+        break;
+      }
+      if (zones.size() == 1) {
+        all = std::move(*values);
+      } else {
+        all->insert(all->end(), values->begin(), values->end());
+      }
+      offsets.push_back(all->size());
     }
+    Result<stream::PreparedStep> prepared =
+        all ? stream::prepareStep(*all, format, stream::finiteRange(*all)) : Result<stream::PreparedStep>(all.error());
+    if (prepared) {
+      prepared->step = stepIndex;
+      prepared->zones = zones;
+      prepared->offsets = std::move(offsets);
+      prepared->time = ds->data->steps()[stepIndex].time;
+    }
+    all = std::vector<float>{};  // the floats go before the prepared step is kept
     std::vector<std::function<void()>> callbacks;
     {
       std::lock_guard lock(mStepMutex);
       callbacks = std::move(mInFlight[key]);
       mInFlight.erase(key);
-      if (values) {
+      if (prepared) {
         mMetrics.stepReads++;
-        auto shared = std::make_shared<const std::vector<float>>(std::move(*values));
-        mStepBytes += shared->size() * sizeof(float);
+        auto shared = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
+        mStepBytes += shared->footprint();
         mStepLru.push_front(key);
         mSteps[key] = CachedStep{shared, mStepLru.begin()};
         // Evict least recently used steps (renders hold their own reference while they use one).
         while (mStepBytes > mOptions.stepCacheBytes && mStepLru.size() > 1) {
           const StepKey old = mStepLru.back();
           mStepLru.pop_back();
-          mStepBytes -= mSteps[old].values->size() * sizeof(float);
+          mStepBytes -= mSteps[old].step->footprint();
           mSteps.erase(old);
         }
       } else {
         mMetrics.stepReadFailures++;
-        mStepErrors[key] = values.error();
+        mStepErrors[key] = prepared.error();
       }
     }
     for (auto& cb : callbacks) cb();
   });
-  return nullptr;
-}
-
-StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t stepIndex,
-                              const std::vector<std::size_t>& zones, const std::function<void()>& ready) {
-  StepFetch out;
-  bool all = true;
-  for (std::size_t z : zones) {
-    out.values.push_back(step(ds, field, stepIndex, z, ready));
-    all = all && out.values.back();
-  }
-  if (all) return out;
-  for (std::size_t n = 0; n < zones.size() && !out.error; ++n) {
-    if (!out.values[n]) out.error = takeStepError({ds->id, field, stepIndex, zones[n]});
-  }
-  out.values.clear();
   return out;
-}
-
-std::optional<Error> DatasetStore::takeStepError(const StepKey& key) {
-  std::lock_guard lock(mStepMutex);
-  auto it = mStepErrors.find(key);
-  if (it == mStepErrors.end()) return std::nullopt;
-  Error e = std::move(it->second);
-  mStepErrors.erase(it);
-  return e;
 }
 
 std::size_t DatasetStore::cachedStepBytes() const {

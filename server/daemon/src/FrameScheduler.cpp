@@ -61,6 +61,10 @@ double seconds(SteadyClock::duration d) {
 
 }  // namespace
 
+ScalarFormat stepFormat(const ViewState& view) {
+  return view.scene.mode == render::RenderMode::Resampled ? ScalarFormat::Float32 : view.scene.scalarPrecision;
+}
+
 std::vector<std::size_t> visibleZones(const OpenedDataset& ds, const std::vector<std::size_t>& zones) {
   std::vector<std::size_t> out;
   for (std::size_t z = 0; z < ds.zones.size(); ++z) {
@@ -263,7 +267,7 @@ void FrameScheduler::advancePlayback(const Job& job, std::unique_lock<std::mutex
   const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(1.0 / p.fps));
   s.nextDue = std::max(mClock(), s.nextDue + period);
   lock.unlock();
-  mSteps.fetch(job.dataset, job.view.field, next, job.visible, [this] { stepRead(); });
+  mSteps.fetch(job.dataset, job.view.field, next, job.visible, stepFormat(job.view), [this] { stepRead(); });
   lock.lock();
 }
 
@@ -287,7 +291,8 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
     }
     return;
   }
-  StepFetch step = mSteps.fetch(job.dataset, job.view.field, stepIndex, job.visible, [this] { stepRead(); });
+  StepFetch step =
+      mSteps.fetch(job.dataset, job.view.field, stepIndex, job.visible, stepFormat(job.view), [this] { stepRead(); });
   if (step.error) {
     // The step cannot be read: say so for this step; playback goes on with the next.
     return fail(makeError(ErrorCode::Unavailable, "step " + std::to_string(stepIndex) + ": " + step.error->message));
@@ -310,7 +315,7 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   lock.unlock();
 
-  auto frame = renderer.render(*job.dataset, job.view, job.visible, step.values);
+  auto frame = renderer.render(*job.dataset, job.view, *step.step);
   if (!frame) return fail(frame.error());
   const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
@@ -334,6 +339,7 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
         warpErrorPx, errorInPixels(view.scene, job.dataset->zones[z]->bounds(), job.dataset->warps[z].maxErrorWorld));
   }
   header.warpErrorPx = static_cast<float>(warpErrorPx);
+  header.scalarError = static_cast<float>(step.step->error.bound);
   header.sequence = s.sequence++;
 
   // The last frame of a playback without loop: the final play_state follows the frame.

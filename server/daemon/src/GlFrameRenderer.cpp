@@ -47,17 +47,34 @@ Result<render::VolumeRenderer*> GlFrameRenderer::volumeOf(const OpenedDataset& d
 }
 
 Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, const ViewState& view,
-                                              const std::vector<std::size_t>& zones,
-                                              const std::vector<std::shared_ptr<const std::vector<float>>>& values) {
+                                              const stream::PreparedStep& step) {
   auto volume = volumeOf(dataset);
   if (!volume) return volume.error();
   render::VolumeRenderer& renderer = **volume;
+  const std::vector<std::size_t>& zones = step.zones;
   const std::uint64_t stepId = (static_cast<std::uint64_t>(view.field) << 32) | view.scene.step;
-  for (std::size_t n = 0; n < zones.size(); ++n) {
-    if (auto ok = renderer.setScalars(zones[n], *values[n], stepId); !ok) return ok.error();
+  const bool resampled = view.scene.mode == render::RenderMode::Resampled;
+  for (std::size_t k = 0; k < zones.size(); ++k) {
+    // The prepared texels go to the GPU as they are (no float copy kept); resampled mode
+    // resamples the float values on the CPU.
+    Result<void> ok;
+    if (resampled) {
+      ok = renderer.setScalars(zones[k], step.zoneValues(k), stepId);
+    } else {
+      render::ScalarUpload upload;
+      upload.format = step.format;
+      upload.texels = step.zoneBytes(k);
+      upload.decodeScale = step.decodeScale();
+      upload.decodeBias = step.decodeBias();
+      upload.missingCode = step.nanCode;
+      upload.step = stepId;
+      ok = renderer.setScalars(zones[k], upload);
+    }
+    if (!ok) return ok.error();
   }
   // The renderer's zones are the rendered ones: the visible dataset zones' pieces.
   render::Scene scene = view.scene;
+  scene.scalarPrecision = step.format;
   scene.zones = zones.size() == dataset.zones.size() ? std::vector<std::size_t>{} : zones;
   auto frame = renderer.render(scene, dataset.context.limits);
   if (!frame) return frame.error();

@@ -14,8 +14,7 @@ class GlFrameRenderer final : public FrameRenderer {
  public:
   GlFrameRenderer(std::size_t gpuBudgetBytes, Metrics& metrics);
   Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view,
-                               const std::vector<std::size_t>& zones,
-                               const std::vector<std::shared_ptr<const std::vector<float>>>& values) override;
+                               const stream::PreparedStep& step) override;
 
  private:
   Result<render::VolumeRenderer*> volumeOf(const OpenedDataset& dataset);

@@ -109,6 +109,11 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     if (!f) return f.error();
     s.filter = *f;
   }
+  if (u.scalarPrecision) {
+    auto p = parseScalarFormat(*u.scalarPrecision);
+    if (!p) return invalid("scene.scalar_precision: " + p.error().message);
+    s.scalarPrecision = *p;
+  }
   if (u.sampleDistance) {
     if (*u.sampleDistance < 0.0) return invalid("scene.sample_distance: must be ≥ 0 (0: automatic)");
     s.sampleDistance = *u.sampleDistance;
@@ -224,6 +229,7 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"size", {s.width, s.height}},
           {"mode", render::toString(s.mode)},
           {"filter", render::toString(s.filter)},
+          {"scalar_precision", toString(s.scalarPrecision)},
           {"sample_distance", s.sampleDistance},
           {"opacity_unit_distance", s.opacityUnitDistance},
           {"slices", s.slices},

@@ -1,5 +1,4 @@
 #include <warpvis/stream/Quantize.h>
-#include <warpvis/stream/StepSource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -8,26 +7,6 @@
 #include <limits>
 
 namespace warpvis::stream {
-
-const char* toString(ScalarFormat f) {
-  switch (f) {
-    case ScalarFormat::Unorm8: return "unorm8";
-    case ScalarFormat::Unorm16: return "unorm16";
-    case ScalarFormat::Float32: return "float32";
-  }
-  return "?";
-}
-
-Result<ScalarFormat> parseScalarFormat(const std::string& text) {
-  for (ScalarFormat f : {ScalarFormat::Unorm8, ScalarFormat::Unorm16, ScalarFormat::Float32}) {
-    if (text == toString(f)) return f;
-  }
-  return makeError(ErrorCode::InvalidArgument, "scalar format '" + text + "' is not unorm8, unorm16 or float32");
-}
-
-std::size_t bytesPerValue(ScalarFormat f) {
-  return f == ScalarFormat::Unorm8 ? 1 : (f == ScalarFormat::Unorm16 ? 2 : 4);
-}
 
 const char* toString(RangeMode m) {
   return m == RangeMode::Global ? "global" : "per-step";
@@ -175,30 +154,6 @@ double PreparedStep::decode(std::size_t i) const {
   }
   if (nanCode && code == 0) return std::numeric_limits<double>::quiet_NaN();
   return decodeScale() * (double(code) / double(maxCode(format))) + decodeBias();
-}
-
-RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> zone) {
-  const auto t0 = std::chrono::steady_clock::now();
-  RangeScan scan;
-  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
-  for (std::size_t s = 0; s < source.stepCount(); ++s) {
-    for (std::size_t z = 0; z < source.zoneCount(); ++z) {
-      if (zone && *zone != z) continue;
-      auto v = source.read(s, z);
-      if (!v) {
-        if (scan.failedSteps.empty() || scan.failedSteps.back() != s) scan.failedSteps.push_back(s);
-        continue;
-      }
-      for (float x : *v) {
-        if (!std::isfinite(x)) continue;
-        lo = std::min(lo, double(x));
-        hi = std::max(hi, double(x));
-      }
-    }
-  }
-  if (lo <= hi) scan.range = {lo, hi};
-  scan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return scan;
 }
 
 }  // namespace warpvis::stream

@@ -1,7 +1,11 @@
 #include <warpvis/dataset/Dataset.h>
+#include <warpvis/stream/Quantize.h>
 #include <warpvis/stream/StepSource.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 namespace warpvis::stream {
@@ -268,6 +272,30 @@ Result<grid::Zone> PieceStepSource::readZone(std::size_t step, std::size_t piece
   if (!z) return z.error();
   if (isWhole(piece)) return z;
   return grid::subZone(*z, p.range, z->name() + " (piece " + std::to_string(piece) + ")");
+}
+
+RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> zone) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RangeScan scan;
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (std::size_t s = 0; s < source.stepCount(); ++s) {
+    for (std::size_t z = 0; z < source.zoneCount(); ++z) {
+      if (zone && *zone != z) continue;
+      auto v = source.read(s, z);
+      if (!v) {
+        if (scan.failedSteps.empty() || scan.failedSteps.back() != s) scan.failedSteps.push_back(s);
+        continue;
+      }
+      for (float x : *v) {
+        if (!std::isfinite(x)) continue;
+        lo = std::min(lo, double(x));
+        hi = std::max(hi, double(x));
+      }
+    }
+  }
+  if (lo <= hi) scan.range = {lo, hi};
+  scan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return scan;
 }
 
 }  // namespace warpvis::stream

@@ -26,7 +26,7 @@
 
 namespace warpvis::protocol {
 
-inline constexpr int kVersion = 1;
+inline constexpr int kVersion = 2;  // 2: the frame header grew to 72 bytes (scalar error)
 
 // Error codes on the wire ("code" of an `error` message).
 enum class ErrorCode {
@@ -99,8 +99,11 @@ struct SceneUpdate {
   bool fit = false;
   std::optional<nlohmann::json> transfer;  // SceneJson's transfer-function object
   std::optional<std::array<std::int64_t, 2>> size;
-  std::optional<std::string> mode;       // raycast | slice | resampled
-  std::optional<std::string> filter;     // auto | hardware | manual
+  std::optional<std::string> mode;    // raycast | slice | resampled
+  std::optional<std::string> filter;  // auto | hardware | manual
+  // The scalar texture's storage: float32 | unorm16 | unorm8 (quantised per step, one range
+  // over the visible zones; the frame header carries the quantisation error bound).
+  std::optional<std::string> scalarPrecision;
   std::optional<double> sampleDistance;  // world units; 0: automatic
   std::optional<double> opacityUnitDistance;
   std::optional<std::int64_t> slices, resampled;
@@ -305,7 +308,7 @@ Result<ProtocolError> errorFromJson(const nlohmann::json& j);
 Result<Published> publishedFromJson(const nlohmann::json& j);
 
 // ---------------------------------------------------------------------------------------------
-// The binary frame: a 64-byte little-endian header, then `payloadBytes` of JPEG or PNG.
+// The binary frame: a 72-byte little-endian header, then `payloadBytes` of JPEG or PNG.
 //
 //  offset size  field
 //       0    4  magic "WVFR"
@@ -321,7 +324,10 @@ Result<Published> publishedFromJson(const nlohmann::json& j);
 //      56    4  warp error in pixels for this view (float32; the warp's largest measured error
 //               projected at the nearest point of the zone's box)
 //      60    4  payload bytes (uint32)
-inline constexpr std::size_t kFrameHeaderBytes = 64;
+//      64    4  scalar error (float32): the quantisation error bound of the frame's scalars in
+//               field units, half a quantisation step (0: float32 scalars)
+//      68    4  reserved (0)
+inline constexpr std::size_t kFrameHeaderBytes = 72;
 inline constexpr std::array<char, 4> kFrameMagic{'W', 'V', 'F', 'R'};
 
 enum class Encoding : std::uint8_t { Jpeg = 0, Png = 1 };
@@ -337,6 +343,7 @@ struct FrameHeader {
   float queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;
   float warpErrorPx = 0;
   std::uint32_t payloadBytes = 0;
+  float scalarError = 0;  // field units; 0 for float32 scalars
 };
 
 // Header + payload in one buffer, ready to send.

@@ -4,6 +4,7 @@
 // scene's zone list changes; the atlases hold every zone, so toggling a zone uploads no warp.
 
 #include <warpvis/render/ZoneLayout.h>
+#include <warpvis/stream/Quantize.h>
 #include <warpvis/warp/WarpTexture.h>
 #include <warpvis/warp/ZoneRule.h>
 
@@ -89,6 +90,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
   m->values.resize(zones.size());
   m->steps.resize(zones.size());
   m->gpuSteps.resize(zones.size());
+  m->prepared.resize(zones.size());
   m->zones = std::move(zones);
   // The one-zone state goes: one renderer shows one volume at a time.
   mZone.reset();
@@ -123,10 +125,91 @@ Result<void> VolumeRenderer::setScalars(std::size_t zone, std::span<const float>
                                                      std::to_string(zone) + " '" + g.name() + "' of " +
                                                      std::to_string(g.dims().nodes()) + " nodes");
   }
-  if (m.steps[zone] == step) return {};
+  if (m.steps[zone] == step && !m.prepared[zone]) return {};
   m.values[zone].assign(values.begin(), values.end());
   m.steps[zone] = step;
   m.gpuSteps[zone].reset();
+  m.prepared[zone].reset();
+  return {};
+}
+
+Result<void> VolumeRenderer::setScalars(std::size_t zone, const ScalarUpload& upload) {
+  if (!mMulti) {
+    if (zone != 0) {
+      return makeError(ErrorCode::InvalidArgument, "setScalars: zone " + std::to_string(zone) + " of a volume of " +
+                                                       std::to_string(zoneCount()) + " zone" +
+                                                       (zoneCount() == 1 ? "" : "s"));
+    }
+    return setScalars(upload);
+  }
+  MultiZone& m = *mMulti;
+  if (zone >= m.zones.size()) {
+    return makeError(ErrorCode::InvalidArgument, "setScalars: zone " + std::to_string(zone) + " is outside 0.." +
+                                                     std::to_string(m.zones.size() - 1));
+  }
+  const grid::Zone& g = *m.zones[zone].zone;
+  const auto nodes = static_cast<std::size_t>(g.dims().nodes());
+  if (upload.texels.size() != nodes * bytesPerValue(upload.format)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     std::string("setScalars: ") + std::to_string(upload.texels.size()) + " bytes of " +
+                         toString(upload.format) + " for zone " + std::to_string(zone) + " '" + g.name() + "' of " +
+                         std::to_string(nodes) + " nodes (" + std::to_string(nodes * bytesPerValue(upload.format)) +
+                         " bytes expected)");
+  }
+  if (!std::isfinite(upload.decodeScale) || !std::isfinite(upload.decodeBias)) {
+    return makeError(ErrorCode::InvalidArgument, "setScalars: the decode is not finite");
+  }
+  if (upload.missingCode && upload.format != ScalarFormat::Float32) {
+    // The MULTI_ZONE shaders have no missing-code test yet (sample.glsl fetchScalarOrMissing is
+    // one zone's): code 0 would read as the range's low end.
+    return makeError(ErrorCode::InvalidArgument, std::string("setScalars: zone ") + std::to_string(zone) + " '" +
+                                                     g.name() + "' holds NaN values, which " + toString(upload.format) +
+                                                     " scalars of several zones cannot mark yet; use float32");
+  }
+  const MultiZone::PreparedZone p{
+      upload.format,
+      upload.format == ScalarFormat::Float32 ? glm::dvec2(1.0, 0.0) : glm::dvec2(upload.decodeScale, upload.decodeBias),
+      upload.missingCode && upload.format != ScalarFormat::Float32};
+  if (m.prepared[zone] == p && m.steps[zone] == upload.step && m.gpuSteps[zone] == upload.step) return {};
+  ensureScalarAtlas(upload.format);
+  if (auto ok = uploadZoneTexels(zone, upload.format, upload.texels.data(), upload.texels.size()); !ok) return ok;
+  m.values[zone].clear();  // the texels are on the GPU: no copy kept
+  m.values[zone].shrink_to_fit();
+  m.steps[zone] = m.gpuSteps[zone] = upload.step;
+  m.prepared[zone] = p;
+  m.decodeZones.clear();
+  return {};
+}
+
+void VolumeRenderer::ensureScalarAtlas(ScalarFormat format) {
+  MultiZone& m = *mMulti;
+  if (m.scalarFormat == format) return;
+  gl::Texture atlas(GL_TEXTURE_3D);
+  const GLenum internal = format == ScalarFormat::Unorm8 ? GL_R8 : (format == ScalarFormat::Unorm16 ? GL_R16 : GL_R32F);
+  glTextureStorage3D(atlas.id(), 1, internal, m.scalarPlan.size.x, m.scalarPlan.size.y, m.scalarPlan.size.z);
+  setLinearClamp(atlas.id());
+  m.scalarAtlas = std::move(atlas);
+  m.scalarFormat = format;
+  std::fill(m.gpuSteps.begin(), m.gpuSteps.end(), std::nullopt);
+}
+
+Result<void> VolumeRenderer::uploadZoneTexels(std::size_t zone, ScalarFormat format, const void* texels,
+                                              std::size_t bytes) {
+  MultiZone& m = *mMulti;
+  const auto t0 = Clock::now();
+  const grid::Dims& d = m.zones[zone].zone->dims();
+  const glm::ivec3 o = m.scalarPlan.offsets[zone];
+  const GLenum type = format == ScalarFormat::Unorm8 ? GL_UNSIGNED_BYTE
+                                                     : (format == ScalarFormat::Unorm16 ? GL_UNSIGNED_SHORT : GL_FLOAT);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage3D(m.scalarAtlas.id(), 0, o.x, o.y, o.z, GLsizei(d.ni), GLsizei(d.nj), GLsizei(d.nk), GL_RED, type,
+                      texels);
+  if (auto ok = gl::checkError("uploading the scalars of zone " + std::to_string(zone)); !ok) return ok.error();
+  const double seconds = secondsSince(t0);
+  ++mCounters.scalarUploads;
+  mCounters.scalarBytes += bytes;
+  mCounters.scalarSeconds += seconds;
+  mGpu->uploadSeconds += seconds;
   return {};
 }
 
@@ -248,79 +331,82 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
     m.params.storage(params.size() * sizeof(ZoneParamsGpu), params.data(), 0);
   }
 
-  // Scalars of the visible zones, into their atlas regions.
-  const ScalarFormat format =
-      scene.scalarPrecision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32;
+  // Scalars of the visible zones, into their atlas regions: prepared uploads as they came
+  // (setScalars(zone, ScalarUpload)), float values in the scene's precision.
   for (std::size_t z : visible) {
     if (!m.steps[z]) {
       return makeError(ErrorCode::InvalidArgument, "render: no scalar values set for zone " + std::to_string(z) + " '" +
                                                        m.zones[z].zone->name() + "' (setScalars)");
     }
   }
-  if (m.scalarFormat != format) {
-    gl::Texture atlas(GL_TEXTURE_3D);
-    glTextureStorage3D(atlas.id(), 1, format == ScalarFormat::Unorm16 ? GL_R16 : GL_R32F, m.scalarPlan.size.x,
-                       m.scalarPlan.size.y, m.scalarPlan.size.z);
-    setLinearClamp(atlas.id());
-    m.scalarAtlas = std::move(atlas);
-    m.scalarFormat = format;
-    std::fill(m.gpuSteps.begin(), m.gpuSteps.end(), std::nullopt);
-  }
-  glm::dvec2 decode(1.0, 0.0);
-  const bool current = m.decodeZones == visible && std::all_of(visible.begin(), visible.end(), [&](std::size_t z) {
-                         return m.gpuSteps[z] == m.steps[z];
-                       });
-  if (format == ScalarFormat::Unorm16 && current) {
-    decode = m.decode;  // the same zones at the same steps: the range is the one they were packed with
-  } else if (format == ScalarFormat::Unorm16) {
-    // One range over the visible zones, so one decode folds into the table mapping.
-    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-    for (std::size_t z : visible)
-      for (float v : m.values[z]) {
-        if (!std::isfinite(v)) {
-          return makeError(ErrorCode::InvalidArgument, "scalar precision unorm16 cannot hold zone " +
-                                                           std::to_string(z) +
-                                                           "'s NaN or infinite values; use float32");
-        }
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
+  const auto prepared = [&](std::size_t z) { return m.prepared[z].has_value(); };
+  if (std::any_of(visible.begin(), visible.end(), prepared)) {
+    const std::size_t first = visible.front();
+    for (std::size_t z : visible) {
+      if (!prepared(z)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "render: zone " + std::to_string(z) + " has float values and zone " + std::to_string(first) +
+                             " a prepared upload: set the visible zones' scalars the same way");
       }
-    if (lo > hi) lo = hi = 0.0f;
-    decode = {hi > lo ? double(hi - lo) : 1.0, double(lo)};
-    if (decode != m.decode) std::fill(m.gpuSteps.begin(), m.gpuSteps.end(), std::nullopt);
-  }
-  m.decode = decode;
-  m.decodeZones = visible;
-  g.scalarDecode = decode;
-  g.scalarMissing = false;
-  for (std::size_t z : visible) {
-    if (m.gpuSteps[z] == m.steps[z]) continue;
-    const auto t0 = Clock::now();
-    const grid::Dims& d = m.zones[z].zone->dims();
-    const glm::ivec3 o = m.scalarPlan.offsets[z];
-    const std::vector<float>& values = m.values[z];
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    std::size_t bytes = values.size() * sizeof(float);
-    if (format == ScalarFormat::Float32) {
-      glTextureSubImage3D(m.scalarAtlas.id(), 0, o.x, o.y, o.z, GLsizei(d.ni), GLsizei(d.nj), GLsizei(d.nk), GL_RED,
-                          GL_FLOAT, values.data());
-    } else {
-      std::vector<std::uint16_t> q(values.size());
-      const float range = float(decode.x), lo = float(decode.y);
-      for (std::size_t i = 0; i < q.size(); ++i) {
-        q[i] = static_cast<std::uint16_t>(std::lround(std::clamp((values[i] - lo) / range, 0.0f, 1.0f) * 65535.0f));
+      if (m.gpuSteps[z] != m.steps[z]) {
+        return makeError(ErrorCode::InvalidArgument, "render: zone " + std::to_string(z) +
+                                                         "'s prepared scalars were dropped when the scalar atlas "
+                                                         "changed format; set them again");
       }
-      glTextureSubImage3D(m.scalarAtlas.id(), 0, o.x, o.y, o.z, GLsizei(d.ni), GLsizei(d.nj), GLsizei(d.nk), GL_RED,
-                          GL_UNSIGNED_SHORT, q.data());
-      bytes = q.size() * sizeof(std::uint16_t);
+      const MultiZone::PreparedZone& a = *m.prepared[first];
+      const MultiZone::PreparedZone& b = *m.prepared[z];
+      if (a.format != b.format || a.decode != b.decode) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "render: zones " + std::to_string(first) + " and " + std::to_string(z) +
+                             " were prepared with different formats or ranges; prepare the visible zones' step "
+                             "together (one range over all of them)");
+      }
     }
-    if (auto ok = gl::checkError("uploading the scalars of zone " + std::to_string(z)); !ok) return ok.error();
-    m.gpuSteps[z] = m.steps[z];
-    const double seconds = secondsSince(t0);
-    ++mCounters.scalarUploads;
-    mCounters.scalarBytes += bytes;
-    mCounters.scalarSeconds += seconds;
-    g.uploadSeconds += seconds;
+    g.scalarDecode = m.prepared[first]->decode;
+    g.scalarMissing =
+        std::any_of(visible.begin(), visible.end(), [&](std::size_t z) { return m.prepared[z]->missing; });
+  } else {
+    const ScalarFormat format = scene.scalarPrecision;
+    ensureScalarAtlas(format);
+    const bool current = m.decodeZones == visible && std::all_of(visible.begin(), visible.end(), [&](std::size_t z) {
+                           return m.gpuSteps[z] == m.steps[z];
+                         });
+    if (!current && format == ScalarFormat::Float32) {
+      for (std::size_t z : visible) {
+        if (m.gpuSteps[z] == m.steps[z]) continue;
+        const std::vector<float>& values = m.values[z];
+        if (auto ok = uploadZoneTexels(z, format, values.data(), values.size() * sizeof(float)); !ok) return ok;
+        m.gpuSteps[z] = m.steps[z];
+      }
+      m.decode = {1.0, 0.0};
+      m.missing = false;
+    } else if (!current) {
+      // One range over the visible zones, so one decode folds into the table mapping: the one
+      // quantiser (stream/Quantize.h) over their values one after another.
+      std::vector<float> all;
+      for (std::size_t z : visible) all.insert(all.end(), m.values[z].begin(), m.values[z].end());
+      auto q = stream::prepareStep(all, format, stream::finiteRange(all));
+      if (!q) return q.error();
+      if (q->nanCode) {
+        // The MULTI_ZONE shaders have no missing-code test yet (sample.glsl fetchScalarOrMissing
+        // is one zone's); float32 renders NaN transparent.
+        return makeError(ErrorCode::InvalidArgument, std::string("scalar precision ") + toString(format) +
+                                                         " of several zones cannot hold NaN values yet; use float32");
+      }
+      const std::size_t per = bytesPerValue(format);
+      std::size_t offset = 0;
+      for (std::size_t z : visible) {
+        const std::size_t bytes = m.values[z].size() * per;
+        if (auto ok = uploadZoneTexels(z, format, q->bytes.data() + offset, bytes); !ok) return ok;
+        offset += bytes;
+        m.gpuSteps[z] = m.steps[z];
+      }
+      m.decode = {q->decodeScale(), q->decodeBias()};
+      m.missing = false;
+    }
+    m.decodeZones = visible;
+    g.scalarDecode = m.decode;
+    g.scalarMissing = m.missing;
   }
 
   // Cell ranks for the overlap rule, once, in the scalar atlas's layout (cells fit in nodes).
@@ -381,9 +467,7 @@ GpuMemory VolumeRenderer::gpuMemory() const {
       b.warp = std::size_t(mWarp->res.voxels()) * (*mGpu->warpPrecision == Precision::Unorm16 ? 8 : 16);
     }
     if (mGpu->scalarFormat) {
-      const std::size_t per =
-          *mGpu->scalarFormat == ScalarFormat::Float32 ? 4 : (*mGpu->scalarFormat == ScalarFormat::Unorm16 ? 2 : 1);
-      b.scalar = std::size_t(mZone->dims().nodes()) * per;
+      b.scalar = std::size_t(mZone->dims().nodes()) * bytesPerValue(*mGpu->scalarFormat);
     }
     out.zones.push_back(b);
     out.warpAtlas = b.warp;
@@ -392,7 +476,7 @@ GpuMemory VolumeRenderer::gpuMemory() const {
   }
   const MultiZone& m = *mMulti;
   const std::size_t warpTexel = !m.warpPrecision ? 0 : (*m.warpPrecision == Precision::Unorm16 ? 8 : 16);
-  const std::size_t scalarTexel = !m.scalarFormat ? 0 : (*m.scalarFormat == ScalarFormat::Unorm16 ? 2 : 4);
+  const std::size_t scalarTexel = !m.scalarFormat ? 0 : bytesPerValue(*m.scalarFormat);
   for (const ZoneVolume& v : m.zones) {
     ZoneGpuBytes b;
     b.warp = std::size_t(v.warp->res.voxels()) * warpTexel;

@@ -124,8 +124,18 @@ struct VolumeRenderer::MultiZone {
   gl::Texture scalarAtlas{gl::NoCreate};
   std::optional<ScalarFormat> scalarFormat;
   std::vector<std::optional<std::uint64_t>> gpuSteps;  // per zone: the step its atlas region holds
-  glm::dvec2 decode{1.0, 0.0};                         // unorm16: value = x · texel + y
-  std::vector<std::size_t> decodeZones;                // the visible zones `decode` was computed over
+  // Float values quantised here: value = x · texel + y over the visible zones `decodeZones`.
+  glm::dvec2 decode{1.0, 0.0};
+  bool missing = false;
+  std::vector<std::size_t> decodeZones;
+  // Per zone: set when its step came prepared (setScalars(zone, ScalarUpload)), with its decode.
+  struct PreparedZone {
+    ScalarFormat format = ScalarFormat::Float32;
+    glm::dvec2 decode{1.0, 0.0};
+    bool missing = false;
+    bool operator==(const PreparedZone&) const = default;
+  };
+  std::vector<std::optional<PreparedZone>> prepared;
   gl::Texture rankAtlas{gl::NoCreate};
   gl::Buffer params{gl::NoCreate};
 

@@ -5,15 +5,6 @@
 
 namespace warpvis::render {
 
-const char* toString(ScalarFormat f) {
-  switch (f) {
-    case ScalarFormat::Unorm8: return "unorm8";
-    case ScalarFormat::Unorm16: return "unorm16";
-    case ScalarFormat::Float32: return "float32";
-  }
-  return "?";
-}
-
 const char* toString(Pass p) {
   switch (p) {
     case Pass::Raycast: return "raycast";

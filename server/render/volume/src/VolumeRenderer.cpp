@@ -3,6 +3,7 @@
 #include <warpvis/render/Lighting.h>
 #include <warpvis/render/VolumeRenderer.h>
 #include <warpvis/shaders/Program.h>
+#include <warpvis/stream/Quantize.h>
 
 #include "EmptySpace.h"
 #include "RendererGpu.h"
@@ -124,6 +125,7 @@ Result<void> VolumeRenderer::setScalars(std::span<const float> values, std::uint
   }
   if (!mUploaded && mStep == step) return {};
   mScalars.assign(values.begin(), values.end());
+  mScalarsHaveNaN = std::any_of(mScalars.begin(), mScalars.end(), [](float v) { return std::isnan(v); });
   mStep = step;
   mUploaded = false;
   mGpu->scalarStep.reset();
@@ -229,36 +231,22 @@ Result<void> VolumeRenderer::ensureWarp(Precision precision) {
   return {};
 }
 
-Result<void> VolumeRenderer::ensureScalars(Precision precision) {
+Result<void> VolumeRenderer::ensureScalars(ScalarFormat format) {
   if (!mStep) return makeError(ErrorCode::InvalidArgument, "render: no scalar values set (setScalars)");
   if (mUploaded) return {};  // setScalars(ScalarUpload) put the step in the texture already
-  const ScalarFormat format = precision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32;
   if (mGpu->scalarFormat == format && mGpu->scalarStep == mStep) return {};
   if (format == ScalarFormat::Float32) {
     if (auto ok = uploadScalarTexels(format, mScalars.data(), mScalars.size() * sizeof(float)); !ok) return ok;
     mGpu->scalarDecode = {1.0, 0.0};
+    mGpu->scalarMissing = false;
   } else {
-    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-    for (float v : mScalars) {
-      if (!std::isfinite(v)) {
-        // This path has no code for "missing" (the stream's prepared steps do: code 0).
-        return makeError(ErrorCode::InvalidArgument,
-                         "scalar precision unorm16 cannot hold the step's NaN or infinite values; use float32");
-      }
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    if (lo > hi) lo = hi = 0.0f;
-    const float range = hi > lo ? hi - lo : 1.0f;
-    std::vector<std::uint16_t> q(mScalars.size());
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      const float v = (mScalars[i] - lo) / range;
-      q[i] = static_cast<std::uint16_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 65535.0f));
-    }
-    if (auto ok = uploadScalarTexels(format, q.data(), q.size() * sizeof(std::uint16_t)); !ok) return ok;
-    mGpu->scalarDecode = {double(range), double(lo)};
+    // The one quantiser (stream/Quantize.h): the step's own finite range, code 0 for NaN.
+    auto q = stream::prepareStep(mScalars, format, stream::finiteRange(mScalars));
+    if (!q) return q.error();
+    if (auto ok = uploadScalarTexels(format, q->bytes.data(), q->bytes.size()); !ok) return ok;
+    mGpu->scalarDecode = {q->decodeScale(), q->decodeBias()};
+    mGpu->scalarMissing = q->nanCode;
   }
-  mGpu->scalarMissing = false;
   mGpu->scalarStep = mStep;
   return {};
 }
@@ -427,10 +415,14 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   f.multiZone = mMulti != nullptr;
   f.overlap = mMulti && mMulti->overlap;
   // A prepared upload brings its own format; otherwise the scene's precision decides.
-  f.scalarFormat = mUploaded
-                       ? mGpu->scalarFormat.value_or(ScalarFormat::Float32)
-                       : (scene.scalarPrecision == Precision::Unorm16 ? ScalarFormat::Unorm16 : ScalarFormat::Float32);
-  f.scalarMissing = mUploaded && mGpu->scalarMissing;
+  f.scalarFormat = mUploaded ? mGpu->scalarFormat.value_or(ScalarFormat::Float32) : scene.scalarPrecision;
+  // Quantised here, NaN takes code 0 (ensureScalars); uploads say whether they have it.
+  f.scalarMissing = mUploaded ? mGpu->scalarMissing : mScalarsHaveNaN && f.scalarFormat != ScalarFormat::Float32;
+  if (mMulti) {
+    // Zones come prepared all alike or not at all (render checks): the first visible one tells.
+    const std::size_t first = scene.zones.empty() ? 0 : scene.zones.front();
+    if (first < mMulti->prepared.size() && mMulti->prepared[first]) f.scalarFormat = mMulti->prepared[first]->format;
+  }
   f.manualFilter = effectiveFilter(scene) == Filter::Manual;
   f.logMapping = scene.transfer.mapping == Mapping::Log;
   f.orthographic = scene.camera.projection == Projection::Orthographic;

@@ -1,8 +1,8 @@
 #pragma once
 // Datasets the daemon has opened, shared by every session that views them: the files' zones,
 // one warp per zone (from the disk cache or built, with progress), and the scalar time steps
-// (read on a background thread into a byte-budgeted cache, so the render thread never touches
-// the disk).
+// (read on a background thread and prepared by the one quantiser, stream/Quantize.h, into a
+// byte-budgeted cache, so the render thread never touches the disk and never converts).
 
 #include <warpvis/catalog/Catalog.h>
 #include <warpvis/daemon/FrameScheduler.h>
@@ -128,22 +128,19 @@ class DatasetStore final : public StepFeed {
   using OpenTicket = std::shared_ptr<const void>;
   [[nodiscard]] OpenTicket open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
 
-  // A step's scalars for one rendered zone (OpenedDataset::zones): the cached array, or nullptr after queueing the read
-  // (then `ready` is called on the reader thread when it is in — or has failed: see stepError).
-  using StepKey =
-      std::tuple<std::uint64_t, std::size_t, std::size_t, std::size_t>;  // dataset, field, step, rendered zone
-  std::shared_ptr<const std::vector<float>> step(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
-                                                 std::size_t step, std::size_t zone, std::function<void()> ready);
-  // The error of a failed read (once: taking it clears it, so a later request retries).
-  std::optional<Error> takeStepError(const StepKey& key);
-  // The steps of several rendered zones (the scheduler's StepFeed): step() for each.
+  // The scheduler's StepFeed: one step of some rendered zones (OpenedDataset::zones) of a field,
+  // prepared in `format` with one range over those zones (stream::PreparedStep: zones, offsets,
+  // decode, error bound). Cached: the step; else the read is queued on the reader thread (once
+  // per key however many ask), `ready` called there when it is in or has failed, and a failed
+  // read's error returned once (asking again retries).
   StepFetch fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t step,
-                  const std::vector<std::size_t>& zones, const std::function<void()>& ready) override;
+                  const std::vector<std::size_t>& zones, ScalarFormat format,
+                  const std::function<void()>& ready) override;
 
   // Runs `job` on the reader thread (histograms, ranges: work that reads data).
   void onReader(std::function<void()> job) { mReader.post(std::move(job)); }
 
-  std::size_t cachedStepBytes() const;
+  std::size_t cachedStepBytes() const;  // the prepared steps held (their footprint)
 
   LiveRegistry& live() { return mLive; }
   const LiveRegistry& live() const { return mLive; }
@@ -165,9 +162,11 @@ class DatasetStore final : public StepFeed {
   std::list<std::pair<std::string, std::shared_ptr<const OpenedDataset>>> mOpen;  // most recent first
   std::uint64_t mNextId = 1;
 
+  // dataset, field, step, format, rendered zones
+  using StepKey = std::tuple<std::uint64_t, std::size_t, std::size_t, ScalarFormat, std::vector<std::size_t>>;
   mutable std::mutex mStepMutex;
   struct CachedStep {
-    std::shared_ptr<const std::vector<float>> values;
+    std::shared_ptr<const stream::PreparedStep> step;
     std::list<StepKey>::iterator lru;
   };
   std::map<StepKey, CachedStep> mSteps;

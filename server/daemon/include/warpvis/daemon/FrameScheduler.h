@@ -26,6 +26,7 @@
 #include <warpvis/encode/Encode.h>
 #include <warpvis/image/Image.h>
 #include <warpvis/protocol/Protocol.h>
+#include <warpvis/stream/Quantize.h>
 
 #include <atomic>
 #include <chrono>
@@ -71,23 +72,28 @@ struct PlayRequest {
   bool loop = true;
 };
 
-// The scalars of some rendered zones at one (field, step).
+// One step of some rendered zones, prepared for the GPU: in, still being read, or failed.
 struct StepFetch {
-  std::vector<std::shared_ptr<const std::vector<float>>> values;  // one per zone asked, once all are in
-  std::optional<Error> error;                                     // a read failed
-  bool ready() const { return !error && !values.empty(); }
+  std::shared_ptr<const stream::PreparedStep> step;  // the zones asked, in that order, one range
+  std::optional<Error> error;                        // the read failed
+  bool ready() const { return step != nullptr; }
 };
 
 // Where the steps come from (DatasetStore in the daemon).
 class StepFeed {
  public:
   virtual ~StepFeed() = default;
-  // The values of `zones` (rendered zones of `dataset`) at (field, step) when all are in. Else
-  // the missing reads are queued and `ready` is called (on any thread) as each one finishes;
-  // `error` says a read failed (once: asking again retries).
+  // The step of `zones` (rendered zones of `dataset`, ascending) at (field, step) in `format`
+  // when it is in. Else the read is queued and `ready` is called (on any thread) when it
+  // finishes; `error` says it failed (once: asking again retries).
   virtual StepFetch fetch(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field, std::size_t step,
-                          const std::vector<std::size_t>& zones, const std::function<void()>& ready) = 0;
+                          const std::vector<std::size_t>& zones, ScalarFormat format,
+                          const std::function<void()>& ready) = 0;
 };
+
+// The format a view's steps are prepared in: the scene's scalar precision, except float32 for
+// resampled mode (it resamples float values on the CPU).
+ScalarFormat stepFormat(const ViewState& view);
 
 struct RenderedFrame {
   image::Image image;
@@ -99,11 +105,10 @@ struct RenderedFrame {
 class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
-  // `zones` are the rendered zones to draw (those of the view's visible dataset zones), `values`
-  // their scalars at the view's step, in the same order.
+  // `step` holds the scalars of the rendered zones to draw (those of the view's visible dataset
+  // zones) at the view's step, in stepFormat(view).
   virtual Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view,
-                                       const std::vector<std::size_t>& zones,
-                                       const std::vector<std::shared_ptr<const std::vector<float>>>& values) = 0;
+                                       const stream::PreparedStep& step) = 0;
 };
 
 // Encodes frames off the render thread (the EncoderPool in the daemon). `done` is called once

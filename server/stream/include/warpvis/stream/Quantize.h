@@ -20,6 +20,7 @@
 // independent of either: the renderer folds the decode into the table mapping.
 
 #include <warpvis/core/Result.h>
+#include <warpvis/core/ScalarFormat.h>
 #include <warpvis/grid/CurvilinearGrid.h>
 
 #include <cstddef>
@@ -31,13 +32,6 @@
 #include <vector>
 
 namespace warpvis::stream {
-
-class StepSource;
-
-enum class ScalarFormat { Unorm8, Unorm16, Float32 };
-const char* toString(ScalarFormat f);  // "unorm8", "unorm16", "float32"
-Result<ScalarFormat> parseScalarFormat(const std::string& text);
-std::size_t bytesPerValue(ScalarFormat f);
 
 enum class RangeMode { Global, PerStep };
 const char* toString(RangeMode m);  // "global", "per-step"
@@ -92,14 +86,5 @@ struct PreparedStep {
 // Converts one step. `range` is used for the quantised formats (PerStep callers pass
 // finiteRange(values)); hi < lo is an error, hi == lo maps everything to one code.
 Result<PreparedStep> prepareStep(std::span<const float> values, ScalarFormat format, ValueRange range);
-
-// Min and max over every step of every zone (or of `zone` only when given): one full read of
-// the series. Steps that fail to read are left out and listed (playback reports them again).
-struct RangeScan {
-  ValueRange range;
-  std::vector<std::size_t> failedSteps;
-  double seconds = 0.0;
-};
-RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> zone = std::nullopt);
 
 }  // namespace warpvis::stream

@@ -7,19 +7,10 @@
 
 namespace warpvis::stream {
 
-inline render::ScalarFormat toRenderFormat(ScalarFormat f) {
-  switch (f) {
-    case ScalarFormat::Unorm8: return render::ScalarFormat::Unorm8;
-    case ScalarFormat::Unorm16: return render::ScalarFormat::Unorm16;
-    case ScalarFormat::Float32: break;
-  }
-  return render::ScalarFormat::Float32;
-}
-
 // The upload refers to the step's bytes: keep the step alive until setScalars returns.
 inline render::ScalarUpload toUpload(const PreparedStep& p) {
   render::ScalarUpload u;
-  u.format = toRenderFormat(p.format);
+  u.format = p.format;
   u.texels = p.bytes;
   u.decodeScale = p.decodeScale();
   u.decodeBias = p.decodeBias();

@@ -11,6 +11,7 @@
 #include <warpvis/core/Result.h>
 #include <warpvis/grid/CurvilinearGrid.h>
 #include <warpvis/grid/ZonePiece.h>
+#include <warpvis/stream/Quantize.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -163,5 +164,14 @@ class PieceStepSource final : public StepSource {
   mutable std::shared_ptr<const std::vector<float>> mLast;  // that step of that zone
   mutable std::uint64_t mInnerReads = 0;
 };
+
+// Min and max over every step of every zone (or of `zone` only when given): one full read of
+// the series. Steps that fail to read are left out and listed (playback reports them again).
+struct RangeScan {
+  ValueRange range;
+  std::vector<std::size_t> failedSteps;
+  double seconds = 0.0;
+};
+RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> zone = std::nullopt);
 
 }  // namespace warpvis::stream

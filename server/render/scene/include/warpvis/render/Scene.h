@@ -4,6 +4,7 @@
 // precisions. Plain data; validate() checks it against configurable limits and resolve() fills
 // the automatic values from the volume's box.
 
+#include <warpvis/core/ScalarFormat.h>
 #include <warpvis/render/Camera.h>
 #include <warpvis/render/Surfaces.h>
 #include <warpvis/render/TransferFunction.h>
@@ -34,6 +35,7 @@ enum class Filter { Auto, Hardware, Manual };
 const char* toString(Filter f);
 Result<Filter> parseFilter(const std::string& text);
 
+// The warp texture's storage (the scalar texture's is a ScalarFormat).
 enum class Precision { Float32, Unorm16 };
 const char* toString(Precision p);
 Result<Precision> parsePrecision(const std::string& text);
@@ -57,7 +59,9 @@ struct Scene {
   Filter filter = Filter::Auto;
   double errorTarget = 0.0;  // acceptable warp error in texels for Filter::Auto; 0: 1/256 (hardware suffices)
   Precision warpPrecision = Precision::Unorm16;
-  Precision scalarPrecision = Precision::Float32;
+  // The scalar texture's storage: the values as read, or quantised to 16 or 8 bits (one range
+  // over the visible zones; ScalarFormat.h).
+  ScalarFormat scalarPrecision = ScalarFormat::Float32;
   int resampledResolution = 256;  // Resampled mode: voxels along the box's longest side
   // Opaque surfaces drawn with the volume (Surfaces.h); the rays end at them.
   std::vector<Surface> surfaces;

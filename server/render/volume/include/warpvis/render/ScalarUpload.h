@@ -4,15 +4,13 @@
 // renderer does not depend on it). And the renderer's upload counters, which playback reports
 // and tests assert on (one warp upload, one scalar upload per step).
 
+#include <warpvis/core/ScalarFormat.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
 namespace warpvis::render {
-
-// R8, R16 (unorm) or R32F scalar texture storage.
-enum class ScalarFormat { Unorm8, Unorm16, Float32 };
-const char* toString(ScalarFormat f);  // "unorm8", "unorm16", "float32"
 
 struct ScalarUpload {
   ScalarFormat format = ScalarFormat::Float32;

@@ -101,6 +101,10 @@ class VolumeRenderer {
   // One time step's node scalars of zone `zone` (of setVolumes); each visible zone needs its
   // values before render(). float32 or unorm16 (one range over the visible zones).
   Result<void> setScalars(std::size_t zone, std::span<const float> values, std::uint64_t step);
+  // A prepared step of zone `zone` (stream/Quantize.h), uploaded into its atlas region now; no
+  // copy is kept. The visible zones' uploads must share format and decode (prepare them as one
+  // step: one range over all of them) and come all prepared or all as float values.
+  Result<void> setScalars(std::size_t zone, const ScalarUpload& upload);
 
   GpuMemory gpuMemory() const;
 
@@ -133,8 +137,10 @@ class VolumeRenderer {
   VolumeRenderer() = default;
   struct Gpu;
   Result<void> ensureWarp(Precision precision);
-  Result<void> ensureScalars(Precision precision);
+  Result<void> ensureScalars(ScalarFormat format);
   Result<void> uploadScalarTexels(ScalarFormat format, const void* texels, std::size_t bytes);
+  void ensureScalarAtlas(ScalarFormat format);  // multi-zone: the atlas's storage in `format`
+  Result<void> uploadZoneTexels(std::size_t zone, ScalarFormat format, const void* texels, std::size_t bytes);
   Result<void> ensureResampled(int longestSide);
   Result<void> ensureTable(const Scene& scene, bool precorrected);
   Result<void> ensureTargets(int width, int height, bool accumulation);
@@ -162,6 +168,7 @@ class VolumeRenderer {
   std::shared_ptr<const warp::Warp> mWarp;
   std::optional<ZoneOrigin> mOrigin;  // the one zone's, when setVolumes gave it
   std::vector<float> mScalars;        // the current step, kept for precision changes and resampling
+  bool mScalarsHaveNaN = false;       // mScalars holds NaN (quantised, code 0 marks it)
   std::optional<std::uint64_t> mStep;
   bool mUploaded = false;  // the scalar texture holds a ScalarUpload (mScalars is empty)
   UploadCounters mCounters;
