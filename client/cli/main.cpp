@@ -79,6 +79,12 @@ int run(int argc, char** argv) {
   frames->add_option("-o,--output", job.output, "Output pattern, %05d is the frame number")->required();
   bool scalarBar = false;
   frames->add_flag("--scalar-bar", scalarBar, "Burn a scalar bar into the frames (scene key scalar_bar)");
+  std::string scalarPrecision;
+  frames
+      ->add_option("--scalar-precision", scalarPrecision,
+                   "float32 (default), unorm16 or unorm8: the scalars' storage on the GPU, half or a quarter of "
+                   "the bytes per step (scene key scalar_precision)")
+      ->check(CLI::IsMember({"float32", "unorm16", "unorm8"}));
   for (auto* sub : {frames}) {
     sub->add_flag("--progress", progress, "Progress bar even when stderr is not a terminal");
     sub->add_flag("--no-progress", noProgress, "No progress bar");
@@ -136,6 +142,7 @@ int run(int argc, char** argv) {
       if (job.scene.is_discarded()) return fail(2, "--scene " + sceneFile + ": not valid JSON");
     }
     if (scalarBar && job.scene.is_object()) job.scene["scalar_bar"] = true;
+    if (!scalarPrecision.empty() && job.scene.is_object()) job.scene["scalar_precision"] = scalarPrecision;
     b.jobs.push_back(job);
   } else {
     std::ifstream in(batchFile);

@@ -28,6 +28,7 @@ const SCENE_TIMEOUT_MS = 4000;
 const view = {
   dataset: null, field: null, step: 0, camera: null,
   mode: 'raycast', samples: 0, warpVoxels: 0, warpMethod: 'trilinear',
+  scalarPrecision: 'float32', // the steps' storage on the GPU: float32, unorm16 or unorm8
   zones: null, // the visible zones (indices into opened.zones); null: all of them
   surfaces: [], // the daemon's surface texts ("k=0", "boundary@1:0.8,0.8,0.8")
   outline: false,
@@ -134,7 +135,7 @@ function currentScale() {
 function buildScene() {
   const scale = currentScale();
   const reduced = scale < 1;
-  const scene = { type: 'scene', size: frameSize(scale), mode: view.mode };
+  const scene = { type: 'scene', size: frameSize(scale), mode: view.mode, scalar_precision: view.scalarPrecision };
   if (view.field) scene.field = view.field;
   scene.zones = view.zones ?? []; // [] is every zone
   scene.surfaces = view.surfaces;
@@ -819,6 +820,10 @@ $('mode').addEventListener('change', () => {
   view.mode = $('mode').value;
   requestFrame();
 });
+$('scalar-precision').addEventListener('change', () => {
+  view.scalarPrecision = $('scalar-precision').value;
+  requestFrame();
+});
 // Surfaces are typed as the daemon reads them, separated by spaces (a colour's commas stay).
 $('surfaces').addEventListener('change', () => {
   view.surfaces = $('surfaces').value.split(/[\s;]+/).filter(Boolean);
@@ -907,6 +912,7 @@ function saveHashSoon() {
 function applyHash(h) {
   if (h.mode) view.mode = ['raycast', 'slice', 'resampled'].includes(h.mode) ? h.mode : 'raycast';
   if (h.samples !== undefined) view.samples = h.samples;
+  if (h.scalarPrecision) view.scalarPrecision = ['float32', 'unorm16', 'unorm8'].includes(h.scalarPrecision) ? h.scalarPrecision : 'float32';
   if (h.surfaces) view.surfaces = h.surfaces;
   if (h.outline !== undefined) view.outline = h.outline;
   if (h.shading !== undefined) view.shading = h.shading;
@@ -922,6 +928,7 @@ function applyHash(h) {
   editor.setState(tf);
   if (h.range) haveRange = true;
   $('mode').value = view.mode;
+  $('scalar-precision').value = view.scalarPrecision;
   $('samples').value = String(view.samples);
   $('surfaces').value = view.surfaces.join(' ');
   $('outline').checked = view.outline;

@@ -1,6 +1,6 @@
 // The whole view in the URL's hash, so a link reopens the same view:
 //   #dataset=demo&field=density&step=3&camera=px,py,pz,fx,fy,fz,ux,uy,uz
-//    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500
+//    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500&precision=unorm8
 //    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1&shading=1&bg=000000&bg2=52576e
 //    &invert=1&colors=0:000080,0.5:ffffff,1:800000&cmap=Name (edited or imported stops)
 // Only what differs from the defaults needs to be there; unknown keys are ignored.
@@ -25,6 +25,7 @@ export function readHash(hash = location.hash) {
     if (pts.length >= 2 && pts.every((q) => q.length === 2 && q.every(Number.isFinite))) out.points = pts;
   }
   if (p.get('mode')) out.mode = p.get('mode');
+  if (p.get('precision')) out.scalarPrecision = p.get('precision');
   if (num('samples') !== undefined) out.samples = num('samples');
   if (num('warp') !== undefined) out.warpVoxels = num('warp');
   if (p.get('method')) out.warpMethod = p.get('method');
@@ -59,6 +60,7 @@ export function writeHash(v) {
   if (v.mapping === 'log') p.set('mapping', 'log');
   if (v.points) p.set('opacity', v.points.map(([t, a]) => `${r(t.toFixed(4))}:${r(a.toFixed(3))}`).join(','));
   if (v.mode && v.mode !== 'raycast') p.set('mode', v.mode);
+  if (v.scalarPrecision && v.scalarPrecision !== 'float32') p.set('precision', v.scalarPrecision);
   if (v.samples) p.set('samples', String(v.samples));
   if (v.warpVoxels) p.set('warp', String(v.warpVoxels));
   if (v.warpMethod && v.warpMethod !== 'trilinear') p.set('method', v.warpMethod);

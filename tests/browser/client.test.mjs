@@ -186,6 +186,39 @@ test('an opaque surface hides the volume behind it, the outline draws the zone\'
   assert.deepEqual(page.problems, []);
 });
 
+test('16- and 8-bit scalars change the frame little, and the stats give their error bound', async () => {
+  const exact = await signature(page);
+  assert.equal((await page.evaluate(() => window.warpvis.stats)).scalarError, 0, 'float32 steps are exact');
+  const r = await page.evaluate(() => window.warpvis.summary);
+  const tf = await page.evaluate(() => window.warpvis.transfer);
+  const choose = async (precision) => {
+    const frames = await page.evaluate(() => window.warpvis.framesDrawn);
+    await page.selectOption('#scalar-precision', precision);
+    await settled(page, { after: frames });
+  };
+  try {
+    // Codes are 1/65535 or 1/255 of the step's range (the summary's min and max), here
+    // (range / colour map range) of the colour map each: 16 bits change no pixel visibly, 8 bits a
+    // few levels of 255 (JPEG's noise is in both frames).
+    const spread = (r.max - r.min) / (tf.range[1] - tf.range[0]);
+    for (const [precision, levels, most] of [['unorm16', 65535, 0.5], ['unorm8', 255, 3 * spread]]) {
+      await choose(precision);
+      const s = await page.evaluate(() => window.warpvis.stats);
+      const bound = (r.max - r.min) / (2 * levels);
+      assert.ok(Math.abs(s.scalarError - bound) <= 1e-6 * bound, `${precision}: scalar error ${s.scalarError}, expected ${bound}`);
+      const d = difference(exact, await signature(page));
+      assert.ok(d < most, `${precision}: mean difference ${d.toFixed(2)} of 255, at most ${most.toFixed(2)}`);
+    }
+    assert.match(await page.textContent('#stats'), /scalar error\s*± /);
+    await page.waitForFunction(() => /precision=unorm8/.test(location.hash), null, { timeout: 10000 });
+  } finally {
+    await choose('float32');
+  }
+  assert.equal((await page.evaluate(() => window.warpvis.stats)).scalarError, 0);
+  assert.ok(difference(exact, await signature(page)) < 0.5, 'float32 again: the exact frame');
+  assert.deepEqual(page.problems, []);
+});
+
 test('the background takes a colour and a vertical gradient', async () => {
   const corner = (y) => page.evaluate((fy) => {
     const c = document.getElementById('view');

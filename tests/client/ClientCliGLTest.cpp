@@ -196,6 +196,34 @@ TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
   EXPECT_GT(image::compareImages(*got, bare)->maxError, 100) << "the bar must show";
 }
 
+TEST_F(ClientCliGLTest, ScalarPrecisionPicksTheStepsStorage) {
+  const auto out = dir.path() / "q8";
+  CliRun r = runCli(dir.path(), "frames --url " + url +
+                                    " --dataset shell/demo-shell --steps 1 --size 160x120 --format png "
+                                    "--scalar-precision unorm8 --no-progress -o " +
+                                    (out / "f%03d.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto demo = openDemo(url, descriptor());
+  ASSERT_TRUE(demo);
+  protocol::SceneUpdate u;
+  u.step = 1;
+  u.view = std::array<double, 2>{30.0, 20.0};
+  u.size = std::array<std::int64_t, 2>{160, 120};
+  daemon::ViewState view = viewOf(demo->opened, demo->ctx, u);
+  view.scene.scalarPrecision = ScalarFormat::Unorm8;
+  const std::string bytes = slurp(out / "f000.png");
+  auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), "f000.png");
+  ASSERT_TRUE(got) << got.error().message;
+  EXPECT_EQ(image::compareImages(*got, directRender(*demo->data, view))->maxError, 0);
+  view.scene.scalarPrecision = ScalarFormat::Float32;
+  EXPECT_GT(image::compareImages(*got, directRender(*demo->data, view))->maxError, 0)
+      << "8-bit steps are not the float32 picture";
+
+  r = runCli(dir.path(), "frames --url " + url + " --dataset shell/demo-shell --scalar-precision unorm4 -o x.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unorm4"), std::string::npos) << r.err;
+}
+
 TEST_F(ClientCliGLTest, ABatchRunsItsJobsAndABadSceneFailsWithAClearMessage) {
   const auto good = dir.path() / "good.json";
   std::ofstream(good) << json{{"url", url},

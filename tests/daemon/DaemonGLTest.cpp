@@ -324,6 +324,54 @@ TEST_F(DaemonGLTest, ABurstOfCameraUpdatesCoalescesToTheLastCamera) {
   EXPECT_EQ(std::get<Frame>(*last).decode()->rgba, fresh.decode()->rgba);
 }
 
+// scene.scalar_precision: the daemon's steps quantised by the one quantiser render the pixels of
+// a direct render at that precision, stay close to the float32 frame, and the header carries
+// the bound, half a step over the step's own range (read here from the files).
+TEST_F(DaemonGLTest, QuantisedStepsRenderWithinTheirBoundAndTheHeaderCarriesIt) {
+  auto c = connectTo(*daemon);
+  const json opened = answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  auto o = protocol::openedFromJson(opened);
+  ASSERT_TRUE(o) << opened.dump();
+  const ViewContext ctx = contextOf(descriptorOf(*data, "shell"));
+  ViewState view = viewFrom(o->scene, ctx);
+  view.scene.width = 96;
+  view.scene.height = 72;
+  view.scene.step = 1;
+  const image::Image exact = directRender(descriptorOf(*data, "shell"), view);
+
+  auto ds = dataset::openDataset(descriptorOf(*data, "shell"));
+  ASSERT_TRUE(ds);
+  auto values = (*ds)->readScalars(0, 1, 0);
+  ASSERT_TRUE(values);
+  const auto [lo, hi] = std::minmax_element(values->begin(), values->end());
+
+  protocol::SceneUpdate u = pngScene(96, 72);
+  u.step = 1;
+  u.scalarPrecision = "float32";
+  Frame f32 = answerFrame(*c, req(u));
+  EXPECT_EQ(f32.header.scalarError, 0.0f);
+  for (const auto& [name, levels, worst] : {std::tuple{"unorm16", 65535.0, 1}, std::tuple{"unorm8", 255.0, 6}}) {
+    u.scalarPrecision = name;
+    Frame f = answerFrame(*c, req(u));
+    EXPECT_FLOAT_EQ(f.header.scalarError, float((double(*hi) - double(*lo)) / (2.0 * levels))) << name;
+    auto got = f.decode();
+    ASSERT_TRUE(got) << got.error().message;
+    ViewState q = view;
+    q.scene.scalarPrecision = *parseScalarFormat(name);
+    auto same = image::compareImages(*got, directRender(descriptorOf(*data, "shell"), q));
+    ASSERT_TRUE(same);
+    EXPECT_EQ(same->maxError, 0) << name << ": the codes and decode of a direct render at that precision";
+    auto close = image::compareImages(*got, exact);
+    ASSERT_TRUE(close);
+    EXPECT_LE(close->maxError, worst) << name << " against float32, RMSE " << close->rmse;
+  }
+  u.scalarPrecision = "unorm4";
+  ASSERT_TRUE(c->send(req(u)));
+  auto m = c->read(30s);
+  ASSERT_TRUE(m && client::isError(*m));
+  EXPECT_NE(std::get<json>(*m)["message"].get<std::string>().find("scalar_precision"), std::string::npos);
+}
+
 TEST_F(DaemonGLTest, AnUnchangedSceneIsNotRenderedAgain) {
   auto c = connectTo(*daemon);
   answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
