@@ -20,15 +20,29 @@ struct Fixture {
   test::TempDir dir;
   Metrics metrics;
   std::unique_ptr<DatasetStore> store;
-  Fixture() {
+  explicit Fixture(int steps = 1, StoreOptions o = {}) {  // default: no warp cache, every open builds
     grid::DemoParams p;
     p.dims = {24, 20, 16};
-    p.steps = 1;
+    p.steps = steps;
     EXPECT_TRUE(grid::ensureDemoDataset(dir.path() / "data" / "shell", p));
     auto c = catalog::Catalog::scan(dir.path() / "data");
     EXPECT_TRUE(c) << (c ? "" : c.error().message);
-    StoreOptions o;  // no warp cache: every open builds
     store = std::make_unique<DatasetStore>(std::move(*c), o, render::SceneLimits{}, metrics);
+  }
+  std::shared_ptr<const OpenedDataset> openNow() {
+    std::promise<Result<std::shared_ptr<const OpenedDataset>>> done;
+    auto ticket = store->open(
+        name(), WarpRequest{16 * 16 * 16, warp::Method::Trilinear}, [](const protocol::Progress&) {},
+        [&](Result<std::shared_ptr<const OpenedDataset>> r) { done.set_value(std::move(r)); });
+    auto r = done.get_future().get();
+    EXPECT_TRUE(r) << (r ? "" : r.error().message);
+    return r ? *r : nullptr;
+  }
+  // Returns once the reader thread has done everything queued before this call (it is FIFO).
+  void drainReader() {
+    std::promise<void> done;
+    store->onReader([&] { done.set_value(); });
+    done.get_future().wait();
   }
   std::string name() const { return store->catalog().entries().front().name; }
 };
@@ -73,6 +87,38 @@ TEST(DatasetStoreTest, DroppingTheLastTicketStopsTheBuildAndFreesTheBuilder) {
   Opened o = next.get_future().get();
   ASSERT_TRUE(o) << o.error().message;
   EXPECT_FALSE((*o)->warps.empty());
+}
+
+// Read-ahead (the scheduler's hint during playback) stays within half the step cache: the k-th
+// step ahead is read only while k steps fit there, so it never evicts what it read before it
+// is shown; steps cached or being read are not read again.
+TEST(DatasetStoreTest, ReadAheadStaysWithinHalfTheStepCache) {
+  const std::size_t floatStep = 24 * 20 * 16 * sizeof(float);
+  StoreOptions o;
+  o.stepCacheBytes = 5 * floatStep;  // half: 2.5 float32 steps, 10 unorm8 steps
+  Fixture f(6, o);
+  auto ds = f.openNow();
+  ASSERT_TRUE(ds);
+  f.store->readAhead(ds, 0, {1, 2, 3}, {0}, ScalarFormat::Float32);
+  f.drainReader();
+  EXPECT_EQ(f.metrics.stepReads.load(), 2u) << "steps 1 and 2 fit in half the cache, 3 would not";
+  // Asked again: 1 and 2 are in, 3 is still beyond the window.
+  f.store->readAhead(ds, 0, {1, 2, 3}, {0}, ScalarFormat::Float32);
+  f.drainReader();
+  EXPECT_EQ(f.metrics.stepReads.load(), 2u);
+  auto in = f.store->fetch(ds, 0, 2, {0}, ScalarFormat::Float32, nullptr);
+  ASSERT_TRUE(in.ready()) << "a step read ahead is served from the cache";
+  EXPECT_EQ(in.step->step, 2u);
+  EXPECT_EQ(in.step->bytes.size(), floatStep);
+  // A quarter of the bytes: four times the steps ahead.
+  f.store->readAhead(ds, 0, {1, 2, 3, 4, 5}, {0}, ScalarFormat::Unorm8);
+  f.drainReader();
+  EXPECT_EQ(f.metrics.stepReads.load(), 7u);
+  auto q = f.store->fetch(ds, 0, 5, {0}, ScalarFormat::Unorm8, nullptr);
+  ASSERT_TRUE(q.ready());
+  EXPECT_EQ(q.step->bytes.size(), floatStep / 4);
+  EXPECT_GT(q.step->error.bound, 0.0);
+  EXPECT_LE(f.store->cachedStepBytes(), o.stepCacheBytes);
 }
 
 TEST(DatasetStoreTest, AnotherHolderKeepsTheBuildGoing) {

@@ -88,6 +88,10 @@ class ManualSteps final : public StepFeed {
     out.step = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
     return out;
   }
+  void readAhead(const std::shared_ptr<const OpenedDataset>&, std::size_t, const std::vector<std::size_t>& steps,
+                 const std::vector<std::size_t>&, ScalarFormat) override {
+    ahead.push_back(steps);
+  }
   void release(std::size_t step) {
     released.insert(step);
     auto callbacks = std::move(waiting);
@@ -99,6 +103,7 @@ class ManualSteps final : public StepFeed {
   std::vector<std::function<void()>> waiting;
   std::vector<std::size_t> asked;
   std::vector<ScalarFormat> formats;
+  std::vector<std::vector<std::size_t>> ahead;  // each read-ahead asked
 };
 
 struct Drawn {
@@ -346,7 +351,8 @@ TEST(FrameSchedulerTest, PlaybackAdvancesOnThePeriodReadsAheadAndEndsAfterItsLas
   std::optional<TimePoint> due;
   ASSERT_TRUE(f.scheduler.serveOne(f.renderer, &due));  // step 1 (0 is outside the range)
   f.encoder.completeAll();
-  EXPECT_EQ(f.steps.asked.back(), 2u) << "the next step is read ahead while this one encodes";
+  ASSERT_FALSE(f.steps.ahead.empty());
+  EXPECT_EQ(f.steps.ahead.front(), (std::vector<std::size_t>{2, 3})) << "read ahead to the last step, no further";
   EXPECT_FALSE(f.scheduler.serveOne(f.renderer, &due));
   ASSERT_TRUE(due);
   EXPECT_EQ(*due - f.clock.now, 100ms);
@@ -431,6 +437,16 @@ TEST(FrameSchedulerTest, ALoopingPlaybackWrapsAroundAndPlaysTheStride) {
   std::vector<std::size_t> played;
   for (const Received& r : client->frames) played.push_back(r.step);
   EXPECT_EQ(played, (std::vector<std::size_t>{2, 4, 6, 2, 4}));
+  // Read-ahead follows the stride and wraps, and stops where the progression comes back.
+  ASSERT_GE(f.steps.ahead.size(), 3u);
+  EXPECT_EQ(f.steps.ahead[0], (std::vector<std::size_t>{4, 6}));
+  EXPECT_EQ(f.steps.ahead[2], (std::vector<std::size_t>{2, 4}));
+  // A camera request (not a played step) reads nothing ahead.
+  const std::size_t before = f.steps.ahead.size();
+  f.scheduler.pause(id);
+  f.scheduler.submit(id, f.dataset, Fixture::view(5.0, 3), 2);
+  f.drain();
+  EXPECT_EQ(f.steps.ahead.size(), before);
 }
 
 TEST(FrameSchedulerTest, AClosedSessionsFrameStillEncodingGoesNowhere) {

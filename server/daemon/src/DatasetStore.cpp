@@ -340,12 +340,34 @@ StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, st
       mStepErrors.erase(e);
       return out;
     }
-    auto& waiting = mInFlight[key];
-    const bool first = waiting.empty();
-    waiting.push_back(ready ? ready : [] {});
-    if (!first) return out;  // already being read
+    queueRead(ds, key, ready);
   }
-  mReader.post([this, ds, key, field, stepIndex, zones, format] {
+  return out;
+}
+
+void DatasetStore::readAhead(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
+                             const std::vector<std::size_t>& steps, const std::vector<std::size_t>& zones,
+                             ScalarFormat format) {
+  std::size_t nodes = 0;
+  for (std::size_t z : zones) nodes += static_cast<std::size_t>(ds->zones[z]->dims().nodes());
+  const std::size_t footprint = nodes * bytesPerValue(format);
+  std::lock_guard lock(mStepMutex);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if ((k + 1) * footprint > mOptions.stepCacheBytes / 2) break;
+    const StepKey key{ds->id, field, steps[k], format, zones};
+    if (mSteps.count(key) || mStepErrors.count(key)) continue;
+    queueRead(ds, key, nullptr);
+  }
+}
+
+void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key,
+                             std::function<void()> ready) {
+  auto& waiting = mInFlight[key];
+  const bool first = waiting.empty();
+  waiting.push_back(ready ? std::move(ready) : [] {});
+  if (!first) return;  // already being read
+  const auto& [id, field, stepIndex, format, zones] = key;
+  mReader.post([this, ds, key, field = field, stepIndex = stepIndex, zones = zones, format = format] {
     // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
     // piece), then one conversion with one range over all of them.
     Result<std::vector<float>> all = std::vector<float>{};
@@ -367,6 +389,7 @@ StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, st
       }
       offsets.push_back(all->size());
     }
+    if (all) mMetrics.stepBytesRead += all->size() * sizeof(float);
     Result<stream::PreparedStep> prepared =
         all ? stream::prepareStep(*all, format, stream::finiteRange(*all)) : Result<stream::PreparedStep>(all.error());
     if (prepared) {
@@ -383,6 +406,7 @@ StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, st
       mInFlight.erase(key);
       if (prepared) {
         mMetrics.stepReads++;
+        mMetrics.stepBytesPrepared += prepared->bytes.size();
         auto shared = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
         mStepBytes += shared->footprint();
         mStepLru.push_front(key);
@@ -401,7 +425,6 @@ StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, st
     }
     for (auto& cb : callbacks) cb();
   });
-  return out;
 }
 
 std::size_t DatasetStore::cachedStepBytes() const {

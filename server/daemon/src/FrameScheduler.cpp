@@ -266,9 +266,6 @@ void FrameScheduler::advancePlayback(const Job& job, std::unique_lock<std::mutex
   s.playStep = next;
   const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(1.0 / p.fps));
   s.nextDue = std::max(mClock(), s.nextDue + period);
-  lock.unlock();
-  mSteps.fetch(job.dataset, job.view.field, next, job.visible, stepFormat(job.view), [this] { stepRead(); });
-  lock.lock();
 }
 
 void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
@@ -293,6 +290,27 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   StepFetch step =
       mSteps.fetch(job.dataset, job.view.field, stepIndex, job.visible, stepFormat(job.view), [this] { stepRead(); });
+  if (job.fromTick) {
+    // The steps after this one, read while it renders (or while its own read finishes).
+    std::vector<std::size_t> ahead;
+    {
+      std::lock_guard g(mMutex);
+      if (s.playing) {
+        const PlayRequest& p = s.play;
+        std::size_t next = stepIndex;
+        for (int k = 0; k < mOptions.readAheadSteps; ++k) {
+          next += p.stride;
+          if (next > p.last) {
+            if (!p.loop) break;
+            next = p.first;
+          }
+          if (next == stepIndex) break;  // a progression shorter than the read-ahead
+          ahead.push_back(next);
+        }
+      }
+    }
+    if (!ahead.empty()) mSteps.readAhead(job.dataset, job.view.field, ahead, job.visible, stepFormat(job.view));
+  }
   if (step.error) {
     // The step cannot be read: say so for this step; playback goes on with the next.
     return fail(makeError(ErrorCode::Unavailable, "step " + std::to_string(stepIndex) + ": " + step.error->message));

@@ -51,6 +51,7 @@ Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, cons
   auto volume = volumeOf(dataset);
   if (!volume) return volume.error();
   render::VolumeRenderer& renderer = **volume;
+  const std::uint64_t uploadedBefore = renderer.counters().scalarBytes;
   const std::vector<std::size_t>& zones = step.zones;
   const std::uint64_t stepId = (static_cast<std::uint64_t>(view.field) << 32) | view.scene.step;
   const bool resampled = view.scene.mode == render::RenderMode::Resampled;
@@ -77,6 +78,7 @@ Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, cons
   scene.scalarPrecision = step.format;
   scene.zones = zones.size() == dataset.zones.size() ? std::vector<std::size_t>{} : zones;
   auto frame = renderer.render(scene, dataset.context.limits);
+  mMetrics.scalarBytesUploaded += renderer.counters().scalarBytes - uploadedBefore;
   if (!frame) return frame.error();
   if (scene.scalarBar) {
     auto bar = render::drawScalarBar(frame->image, scene.transfer, dataset.context.fields[view.field]);

@@ -91,6 +91,11 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_gpu_evictions_total", "Volumes evicted from the GPU to stay under the memory budget.", gpuEvictions);
   counter("warpvis_step_reads_total", "Scalar time steps read from disk.", stepReads);
   counter("warpvis_step_read_failures_total", "Scalar time steps that could not be read.", stepReadFailures);
+  counter("warpvis_step_bytes_read_total", "Bytes of scalar values read (float32 as the readers give them).",
+          stepBytesRead);
+  counter("warpvis_step_bytes_prepared_total", "Bytes of prepared steps (float32, unorm16 or unorm8 texels).",
+          stepBytesPrepared);
+  counter("warpvis_scalar_bytes_uploaded_total", "Bytes of scalar texels uploaded to the GPU.", scalarBytesUploaded);
   counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
   counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()

@@ -136,6 +136,12 @@ class DatasetStore final : public StepFeed {
   StepFetch fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t step,
                   const std::vector<std::size_t>& zones, ScalarFormat format,
                   const std::function<void()>& ready) override;
+  // Queues the reads of those of `steps` neither cached nor being read, while the read-ahead
+  // window (the k-th step ahead at k steps' footprint) stays within half of --step-cache-mb, so
+  // read-ahead never evicts the steps it read before they are shown.
+  void readAhead(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
+                 const std::vector<std::size_t>& steps, const std::vector<std::size_t>& zones,
+                 ScalarFormat format) override;
 
   // Runs `job` on the reader thread (histograms, ranges: work that reads data).
   void onReader(std::function<void()> job) { mReader.post(std::move(job)); }
@@ -174,6 +180,8 @@ class DatasetStore final : public StepFeed {
   std::map<StepKey, std::vector<std::function<void()>>> mInFlight;
   std::map<StepKey, Error> mStepErrors;
   std::size_t mStepBytes = 0;
+  // Queues the read of `key` unless it is in flight already (lock held); `ready` is called when done.
+  void queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key, std::function<void()> ready);
 
   LiveRegistry mLive;  // builds on mBuilder: declared before it, so it outlives the thread
 

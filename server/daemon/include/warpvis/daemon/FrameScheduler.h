@@ -17,8 +17,9 @@
 // becomes due. The next step is due one period after the last due time, or at once when that
 // has passed: playback slower than its fps runs as fast as frames render, and a frame late by
 // many periods does not bring the missed ones in a burst. A camera change
-// during playback applies to the next played frame. The step after the one rendered is asked
-// of the step feed while this one encodes (read-ahead).
+// during playback applies to the next played frame. Before a played step renders, the next
+// readAheadSteps steps of its progression (stride, wrap-around) are asked of the step feed, so
+// their reads overlap this render.
 
 #include <warpvis/core/Result.h>
 #include <warpvis/daemon/Metrics.h>
@@ -89,6 +90,11 @@ class StepFeed {
   virtual StepFetch fetch(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field, std::size_t step,
                           const std::vector<std::size_t>& zones, ScalarFormat format,
                           const std::function<void()>& ready) = 0;
+  // The steps playback reaches next, in the order it reaches them: queue the reads of those
+  // neither in nor being read, as far as the feed's memory allows (a hint; nobody waits).
+  virtual void readAhead(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field,
+                         const std::vector<std::size_t>& steps, const std::vector<std::size_t>& zones,
+                         ScalarFormat format) = 0;
 };
 
 // The format a view's steps are prepared in: the scene's scalar precision, except float32 for
@@ -122,6 +128,9 @@ class FrameEncoder {
 
 struct SchedulerOptions {
   int maxEncodesInFlightPerSession = 2;
+  // Playback asks the feed for this many steps beyond the one it renders, before rendering it,
+  // so reading and converting them overlaps the render (the feed bounds it by its memory).
+  int readAheadSteps = 3;
 };
 
 // The rendered zones whose dataset zone is listed in `zones` (ascending; empty: all).

@@ -38,6 +38,9 @@ struct Metrics {
   std::atomic<std::uint64_t> warpBuildsCancelled{0};  // opens nobody waited for any more
   std::atomic<std::uint64_t> gpuCacheHits{0}, gpuCacheMisses{0}, gpuEvictions{0};
   std::atomic<std::uint64_t> stepReads{0}, stepReadFailures{0};
+  // Per step: the float values read, what the one quantiser made of them (the cache's unit) and
+  // what went to the GPU (scalar texels; a step the texture holds already uploads nothing).
+  std::atomic<std::uint64_t> stepBytesRead{0}, stepBytesPrepared{0}, scalarBytesUploaded{0};
   std::atomic<std::uint64_t> errorsSent{0};
   std::atomic<std::int64_t> sessions{0};
   std::atomic<std::uint64_t> sessionsTotal{0};
