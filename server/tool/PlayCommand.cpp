@@ -225,12 +225,6 @@ int run(const PlayOptions& o) {
   if (!setOr) return fail(1, setOr.error().message);
   const pipeline::ZoneSet& set = *setOr;
   const double warpSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tWarp).count();
-  const bool several = set.pieces.size() > 1;
-  if (several && *format == ScalarFormat::Unorm8) {
-    return fail(2,
-                "--format unorm8 plays one zone (the multi-zone scalar atlas holds float32 or unorm16): pick "
-                "--zones N or --format unorm16");
-  }
 
   auto datasetSource = stream::DatasetStepSource::create(data, field);
   if (!datasetSource) return fail(1, datasetSource.error().message);
@@ -239,15 +233,14 @@ int run(const PlayOptions& o) {
   std::shared_ptr<const stream::StepSource> source(std::move(*pieces));
 
   stream::PlaybackOptions po;
-  // Several zones upload float32 to the renderer, which packs unorm16 itself (scalarPrecision).
-  po.prefetch.format = several ? ScalarFormat::Float32 : *format;
+  po.prefetch.format = *format;  // several zones: one range over all of them (Prefetcher.h)
   po.prefetch.rangeMode = *rangeMode;
   po.prefetch.memoryBudget = o.budgetMiB << 20;
   po.prefetch.firstStep = steps->first;
   po.prefetch.stride = static_cast<std::ptrdiff_t>(steps->stride);
   po.volumes = pipeline::volumesOf(set);
   po.warp.threads = o.threads;
-  if (*rangeMode == stream::RangeMode::Global && !several) {
+  if (*rangeMode == stream::RangeMode::Global) {
     const stream::RangeScan scan = stream::scanGlobalRange(*source);
     po.prefetch.globalRange = scan.range;
     std::printf("  global range [%g, %g] from one pass over %zu steps (%.2f s)\n", scan.range.lo, scan.range.hi,
@@ -290,7 +283,6 @@ int run(const PlayOptions& o) {
   scene.width = w;
   scene.height = h;
   scene.transfer = *tf;
-  if (several && *format == ScalarFormat::Unorm16) scene.scalarPrecision = ScalarFormat::Unorm16;
   render::DefaultView dv;
   dv.elevation = (*view)[1];
   const std::size_t total = (steps->end - steps->first + steps->stride - 1) / steps->stride;
@@ -305,9 +297,6 @@ int run(const PlayOptions& o) {
       static_cast<long long>(warpVoxels), warpSeconds);
   for (const std::string& note : set.notes) std::printf("  %s\n", note.c_str());
   for (const std::string& note : fieldNotes) std::printf("  %s\n", note.c_str());
-  if (several && *rangeMode == stream::RangeMode::Global) {
-    std::printf("  --range-mode global: several zones upload float32, quantised per frame by the renderer\n");
-  }
 
   const bool tty = isatty(STDERR_FILENO) != 0 && !o.quiet;
   const auto t0 = std::chrono::steady_clock::now();
@@ -355,7 +344,7 @@ int run(const PlayOptions& o) {
       set.pieces.size(), warpSeconds, static_cast<unsigned long long>(up.warpUploads),
       static_cast<unsigned long long>(up.warpBytes), static_cast<unsigned long long>(pf.reads), pf.readSeconds,
       static_cast<unsigned long long>(pf.cancellations), pf.peakBytes, play.prefetcher().budget(), st.waitSeconds);
-  if (*format != ScalarFormat::Float32 && !several) {
+  if (*format != ScalarFormat::Float32) {
     std::printf("  quantisation (%s): max error %g in field units (half a step: %g)\n", toString(*format),
                 maxQuantError, quantBound);
   }

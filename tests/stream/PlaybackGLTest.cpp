@@ -331,12 +331,26 @@ TEST(PlaybackGLTest, SeveralZonesPlayAsOneVolumeFrameForFrame) {
   // Each step read its zone once for both pieces (the direct frames read it again, once each).
   EXPECT_EQ(src->innerReads(), 2 * kSteps);
 
-  // Quantised steps: several zones take float32 (the renderer packs unorm16 itself).
-  auto r8 = render::VolumeRenderer::create();
-  ASSERT_TRUE(r8);
-  auto refused = Playback::create(src, **r8, playbackOptions(ScalarFormat::Unorm8, whole.bounds()));
-  ASSERT_FALSE(refused);
-  EXPECT_NE(refused.error().message.find("several zones play float32"), std::string::npos) << refused.error().message;
+  // Quantised steps of several zones: one range over both, the prepared texels uploaded as they
+  // are — the frame of a direct render whose renderer quantises the same values (the one
+  // quantiser, over the zones one after another).
+  for (ScalarFormat f : {ScalarFormat::Unorm16, ScalarFormat::Unorm8}) {
+    auto rq = render::VolumeRenderer::create();
+    ASSERT_TRUE(rq);
+    auto q = Playback::create(src, **rq, playbackOptions(f, whole.bounds()));
+    ASSERT_TRUE(q) << q.error().message;
+    render::Scene quantised = scene;
+    quantised.scalarPrecision = f;
+    for (std::size_t s = 0; s < kSteps; ++s) {
+      auto frame = (*q)->renderStep(s, scene);
+      ASSERT_TRUE(frame) << frame.error().message;
+      auto direct = directFrame(*src, s, quantised, o.warp.resolution.voxels());
+      ASSERT_TRUE(direct) << direct.error().message;
+      EXPECT_EQ(rmse(frame->image, *direct), 0.0) << toString(f) << " step " << s;
+    }
+    const auto nodes = std::uint64_t(src->dims(0).nodes() + src->dims(1).nodes());
+    EXPECT_EQ((*rq)->counters().scalarBytes, kSteps * nodes * bytesPerValue(f)) << "the prepared texels, no more";
+  }
 }
 
 TEST(PlaybackGLTest, MovingPiecesRebuildTheirWarpsPerStep) {

@@ -68,6 +68,7 @@ refuse "not unorm8, unorm16 or float32" --format unorm12
 out=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --range 0,1 -o "$dir/frames/c%d.png" 2>&1)
 echo "$out"
 grep -q "1 of 1 zone(s) as 2 piece(s)" <<<"$out"
+pieceBytes=$(grep -o "[0-9]* bytes uploaded per step" <<<"$out" | cut -d' ' -f1)
 grep -q "closes on itself .*: split into 2 pieces" <<<"$out"
 grep -q "played 3 of 3 steps" <<<"$out"
 grep -q "(scalars 6 uploads)" <<<"$out"
@@ -78,10 +79,10 @@ grep -q "warp: 2 built" <<<"$out"
 "$warpvis" compare "$dir/frames/c0.png" "$dir/render0.png" --max-rmse 0 >/dev/null
 out=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --keep-seams --steps 0:1 2>&1)
 grep -q "1 of 1 zone(s) as 1 piece(s)" <<<"$out"
-set +e
-msg=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --format unorm8 2>&1)
-rc=$?
-set -e
-[ "$rc" -eq 2 ] && grep -q "unorm8 plays one zone" <<<"$msg"
+# 8-bit steps of both pieces: one range over them, a quarter of the float32 bytes uploaded.
+out=$("$warpvis" play "$dir/cyl/cylinder.json" "${common[@]}" --format unorm8 2>&1)
+grep -q "played 3 of 3 steps" <<<"$out"
+grep -q "quantisation (unorm8): max error" <<<"$out"
+[ "$(grep -o "[0-9]* bytes uploaded per step" <<<"$out" | cut -d' ' -f1)" -eq $((pieceBytes / 4)) ]
 refuse "'1' names a zone the dataset does not have" --zones 1
 echo "play command OK"

@@ -23,13 +23,6 @@ Result<std::unique_ptr<Playback>> Playback::create(std::shared_ptr<const StepSou
   if (p->mZoneIndices.empty()) {
     for (std::size_t z = 0; z < source->zoneCount(); ++z) p->mZoneIndices.push_back(z);
   }
-  const bool several = p->mZoneIndices.size() > 1;
-  if (several && options.prefetch.format != ScalarFormat::Float32) {
-    return makeError(ErrorCode::InvalidArgument,
-                     std::string("Playback: several zones play float32 steps (the multi-zone atlas is packed by the "
-                                 "renderer; its scene's scalarPrecision picks unorm16), not ") +
-                         toString(options.prefetch.format));
-  }
   const bool moving = options.prefetch.readGrids.value_or(source->movingGrid());
   if (moving && !options.volumes.empty()) {
     return makeError(ErrorCode::InvalidArgument,
@@ -152,8 +145,11 @@ Result<render::Frame> Playback::renderStep(std::size_t step, const render::Scene
     if (auto ok = mRenderer->setScalars(toUpload(p)); !ok) return failed(ok.error());
     scene.zone = p.zones[0];
   } else {
+    // Every zone's texels as prepared (one range over all of them), into the atlas as they are.
     for (std::size_t k = 0; k < p.zones.size(); ++k) {
-      if (auto ok = mRenderer->setScalars(k, p.zoneValues(k), step); !ok) return failed(ok.error());
+      render::ScalarUpload u = toUpload(p);
+      u.texels = p.zoneBytes(k);
+      if (auto ok = mRenderer->setScalars(k, u); !ok) return failed(ok.error());
     }
   }
   auto frame = mRenderer->render(scene);

@@ -7,9 +7,9 @@
 // the new zones and warps; the build and re-upload are timed per step.
 //
 // Zones. One zone plays through a pixel-unpack upload of the prepared step in any format
-// (ScalarUpload). Several zones are one multi-zone volume (VolumeRenderer::setVolumes) and take
-// float32 steps (the renderer packs the scalar atlas; the scene's scalarPrecision picks unorm16
-// there), one setScalars per zone.
+// (ScalarUpload). Several zones are one multi-zone volume (VolumeRenderer::setVolumes): each
+// zone's texels of the prepared step (one range over all of them) go into its atlas region as
+// they are, one setScalars(zone, ScalarUpload) per zone, in any format.
 //
 // Failed steps (read errors) are an error for that step; the caller reports and goes on.
 
