@@ -380,7 +380,7 @@ void featureTable(const Volume& v, double rooflineRate) {
   const std::vector<Case> cases = {
       {"stencil test", [](auto&, auto&) {}, [](auto&, render::RendererOptions& o) { o.withoutStencil = true; }},
       {"16-bit warp (vs float32 warp; same code, the decode is folded)", [](auto&, auto&) {},
-       [](render::Scene& sc, auto&) { sc.warpPrecision = render::Precision::Float32; }},
+       [](render::Scene& sc, auto&) { sc.warpPrecision = warp::Storage::Float32; }},
       {"manual fp32 filtering (vs hardware)", [](render::Scene& sc, auto&) { sc.filter = render::Filter::Manual; },
        [](render::Scene& sc, auto&) { sc.filter = render::Filter::Hardware; }},
       {"log mapping", [](render::Scene& sc, auto&) { sc.transfer.mapping = render::Mapping::Log; },

@@ -114,7 +114,7 @@ Result<render::Scene> buildScene(const RenderOptions& o, const grid::Aabb& box, 
   auto mode = render::parseRenderMode(o.mode);
   if (!mode) return mode.error();
   s.mode = *mode;
-  auto wp = render::parsePrecision(o.warpPrecision);
+  auto wp = render::parseWarpPrecision(o.warpPrecision);
   if (!wp) return wp.error();
   s.warpPrecision = *wp;
   auto sp = parseScalarFormat(o.scalarPrecision);
@@ -413,8 +413,7 @@ int run(const RenderOptions& o) {
 
   if (o.compareReference && scene.mode != render::RenderMode::Reference) {
     const auto t0 = std::chrono::steady_clock::now();
-    const warp::Storage storage =
-        scene.warpPrecision == render::Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32;
+    const warp::Storage storage = scene.warpPrecision;
     auto reference = pipeline::ZoneReference::build(set, values, {true, storage, 200'000, o.threads});
     if (!reference) {
       std::cerr << cmd << ": " << reference.error().message << '\n';

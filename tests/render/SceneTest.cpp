@@ -151,7 +151,8 @@ TEST(SceneTest, WordsRoundTripAndErrorsListTheAcceptedWords) {
   for (RenderMode m : {RenderMode::Raycast, RenderMode::Slice, RenderMode::Resampled, RenderMode::Reference})
     EXPECT_EQ(*parseRenderMode(toString(m)), m);
   for (Filter f : {Filter::Auto, Filter::Hardware, Filter::Manual}) EXPECT_EQ(*parseFilter(toString(f)), f);
-  for (Precision p : {Precision::Float32, Precision::Unorm16}) EXPECT_EQ(*parsePrecision(toString(p)), p);
+  for (warp::Storage p : {warp::Storage::Float32, warp::Storage::Unorm16})
+    EXPECT_EQ(*parseWarpPrecision(warpPrecisionName(p)), p);
 
   const auto mode = parseRenderMode("Raycast");  // case matters
   ASSERT_FALSE(mode);
@@ -160,7 +161,7 @@ TEST(SceneTest, WordsRoundTripAndErrorsListTheAcceptedWords) {
   const auto filter = parseFilter("linear");
   ASSERT_FALSE(filter);
   EXPECT_EQ(filter.error().message, "filter 'linear' is not one of auto, hardware, manual");
-  const auto precision = parsePrecision("float16");
+  const auto precision = parseWarpPrecision("float16");
   ASSERT_FALSE(precision);
   EXPECT_EQ(precision.error().message, "precision 'float16' is not one of float32, unorm16");
 }

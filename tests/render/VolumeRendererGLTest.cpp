@@ -186,7 +186,7 @@ TEST(VolumeRendererGLTest, VariantsLeaveOutWhatTheSceneDoesNotUse) {
   ASSERT_TRUE(r->setVolume(box, boxWarp));
   ASSERT_TRUE(r->setScalars(test::nodeField(*box, [](const glm::dvec3& p) { return 1.0 + p.x; }), 0));
   Scene s = fittedScene(box->bounds(), 1.0, 12.0, 32, 24);
-  s.warpPrecision = Precision::Float32;
+  s.warpPrecision = warp::Storage::Float32;
   s.filter = Filter::Hardware;
 
   auto uniform = [&](const Scene& scene, const char* name) {
@@ -211,7 +211,7 @@ TEST(VolumeRendererGLTest, VariantsLeaveOutWhatTheSceneDoesNotUse) {
 
   // Each feature asked for is compiled in.
   Scene all = s;
-  all.warpPrecision = Precision::Unorm16;
+  all.warpPrecision = warp::Storage::Unorm16;
   all.scalarPrecision = ScalarFormat::Unorm16;
   all.filter = Filter::Manual;
   auto log = preset("grey", 1.0, 12.0, 0.8, Mapping::Log);

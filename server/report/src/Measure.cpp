@@ -197,7 +197,7 @@ Result<void> measureModes(Context& c, const Row& base, std::vector<render::ZoneV
     render::Scene s = makeScene(c.box, c.summary, st.views.front(), st.frameWidth, st.frameHeight);
     s.mode = mode;
     s.slices = st.slices;
-    s.warpPrecision = storage == warp::Storage::Unorm16 ? render::Precision::Unorm16 : render::Precision::Float32;
+    s.warpPrecision = storage;
     renderMeasurements(c, **r, s, row);
     char buf[256];
     std::snprintf(buf, sizeof buf,

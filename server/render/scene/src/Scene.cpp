@@ -83,12 +83,13 @@ Result<Filter> parseFilter(const std::string& text) {
                            {{"auto", Filter::Auto}, {"hardware", Filter::Hardware}, {"manual", Filter::Manual}});
 }
 
-const char* toString(Precision p) {
-  return p == Precision::Float32 ? "float32" : "unorm16";
+const char* warpPrecisionName(warp::Storage s) {
+  return s == warp::Storage::Float32 ? "float32" : "unorm16";
 }
 
-Result<Precision> parsePrecision(const std::string& text) {
-  return parseWord<Precision>(text, "precision", {{"float32", Precision::Float32}, {"unorm16", Precision::Unorm16}});
+Result<warp::Storage> parseWarpPrecision(const std::string& text) {
+  return parseWord<warp::Storage>(text, "precision",
+                                  {{"float32", warp::Storage::Float32}, {"unorm16", warp::Storage::Unorm16}});
 }
 
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,

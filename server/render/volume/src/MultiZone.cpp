@@ -264,7 +264,7 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
   // Warps: every zone's, packed at its offset, once per precision.
   if (m.warpPrecision != scene.warpPrecision) {
     const auto t0 = Clock::now();
-    const bool unorm = scene.warpPrecision == Precision::Unorm16;
+    const bool unorm = scene.warpPrecision == warp::Storage::Unorm16;
     gl::Texture atlas(GL_TEXTURE_3D);
     glTextureStorage3D(atlas.id(), 1, unorm ? GL_RGBA16 : GL_RGBA32F, m.warpPlan.size.x, m.warpPlan.size.y,
                        m.warpPlan.size.z);
@@ -464,7 +464,7 @@ GpuMemory VolumeRenderer::gpuMemory() const {
     if (!mZone || !mWarp) return out;
     ZoneGpuBytes b;
     if (mGpu->warpPrecision) {
-      b.warp = std::size_t(mWarp->res.voxels()) * (*mGpu->warpPrecision == Precision::Unorm16 ? 8 : 16);
+      b.warp = std::size_t(mWarp->res.voxels()) * (*mGpu->warpPrecision == warp::Storage::Unorm16 ? 8 : 16);
     }
     if (mGpu->scalarFormat) {
       b.scalar = std::size_t(mZone->dims().nodes()) * bytesPerValue(*mGpu->scalarFormat);
@@ -475,7 +475,7 @@ GpuMemory VolumeRenderer::gpuMemory() const {
     return out;
   }
   const MultiZone& m = *mMulti;
-  const std::size_t warpTexel = !m.warpPrecision ? 0 : (*m.warpPrecision == Precision::Unorm16 ? 8 : 16);
+  const std::size_t warpTexel = !m.warpPrecision ? 0 : (*m.warpPrecision == warp::Storage::Unorm16 ? 8 : 16);
   const std::size_t scalarTexel = !m.scalarFormat ? 0 : bytesPerValue(*m.scalarFormat);
   for (const ZoneVolume& v : m.zones) {
     ZoneGpuBytes b;

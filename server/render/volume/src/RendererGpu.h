@@ -68,7 +68,7 @@ Result<void> checkZoneVolume(const grid::Zone& zone, const warp::Warp& warp, con
 struct VolumeRenderer::Gpu {
   gl::VertexArray vao;
   gl::Texture warp{gl::NoCreate};
-  std::optional<Precision> warpPrecision;
+  std::optional<warp::Storage> warpPrecision;
   glm::vec3 warpScale{1.0f}, warpBias{0.0f};
   gl::Texture scalar{gl::NoCreate};
   std::optional<ScalarFormat> scalarFormat;  // the scalar texture's storage
@@ -119,7 +119,7 @@ struct VolumeRenderer::MultiZone {
   AtlasPlan warpPlan, scalarPlan;                   // scalarPlan also lays out the cell ranks
 
   gl::Texture warpAtlas{gl::NoCreate};
-  std::optional<Precision> warpPrecision;
+  std::optional<warp::Storage> warpPrecision;
   std::vector<glm::vec3> warpScale, warpBias;  // per zone: (s,t,r) = bias + scale · texel
   gl::Texture scalarAtlas{gl::NoCreate};
   std::optional<ScalarFormat> scalarFormat;

@@ -203,16 +203,15 @@ Result<void> VolumeRenderer::uploadScalarTexels(ScalarFormat format, const void*
   return {};
 }
 
-Result<void> VolumeRenderer::ensureWarp(Precision precision) {
+Result<void> VolumeRenderer::ensureWarp(warp::Storage precision) {
   if (mGpu->warpPrecision == precision) return {};
   const auto t0 = Clock::now();
-  const warp::WarpTexture packed =
-      warp::pack(*mWarp, precision == Precision::Unorm16 ? warp::Storage::Unorm16 : warp::Storage::Float32);
+  const warp::WarpTexture packed = warp::pack(*mWarp, precision);
   gl::Texture tex(GL_TEXTURE_3D);
   const warp::Resolution& r = mWarp->res;
-  glTextureStorage3D(tex.id(), 1, precision == Precision::Unorm16 ? GL_RGBA16 : GL_RGBA32F, r.nx, r.ny, r.nz);
+  glTextureStorage3D(tex.id(), 1, precision == warp::Storage::Unorm16 ? GL_RGBA16 : GL_RGBA32F, r.nx, r.ny, r.nz);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  if (precision == Precision::Unorm16) {
+  if (precision == warp::Storage::Unorm16) {
     glTextureSubImage3D(tex.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RGBA, GL_UNSIGNED_SHORT, packed.rgba16.data());
   } else {
     glTextureSubImage3D(tex.id(), 0, 0, 0, 0, r.nx, r.ny, r.nz, GL_RGBA, GL_FLOAT, packed.rgba32f.data());
@@ -225,7 +224,7 @@ Result<void> VolumeRenderer::ensureWarp(Precision precision) {
   mGpu->warpBias = packed.bias;
   const double seconds = secondsSince(t0);
   ++mCounters.warpUploads;
-  mCounters.warpBytes += static_cast<std::uint64_t>(r.voxels()) * (precision == Precision::Unorm16 ? 8u : 16u);
+  mCounters.warpBytes += static_cast<std::uint64_t>(r.voxels()) * (precision == warp::Storage::Unorm16 ? 8u : 16u);
   mCounters.warpSeconds += seconds;
   mGpu->uploadSeconds += seconds;
   return {};

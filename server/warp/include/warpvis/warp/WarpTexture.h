@@ -5,15 +5,13 @@
 // decode() gives back exactly what a texture fetch at a voxel centre returns, so the error is
 // measured on the quantised values.
 
+#include <warpvis/warp/Storage.h>
 #include <warpvis/warp/Warp.h>
 
 #include <cstdint>
 #include <vector>
 
 namespace warpvis::warp {
-
-enum class Storage { Float32, Unorm16 };
-const char* toString(Storage s);
 
 struct WarpTexture {
   Storage storage = Storage::Unorm16;

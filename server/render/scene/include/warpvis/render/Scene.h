@@ -8,6 +8,7 @@
 #include <warpvis/render/Camera.h>
 #include <warpvis/render/Surfaces.h>
 #include <warpvis/render/TransferFunction.h>
+#include <warpvis/warp/Storage.h>
 
 #include <glm/vec4.hpp>
 
@@ -35,10 +36,10 @@ enum class Filter { Auto, Hardware, Manual };
 const char* toString(Filter f);
 Result<Filter> parseFilter(const std::string& text);
 
-// The warp texture's storage (the scalar texture's is a ScalarFormat).
-enum class Precision { Float32, Unorm16 };
-const char* toString(Precision p);
-Result<Precision> parsePrecision(const std::string& text);
+// A scene's warp storage in the CLI's words: "float32" (RGBA32F) or "unorm16" (RGBA16). The
+// warp files and reports call the same two rgba32f and rgba16 (warp::toString).
+const char* warpPrecisionName(warp::Storage s);
+Result<warp::Storage> parseWarpPrecision(const std::string& text);
 
 struct Scene {
   std::size_t zone = 0;  // one-zone pipelines: the dataset zone they render
@@ -58,7 +59,7 @@ struct Scene {
   RenderMode mode = RenderMode::Raycast;
   Filter filter = Filter::Auto;
   double errorTarget = 0.0;  // acceptable warp error in texels for Filter::Auto; 0: 1/256 (hardware suffices)
-  Precision warpPrecision = Precision::Unorm16;
+  warp::Storage warpPrecision = warp::Storage::Unorm16;
   // The scalar texture's storage: the values as read, or quantised to 16 or 8 bits (one range
   // over the visible zones; ScalarFormat.h).
   ScalarFormat scalarPrecision = ScalarFormat::Float32;

@@ -136,7 +136,7 @@ class VolumeRenderer {
  private:
   VolumeRenderer() = default;
   struct Gpu;
-  Result<void> ensureWarp(Precision precision);
+  Result<void> ensureWarp(warp::Storage precision);
   Result<void> ensureScalars(ScalarFormat format);
   Result<void> uploadScalarTexels(ScalarFormat format, const void* texels, std::size_t bytes);
   void ensureScalarAtlas(ScalarFormat format);  // multi-zone: the atlas's storage in `format`
