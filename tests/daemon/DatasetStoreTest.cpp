@@ -121,6 +121,27 @@ TEST(DatasetStoreTest, ReadAheadStaysWithinHalfTheStepCache) {
   EXPECT_LE(f.store->cachedStepBytes(), o.stepCacheBytes);
 }
 
+// A step somebody waits for (a scrub, the first frame) is read before the read-ahead queued
+// earlier: it does not wait behind the steps playback would have shown next.
+TEST(DatasetStoreTest, AWaitedForStepIsReadBeforeQueuedReadAhead) {
+  Fixture f(6);
+  auto ds = f.openNow();
+  ASSERT_TRUE(ds);
+  std::promise<void> release;
+  std::shared_future<void> gate = release.get_future().share();
+  f.store->onReader([gate] { gate.wait(); });  // the reader is busy while the reads queue up
+  f.store->readAhead(ds, 0, {1, 2, 3}, {0}, ScalarFormat::Float32);
+  std::promise<std::uint64_t> readsWhenIn;
+  auto first =
+      f.store->fetch(ds, 0, 5, {0}, ScalarFormat::Float32, [&] { readsWhenIn.set_value(f.metrics.stepReads.load()); });
+  EXPECT_FALSE(first.ready());
+  release.set_value();
+  EXPECT_EQ(readsWhenIn.get_future().get(), 1u) << "step 5 was read first";
+  f.drainReader();
+  EXPECT_EQ(f.metrics.stepReads.load(), 4u) << "then the read-ahead";
+  EXPECT_TRUE(f.store->fetch(ds, 0, 5, {0}, ScalarFormat::Float32, nullptr).ready());
+}
+
 TEST(DatasetStoreTest, AnotherHolderKeepsTheBuildGoing) {
   Fixture f;
   std::mutex gate;

@@ -31,11 +31,16 @@ void WorkQueue::stop() {
   if (mThread.joinable()) mThread.join();
 }
 
-void WorkQueue::post(std::function<void()> job) {
+void WorkQueue::post(std::function<void()> job, Priority priority) {
   {
     std::lock_guard lock(mMutex);
     if (mStopping) return;  // stopped: nothing runs any more
-    mJobs.push_back(std::move(job));
+    if (priority == Priority::Urgent) {
+      mJobs.insert(mJobs.begin() + static_cast<std::ptrdiff_t>(mUrgent), std::move(job));
+      ++mUrgent;
+    } else {
+      mJobs.push_back(std::move(job));
+    }
   }
   mWake.notify_one();
 }
@@ -54,6 +59,7 @@ void WorkQueue::run() {
       if (mJobs.empty()) return;  // stopping and drained
       job = std::move(mJobs.front());
       mJobs.pop_front();
+      if (mUrgent > 0) --mUrgent;
     }
     try {
       job();
@@ -340,7 +346,7 @@ StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, st
       mStepErrors.erase(e);
       return out;
     }
-    queueRead(ds, key, ready);
+    queueRead(ds, key, ready, WorkQueue::Priority::Urgent);
   }
   return out;
 }
@@ -356,75 +362,77 @@ void DatasetStore::readAhead(const std::shared_ptr<const OpenedDataset>& ds, std
     if ((k + 1) * footprint > mOptions.stepCacheBytes / 2) break;
     const StepKey key{ds->id, field, steps[k], format, zones};
     if (mSteps.count(key) || mStepErrors.count(key)) continue;
-    queueRead(ds, key, nullptr);
+    queueRead(ds, key, nullptr, WorkQueue::Priority::Normal);
   }
 }
 
 void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key,
-                             std::function<void()> ready) {
+                             std::function<void()> ready, WorkQueue::Priority priority) {
   auto& waiting = mInFlight[key];
   const bool first = waiting.empty();
   waiting.push_back(ready ? std::move(ready) : [] {});
   if (!first) return;  // already being read
   const auto& [id, field, stepIndex, format, zones] = key;
-  mReader.post([this, ds, key, field = field, stepIndex = stepIndex, zones = zones, format = format] {
-    // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
-    // piece), then one conversion with one range over all of them.
-    Result<std::vector<float>> all = std::vector<float>{};
-    std::vector<std::size_t> offsets{0};
-    for (std::size_t zone : zones) {
-      const ZoneSource& source = ds->sources[zone];
-      auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
-      if (values && !source.whole) {
-        values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
-      }
-      if (!values) {
-        all = values.error();
-        break;
-      }
-      if (zones.size() == 1) {
-        all = std::move(*values);
-      } else {
-        all->insert(all->end(), values->begin(), values->end());
-      }
-      offsets.push_back(all->size());
-    }
-    if (all) mMetrics.stepBytesRead += all->size() * sizeof(float);
-    Result<stream::PreparedStep> prepared =
-        all ? stream::prepareStep(*all, format, stream::finiteRange(*all)) : Result<stream::PreparedStep>(all.error());
-    if (prepared) {
-      prepared->step = stepIndex;
-      prepared->zones = zones;
-      prepared->offsets = std::move(offsets);
-      prepared->time = ds->data->steps()[stepIndex].time;
-    }
-    all = std::vector<float>{};  // the floats go before the prepared step is kept
-    std::vector<std::function<void()>> callbacks;
-    {
-      std::lock_guard lock(mStepMutex);
-      callbacks = std::move(mInFlight[key]);
-      mInFlight.erase(key);
-      if (prepared) {
-        mMetrics.stepReads++;
-        mMetrics.stepBytesPrepared += prepared->bytes.size();
-        auto shared = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
-        mStepBytes += shared->footprint();
-        mStepLru.push_front(key);
-        mSteps[key] = CachedStep{shared, mStepLru.begin()};
-        // Evict least recently used steps (renders hold their own reference while they use one).
-        while (mStepBytes > mOptions.stepCacheBytes && mStepLru.size() > 1) {
-          const StepKey old = mStepLru.back();
-          mStepLru.pop_back();
-          mStepBytes -= mSteps[old].step->footprint();
-          mSteps.erase(old);
+  mReader.post(
+      [this, ds, key, field = field, stepIndex = stepIndex, zones = zones, format = format] {
+        // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
+        // piece), then one conversion with one range over all of them.
+        Result<std::vector<float>> all = std::vector<float>{};
+        std::vector<std::size_t> offsets{0};
+        for (std::size_t zone : zones) {
+          const ZoneSource& source = ds->sources[zone];
+          auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
+          if (values && !source.whole) {
+            values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
+          }
+          if (!values) {
+            all = values.error();
+            break;
+          }
+          if (zones.size() == 1) {
+            all = std::move(*values);
+          } else {
+            all->insert(all->end(), values->begin(), values->end());
+          }
+          offsets.push_back(all->size());
         }
-      } else {
-        mMetrics.stepReadFailures++;
-        mStepErrors[key] = prepared.error();
-      }
-    }
-    for (auto& cb : callbacks) cb();
-  });
+        if (all) mMetrics.stepBytesRead += all->size() * sizeof(float);
+        Result<stream::PreparedStep> prepared = all ? stream::prepareStep(*all, format, stream::finiteRange(*all))
+                                                    : Result<stream::PreparedStep>(all.error());
+        if (prepared) {
+          prepared->step = stepIndex;
+          prepared->zones = zones;
+          prepared->offsets = std::move(offsets);
+          prepared->time = ds->data->steps()[stepIndex].time;
+        }
+        all = std::vector<float>{};  // the floats go before the prepared step is kept
+        std::vector<std::function<void()>> callbacks;
+        {
+          std::lock_guard lock(mStepMutex);
+          callbacks = std::move(mInFlight[key]);
+          mInFlight.erase(key);
+          if (prepared) {
+            mMetrics.stepReads++;
+            mMetrics.stepBytesPrepared += prepared->bytes.size();
+            auto shared = std::make_shared<const stream::PreparedStep>(std::move(*prepared));
+            mStepBytes += shared->footprint();
+            mStepLru.push_front(key);
+            mSteps[key] = CachedStep{shared, mStepLru.begin()};
+            // Evict least recently used steps (renders hold their own reference while they use one).
+            while (mStepBytes > mOptions.stepCacheBytes && mStepLru.size() > 1) {
+              const StepKey old = mStepLru.back();
+              mStepLru.pop_back();
+              mStepBytes -= mSteps[old].step->footprint();
+              mSteps.erase(old);
+            }
+          } else {
+            mMetrics.stepReadFailures++;
+            mStepErrors[key] = prepared.error();
+          }
+        }
+        for (auto& cb : callbacks) cb();
+      },
+      priority);
 }
 
 std::size_t DatasetStore::cachedStepBytes() const {

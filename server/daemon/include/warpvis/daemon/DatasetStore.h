@@ -27,14 +27,16 @@
 
 namespace warpvis::daemon {
 
-// One background thread running jobs in order. The destructor runs what is queued, then joins.
+// One background thread running jobs in order, urgent ones first (in their own order). The
+// destructor runs what is queued, then joins.
 class WorkQueue {
  public:
   explicit WorkQueue(std::string name);
   ~WorkQueue();
   WorkQueue(const WorkQueue&) = delete;
   WorkQueue& operator=(const WorkQueue&) = delete;
-  void post(std::function<void()> job);
+  enum class Priority { Normal, Urgent };
+  void post(std::function<void()> job, Priority priority = Priority::Normal);
   std::size_t pending() const;
   // Runs what is queued, then joins; later posts are dropped. Idempotent.
   void stop();
@@ -45,6 +47,7 @@ class WorkQueue {
   mutable std::mutex mMutex;
   std::condition_variable mWake;
   std::deque<std::function<void()>> mJobs;
+  std::size_t mUrgent = 0;  // the first mUrgent jobs are urgent
   bool mStopping = false;
   std::thread mThread;
 };
@@ -180,8 +183,11 @@ class DatasetStore final : public StepFeed {
   std::map<StepKey, std::vector<std::function<void()>>> mInFlight;
   std::map<StepKey, Error> mStepErrors;
   std::size_t mStepBytes = 0;
-  // Queues the read of `key` unless it is in flight already (lock held); `ready` is called when done.
-  void queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key, std::function<void()> ready);
+  // Queues the read of `key` unless it is in flight already (lock held); `ready` is called when
+  // done. Reads somebody waits for go before read-ahead (a scrub does not wait behind the steps
+  // playback would have shown next).
+  void queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key, std::function<void()> ready,
+                 WorkQueue::Priority priority);
 
   LiveRegistry mLive;  // builds on mBuilder: declared before it, so it outlives the thread
 
