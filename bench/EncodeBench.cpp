@@ -59,19 +59,19 @@ void encodeTable(const image::Image& img, int repeats) {
   std::printf("| format | quality | subsampling | encode ms | bytes | bits/pixel | PSNR dB | decode ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   struct Case {
-    encode::Format format;
+    ImageEncoding format;
     int quality;
     encode::Subsampling subsampling;
   };
   std::vector<Case> cases;
   for (int q : {50, 80, 95}) {
-    for (auto s : {encode::Subsampling::S420, encode::Subsampling::S444}) cases.push_back({encode::Format::Jpeg, q, s});
+    for (auto s : {encode::Subsampling::S420, encode::Subsampling::S444}) cases.push_back({ImageEncoding::Jpeg, q, s});
   }
-  cases.push_back({encode::Format::Png, 0, encode::Subsampling::S444});
+  cases.push_back({ImageEncoding::Png, 0, encode::Subsampling::S444});
   for (const Case& c : cases) {
     encode::EncodeOptions o;
     o.format = c.format;
-    o.quality = c.format == encode::Format::Png ? 80 : c.quality;
+    o.quality = c.format == ImageEncoding::Png ? 80 : c.quality;
     o.subsampling = c.subsampling;
     std::vector<double> times, decodeTimes;
     encode::Encoded last;
@@ -85,7 +85,7 @@ void encodeTable(const image::Image& img, int repeats) {
       last = std::move(*e);
     }
     double psnr = INFINITY;
-    if (c.format == encode::Format::Jpeg) {
+    if (c.format == ImageEncoding::Jpeg) {
       image::Image decoded;
       for (int i = 0; i <= repeats; ++i) {
         const auto t0 = Clock::now();
@@ -96,7 +96,7 @@ void encodeTable(const image::Image& img, int repeats) {
       if (auto cmp = image::compareImages(img, decoded)) psnr = cmp->psnr;
     }
     const double bpp = 8.0 * static_cast<double>(last.bytes.size()) / (static_cast<double>(img.width) * img.height);
-    if (c.format == encode::Format::Png) {
+    if (c.format == ImageEncoding::Png) {
       std::printf("| png | - | - | %.2f | %zu | %.3f | exact | - |\n", 1e3 * median(times), last.bytes.size(), bpp);
     } else {
       std::printf("| jpeg | %d | %s | %.2f | %zu | %.3f | %.2f | %.2f |\n", c.quality, encode::toString(c.subsampling),

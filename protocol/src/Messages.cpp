@@ -475,7 +475,7 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   h.step = getLE<std::uint32_t>(p + 16);
   h.width = getLE<std::uint16_t>(p + 20);
   h.height = getLE<std::uint16_t>(p + 22);
-  h.encoding = static_cast<Encoding>(p[24]);
+  h.encoding = static_cast<ImageEncoding>(p[24]);
   h.playing = (p[25] & 1) != 0;
   h.sequence = getLE<std::uint32_t>(p + 28);
   h.time = getLE<double>(p + 32);

@@ -112,7 +112,7 @@ Result<void> checkPattern(const std::string& pattern) {
 // PNG, or JPEG (quality 90, 4:4:4: frames for movies and reports) by the name's extension.
 Result<void> writeFrame(const std::string& name, const image::Image& frame) {
   if (name.ends_with(".png")) return image::writePng(name, frame);
-  auto jpeg = encode::encode(frame, {encode::Format::Jpeg, 90, encode::Subsampling::S444});
+  auto jpeg = encode::encode(frame, {ImageEncoding::Jpeg, 90, encode::Subsampling::S444});
   if (!jpeg) return jpeg.error();
   std::ofstream out(name, std::ios::binary);
   out.write(reinterpret_cast<const char*>(jpeg->bytes.data()), static_cast<std::streamsize>(jpeg->bytes.size()));

@@ -208,7 +208,7 @@ TEST_F(DaemonGLTest, HelloListOpenSceneGivesTheFrameOfADirectRender) {
   EXPECT_EQ(f.header.width, 96);
   EXPECT_EQ(f.header.height, 72);
   EXPECT_EQ(f.header.step, 2u);
-  EXPECT_EQ(f.header.encoding, protocol::Encoding::Png);
+  EXPECT_EQ(f.header.encoding, ImageEncoding::Png);
   EXPECT_DOUBLE_EQ(f.header.time, 0.5);
   EXPECT_GT(f.header.warpErrorPx, 0.0f);
   auto got = f.decode();
@@ -232,7 +232,7 @@ TEST_F(DaemonGLTest, HelloListOpenSceneGivesTheFrameOfADirectRender) {
   protocol::SceneUpdate j;
   j.quality = protocol::Quality{"jpeg", 95, "444"};
   Frame jf = answerFrame(*c, req(j));
-  EXPECT_EQ(jf.header.encoding, protocol::Encoding::Jpeg);
+  EXPECT_EQ(jf.header.encoding, ImageEncoding::Jpeg);
   auto jpeg = jf.decode();
   ASSERT_TRUE(jpeg);
   auto jcmp = image::compareImages(*jpeg, expected);

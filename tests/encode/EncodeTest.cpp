@@ -117,7 +117,7 @@ TEST(Encode, QualityOrdersErrorAndSize) {
       EncodeOptions o;
       o.quality = q;
       const Encoded e = mustEncode(img, o);
-      EXPECT_EQ(e.format, Format::Jpeg);
+      EXPECT_EQ(e.format, ImageEncoding::Jpeg);
       EXPECT_EQ(e.width, 640);
       EXPECT_EQ(e.height, 480);
       EXPECT_GE(e.seconds, 0.0);
@@ -183,10 +183,10 @@ TEST(Encode, Chroma420LosesWhat444Keeps) {
 TEST(Encode, PngRoundTripIsExact) {
   const image::Image img = gradient(301, 17);  // alpha varies: PNG keeps it
   EncodeOptions o;
-  o.format = Format::Png;
+  o.format = ImageEncoding::Png;
   o.quality = 3;  // ignored for PNG
   const Encoded e = mustEncode(img, o);
-  EXPECT_EQ(e.format, Format::Png);
+  EXPECT_EQ(e.format, ImageEncoding::Png);
   auto d = image::decodePng(e.bytes, "encoded");
   ASSERT_TRUE(d) << d.error().message;
   EXPECT_EQ(d->width, img.width);

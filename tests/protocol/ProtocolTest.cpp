@@ -98,7 +98,7 @@ TEST(ProtocolTest, FrameHeaderRoundTripsAndRefusesDamage) {
   h.step = 77;
   h.width = 640;
   h.height = 480;
-  h.encoding = Encoding::Png;
+  h.encoding = ImageEncoding::Png;
   h.playing = true;
   h.sequence = 9;
   h.time = 1.25;
@@ -117,7 +117,7 @@ TEST(ProtocolTest, FrameHeaderRoundTripsAndRefusesDamage) {
   EXPECT_EQ(back->requestId, h.requestId);
   EXPECT_EQ(back->step, 77u);
   EXPECT_EQ(back->height, 480);
-  EXPECT_EQ(back->encoding, Encoding::Png);
+  EXPECT_EQ(back->encoding, ImageEncoding::Png);
   EXPECT_TRUE(back->playing);
   EXPECT_EQ(back->sequence, 9u);
   EXPECT_EQ(back->time, 1.25);

@@ -48,7 +48,7 @@ Result<Endpoint> parseUrl(const std::string& url) {
 }
 
 Result<image::Image> Frame::decode() const {
-  if (header.encoding == protocol::Encoding::Png) return image::decodePng(payload, "frame");
+  if (header.encoding == ImageEncoding::Png) return image::decodePng(payload, "frame");
   return encode::decodeJpeg(payload);
 }
 

@@ -345,7 +345,7 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   header.step = static_cast<std::uint32_t>(stepIndex);
   header.width = static_cast<std::uint16_t>(view.scene.width);
   header.height = static_cast<std::uint16_t>(view.scene.height);
-  header.encoding = view.encode.format == encode::Format::Png ? protocol::Encoding::Png : protocol::Encoding::Jpeg;
+  header.encoding = view.encode.format;
   header.playing = job.fromTick;
   header.time = job.dataset->data->steps()[stepIndex].time;
   header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);

@@ -170,9 +170,9 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
     const protocol::Quality& q = *u.quality;
     if (q.format) {
       if (*q.format == "jpeg") {
-        v.encode.format = encode::Format::Jpeg;
+        v.encode.format = ImageEncoding::Jpeg;
       } else if (*q.format == "png") {
-        v.encode.format = encode::Format::Png;
+        v.encode.format = ImageEncoding::Png;
       } else {
         return invalid("scene.quality.format: '" + *q.format + "' is not jpeg or png");
       }
@@ -240,7 +240,7 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"shading", s.shading},
           {"scalar_bar", s.scalarBar},
           {"quality",
-           {{"format", encode::toString(v.encode.format)},
+           {{"format", toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},
             {"subsampling", encode::toString(v.encode.subsampling)}}},
           {"follow", v.follow}};

@@ -99,7 +99,7 @@ Result<Encoded> encodeJpeg(const image::Image& img, const EncodeOptions& options
     return makeError(ErrorCode::Internal, "tjBufSize: " + libraryMessage(nullptr));
   }
   Encoded out;
-  out.format = Format::Jpeg;
+  out.format = ImageEncoding::Jpeg;
   out.width = img.width;
   out.height = img.height;
   out.bytes.resize(capacity);
@@ -124,18 +124,10 @@ Result<Encoded> encodePngFrame(const image::Image& img) {
   auto bytes = image::encodePng(img);
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!bytes) return bytes.error();
-  return Encoded{Format::Png, std::move(*bytes), seconds, img.width, img.height};
+  return Encoded{ImageEncoding::Png, std::move(*bytes), seconds, img.width, img.height};
 }
 
 }  // namespace
-
-const char* toString(Format format) {
-  switch (format) {
-    case Format::Jpeg: return "jpeg";
-    case Format::Png: return "png";
-  }
-  return "?";
-}
 
 const char* toString(Subsampling subsampling) {
   switch (subsampling) {
@@ -156,7 +148,7 @@ Result<Subsampling> parseSubsampling(std::string_view text) {
 }
 
 Result<void> validate(const EncodeOptions& options) {
-  if (options.format != Format::Jpeg && options.format != Format::Png) {
+  if (options.format != ImageEncoding::Jpeg && options.format != ImageEncoding::Png) {
     return makeError(ErrorCode::InvalidArgument,
                      "format " + std::to_string(static_cast<int>(options.format)) + " is not jpeg or png");
   }
@@ -177,7 +169,7 @@ Result<void> validate(const EncodeOptions& options) {
 Result<Encoded> encode(const image::Image& img, const EncodeOptions& options) {
   if (auto ok = validate(options); !ok) return ok.error();
   if (auto ok = checkImage(img); !ok) return ok.error();
-  return options.format == Format::Png ? encodePngFrame(img) : encodeJpeg(img, options);
+  return options.format == ImageEncoding::Png ? encodePngFrame(img) : encodeJpeg(img, options);
 }
 
 Result<image::Image> decodeJpeg(std::span<const std::uint8_t> bytes) {

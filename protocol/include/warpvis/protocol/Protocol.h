@@ -12,6 +12,7 @@
 // refused with an error that names the key ("open.warp_voxels: expected an integer"), never
 // silently ignored — a typo in a script must not render the wrong picture.
 
+#include <warpvis/core/ImageEncoding.h>
 #include <warpvis/core/Result.h>
 
 #include <nlohmann/json.hpp>
@@ -330,13 +331,11 @@ Result<Published> publishedFromJson(const nlohmann::json& j);
 inline constexpr std::size_t kFrameHeaderBytes = 72;
 inline constexpr std::array<char, 4> kFrameMagic{'W', 'V', 'F', 'R'};
 
-enum class Encoding : std::uint8_t { Jpeg = 0, Png = 1 };
-
 struct FrameHeader {
   std::int64_t requestId = -1;
   std::uint32_t step = 0;
   std::uint16_t width = 0, height = 0;
-  Encoding encoding = Encoding::Jpeg;
+  ImageEncoding encoding = ImageEncoding::Jpeg;
   bool playing = false;
   std::uint32_t sequence = 0;
   double time = 0.0;

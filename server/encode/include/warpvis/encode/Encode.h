@@ -7,6 +7,7 @@
 // its own TurboJPEG handle (a tjhandle holds per-image state and must not be shared), freed when
 // the thread exits.
 
+#include <warpvis/core/ImageEncoding.h>
 #include <warpvis/core/Result.h>
 #include <warpvis/image/Image.h>
 
@@ -17,12 +18,10 @@
 
 namespace warpvis::encode {
 
-enum class Format { Jpeg, Png };
 // Chroma subsampling of a JPEG: full (4:4:4), half horizontally (4:2:2), half both ways (4:2:0),
 // or no chroma at all (greyscale: R = G = B after decoding).
 enum class Subsampling { S444, S422, S420, Gray };
 
-const char* toString(Format format);            // "jpeg", "png"
 const char* toString(Subsampling subsampling);  // "444", "422", "420", "gray"
 // "444", "422", "420" or "gray"; InvalidArgument naming the accepted values otherwise.
 Result<Subsampling> parseSubsampling(std::string_view text);
@@ -35,7 +34,7 @@ inline constexpr int kMaxJpegSide = 65535;
 inline constexpr std::int64_t kMaxJpegPixels = std::int64_t{1} << 28;
 
 struct EncodeOptions {
-  Format format = Format::Jpeg;
+  ImageEncoding format = ImageEncoding::Jpeg;
   int quality = 80;                             // JPEG quality, kMinQuality..kMaxQuality; ignored for PNG
   Subsampling subsampling = Subsampling::S420;  // JPEG only
   bool operator==(const EncodeOptions&) const = default;
@@ -45,7 +44,7 @@ struct EncodeOptions {
 Result<void> validate(const EncodeOptions& options);
 
 struct Encoded {
-  Format format = Format::Jpeg;
+  ImageEncoding format = ImageEncoding::Jpeg;
   std::vector<std::uint8_t> bytes;
   double seconds = 0.0;  // wall time of the encoding alone (not of validation or queueing)
   int width = 0, height = 0;

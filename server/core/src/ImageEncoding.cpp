@@ -1,0 +1,9 @@
+#include <warpvis/core/ImageEncoding.h>
+
+namespace warpvis {
+
+const char* toString(ImageEncoding e) {
+  return e == ImageEncoding::Png ? "png" : "jpeg";
+}
+
+}  // namespace warpvis
