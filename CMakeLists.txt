@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Every option below is wired up; see cmake/WarpvisOptions.cmake for where.
 option(WARPVIS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(WARPVIS_ENABLE_ASAN_UBSAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WARPVIS_ENABLE_TSAN "Build with ThreadSanitizer" OFF)
 option(WARPVIS_BUILD_TESTS "Build the unit and GL tests" ON)
 option(WARPVIS_BUILD_GL_TESTS "Register tests that need an EGL/OpenGL 4.5 context" ON)
 option(WARPVIS_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)

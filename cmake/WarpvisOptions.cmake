@@ -36,6 +36,17 @@ if(WARPVIS_ENABLE_ASAN_UBSAN)
   target_link_options(warpvis_build_options INTERFACE ${_san})
 endif()
 
+if(WARPVIS_ENABLE_TSAN)
+  if(WARPVIS_ENABLE_ASAN_UBSAN)
+    message(FATAL_ERROR "ThreadSanitizer and AddressSanitizer cannot be combined: pick one preset")
+  endif()
+  set(_tsan -fsanitize=thread -fno-omit-frame-pointer)
+  # GCC 12 warns that TSan does not model std::atomic_thread_fence (Boost.Asio's fenced blocks);
+  # the tsan preset runs no socket tests, so the warning is not an error there.
+  target_compile_options(warpvis_build_options INTERFACE ${_tsan} -Wno-tsan)
+  target_link_options(warpvis_build_options INTERFACE ${_tsan})
+endif()
+
 # Adds a warpvis static library: sources, public include dir include/, and the shared options.
 function(warpvis_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})

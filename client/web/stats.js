@@ -68,7 +68,7 @@ export class Stats {
       ['render', s.renderMs === undefined ? '–' : `${ms(s.renderMs)} (daemon total ${ms(s.serverMs)})`],
       ['warp error', s.warpErrorPx === undefined ? '–' : `${s.warpErrorPx.toFixed(2)} px`],
       // The quantised scalars' bound (half a step, field units); 0: float32 scalars.
-      ['scalar error', !s.scalarError ? 'exact (float32)' : `± ${s.scalarError.toPrecision(3)}`],
+      ['scalar error', s.scalarError === undefined ? '–' : s.scalarError === 0 ? 'exact (float32)' : `± ${s.scalarError.toPrecision(3)}`],
     ];
     this.el.replaceChildren(
       ...rows.map(([k, v]) => {
