@@ -113,7 +113,7 @@ void main() {
         held = true;
       }
     }
-    if (held && classifyZoneSampleAt(zoneScalarScale, zoneScalarBias, warped, s)) {
+    if (held && classifyZoneSampleAt(zone, zoneScalarScale, zoneScalarBias, warped, s)) {
 #elif defined(MULTI_ZONE)
     int holder;
     if (sampleZones(firstP + float(k - first) * stepP, s, holder)) {

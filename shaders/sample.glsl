@@ -14,7 +14,8 @@
 //   SCALAR_UNORM8    the same for 8-bit texels (the paper's quantisation)
 //   SCALAR_MISSING   unorm code 0 marks NaN: the 8 texels of the trilinear footprint are fetched
 //                    and a code-0 texel among them makes the sample missing (a NaN texel makes a
-//                    float texture's filtered value NaN; this gives unorm texels the same rule)
+//                    float texture's filtered value NaN; this gives unorm texels the same rule;
+//                    MULTI_ZONE: the footprint inside the zone's region of the atlas)
 //   LOG_MAPPING      transfer function indexed by log10(value)
 //   MULTI_ZONE       several zones in one pass (sampleZones): every zone's warp in one atlas
 //                    texture (uWarp) and its scalars in another (uScalar), each at its own texel
@@ -256,10 +257,41 @@ bool zoneHolds(const ZoneParams c, vec3 tc, out vec4 w) {
   return zoneHoldsAt(tc, c.tcMin.xyz, c.tcMax.xyz, c.warpLo.xyz, c.warpHi.xyz, w);
 }
 
-// The sample's colour from a zone's warp fetch w, with that zone's scalar atlas transform
-// (false: missing data, transparent).
-bool classifyZoneSampleAt(vec3 scalarScale, vec3 scalarBias, vec4 w, out vec4 rgba) {
+#ifdef SCALAR_MISSING
+// fetchScalarOrMissing inside one zone's region of the scalar atlas: u in atlas lattice units
+// (texel i at u = i), the footprint clamped to the zone's cells (first texel `offset`, last cell
+// corner offset + cellMax), so a neighbour's texels or the atlas's slack never count.
+bool fetchZoneScalarOrMissing(vec3 u, ivec3 offset, ivec3 cellMax, out float value) {
+  const ivec3 i0 = offset + clamp(ivec3(floor(u)) - offset, ivec3(0), cellMax);
+  const vec3 f = clamp(u - vec3(i0), 0.0, 1.0);
+  const ivec3 i1 = i0 + 1;
+  const float c000 = texelFetch(uScalar, i0, 0).r;
+  const float c100 = texelFetch(uScalar, ivec3(i1.x, i0.y, i0.z), 0).r;
+  const float c010 = texelFetch(uScalar, ivec3(i0.x, i1.y, i0.z), 0).r;
+  const float c110 = texelFetch(uScalar, ivec3(i1.x, i1.y, i0.z), 0).r;
+  const float c001 = texelFetch(uScalar, ivec3(i0.x, i0.y, i1.z), 0).r;
+  const float c101 = texelFetch(uScalar, ivec3(i1.x, i0.y, i1.z), 0).r;
+  const float c011 = texelFetch(uScalar, ivec3(i0.x, i1.y, i1.z), 0).r;
+  const float c111 = texelFetch(uScalar, i1, 0).r;
+  const float lowest = min(min(min(c000, c100), min(c010, c110)), min(min(c001, c101), min(c011, c111)));
+  if (lowest == 0.0) return false;
+  value = mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
+              f.z);
+  return true;
+}
+#endif
+
+// The sample's colour from zone `zone`'s warp fetch w, with that zone's scalar atlas transform
+// (false: missing data, transparent). The transform comes in registers (the ray caster keeps
+// its zone's); the missing-code test reads the zone's cell range from its constants.
+bool classifyZoneSampleAt(int zone, vec3 scalarScale, vec3 scalarBias, vec4 w, out vec4 rgba) {
+#ifdef SCALAR_MISSING
+  float value;
+  const vec3 u = (w.xyz * scalarScale + scalarBias) * vec3(uScalarTexels) - 0.5;
+  if (!fetchZoneScalarOrMissing(u, uZones[zone].cellOffset.xyz, uZones[zone].cellMax.xyz, value)) return false;
+#else
   float value = fetchScalarAt(w.xyz * scalarScale + scalarBias);
+#endif
 #if defined(SCALAR_UNORM16) || defined(SCALAR_UNORM8)
   value = uScalarDecode.x * value + uScalarDecode.y;
 #endif
@@ -268,8 +300,8 @@ bool classifyZoneSampleAt(vec3 scalarScale, vec3 scalarBias, vec4 w, out vec4 rg
   return true;
 }
 
-bool classifyZoneSample(const ZoneParams c, vec4 w, out vec4 rgba) {
-  return classifyZoneSampleAt(c.scalarScale.xyz, c.scalarBias.xyz, w, rgba);
+bool classifyZoneSample(int zone, vec4 w, out vec4 rgba) {
+  return classifyZoneSampleAt(zone, uZones[zone].scalarScale.xyz, uZones[zone].scalarBias.xyz, w, rgba);
 }
 
 // The zones the lookup grid lists for box-relative point p: (first, count) in uZoneList.
@@ -299,7 +331,7 @@ bool sampleZones(vec3 p, out vec4 rgba, out int zone) {
   vec4 w;
 #ifndef OVERLAP
   zone = findZone(p, -1, w);
-  return zone >= 0 && classifyZoneSample(uZones[zone], w, rgba);
+  return zone >= 0 && classifyZoneSample(zone, w, rgba);
 #else
   const uvec2 list = zonesAt(p);
   float best = 3.0e38;
@@ -318,7 +350,7 @@ bool sampleZones(vec3 p, out vec4 rgba, out int zone) {
     holderW = w;
   }
   zone = holder;
-  return holder >= 0 && classifyZoneSample(uZones[holder], holderW, rgba);
+  return holder >= 0 && classifyZoneSample(holder, holderW, rgba);
 #endif
 }
 

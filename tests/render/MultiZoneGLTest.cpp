@@ -13,6 +13,7 @@
 #include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/ReferenceRenderer.h>
 #include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/stream/Quantize.h>
 #include <warpvis/warp/Seams.h>
 #include <warpvis/warp/WarpError.h>
 #include <warpvis/warp/WarpTexture.h>
@@ -26,6 +27,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <span>
 
 namespace warpvis::render {
 namespace {
@@ -408,6 +411,77 @@ TEST(MultiZoneGLTest, Unorm16ScalarsKeepTheirRangeUntilTheZonesOrStepsChange) {
   auto exact = (*r)->render(s);
   ASSERT_TRUE(exact);
   EXPECT_LT(rmse(one->image, exact->image), 0.5);
+}
+
+// NaN nodes in several zones at 16 and 8 bits: code 0 marks them and the samples whose footprint
+// inside their own zone touches one are missing, as float32's NaN texels make them — the frame
+// stays within the quantisation of the float frame, never drawing a NaN node as the low end.
+// Prepared uploads (the daemon's and playback's path) and float values the renderer quantises
+// give the same frame.
+TEST(MultiZoneGLTest, MissingValuesInSeveralZonesStayTransparentAtEveryPrecision) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  HalvedShell shell = halvedShell();
+  Volume& pieces = shell.pieces;
+  for (std::vector<float>& v : pieces.values)
+    for (std::size_t i = 0; i < v.size(); i += 53) v[i] = std::numeric_limits<float>::quiet_NaN();
+  Scene s = shell.scene;
+  auto r = VolumeRenderer::create();
+  ASSERT_TRUE(r);
+  ASSERT_TRUE(pipeline::loadZoneSet(**r, setOf(pieces), pieces.values, 0));
+  auto exact = (*r)->render(s);
+  ASSERT_TRUE(exact) << exact.error().message;
+  // As low-end values instead of NaN: what a missing code that were not tested would draw.
+  std::vector<std::vector<float>> lowEnd = pieces.values;
+  float lo = std::numeric_limits<float>::max();
+  for (const auto& v : lowEnd)
+    for (float x : v)
+      if (!std::isnan(x)) lo = std::min(lo, x);
+  for (auto& v : lowEnd)
+    for (float& x : v)
+      if (std::isnan(x)) x = lo;
+  auto rl = VolumeRenderer::create();
+  ASSERT_TRUE(rl);
+  ASSERT_TRUE(pipeline::loadZoneSet(**rl, setOf(pieces), lowEnd, 0));
+  auto wrong = (*rl)->render(s);
+  ASSERT_TRUE(wrong);
+  const double wrongRmse = rmse(wrong->image, exact->image);
+  ASSERT_GT(wrongRmse, 1.0) << "the NaN nodes must matter to the picture";
+  for (ScalarFormat f : {ScalarFormat::Unorm16, ScalarFormat::Unorm8}) {
+    Scene q = s;
+    q.scalarPrecision = f;
+    auto quantised = (*r)->render(q);
+    ASSERT_TRUE(quantised) << toString(f) << ": " << quantised.error().message;
+    EXPECT_NE(quantised->stats.variant.find("SCALAR_MISSING"), std::string::npos) << quantised->stats.variant;
+    const double e = rmse(quantised->image, exact->image);
+    std::printf("%s: RMSE %.3f against float32 (NaN as the low end: %.3f)\n", toString(f), e, wrongRmse);
+    EXPECT_LT(e, f == ScalarFormat::Unorm16 ? 0.25 : 1.0) << toString(f) << " against float32";
+    EXPECT_LT(e, wrongRmse / 4) << toString(f);
+    // The same step prepared outside (one range over both zones), uploaded as it is.
+    std::vector<float> all;
+    for (const auto& v : pieces.values) all.insert(all.end(), v.begin(), v.end());
+    auto prepared = stream::prepareStep(all, f, stream::finiteRange(all));
+    ASSERT_TRUE(prepared);
+    ASSERT_TRUE(prepared->nanCode);
+    auto rp = VolumeRenderer::create();
+    ASSERT_TRUE(rp);
+    ASSERT_TRUE(pipeline::loadZoneSet(**rp, setOf(pieces), pieces.values, 0));
+    std::size_t offset = 0;
+    for (std::size_t z = 0; z < pieces.values.size(); ++z) {
+      ScalarUpload u;
+      u.format = f;
+      const std::size_t bytes = pieces.values[z].size() * bytesPerValue(f);
+      u.texels = std::span<const std::byte>(prepared->bytes).subspan(offset, bytes);
+      offset += bytes;
+      u.decodeScale = prepared->decodeScale();
+      u.decodeBias = prepared->decodeBias();
+      u.missingCode = true;
+      u.step = 7;
+      ASSERT_TRUE((*rp)->setScalars(z, u));
+    }
+    auto uploaded = (*rp)->render(s);
+    ASSERT_TRUE(uploaded) << uploaded.error().message;
+    EXPECT_EQ(rmse(uploaded->image, quantised->image), 0.0) << toString(f);
+  }
 }
 
 TEST(MultiZoneGLTest, AWarpBuiltForAnotherZoneIsRefusedNamingTheZone) {

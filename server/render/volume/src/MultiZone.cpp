@@ -91,6 +91,7 @@ Result<void> VolumeRenderer::setVolumes(std::vector<ZoneVolume> zones) {
   m->steps.resize(zones.size());
   m->gpuSteps.resize(zones.size());
   m->prepared.resize(zones.size());
+  m->valuesHaveNaN.resize(zones.size());
   m->zones = std::move(zones);
   // The one-zone state goes: one renderer shows one volume at a time.
   mZone.reset();
@@ -127,6 +128,7 @@ Result<void> VolumeRenderer::setScalars(std::size_t zone, std::span<const float>
   }
   if (m.steps[zone] == step && !m.prepared[zone]) return {};
   m.values[zone].assign(values.begin(), values.end());
+  m.valuesHaveNaN[zone] = std::any_of(values.begin(), values.end(), [](float v) { return std::isnan(v); });
   m.steps[zone] = step;
   m.gpuSteps[zone].reset();
   m.prepared[zone].reset();
@@ -158,13 +160,6 @@ Result<void> VolumeRenderer::setScalars(std::size_t zone, const ScalarUpload& up
   }
   if (!std::isfinite(upload.decodeScale) || !std::isfinite(upload.decodeBias)) {
     return makeError(ErrorCode::InvalidArgument, "setScalars: the decode is not finite");
-  }
-  if (upload.missingCode && upload.format != ScalarFormat::Float32) {
-    // The MULTI_ZONE shaders have no missing-code test yet (sample.glsl fetchScalarOrMissing is
-    // one zone's): code 0 would read as the range's low end.
-    return makeError(ErrorCode::InvalidArgument, std::string("setScalars: zone ") + std::to_string(zone) + " '" +
-                                                     g.name() + "' holds NaN values, which " + toString(upload.format) +
-                                                     " scalars of several zones cannot mark yet; use float32");
   }
   const MultiZone::PreparedZone p{
       upload.format,
@@ -387,12 +382,6 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
       for (std::size_t z : visible) all.insert(all.end(), m.values[z].begin(), m.values[z].end());
       auto q = stream::prepareStep(all, format, stream::finiteRange(all));
       if (!q) return q.error();
-      if (q->nanCode) {
-        // The MULTI_ZONE shaders have no missing-code test yet (sample.glsl fetchScalarOrMissing
-        // is one zone's); float32 renders NaN transparent.
-        return makeError(ErrorCode::InvalidArgument, std::string("scalar precision ") + toString(format) +
-                                                         " of several zones cannot hold NaN values yet; use float32");
-      }
       const std::size_t per = bytesPerValue(format);
       std::size_t offset = 0;
       for (std::size_t z : visible) {
@@ -402,7 +391,7 @@ Result<void> VolumeRenderer::ensureZoneTextures(const Scene& scene, const Shader
         m.gpuSteps[z] = m.steps[z];
       }
       m.decode = {q->decodeScale(), q->decodeBias()};
-      m.missing = false;
+      m.missing = q->nanCode;  // code 0 marks NaN (SCALAR_MISSING: featuresFor saw the zones' NaN)
     }
     m.decodeZones = visible;
     g.scalarDecode = m.decode;

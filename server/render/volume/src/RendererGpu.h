@@ -136,6 +136,7 @@ struct VolumeRenderer::MultiZone {
     bool operator==(const PreparedZone&) const = default;
   };
   std::vector<std::optional<PreparedZone>> prepared;
+  std::vector<bool> valuesHaveNaN;  // per zone: its float values hold NaN (quantised: code 0)
   gl::Texture rankAtlas{gl::NoCreate};
   gl::Buffer params{gl::NoCreate};
 

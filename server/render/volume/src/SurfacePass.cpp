@@ -159,7 +159,7 @@ Result<bool> VolumeRenderer::drawSurfaces(const Scene& scene, const glm::mat4& v
   u.set("uOrigin", eye);
   u.set("uForward", forward);
   u.set("uNodeDecode", glm::vec2(g.scalarDecode));
-  u.set("uNodeMissing", !mMulti && g.scalarMissing ? 1.0f : 0.0f);
+  u.set("uNodeMissing", g.scalarMissing ? 1.0f : 0.0f);
   u.set("uLight", glm::vec4(float(kHeadlight.ambient), float(kHeadlight.diffuse), float(kHeadlight.specular),
                             float(kHeadlight.shininess)));
   u.set("uNanColor", glm::vec3(0.5f));

@@ -418,9 +418,20 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   // Quantised here, NaN takes code 0 (ensureScalars); uploads say whether they have it.
   f.scalarMissing = mUploaded ? mGpu->scalarMissing : mScalarsHaveNaN && f.scalarFormat != ScalarFormat::Float32;
   if (mMulti) {
-    // Zones come prepared all alike or not at all (render checks): the first visible one tells.
-    const std::size_t first = scene.zones.empty() ? 0 : scene.zones.front();
-    if (first < mMulti->prepared.size() && mMulti->prepared[first]) f.scalarFormat = mMulti->prepared[first]->format;
+    // Zones come prepared all alike or not at all (render checks): the first visible one tells
+    // the format; any visible zone with NaN at 16 or 8 bits makes the samples test code 0.
+    const MultiZone& m = *mMulti;
+    std::vector<std::size_t> visible = scene.zones;
+    if (visible.empty())
+      for (std::size_t z = 0; z < m.zones.size(); ++z) visible.push_back(z);
+    const std::size_t first = visible.empty() ? 0 : visible.front();
+    const bool prepared = first < m.prepared.size() && m.prepared[first];
+    if (prepared) f.scalarFormat = m.prepared[first]->format;
+    f.scalarMissing =
+        f.scalarFormat != ScalarFormat::Float32 && std::any_of(visible.begin(), visible.end(), [&](std::size_t z) {
+          if (z >= m.zones.size()) return false;
+          return prepared ? m.prepared[z] && m.prepared[z]->missing : bool(m.valuesHaveNaN[z]);
+        });
   }
   f.manualFilter = effectiveFilter(scene) == Filter::Manual;
   f.logMapping = scene.transfer.mapping == Mapping::Log;
