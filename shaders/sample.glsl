@@ -77,12 +77,9 @@ vec4 fetchTrilinear(sampler3D tex, ivec3 texels, vec3 u) {
 #endif
 
 #ifdef SCALAR_MISSING
-// The scalar at lattice coordinates u from the 8 texels a trilinear fetch weighs (fp32 weights),
+// The scalar from the 8 texels of the footprint between texels i0 and i1, weighed by f in fp32,
 // or false when one of them holds code 0 (NaN).
-bool fetchScalarOrMissing(vec3 u, out float value) {
-  const ivec3 i0 = clamp(ivec3(floor(u)), ivec3(0), max(uScalarTexels - 2, ivec3(0)));
-  const vec3 f = clamp(u - vec3(i0), 0.0, 1.0);
-  const ivec3 i1 = min(i0 + 1, uScalarTexels - 1);
+bool footprintOrMissing(ivec3 i0, ivec3 i1, vec3 f, out float value) {
   const float c000 = texelFetch(uScalar, i0, 0).r;
   const float c100 = texelFetch(uScalar, ivec3(i1.x, i0.y, i0.z), 0).r;
   const float c010 = texelFetch(uScalar, ivec3(i0.x, i1.y, i0.z), 0).r;
@@ -96,6 +93,13 @@ bool fetchScalarOrMissing(vec3 u, out float value) {
   value = mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
               f.z);
   return true;
+}
+
+// The scalar at lattice coordinates u (texel i at u = i) as a trilinear fetch weighs it, or
+// false when its footprint touches code 0.
+bool fetchScalarOrMissing(vec3 u, out float value) {
+  const ivec3 i0 = clamp(ivec3(floor(u)), ivec3(0), max(uScalarTexels - 2, ivec3(0)));
+  return footprintOrMissing(i0, min(i0 + 1, uScalarTexels - 1), clamp(u - vec3(i0), 0.0, 1.0), value);
 }
 #endif
 
@@ -263,21 +267,7 @@ bool zoneHolds(const ZoneParams c, vec3 tc, out vec4 w) {
 // corner offset + cellMax), so a neighbour's texels or the atlas's slack never count.
 bool fetchZoneScalarOrMissing(vec3 u, ivec3 offset, ivec3 cellMax, out float value) {
   const ivec3 i0 = offset + clamp(ivec3(floor(u)) - offset, ivec3(0), cellMax);
-  const vec3 f = clamp(u - vec3(i0), 0.0, 1.0);
-  const ivec3 i1 = i0 + 1;
-  const float c000 = texelFetch(uScalar, i0, 0).r;
-  const float c100 = texelFetch(uScalar, ivec3(i1.x, i0.y, i0.z), 0).r;
-  const float c010 = texelFetch(uScalar, ivec3(i0.x, i1.y, i0.z), 0).r;
-  const float c110 = texelFetch(uScalar, ivec3(i1.x, i1.y, i0.z), 0).r;
-  const float c001 = texelFetch(uScalar, ivec3(i0.x, i0.y, i1.z), 0).r;
-  const float c101 = texelFetch(uScalar, ivec3(i1.x, i0.y, i1.z), 0).r;
-  const float c011 = texelFetch(uScalar, ivec3(i0.x, i1.y, i1.z), 0).r;
-  const float c111 = texelFetch(uScalar, i1, 0).r;
-  const float lowest = min(min(min(c000, c100), min(c010, c110)), min(min(c001, c101), min(c011, c111)));
-  if (lowest == 0.0) return false;
-  value = mix(mix(mix(c000, c100, f.x), mix(c010, c110, f.x), f.y), mix(mix(c001, c101, f.x), mix(c011, c111, f.x), f.y),
-              f.z);
-  return true;
+  return footprintOrMissing(i0, i0 + 1, clamp(u - vec3(i0), 0.0, 1.0), value);
 }
 #endif
 

@@ -122,7 +122,9 @@ test('the colour map inverts, imports ParaView JSON and edits its stops', async 
   await page.locator('#cmap-stops button').nth(1).click();
   assert.equal(await page.locator('#cmap-stops .stop').count(), 2);
   // Not JSON: said, and the map stays.
+  // The file is read asynchronously and draws no frame: wait for the note it leaves.
   await page.setInputFiles('#cmap-import', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{nope') });
+  await page.waitForFunction(() => /bad\.json/.test(document.getElementById('cmap-note').textContent), null, { timeout: 10000 });
   assert.match(await page.textContent('#cmap-note'), /bad\.json: not JSON/);
   assert.equal(await page.inputValue('#preset'), 'custom');
   // Back to the preset the later tests expect.
@@ -209,7 +211,8 @@ test('16- and 8-bit scalars change the frame little, and the stats give their er
       const d = difference(exact, await signature(page));
       assert.ok(d < most, `${precision}: mean difference ${d.toFixed(2)} of 255, at most ${most.toFixed(2)}`);
     }
-    assert.match(await page.textContent('#stats'), /scalar error\s*± /);
+    // The overlay redraws on its own timer: wait for it to show the bound.
+    await page.waitForFunction(() => /scalar error\s*± /.test(document.getElementById('stats').textContent), null, { timeout: 10000 });
     await page.waitForFunction(() => /precision=unorm8/.test(location.hash), null, { timeout: 10000 });
   } finally {
     await choose('float32');
