@@ -171,6 +171,20 @@ TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
   EXPECT_EQ(std::filesystem::last_write_time(out / "f000.png"), kept);
 }
 
+// The view `frames --steps 1 --size WxH` renders (its default orbit: azimuth 30, elevation 20).
+daemon::ViewState stepOneView(const OpenedDemo& demo, std::int64_t width, std::int64_t height) {
+  protocol::SceneUpdate u;
+  u.step = 1;
+  u.view = std::array<double, 2>{30.0, 20.0};
+  u.size = std::array<std::int64_t, 2>{width, height};
+  return viewOf(demo.opened, demo.ctx, u);
+}
+
+Result<image::Image> readPng(const std::filesystem::path& file) {
+  const std::string bytes = slurp(file);
+  return image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), file.filename().string());
+}
+
 TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
   const auto out = dir.path() / "bar";
   CliRun r =
@@ -180,17 +194,12 @@ TEST_F(ClientCliGLTest, AScalarBarIsBurnedIntoTheFramesAsTheRendererDrawsIt) {
   ASSERT_EQ(r.code, 0) << r.err;
   auto demo = openDemo(url, descriptor());
   ASSERT_TRUE(demo);
-  protocol::SceneUpdate u;
-  u.step = 1;
-  u.view = std::array<double, 2>{30.0, 20.0};
-  u.size = std::array<std::int64_t, 2>{320, 240};
-  const daemon::ViewState view = viewOf(demo->opened, demo->ctx, u);
+  const daemon::ViewState view = stepOneView(*demo, 320, 240);
   image::Image expected = directRender(*demo->data, view);
   const image::Image bare = expected;
   auto bar = render::drawScalarBar(expected, view.scene.transfer, demo->ctx.fields[view.field]);
   ASSERT_TRUE(bar) << bar.error().message;
-  const std::string bytes = slurp(out / "f000.png");
-  auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), "f000.png");
+  auto got = readPng(out / "f000.png");
   ASSERT_TRUE(got) << got.error().message;
   EXPECT_EQ(image::compareImages(*got, expected)->maxError, 0);
   EXPECT_GT(image::compareImages(*got, bare)->maxError, 100) << "the bar must show";
@@ -205,14 +214,9 @@ TEST_F(ClientCliGLTest, ScalarPrecisionPicksTheStepsStorage) {
   ASSERT_EQ(r.code, 0) << r.err;
   auto demo = openDemo(url, descriptor());
   ASSERT_TRUE(demo);
-  protocol::SceneUpdate u;
-  u.step = 1;
-  u.view = std::array<double, 2>{30.0, 20.0};
-  u.size = std::array<std::int64_t, 2>{160, 120};
-  daemon::ViewState view = viewOf(demo->opened, demo->ctx, u);
+  daemon::ViewState view = stepOneView(*demo, 160, 120);
   view.scene.scalarPrecision = ScalarFormat::Unorm8;
-  const std::string bytes = slurp(out / "f000.png");
-  auto got = image::decodePng(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), "f000.png");
+  auto got = readPng(out / "f000.png");
   ASSERT_TRUE(got) << got.error().message;
   EXPECT_EQ(image::compareImages(*got, directRender(*demo->data, view))->maxError, 0);
   view.scene.scalarPrecision = ScalarFormat::Float32;

@@ -51,10 +51,6 @@ class ByteBudgetLru {
   bool contains(std::uint64_t key) const {
     return std::any_of(mEntries.begin(), mEntries.end(), [&](const Entry& e) { return e.key == key; });
   }
-  void clear() {
-    mEntries.clear();
-    mBytes = 0;
-  }
 
  private:
   struct Entry {
