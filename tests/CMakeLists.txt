@@ -25,7 +25,7 @@ warpvis_add_test(warpvis_core_tests
 
 warpvis_add_test(warpvis_grid_tests
   SOURCES grid/CurvilinearGridTest.cpp grid/SyntheticTest.cpp grid/RawDatasetTest.cpp grid/Plot3dRealDataTest.cpp
-          grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp grid/Plot3dMetaTest.cpp grid/CellQualityTest.cpp
+          grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp grid/Plot3dMetaTest.cpp grid/Plot3dWriteTest.cpp grid/CellQualityTest.cpp
   LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
 
 warpvis_add_test(warpvis_cgns_tests

@@ -474,18 +474,73 @@ TEST(DatasetPlot3dMetaTest, StepsOnOneGridReadLaterStepsOnDemand) {
   EXPECT_TRUE(ds->readScalars(0, 0, 0));  // the first step stays in memory
 }
 
-TEST(DatasetPlot3dMetaTest, MovingGridsAndUnevenStepsAreRefused) {
+TEST(DatasetPlot3dMetaTest, AGridPerStepIsAMovingGridOfGenerations) {
   test::TempDir dir;
   writeGrid(dir.path() / "g0.xyz");
   writeGrid(dir.path() / "g1.xyz", 0.5);
   writeQ(dir.path() / "t0.q", 0.0f);
-  writeQ(dir.path() / "t1.q", 1.0f);
+  writeQ(dir.path() / "t1.q", 1.0f, 10.0f);
+  writeQ(dir.path() / "t2.q", 2.0f, 20.0f);
+  // Steps 0 and 2 share g0.xyz: two generations for three steps.
   writeText(dir.path() / "moving.p3d", p3dDescriptor({{{"time", 0}, {"xyz", "g0.xyz"}, {"q", "t0.q"}},
-                                                      {{"time", 1}, {"xyz", "g1.xyz"}, {"q", "t1.q"}}})
+                                                      {{"time", 1}, {"xyz", "g1.xyz"}, {"q", "t1.q"}},
+                                                      {{"time", 2}, {"xyz", "g0.xyz"}, {"q", "t2.q"}}})
                                            .dump());
-  const std::string moving = openError(dir.path() / "moving.p3d");
-  expectContains(moving, "step 1 (t = 1) names grid 'g1.xyz', step 0 'g0.xyz'");
-  expectContains(moving, "moving grid");
+  auto ds = openOrFail(dir.path() / "moving.p3d");
+  ASSERT_TRUE(ds);
+  EXPECT_TRUE(ds->movingGrid());
+  EXPECT_EQ(ds->gridGenerations(), 2u);
+  EXPECT_EQ(ds->gridGeneration(0), 0u);
+  EXPECT_EQ(ds->gridGeneration(1), 1u);
+  EXPECT_EQ(ds->gridGeneration(2), 0u);
+  auto g1 = ds->readGrid(1);
+  ASSERT_TRUE(g1) << g1.error().message;
+  ASSERT_EQ(g1->size(), 1u);
+  for (std::size_t n = 0; n < kNodes; ++n) {
+    EXPECT_EQ((*g1)[0].coords()[n], boxNode(n) + glm::dvec3(0.5)) << n;
+    EXPECT_EQ(ds->zones()[0].coords()[n], boxNode(n)) << n;
+  }
+  EXPECT_EQ(read(*ds, "density", 1)[3], qValue(0, 3, 10.0f));
+  expectContains(ds->readGrid(2).error().message, "grid generation 2 is out of range (it has 2)");
+  bool noted = false;
+  for (const std::string& n : ds->notes()) noted = noted || n.find("a moving grid: 2 grid files for 3 steps") == 0;
+  EXPECT_TRUE(noted);
+
+  // A grid rewritten with other dims after opening: an error on read, naming the file.
+  fs::copy_file(dir.path() / "g1.xyz", dir.path() / "g1.keep");
+  {
+    std::vector<unsigned char> bytes;
+    appendInts(bytes, {6, 2, 2});
+    appendFloats(bytes, std::vector<float>(3 * kNodes, 1.0f));
+    writeBytes(dir.path() / "g1.xyz", bytes.data(), bytes.size());
+  }
+  auto bad = ds->readGrid(1);
+  ASSERT_FALSE(bad);
+  expectContains(bad.error().message, "g1.xyz block 0 is 6x2x2, g0.xyz 4x3x2; a moving grid keeps its dims");
+  fs::rename(dir.path() / "g1.keep", dir.path() / "g1.xyz");
+}
+
+TEST(DatasetPlot3dMetaTest, GridsThatDoNotFitAndUnevenStepsAreRefused) {
+  test::TempDir dir;
+  writeGrid(dir.path() / "g0.xyz");
+  {
+    std::vector<unsigned char> bytes;  // 5x3x2: another size
+    appendInts(bytes, {5, 3, 2});
+    appendFloats(bytes, std::vector<float>(3 * 30, 1.0f));
+    writeBytes(dir.path() / "wide.xyz", bytes.data(), bytes.size());
+  }
+  writeQ(dir.path() / "t0.q", 0.0f);
+  writeQ(dir.path() / "t1.q", 1.0f);
+  writeText(dir.path() / "wide.p3d", p3dDescriptor({{{"time", 0}, {"xyz", "g0.xyz"}, {"q", "t0.q"}},
+                                                    {{"time", 1}, {"xyz", "wide.xyz"}, {"q", "t1.q"}}})
+                                         .dump());
+  expectContains(openError(dir.path() / "wide.p3d"),
+                 "step 1 (t = 1) names grid 'wide.xyz' (1 block(s), the first 5x3x2), step 0 'g0.xyz' (1, 4x3x2): the "
+                 "grids of a moving grid must have the same blocks and dims");
+  writeGrid(dir.path() / "g1.xyz", 0.5);
+  writeText(dir.path() / "bare.p3d",
+            p3dDescriptor({{{"time", 0}, {"xyz", "g0.xyz"}}, {{"time", 1}, {"xyz", "g1.xyz"}}}).dump());
+  expectContains(openError(dir.path() / "bare.p3d"), "a moving grid needs a field to show");
   writeText(dir.path() / "uneven.p3d",
             p3dDescriptor({{{"time", 0}, {"xyz", "g0.xyz"}, {"q", "t0.q"}}, {{"time", 1}, {"xyz", "g0.xyz"}}}).dump());
   expectContains(openError(dir.path() / "uneven.p3d"), "step 1 (t = 1) names no \"q\" file, step 0 does");
@@ -565,6 +620,32 @@ TEST(DatasetVtkTest, PvdTimesAreStepsAndPartsAreZones) {
   EXPECT_EQ(read(*ds, "T", 1, 0)[3], 4.0f);  // re-read from a1.vts
   EXPECT_EQ(read(*ds, "T", 1, 1)[3], 104.0f);
   EXPECT_EQ(read(*ds, "V_magnitude", 1, 1)[3], 15.0f);
+}
+
+TEST(DatasetVtkTest, PvdPiecesThatMoveTheirPointsAreGridGenerations) {
+  test::TempDir dir;
+  writeText(dir.path() / "a0.vts", boxVts(0.0));
+  writeText(dir.path() / "a1.vts", boxVts(1.0));  // the same points
+  std::string moved = boxVts(2.0);
+  // Shift the first point's x (ascii "0.000000 10.000000 100.000000" starts the Points array).
+  const auto points = moved.find("Name=\"Points\"");
+  const auto first = moved.find(">", points) + 1;
+  moved.replace(first, 8, "0.250000");
+  writeText(dir.path() / "a2.vts", moved);
+  writeText(dir.path() / "moving.pvd", pvd("<DataSet timestep=\"0\" file=\"a0.vts\"/>\n"
+                                           "<DataSet timestep=\"1\" file=\"a1.vts\"/>\n"
+                                           "<DataSet timestep=\"2\" file=\"a2.vts\"/>\n"));
+  auto ds = openOrFail(dir.path() / "moving.pvd");
+  ASSERT_TRUE(ds);
+  EXPECT_EQ(ds->gridGenerations(), 2u);
+  EXPECT_EQ(ds->gridGeneration(1), 0u);
+  EXPECT_EQ(ds->gridGeneration(2), 1u);
+  auto g = ds->readGrid(1);
+  ASSERT_TRUE(g) << g.error().message;
+  EXPECT_EQ((*g)[0].coords()[0], glm::dvec3(0.25, 10.0, 100.0));
+  EXPECT_EQ(ds->zones()[0].coords()[0], glm::dvec3(0.0, 10.0, 100.0));
+  EXPECT_EQ((*g)[0].coords()[1], ds->zones()[0].coords()[1]);
+  EXPECT_EQ(read(*ds, "T", 2, 0)[3], 5.0f);
 }
 
 TEST(DatasetVtkTest, PvdEntriesThatDoNotFitAreRefused) {
@@ -796,8 +877,9 @@ TEST(DatasetRealDataTest, VtkTestP3dIsAMovingGrid) {
        {combustor / "combxyz.bin", combustor / "combq.bin", bluntFin / "bluntfinxyz.bin", bluntFin / "bluntfinq.bin"}) {
     fs::copy_file(f, dir.path() / f.filename());
   }
-  expectContains(openError(dir.path() / "test.p3d"),
-                 "step 1 (t = 4.5) names grid 'bluntfinxyz.bin', step 0 'combxyz.bin'");
+  // Its steps name the combustor's and the blunt fin's grids: no moving grid can be both.
+  expectContains(openError(dir.path() / "test.p3d"), "step 1 (t = 4.5) names grid 'bluntfinxyz.bin' (1 block(s), the "
+                                                     "first 40x32x32), step 0 'combxyz.bin' (1, 57x33x25)");
 }
 
 TEST(DatasetRealDataTest, CombustorVtsPieces) {

@@ -2,6 +2,7 @@
 
 #include "Sources.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <system_error>
@@ -40,7 +41,7 @@ class GeometryDataset final : public Dataset {
  private:
   static Contents contents(std::string name, GridFormat format, std::vector<grid::Zone> zones,
                            std::vector<double> times, std::vector<std::string> notes) {
-    Contents c{std::move(name), format, std::move(zones), {{"x"}, {"y"}, {"z"}}, {}, std::move(notes)};
+    Contents c{std::move(name), format, std::move(zones), {{"x"}, {"y"}, {"z"}}, {}, std::move(notes), {}};
     if (times.empty()) times.push_back(0.0);
     for (double t : times) c.steps.push_back({t});
     c.notes.push_back("no fields in the file: the node coordinates are offered as fields x, y, z");
@@ -76,7 +77,40 @@ Dataset::Dataset(Contents contents)
       mZones(std::move(contents.zones)),
       mFields(std::move(contents.fields)),
       mSteps(std::move(contents.steps)),
-      mNotes(std::move(contents.notes)) {}
+      mNotes(std::move(contents.notes)),
+      mStepGrids(std::move(contents.stepGrids)) {
+  for (std::size_t g : mStepGrids) mGenerations = std::max(mGenerations, g + 1);
+  if (mGenerations == 1) mStepGrids.clear();
+}
+
+Result<std::vector<grid::Zone>> Dataset::readGridFiles(std::size_t generation) const {
+  return makeError(ErrorCode::Internal, "dataset '" + mName + "' has no grid generation " + std::to_string(generation));
+}
+
+Result<std::vector<grid::Zone>> Dataset::readGrid(std::size_t generation) const {
+  if (generation >= mGenerations) {
+    return makeError(ErrorCode::InvalidArgument, "dataset '" + mName + "': grid generation " +
+                                                     std::to_string(generation) + " is out of range (it has " +
+                                                     std::to_string(mGenerations) + ")");
+  }
+  if (generation == 0) return mZones;
+  auto zones = readGridFiles(generation);
+  if (!zones) return zones.error();
+  if (zones->size() != mZones.size()) {
+    return makeError(ErrorCode::BadData, "dataset '" + mName + "': grid generation " + std::to_string(generation) +
+                                             " has " + std::to_string(zones->size()) + " zone(s), the first grid " +
+                                             std::to_string(mZones.size()) + "; a moving grid keeps its zones");
+  }
+  for (std::size_t z = 0; z < zones->size(); ++z) {
+    if ((*zones)[z].dims() != mZones[z].dims()) {
+      return makeError(ErrorCode::BadData, "dataset '" + mName + "': grid generation " + std::to_string(generation) +
+                                               " zone " + std::to_string(z) + " is " + (*zones)[z].dims().toString() +
+                                               ", the first grid's " + mZones[z].dims().toString() +
+                                               "; a moving grid keeps its dims");
+    }
+  }
+  return zones;
+}
 
 Dataset::~Dataset() = default;
 

@@ -62,7 +62,13 @@ class VtkSource final : public Dataset {
       }
     }
     // Every later piece is read once here, so that a series that does not fit together is
-    // refused when it is opened rather than part-way through playing it.
+    // refused when it is opened rather than part-way through playing it. A step whose pieces
+    // move their points starts a grid generation (a moving grid); its first step's pieces are
+    // what readGrid reads again.
+    std::vector<std::vector<glm::dvec3>> previous;
+    for (const vtk::StructuredGrid& g : first) previous.push_back(g.zone.coords());
+    std::vector<std::size_t> generationStart{0};  // the first step of each generation
+    c.stepGrids.push_back(0);
     for (std::size_t s = 1; s < files.size(); ++s) {
       if (files[s].size() != first.size()) {
         std::ostringstream msg;
@@ -70,27 +76,38 @@ class VtkSource final : public Dataset {
             << " " << first.size() << "; every step must have the same parts";
         return makeError(ErrorCode::BadData, msg.str());
       }
+      bool moved = false;
       for (std::size_t z = 0; z < files[s].size(); ++z) {
         auto g = vtk::readVts(files[s][z], options);
         if (!g) return g.error();
         if (auto ok = matches(*g, first[z], files[s][z], files.front()[z], sources); !ok) return ok.error();
-        if (g->zone.coords() != first[z].zone.coords()) {
-          std::ostringstream note;
-          note << files[s][z].filename().string() << " (t = " << times[s] << ") moves the nodes of "
-               << files.front()[z].filename().string() << "; the first step's grid is used for every step";
-          c.notes.push_back(note.str());
+        if (g->zone.coords() != previous[z]) {
+          moved = true;
+          previous[z] = g->zone.coords();
         }
       }
+      if (moved) generationStart.push_back(s);
+      c.stepGrids.push_back(generationStart.size() - 1);
+    }
+    if (generationStart.size() > 1) {
+      c.notes.push_back("a moving grid: the points change " + std::to_string(generationStart.size() - 1) +
+                        " time(s) over " + std::to_string(files.size()) + " steps; each step is shown on its own grid");
     }
     for (vtk::StructuredGrid& g : first) c.zones.push_back(std::move(g.zone));
     if (sources.empty()) {
+      if (generationStart.size() > 1) {
+        return makeError(ErrorCode::InvalidArgument, path.string() +
+                                                         ": the pieces move their points but have no point arrays: "
+                                                         "a moving grid needs a field to show");
+      }
       return makeGeometryDataset(std::move(c.name), c.format, std::move(c.zones), std::move(times), std::move(c.notes));
     }
     for (const FieldSource& f : sources) c.fields.push_back({fieldName(f)});
     for (double t : times) c.steps.push_back({t});
     std::vector<std::vector<vtk::PointArray>> arrays;
     for (vtk::StructuredGrid& g : first) arrays.push_back(std::move(g.pointData));
-    return std::unique_ptr<Dataset>(new VtkSource(std::move(c), std::move(files), options, std::move(arrays)));
+    return std::unique_ptr<Dataset>(
+        new VtkSource(std::move(c), std::move(files), options, std::move(arrays), std::move(generationStart)));
   }
 
   Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const override {
@@ -108,10 +125,25 @@ class VtkSource final : public Dataset {
     return valuesOf(g->pointData[field], what);
   }
 
+ protected:
+  Result<std::vector<grid::Zone>> readGridFiles(std::size_t generation) const override {
+    std::vector<grid::Zone> out;
+    for (const fs::path& piece : mFiles[mGenerationStart[generation]]) {
+      auto g = vtk::readVts(piece, mOptions);
+      if (!g) return g.error();
+      out.push_back(std::move(g->zone));
+    }
+    return out;
+  }
+
  private:
   VtkSource(Contents c, std::vector<std::vector<fs::path>> files, vtk::Options options,
-            std::vector<std::vector<vtk::PointArray>> first)
-      : Dataset(std::move(c)), mFiles(std::move(files)), mOptions(options), mFirst(std::move(first)) {}
+            std::vector<std::vector<vtk::PointArray>> first, std::vector<std::size_t> generationStart)
+      : Dataset(std::move(c)),
+        mFiles(std::move(files)),
+        mOptions(options),
+        mFirst(std::move(first)),
+        mGenerationStart(std::move(generationStart)) {}
 
   static Result<void> matches(const vtk::StructuredGrid& g, const vtk::StructuredGrid& first, const fs::path& file,
                               const fs::path& firstFile, const std::vector<FieldSource>& sources) {
@@ -144,6 +176,7 @@ class VtkSource final : public Dataset {
   vtk::Options mOptions;
   // The first step's arrays, [zone][field]; later steps are re-read per call.
   std::vector<std::vector<vtk::PointArray>> mFirst;
+  std::vector<std::size_t> mGenerationStart;  // per grid generation, its first step
 };
 
 }  // namespace

@@ -95,8 +95,16 @@ double DatasetStepSource::stepTime(std::size_t step) const {
 Result<std::vector<float>> DatasetStepSource::readValues(std::size_t step, std::size_t zone) const {
   return mData->readScalars(mField, step, zone);
 }
-Result<grid::Zone> DatasetStepSource::readZone(std::size_t, std::size_t zone) const {
-  return mData->zones()[zone];
+Result<grid::Zone> DatasetStepSource::readZone(std::size_t step, std::size_t zone) const {
+  const std::size_t generation = mData->gridGeneration(step);
+  if (generation == 0) return mData->zones()[zone];
+  // Every zone of the generation is read for one: moving PLOT3D grids are one file.
+  auto zones = mData->readGrid(generation);
+  if (!zones) return zones.error();
+  return std::move((*zones)[zone]);
+}
+bool DatasetStepSource::movingGrid() const {
+  return mData->movingGrid();
 }
 
 // --- MemoryStepSource ----------------------------------------------------------------------------

@@ -6,12 +6,13 @@
 // Formats, decided from the file name alone (classifyGridFile, the only place that does so):
 //   .json            warpvis-raw descriptor: its fields and steps. Every field must have the same
 //                    step times (one time axis); a descriptor whose fields disagree is refused.
-//   .p3d             VTK's PLOT3D descriptor: its steps, each a Q and/or function file on one
-//                    grid. A descriptor naming a different grid per step (a moving grid) is
-//                    refused for now.
+//   .p3d             VTK's PLOT3D descriptor: its steps, each a Q and/or function file on a
+//                    grid file. Steps naming different grid files are a moving grid (below);
+//                    every grid must have step 0's block dims.
 //   .vts / .pvd      VTK StructuredGrid: scalar point arrays by name, arrays of several
 //                    components as "NAME_magnitude". A .pvd's distinct times are the steps and
-//                    the parts of its first time the zones; later entries must match their dims.
+//                    the parts of its first time the zones; later entries must match their dims
+//                    and may move their points (a moving grid, below).
 //                    A .vts with OpenOptions::pieces is one step whose zones are those pieces;
 //   .vtm             a VTK multiblock: its .vts leaves (nested blocks too) are the zones of one step.
 //   .cgns[.gz]       CGNS: structured zones of the first base, FlowSolution_t nodes as steps;
@@ -25,6 +26,12 @@
 // Values are converted to float32 on read; a finite value outside float32's range is an error,
 // not an infinity. NaN and infinities are kept as read (a PLOT3D Mach number where the pressure
 // is negative is NaN): the renderer treats NaN as transparent.
+//
+// Moving grids. Each step belongs to a grid generation: the steps of one generation share node
+// positions (a .p3d's steps naming one grid file; a .pvd's consecutive steps whose pieces have
+// the same points). Generation 0 is zones(); later ones are read on demand (readGrid), with the
+// dims of zones(). A fixed grid has one generation. PLOT3D quantities derived with the grid's
+// metrics (vorticity, …) use the step's own grid.
 //
 // Memory: zones (24 bytes per node) stay in memory. Field values are read on demand where the
 // format allows: warpvis-raw reads the step file per readScalars call; PLOT3D keeps the first
@@ -85,6 +92,14 @@ class Dataset {
   // Choices made while opening (cell data averaged to nodes, fields left out, PLOT3D freestream).
   const std::vector<std::string>& notes() const { return mNotes; }
 
+  // The grid generations (1: a fixed grid) and the one of each step.
+  std::size_t gridGenerations() const { return mGenerations; }
+  std::size_t gridGeneration(std::size_t step) const { return mStepGrids.empty() ? 0 : mStepGrids.at(step); }
+  bool movingGrid() const { return mGenerations > 1; }
+  // The zones of `generation` (0: zones()), read from its files per call; errors name the
+  // generation's file and what does not match zones() (their count, names' order, dims).
+  Result<std::vector<grid::Zone>> readGrid(std::size_t generation) const;
+
   // Field `field` at step `step` in zone `zone`: one value per node of the zone, i fastest.
   // Indices out of range are an InvalidArgument error naming the valid range.
   virtual Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const = 0;
@@ -101,8 +116,11 @@ class Dataset {
     std::vector<FieldInfo> fields;
     std::vector<StepInfo> steps;
     std::vector<std::string> notes;
+    std::vector<std::size_t> stepGrids;  // moving grids: each step's generation, 0, 1, … in order of first use
   };
   explicit Dataset(Contents contents);
+  // A moving grid's later generations (1 … gridGenerations() - 1), as their files hold them.
+  virtual Result<std::vector<grid::Zone>> readGridFiles(std::size_t generation) const;
 
   // The range check every readScalars does first.
   Result<void> checkIndices(std::size_t field, std::size_t step, std::size_t zone) const;
@@ -114,6 +132,8 @@ class Dataset {
   std::vector<FieldInfo> mFields;
   std::vector<StepInfo> mSteps;
   std::vector<std::string> mNotes;
+  std::vector<std::size_t> mStepGrids;
+  std::size_t mGenerations = 1;
 };
 
 // Opens `path` as its name says (see classifyGridFile). Errors name the file and what is wrong.

@@ -60,8 +60,8 @@ class StepSource {
 };
 
 // A field of a dataset. The dataset's readers re-read the step's file per call and keep no
-// cache, which is what makes this thread-safe; its grid is fixed (the dataset layer refuses
-// moving-grid descriptors and .pvd series whose pieces change dims).
+// cache, which is what makes this thread-safe. A moving grid (Dataset::movingGrid) gives each
+// step its generation's zones.
 class DatasetStepSource final : public StepSource {
  public:
   static Result<std::unique_ptr<DatasetStepSource>> create(std::shared_ptr<const dataset::Dataset> data,
@@ -71,6 +71,7 @@ class DatasetStepSource final : public StepSource {
   grid::Dims dims(std::size_t zone) const override;
   std::size_t stepCount() const override;
   double stepTime(std::size_t step) const override;
+  bool movingGrid() const override;
 
  protected:
   Result<std::vector<float>> readValues(std::size_t step, std::size_t zone) const override;
