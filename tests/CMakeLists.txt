@@ -111,7 +111,7 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_daemon_tests LABEL gl
     SOURCES daemon/DaemonGLTest.cpp
     LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_pipeline
-         warpvis::warpvis_grid warpvis::warpvis_image Boost::headers)
+         warpvis::warpvis_stream warpvis::warpvis_grid warpvis::warpvis_image Boost::headers)
 endif()
 
 # Command-line behaviour of the executables, as a user sees it.

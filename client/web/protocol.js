@@ -135,10 +135,10 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
         "type": "float32"
       },
       {
-        "name": "reserved2",
+        "name": "grid_ms",
         "offset": 68,
         "size": 4,
-        "type": "uint32"
+        "type": "float32"
       }
     ],
     "flags": {

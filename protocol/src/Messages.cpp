@@ -425,7 +425,7 @@ const HeaderField kHeaderFields[] = {
     {"reserved", 26, 2, "uint16"},      {"sequence", 28, 4, "uint32"},       {"time", 32, 8, "float64"},
     {"queue_ms", 40, 4, "float32"},     {"render_ms", 44, 4, "float32"},     {"readback_ms", 48, 4, "float32"},
     {"encode_ms", 52, 4, "float32"},    {"warp_error_px", 56, 4, "float32"}, {"payload_bytes", 60, 4, "uint32"},
-    {"scalar_error", 64, 4, "float32"}, {"reserved2", 68, 4, "uint32"},
+    {"scalar_error", 64, 4, "float32"}, {"grid_ms", 68, 4, "float32"},
 };
 
 }  // namespace
@@ -451,6 +451,7 @@ std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& h, std::span<const
   putLE<float>(p + 56, h.warpErrorPx);
   putLE<std::uint32_t>(p + 60, static_cast<std::uint32_t>(payload.size()));
   putLE<float>(p + 64, h.scalarError);
+  putLE<float>(p + 68, h.gridMs);
   if (!payload.empty()) std::memcpy(p + kFrameHeaderBytes, payload.data(), payload.size());
   return out;
 }
@@ -486,6 +487,7 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   h.warpErrorPx = getLE<float>(p + 56);
   h.payloadBytes = getLE<std::uint32_t>(p + 60);
   h.scalarError = getLE<float>(p + 64);
+  h.gridMs = getLE<float>(p + 68);
   if (h.payloadBytes != m.size() - kFrameHeaderBytes) {
     return makeError(ErrorCode::BadData, "frame: header says " + std::to_string(h.payloadBytes) +
                                              " payload bytes, message has " +

@@ -1,7 +1,7 @@
 # warpvisd's engine as a library (sessions, scheduling, dataset store, metrics), so the
 # integration tests run the whole daemon in-process; main.cpp only parses flags.
 warpvis_add_library(warpvis_daemon
-  SOURCES src/Metrics.cpp src/ViewState.cpp src/DatasetStore.cpp src/FrameScheduler.cpp src/GlFrameRenderer.cpp src/RenderService.cpp
+  SOURCES src/Metrics.cpp src/ViewState.cpp src/DatasetStore.cpp src/GridGenerations.cpp src/FrameScheduler.cpp src/GlFrameRenderer.cpp src/RenderService.cpp
           src/ClientSession.cpp
           src/Daemon.cpp src/LiveDatasets.cpp
   PUBLIC_DEPS warpvis::warpvis_quantize warpvis::warpvis_service warpvis::warpvis_protocol warpvis::warpvis_catalog warpvis::warpvis_dataset

@@ -11,6 +11,7 @@
 #include <warpvis/image/Compare.h>
 #include <warpvis/pipeline/ZoneRender.h>
 #include <warpvis/render/VolumeRenderer.h>
+#include <warpvis/stream/MovingShell.h>
 #include <warpvis/warp/Warp.h>
 
 #include "GlTestContext.h"
@@ -837,6 +838,141 @@ TEST_F(MultiZoneDaemonGLTest, AClosedOGridIsSplitAtItsSeamAndSaysSo) {
   auto same = image::compareImages(*image, directRender(data->root() / "ring" / "ring.json", view));
   ASSERT_TRUE(same);
   EXPECT_LE(same->rmse, 0.5);
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+// A moving grid written as a solver writes one: a .p3d whose steps name their own grid files,
+// a new grid every two steps (6 steps, 3 generations), the shell turning and breathing.
+struct MovingData {
+  test::TempDir dir;
+  std::filesystem::path root() const { return dir.path() / "data"; }
+  std::filesystem::path descriptor;
+  MovingData() {
+    stream::MovingShellParams p;
+    p.shell.dims = {24, 20, 16};
+    p.steps = 6;
+    p.timeStep = 0.25;
+    p.angularVelocity = 0.6;  // 0.3 rad per generation: far more than a pixel at the rim
+    auto written = stream::writeMovingShellPlot3d(root() / "moving", "shell", p, 2);
+    EXPECT_TRUE(written) << (written ? "" : written.error().message);
+    descriptor = written ? *written : std::filesystem::path{};
+  }
+};
+
+// Renders `step` here on the grid of its own generation, with generation 0's warp resolution
+// (the daemon keeps one resolution for every generation): what the daemon's frame must be.
+image::Image directRenderOnOwnGrid(const std::filesystem::path& descriptor, const ViewState& view) {
+  auto ds = dataset::openDataset(descriptor);
+  EXPECT_TRUE(ds);
+  pipeline::ZoneSetOptions o;
+  o.warpVoxels = kWarpVoxels;
+  auto first = pipeline::prepareZoneSet((*ds)->zones(), o);
+  EXPECT_TRUE(first);
+  o.resolution = first->pieces.front().warp->res;
+  auto grid = (*ds)->readGrid((*ds)->gridGeneration(view.scene.step));
+  EXPECT_TRUE(grid) << (grid ? "" : grid.error().message);
+  auto set = pipeline::prepareZoneSet(*grid, o);
+  EXPECT_TRUE(set);
+  auto values = pipeline::readPieceScalars(**ds, view.field, view.scene.step, *set);
+  EXPECT_TRUE(values);
+  auto renderer = render::VolumeRenderer::create();
+  EXPECT_TRUE(renderer);
+  EXPECT_TRUE(pipeline::loadZoneSet(**renderer, *set, *values, 1));
+  auto frame = (*renderer)->render(view.scene);
+  EXPECT_TRUE(frame) << (frame ? "" : frame.error().message);
+  return frame ? frame->image : image::Image{};
+}
+
+class MovingGridDaemonGLTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    WARPVIS_REQUIRE_GL_CONTEXT();
+    data = std::make_unique<MovingData>();
+    DaemonOptions o;
+    o.server.port = 0;
+    o.dataRoot = data->root();
+    o.store.warpCacheDir = data->dir.path() / "cache";
+    o.store.defaultWarpVoxels = kWarpVoxels;
+    o.render.encoderThreads = 2;
+    auto d = Daemon::start(o);
+    ASSERT_TRUE(d) << d.error().message;
+    daemon = std::move(*d);
+  }
+  std::unique_ptr<MovingData> data;
+  std::unique_ptr<Daemon> daemon;
+};
+
+TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsOnItsOwnGrid) {
+  auto c = connectTo(*daemon);
+  ASSERT_TRUE(c);
+  const json openedJson = answerJson(*c, req(protocol::Open{"moving/shell", {}, {}, {}}));
+  auto opened = protocol::openedFromJson(openedJson);
+  ASSERT_TRUE(opened) << openedJson.dump();
+  ASSERT_EQ(opened->times.size(), 6u);
+  bool noted = false;
+  for (const std::string& n : opened->notes) noted = noted || n.find("a moving grid of 3 generations") == 0;
+  EXPECT_TRUE(noted) << openedJson.dump();
+  const Frame first = answerFrame(*c, req(pngScene(80, 60)));
+  EXPECT_EQ(first.header.gridMs, 0.0f);  // the grid the open uploaded
+
+  protocol::Play p;
+  p.fps = 50;
+  p.loop = false;
+  auto id = c->send(req(p));
+  ASSERT_TRUE(id);
+  std::map<std::uint32_t, Frame> frames;
+  bool stopped = false;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (!stopped && std::chrono::steady_clock::now() < deadline) {
+    auto m = c->read(60s);
+    ASSERT_TRUE(m) << m.error().message;
+    if (auto* f = std::get_if<Frame>(&*m)) {
+      frames[f->header.step] = std::move(*f);
+    } else {
+      const json& j = std::get<json>(*m);
+      ASSERT_EQ(j["type"], "play_state") << j.dump();
+      stopped = !j["playing"].get<bool>();
+    }
+  }
+  ASSERT_TRUE(stopped);
+  ASSERT_EQ(frames.size(), 6u);
+  // Generations 1 and 2 were built once each (generation 0 by the open) and uploaded once each,
+  // at their first step; the frames of the steps after show no grid change.
+  EXPECT_EQ(daemon->metrics().gridBuilds.load(), 2u);
+  EXPECT_EQ(daemon->metrics().gridUploads.load(), 2u);
+  for (std::uint32_t s : {1u, 3u, 5u}) EXPECT_EQ(frames[s].header.gridMs, 0.0f) << "step " << s;
+  for (std::uint32_t s : {2u, 4u}) EXPECT_GT(frames[s].header.gridMs, 0.0f) << "step " << s;
+
+  const ViewContext ctx = contextOf(data->descriptor);
+  for (std::uint32_t s : {0u, 3u, 5u}) {
+    ViewState view = viewFrom(opened->scene, ctx);
+    view.scene.width = 80;
+    view.scene.height = 60;
+    view.scene.step = s;
+    auto got = frames[s].decode();
+    ASSERT_TRUE(got) << got.error().message;
+    auto own = image::compareImages(*got, directRenderOnOwnGrid(data->descriptor, view));
+    ASSERT_TRUE(own);
+    EXPECT_EQ(own->maxError, 0) << "step " << s << " RMSE " << own->rmse;
+    if (s > 0) {
+      // The same values on generation 0's grid are another picture: the test can tell.
+      auto firstGrid = image::compareImages(*got, directRender(data->descriptor, view));
+      ASSERT_TRUE(firstGrid);
+      EXPECT_GT(firstGrid->rmse, 2.0) << "step " << s;
+    }
+  }
+
+  // Scrubbing back to a generation evicted or kept: the frame is still that step's own grid.
+  protocol::SceneUpdate back = pngScene(80, 60);
+  back.step = 2;
+  Frame again = answerFrame(*c, req(back));
+  EXPECT_GT(again.header.gridMs, 0.0f);                // generation 1 again, after generation 2
+  EXPECT_EQ(daemon->metrics().gridBuilds.load(), 2u);  // kept: no new build
 }
 
 }  // namespace

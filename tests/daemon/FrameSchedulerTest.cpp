@@ -114,7 +114,8 @@ struct Drawn {
 // Draws nothing: a 2×2 image, and a record of what it was asked.
 class NullRenderer final : public FrameRenderer {
  public:
-  Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const stream::PreparedStep& step) override {
+  Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const stream::PreparedStep& step,
+                               const GridGeneration*) override {
     EXPECT_EQ(step.step, view.scene.step);
     drawn.push_back({view.scene.step, view.scene.camera.position.x});
     if (failNext) {

@@ -878,8 +878,9 @@ TEST(DatasetRealDataTest, VtkTestP3dIsAMovingGrid) {
     fs::copy_file(f, dir.path() / f.filename());
   }
   // Its steps name the combustor's and the blunt fin's grids: no moving grid can be both.
-  expectContains(openError(dir.path() / "test.p3d"), "step 1 (t = 4.5) names grid 'bluntfinxyz.bin' (1 block(s), the "
-                                                     "first 40x32x32), step 0 'combxyz.bin' (1, 57x33x25)");
+  expectContains(openError(dir.path() / "test.p3d"),
+                 "step 1 (t = 4.5) names grid 'bluntfinxyz.bin' (1 block(s), the "
+                 "first 40x32x32), step 0 'combxyz.bin' (1, 57x33x25)");
 }
 
 TEST(DatasetRealDataTest, CombustorVtsPieces) {

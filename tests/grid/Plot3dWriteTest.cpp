@@ -66,7 +66,8 @@ TEST(Plot3dWriteTest, ADescriptorPerStepAndBadArgumentsAreNamed) {
   const std::vector<Zone> zones = twoShells();
   ASSERT_TRUE(writeGrid(dir.path() / "g.xyz", zones));
   std::vector<std::vector<std::vector<float>>> variables;
-  for (const Zone& z : zones) variables.push_back({std::vector<float>(static_cast<std::size_t>(z.dims().nodes()), 1.f)});
+  for (const Zone& z : zones)
+    variables.push_back({std::vector<float>(static_cast<std::size_t>(z.dims().nodes()), 1.f)});
   ASSERT_TRUE(writeFunction(dir.path() / "a.f", zones, variables));
   ASSERT_TRUE(writeMeta(dir.path() / "s.p3d", {{0.5, "g.xyz", "a.f"}, {1.5, "g.xyz", "a.f"}}));
   auto meta = readMeta(dir.path() / "s.p3d");
@@ -76,13 +77,16 @@ TEST(Plot3dWriteTest, ADescriptorPerStepAndBadArgumentsAreNamed) {
   EXPECT_EQ(meta->steps[1].grid, dir.path() / "g.xyz");
   EXPECT_EQ(*meta->steps[0].function, dir.path() / "a.f");
 
-  EXPECT_NE(writeMeta(dir.path() / "t.p3d", {{1.0, "g.xyz", {}}, {1.0, "g.xyz", {}}}).error().message.find(
-                "step 1's time does not exceed the previous one's"),
+  EXPECT_NE(writeMeta(dir.path() / "t.p3d", {{1.0, "g.xyz", {}}, {1.0, "g.xyz", {}}})
+                .error()
+                .message.find("step 1's time does not exceed the previous one's"),
             std::string::npos);
   variables[1].front().pop_back();
-  EXPECT_NE(writeFunction(dir.path() / "b.f", zones, variables).error().message.find("block 1 has 89 values for 90 nodes"),
+  EXPECT_NE(
+      writeFunction(dir.path() / "b.f", zones, variables).error().message.find("block 1 has 89 values for 90 nodes"),
+      std::string::npos);
+  EXPECT_NE(writeGrid(dir.path() / "none" / "g.xyz", zones).error().message.find("cannot be created"),
             std::string::npos);
-  EXPECT_NE(writeGrid(dir.path() / "none" / "g.xyz", zones).error().message.find("cannot be created"), std::string::npos);
 }
 
 }  // namespace

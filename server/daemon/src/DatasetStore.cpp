@@ -178,6 +178,7 @@ DatasetStore::~DatasetStore() = default;
 
 void DatasetStore::stop() {
   cancelOpens();  // builds stop within a task: joining the builder is bounded
+  mGridCancel = true;
   mBuilder.stop();
   mReader.stop();
 }
@@ -253,8 +254,6 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   ds->name = name;
   ds->notes = (*data)->notes();
   const auto& zones = (*data)->zones();
-  std::optional<warp::WarpCache> cache;
-  if (!mOptions.warpCacheDir.empty()) cache.emplace(mOptions.warpCacheDir);
   // The pipeline's pieces (zones that close on themselves split at their seams, flat zones left
   // out with a note); their warps come from one budget shared by all, through the cache below.
   for (const grid::Zone& zone : zones) {
@@ -287,34 +286,24 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
                 "warp " + params.resolution.toString() + " of zone " + std::to_string(z + 1) + "/" +
                     std::to_string(ds->zones.size())});
     };
-    const auto t0 = std::chrono::steady_clock::now();
-    ZoneWarp zw;
-    if (cache) {
-      auto lookup = cache->get(*zone, params, warp::Storage::Float32, {100'000, 1, 0}, report);
-      if (!lookup && lookup.error().code == ErrorCode::Cancelled) return cancelled();
-      if (!lookup) return lookup.error();
-      auto w = warp::warpFromStored(lookup->warp);
-      if (!w) return w.error();
-      zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
-      zw.summary.cached = lookup->hit;
-      zw.summary.errorMeanPct = lookup->warp.error.mean;
-      zw.summary.errorMaxPct = lookup->warp.error.max;
-      (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
-    } else {
-      auto w = warp::buildWarp(*zone, params, std::int64_t{8} << 30, report);
-      if (!w && w.error().code == ErrorCode::Cancelled) return cancelled();
-      if (!w) return w.error();
-      zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
-      mMetrics.warpCacheMisses++;
-    }
-    zw.summary.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
-    zw.summary.method = warp::toString(params.method);
-    zw.maxErrorWorld = zw.summary.errorMaxPct / 100.0 * glm::length(zone->bounds().size());
-    if (auto warning = warpWarning(*zone, *zw.warp, zw.maxErrorWorld, zw.summary.errorMaxCells)) {
+    auto zw = zoneWarp(*zone, params, report);
+    if (!zw && zw.error().code == ErrorCode::Cancelled) return cancelled();
+    if (!zw) return zw.error();
+    if (auto warning = warpWarning(*zone, *zw->warp, zw->maxErrorWorld, zw->summary.errorMaxCells)) {
       ds->warnings.push_back(*warning);
     }
-    ds->warps.push_back(std::move(zw));
+    ds->warps.push_back(std::move(*zw));
+  }
+  ds->warpMethod = warp.method;
+  if ((*data)->movingGrid()) {
+    auto first = std::make_shared<GridGeneration>();
+    first->zones = ds->zones;
+    first->warps = ds->warps;
+    first->costReported = true;  // the open reported it
+    ds->firstGrid = std::move(first);
+    ds->notes.push_back("a moving grid of " + std::to_string((*data)->gridGenerations()) +
+                        " generations: each one's warps are built when playback nears it (kept: " +
+                        std::to_string(mOptions.gridGenerations) + ")");
   }
   for (const dataset::FieldInfo& f : (*data)->fields()) ds->context.fields.push_back(f.name);
   ds->context.steps = (*data)->steps().size();
@@ -329,9 +318,54 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   return std::shared_ptr<const OpenedDataset>(ds);
 }
 
+Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::BuildParams& params,
+                                        const std::function<void(double)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ZoneWarp zw;
+  if (!mOptions.warpCacheDir.empty()) {
+    warp::WarpCache cache(mOptions.warpCacheDir);
+    auto lookup = cache.get(zone, params, warp::Storage::Float32, {100'000, 1, 0}, progress);
+    if (!lookup) return lookup.error();
+    auto w = warp::warpFromStored(lookup->warp);
+    if (!w) return w.error();
+    zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
+    zw.summary.cached = lookup->hit;
+    zw.summary.errorMeanPct = lookup->warp.error.mean;
+    zw.summary.errorMaxPct = lookup->warp.error.max;
+    (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
+  } else {
+    auto w = warp::buildWarp(zone, params, std::int64_t{8} << 30, progress);
+    if (!w) return w.error();
+    zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
+    mMetrics.warpCacheMisses++;
+  }
+  zw.summary.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  zw.summary.resolution = {params.resolution.nx, params.resolution.ny, params.resolution.nz};
+  zw.summary.method = warp::toString(params.method);
+  zw.maxErrorWorld = zw.summary.errorMaxPct / 100.0 * glm::length(zone.bounds().size());
+  return zw;
+}
+
 StepFetch DatasetStore::fetch(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t stepIndex,
                               const std::vector<std::size_t>& zones, ScalarFormat format,
                               const std::function<void()>& ready) {
+  StepFetch out = fetchScalars(ds, field, stepIndex, zones, format, ready);
+  if (!ds->firstGrid || out.error) return out;
+  // A moving grid's step is in when its generation is built too (asked for alongside the read).
+  GridFetch grid = fetchGrid(ds, ds->data->gridGeneration(stepIndex), ready, WorkQueue::Priority::Urgent);
+  if (grid.error) {
+    out.step = nullptr;
+    out.error = std::move(grid.error);
+  } else if (!grid.grid) {
+    out.step = nullptr;  // waiting for the build; `ready` comes when it is in
+  }
+  out.grid = std::move(grid.grid);
+  return out;
+}
+
+StepFetch DatasetStore::fetchScalars(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field,
+                                     std::size_t stepIndex, const std::vector<std::size_t>& zones, ScalarFormat format,
+                                     const std::function<void()>& ready) {
   StepKey key{ds->id, field, stepIndex, format, zones};
   StepFetch out;
   {
@@ -357,13 +391,27 @@ void DatasetStore::readAhead(const std::shared_ptr<const OpenedDataset>& ds, std
   std::size_t nodes = 0;
   for (std::size_t z : zones) nodes += static_cast<std::size_t>(ds->zones[z]->dims().nodes());
   const std::size_t footprint = nodes * bytesPerValue(format);
-  std::lock_guard lock(mStepMutex);
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    if ((k + 1) * footprint > mOptions.stepCacheBytes / 2) break;
-    const StepKey key{ds->id, field, steps[k], format, zones};
-    if (mSteps.count(key) || mStepErrors.count(key)) continue;
-    queueRead(ds, key, nullptr, WorkQueue::Priority::Normal);
+  {
+    std::lock_guard lock(mStepMutex);
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      if ((k + 1) * footprint > mOptions.stepCacheBytes / 2) break;
+      const StepKey key{ds->id, field, steps[k], format, zones};
+      if (mSteps.count(key) || mStepErrors.count(key)) continue;
+      queueRead(ds, key, nullptr, WorkQueue::Priority::Normal);
+    }
   }
+  if (!ds->firstGrid || !mOptions.gridReadAhead) return;
+  // A moving grid's next generations, built while this one plays; as many as leave the shown
+  // one and the one before it in the cache (gridGenerations - 2, at least one).
+  const std::size_t room = std::max<std::size_t>(1, mOptions.gridGenerations > 2 ? mOptions.gridGenerations - 2 : 1);
+  std::vector<std::size_t> generations;
+  for (std::size_t step : steps) {
+    const std::size_t g = ds->data->gridGeneration(step);
+    if (g == 0 || std::find(generations.begin(), generations.end(), g) != generations.end()) continue;
+    if (generations.size() == room) break;
+    generations.push_back(g);
+  }
+  for (std::size_t g : generations) fetchGrid(ds, g, nullptr, WorkQueue::Priority::Normal);
 }
 
 void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key,

@@ -333,7 +333,7 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   lock.unlock();
 
-  auto frame = renderer.render(*job.dataset, job.view, *step.step);
+  auto frame = renderer.render(*job.dataset, job.view, *step.step, step.grid.get());
   if (!frame) return fail(frame.error());
   const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
@@ -351,12 +351,19 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);
   header.renderMs = static_cast<float>(frame->drawSeconds * 1e3);
   header.readbackMs = static_cast<float>(frame->readbackSeconds * 1e3);
+  // The zones and warps drawn: the dataset's, or a moving grid's generation of this step.
+  const auto& zones = step.grid ? step.grid->zones : job.dataset->zones;
+  const auto& warps = step.grid ? step.grid->warps : job.dataset->warps;
   double warpErrorPx = 0.0;  // the worst of the visible zones
   for (std::size_t z : job.visible) {
-    warpErrorPx = std::max(
-        warpErrorPx, errorInPixels(view.scene, job.dataset->zones[z]->bounds(), job.dataset->warps[z].maxErrorWorld));
+    warpErrorPx = std::max(warpErrorPx, errorInPixels(view.scene, zones[z]->bounds(), warps[z].maxErrorWorld));
   }
   header.warpErrorPx = static_cast<float>(warpErrorPx);
+  if (frame->gridChanged) {
+    // What showing this generation cost: its upload, and its build the first time it is shown.
+    const bool firstShown = step.grid && !step.grid->costReported.exchange(true);
+    header.gridMs = static_cast<float>((frame->gridUploadSeconds + (firstShown ? step.grid->buildSeconds : 0.0)) * 1e3);
+  }
   header.scalarError = static_cast<float>(step.step->error.bound);
   header.sequence = s.sequence++;
 

@@ -3,6 +3,8 @@
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/render/ScalarBar.h>
 
+#include <chrono>
+
 namespace warpvis::daemon {
 
 namespace {
@@ -19,13 +21,24 @@ std::size_t estimateBytes(const OpenedDataset& ds) {
   return bytes;
 }
 
+// Every zone of a dataset (or of a moving grid's generation) as one volume, rendered in one pass.
+std::vector<render::ZoneVolume> volumesOf(const OpenedDataset& ds,
+                                          const std::vector<std::shared_ptr<const grid::Zone>>& zones,
+                                          const std::vector<ZoneWarp>& warps) {
+  std::vector<render::ZoneVolume> out;
+  for (std::size_t z = 0; z < zones.size(); ++z) {
+    out.push_back({zones[z], warps[z].warp, render::ZoneOrigin{ds.sources[z].datasetZone, ds.sources[z].range}});
+  }
+  return out;
+}
+
 }  // namespace
 
 GlFrameRenderer::GlFrameRenderer(std::size_t gpuBudgetBytes, Metrics& metrics)
     : mMetrics(metrics), mVolumes(gpuBudgetBytes) {}
 
-Result<render::VolumeRenderer*> GlFrameRenderer::volumeOf(const OpenedDataset& dataset) {
-  if (render::VolumeRenderer* found = mVolumes.find(dataset.id)) {
+Result<GlFrameRenderer::Volume*> GlFrameRenderer::volumeOf(const OpenedDataset& dataset) {
+  if (Volume* found = mVolumes.find(dataset.id)) {
     mMetrics.gpuCacheHits++;
     return found;
   }
@@ -34,23 +47,34 @@ Result<render::VolumeRenderer*> GlFrameRenderer::volumeOf(const OpenedDataset& d
   ro.programs = mPrograms;  // variants compiled once for every dataset
   auto renderer = render::VolumeRenderer::create(ro);
   if (!renderer) return renderer.error();
-  // Every zone of the dataset is one volume, rendered in one pass.
-  std::vector<render::ZoneVolume> zones;
-  for (std::size_t z = 0; z < dataset.zones.size(); ++z) {
-    zones.push_back({dataset.zones[z], dataset.warps[z].warp,
-                     render::ZoneOrigin{dataset.sources[z].datasetZone, dataset.sources[z].range}});
-  }
-  if (auto ok = (*renderer)->setVolumes(std::move(zones)); !ok) return ok.error();
-  render::VolumeRenderer* volume = renderer->get();
-  mMetrics.gpuEvictions += mVolumes.insert(dataset.id, std::move(*renderer), estimateBytes(dataset));
-  return volume;
+  if (auto ok = (*renderer)->setVolumes(volumesOf(dataset, dataset.zones, dataset.warps)); !ok) return ok.error();
+  auto volume = std::make_unique<Volume>(Volume{std::move(*renderer), 0});
+  Volume* held = volume.get();
+  mMetrics.gpuEvictions += mVolumes.insert(dataset.id, std::move(volume), estimateBytes(dataset));
+  return held;
 }
 
 Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, const ViewState& view,
-                                              const stream::PreparedStep& step) {
+                                              const stream::PreparedStep& step, const GridGeneration* grid) {
   auto volume = volumeOf(dataset);
   if (!volume) return volume.error();
-  render::VolumeRenderer& renderer = **volume;
+  render::VolumeRenderer& renderer = *(*volume)->renderer;
+  // A moving grid's step on another generation than the volume holds: that generation's zones
+  // and warps replace them (the scalars follow below, as for any step).
+  const std::uint64_t wanted = grid ? grid->id : 0;
+  bool gridChanged = false;
+  double gridUploadSeconds = 0.0;
+  if ((*volume)->grid != wanted) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto& zones = grid ? grid->zones : dataset.zones;
+    const auto& warps = grid ? grid->warps : dataset.warps;
+    if (auto ok = renderer.setVolumes(volumesOf(dataset, zones, warps)); !ok) return ok.error();
+    (*volume)->grid = wanted;
+    gridChanged = true;
+    gridUploadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    mMetrics.gridUploads++;
+    mMetrics.gridUploadSeconds.observe(gridUploadSeconds);
+  }
   const std::uint64_t uploadedBefore = renderer.counters().scalarBytes;
   const std::vector<std::size_t>& zones = step.zones;
   const std::uint64_t stepId = (static_cast<std::uint64_t>(view.field) << 32) | view.scene.step;
@@ -85,7 +109,7 @@ Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, cons
     if (!bar) return bar.error();
   }
   return RenderedFrame{std::move(frame->image), frame->stats.uploadSeconds + frame->stats.drawSeconds,
-                       frame->stats.readbackSeconds};
+                       frame->stats.readbackSeconds, gridChanged, gridUploadSeconds};
 }
 
 }  // namespace warpvis::daemon

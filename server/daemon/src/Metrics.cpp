@@ -69,7 +69,9 @@ Metrics::Metrics()
     : renderSeconds(latencyBuckets()),
       encodeSeconds(latencyBuckets()),
       queueSeconds(latencyBuckets()),
-      requestToFrameSeconds(latencyBuckets()) {}
+      requestToFrameSeconds(latencyBuckets()),
+      gridBuildSeconds(latencyBuckets()),
+      gridUploadSeconds(latencyBuckets()) {}
 
 std::string Metrics::prometheusText() const {
   std::ostringstream s;
@@ -96,6 +98,10 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_step_bytes_prepared_total", "Bytes of prepared steps (float32, unorm16 or unorm8 texels).",
           stepBytesPrepared);
   counter("warpvis_scalar_bytes_uploaded_total", "Bytes of scalar texels uploaded to the GPU.", scalarBytesUploaded);
+  counter("warpvis_grid_builds_total", "Moving grids: grid generations read and given warps.", gridBuilds);
+  counter("warpvis_grid_reuses_total", "Moving grids: generations whose warps a generation of the same content had.",
+          gridReuses);
+  counter("warpvis_grid_uploads_total", "Moving grids: generations uploaded to the GPU.", gridUploads);
   counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
   counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()
@@ -104,7 +110,11 @@ std::string Metrics::prometheusText() const {
     << encodeSeconds.text("warpvis_encode_seconds", "Image encode time per frame.")
     << queueSeconds.text("warpvis_queue_seconds", "Time a request waited for the render thread.")
     << requestToFrameSeconds.text("warpvis_request_to_frame_seconds",
-                                  "From a scene request's arrival to its frame handed to the network.");
+                                  "From a scene request's arrival to its frame handed to the network.")
+    << gridBuildSeconds.text("warpvis_grid_build_seconds",
+                             "Moving grids: reading a grid generation and building its warps (builder thread).")
+    << gridUploadSeconds.text("warpvis_grid_upload_seconds",
+                              "Moving grids: uploading a generation's grid and warps (render thread).");
   return s.str();
 }
 

@@ -53,8 +53,9 @@ class Plot3dSource final : public Dataset {
     if (!first.q && !first.function) {
       if (gridFiles.size() > 1) {
         return makeError(ErrorCode::InvalidArgument,
-                         c.name + ": the steps name grids but no \"q\" or \"function\" file: a moving grid "
-                                  "needs a field to show");
+                         c.name +
+                             ": the steps name grids but no \"q\" or \"function\" file: a moving grid "
+                             "needs a field to show");
       }
       std::vector<double> times;
       for (const StepFiles& f : files) times.push_back(f.time);
@@ -149,15 +150,14 @@ class Plot3dSource final : public Dataset {
     auto g = p3d::readGrid(mGridFiles[generation], mOptions);
     if (!g) return g.error();
     if (g->zones.size() != zones().size()) {
-      return makeError(ErrorCode::BadData, mGridFiles[generation].string() + " has " +
-                                               std::to_string(g->zones.size()) + " block(s), " +
-                                               mGridFiles.front().filename().string() + " " +
+      return makeError(ErrorCode::BadData, mGridFiles[generation].string() + " has " + std::to_string(g->zones.size()) +
+                                               " block(s), " + mGridFiles.front().filename().string() + " " +
                                                std::to_string(zones().size()) + "; a moving grid keeps its blocks");
     }
     for (std::size_t z = 0; z < g->zones.size(); ++z) {
       if (g->zones[z].dims() != zones()[z].dims()) {
-        return makeError(ErrorCode::BadData, mGridFiles[generation].string() + " block " + std::to_string(z) +
-                                                 " is " + g->zones[z].dims().toString() + ", " +
+        return makeError(ErrorCode::BadData, mGridFiles[generation].string() + " block " + std::to_string(z) + " is " +
+                                                 g->zones[z].dims().toString() + ", " +
                                                  mGridFiles.front().filename().string() + " " +
                                                  zones()[z].dims().toString() + "; a moving grid keeps its dims");
       }
@@ -245,8 +245,7 @@ Result<std::unique_ptr<Dataset>> openPlot3dMeta(const fs::path& path, const Open
                            where + " names grid '" + step.grid.filename().string() + "' (" +
                                std::to_string(g->zones.size()) + " block(s), the first " +
                                g->zones.front().dims().toString() + "), step 0 '" + first.grid.filename().string() +
-                               "' (" + std::to_string(g0->zones.size()) + ", " +
-                               g0->zones.front().dims().toString() +
+                               "' (" + std::to_string(g0->zones.size()) + ", " + g0->zones.front().dims().toString() +
                                "): the grids of a moving grid must have the same blocks and dims");
         }
       }

@@ -120,8 +120,8 @@ Result<void> writeMeta(const fs::path& path, const std::vector<MetaEntry>& steps
     if (steps[s].function) e["function"] = steps[s].function->generic_string();
     files.push_back(std::move(e));
   }
-  const nlohmann::json j{{"auto-detect-format", false}, {"format", "binary"},         {"language", "C"},
-                         {"byte-order", "little"},      {"precision", 64},            {"blanking", false},
+  const nlohmann::json j{{"auto-detect-format", false},  {"format", "binary"}, {"language", "C"},
+                         {"byte-order", "little"},       {"precision", 64},    {"blanking", false},
                          {"filenames", std::move(files)}};
   std::ofstream out(path, std::ios::trunc);
   out << j.dump(2) << "\n";

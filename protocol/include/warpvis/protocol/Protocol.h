@@ -327,7 +327,7 @@ Result<Published> publishedFromJson(const nlohmann::json& j);
 //      60    4  payload bytes (uint32)
 //      64    4  scalar error (float32): the quantisation error bound of the frame's scalars in
 //               field units, half a quantisation step (0: float32 scalars)
-//      68    4  reserved (0)
+//      68    4  grid_ms: a moving grid's change of generation in this frame (float32)
 inline constexpr std::size_t kFrameHeaderBytes = 72;
 inline constexpr std::array<char, 4> kFrameMagic{'W', 'V', 'F', 'R'};
 
@@ -343,6 +343,9 @@ struct FrameHeader {
   float warpErrorPx = 0;
   std::uint32_t payloadBytes = 0;
   float scalarError = 0;  // field units; 0 for float32 scalars
+  // A moving grid: what changing to this frame's grid generation cost (its upload, and its warp
+  // build the first time it is shown); 0 when the frame shows the grid of the one before.
+  float gridMs = 0;
 };
 
 // Header + payload in one buffer, ready to send.

@@ -64,6 +64,21 @@ struct ZoneWarp {
 std::optional<std::string> warpWarning(const grid::Zone& zone, const warp::Warp& warp, double maxErrorWorld,
                                        double& errorCells);
 
+// One grid generation of a moving grid (dataset::Dataset::gridGeneration): its rendered zones,
+// cut from the generation's grid as generation 0's are (OpenedDataset::sources), with warps of
+// generation 0's resolutions and method.
+struct GridGeneration {
+  std::uint64_t id = 0;           // unique in the store (0: generation 0, the dataset's own zones)
+  std::size_t generation = 0;     // of the dataset
+  std::uint64_t contentHash = 0;  // of the rendered zones' nodes and the warp request
+  std::vector<std::shared_ptr<const grid::Zone>> zones;
+  std::vector<ZoneWarp> warps;
+  double buildSeconds = 0.0;  // reading the grid and building (or finding) its warps
+  bool reused = false;        // the warps of an earlier generation with the same content
+  // The first frame that shows it reports buildSeconds (FrameHeader::gridMs); later ones do not.
+  mutable std::atomic<bool> costReported{false};
+};
+
 // Where a rendered zone comes from: a dataset zone, or a piece of one split at its seam.
 struct ZoneSource {
   std::size_t datasetZone = 0;
@@ -87,8 +102,12 @@ struct OpenedDataset {
   // Per dataset zone: the volume each node stands for (grid::nodeVolumes), the weights of the
   // value summaries that pick the display range and default opacity (render/DefaultScene.h).
   std::vector<std::shared_ptr<const std::vector<float>>> nodeWeights;
-  bool live = false;              // a snapshot of a live dataset (LiveDatasets.h)
-  std::uint64_t liveVersion = 0;  // increasing per snapshot of one live dataset
+  // A moving grid: generation 0 (zones and warps above) as a GridGeneration, what fetch gives
+  // for its steps; null for a fixed grid.
+  std::shared_ptr<const GridGeneration> firstGrid;
+  warp::Method warpMethod = warp::Method::Trilinear;  // of every generation's warps
+  bool live = false;                                  // a snapshot of a live dataset (LiveDatasets.h)
+  std::uint64_t liveVersion = 0;                      // increasing per snapshot of one live dataset
 };
 
 struct WarpRequest {
@@ -104,6 +123,11 @@ struct StoreOptions {
   std::size_t openDatasets = 8;  // kept open after their last session closes (LRU)
   std::int64_t maxFileBytes = std::int64_t{16} << 30;
   LiveOptions live;  // published (in-situ) datasets
+  // Moving grids: generations kept built (the one shown, those read ahead, recent ones for
+  // scrubbing back), and whether read-ahead builds the next ones ahead of playback (off: each is
+  // built when its first step is due — the benchmark's in-line baseline).
+  std::size_t gridGenerations = 4;
+  bool gridReadAhead = true;
 };
 
 class DatasetStore final : public StepFeed {
@@ -150,6 +174,7 @@ class DatasetStore final : public StepFeed {
   void onReader(std::function<void()> job) { mReader.post(std::move(job)); }
 
   std::size_t cachedStepBytes() const;  // the prepared steps held (their footprint)
+  std::size_t cachedGrids();            // moving grids: the generations held built
 
   LiveRegistry& live() { return mLive; }
   const LiveRegistry& live() const { return mLive; }
@@ -157,6 +182,13 @@ class DatasetStore final : public StepFeed {
  private:
   Result<std::shared_ptr<const OpenedDataset>> openNow(const std::string& name, const WarpRequest& warp,
                                                        const ProgressFn& progress, const std::atomic<bool>& cancel);
+  // The warp of one rendered zone: from the disk cache when there is one, else built.
+  Result<ZoneWarp> zoneWarp(const grid::Zone& zone, const warp::BuildParams& params,
+                            const std::function<void(double)>& progress);
+  // The step's scalars (fetch without the grid).
+  StepFetch fetchScalars(const std::shared_ptr<const OpenedDataset>& ds, std::size_t field, std::size_t step,
+                         const std::vector<std::size_t>& zones, ScalarFormat format,
+                         const std::function<void()>& ready);
 
   catalog::Catalog mCatalog;
   StoreOptions mOptions;
@@ -188,6 +220,25 @@ class DatasetStore final : public StepFeed {
   // playback would have shown next).
   void queueRead(const std::shared_ptr<const OpenedDataset>& ds, const StepKey& key, std::function<void()> ready,
                  WorkQueue::Priority priority);
+
+  // Moving grids' generations, built on the builder thread (GridGenerations.cpp): a few kept by
+  // (dataset, generation), least recently used evicted; found again by content (a grid that
+  // comes back, another dataset of the same grid) while some frame or cache entry holds them.
+  using GridKey = std::pair<std::uint64_t, std::size_t>;  // dataset id, generation
+  struct GridFetch {
+    std::shared_ptr<const GridGeneration> grid;
+    std::optional<Error> error;
+  };
+  GridFetch fetchGrid(const std::shared_ptr<const OpenedDataset>& ds, std::size_t generation,
+                      std::function<void()> ready, WorkQueue::Priority priority);
+  Result<std::shared_ptr<const GridGeneration>> buildGrid(const OpenedDataset& ds, std::size_t generation);
+  std::mutex mGridMutex;
+  std::list<std::pair<GridKey, std::shared_ptr<const GridGeneration>>> mGrids;  // most recent first
+  std::map<GridKey, std::vector<std::function<void()>>> mGridsInFlight;
+  std::map<GridKey, Error> mGridErrors;
+  std::map<std::uint64_t, std::weak_ptr<const GridGeneration>> mGridsByContent;
+  std::uint64_t mNextGridId = 1;
+  std::atomic<bool> mGridCancel{false};  // stop(): builds end within a task
 
   LiveRegistry mLive;  // builds on mBuilder: declared before it, so it outlives the thread
 

@@ -42,6 +42,7 @@
 namespace warpvis::daemon {
 
 struct OpenedDataset;
+struct GridGeneration;
 
 using SteadyClock = std::chrono::steady_clock;
 using TimePoint = SteadyClock::time_point;
@@ -73,10 +74,12 @@ struct PlayRequest {
   bool loop = true;
 };
 
-// One step of some rendered zones, prepared for the GPU: in, still being read, or failed.
+// One step of some rendered zones, prepared for the GPU: in, still being read, or failed. A
+// moving grid's step is in when its grid generation (zones and warps) is built too.
 struct StepFetch {
   std::shared_ptr<const stream::PreparedStep> step;  // the zones asked, in that order, one range
-  std::optional<Error> error;                        // the read failed
+  std::shared_ptr<const GridGeneration> grid;        // a moving grid's generation of the step; else null
+  std::optional<Error> error;                        // the read (or the grid's build) failed
   bool ready() const { return step != nullptr; }
 };
 
@@ -85,13 +88,15 @@ class StepFeed {
  public:
   virtual ~StepFeed() = default;
   // The step of `zones` (rendered zones of `dataset`, ascending) at (field, step) in `format`
-  // when it is in. Else the read is queued and `ready` is called (on any thread) when it
-  // finishes; `error` says it failed (once: asking again retries).
+  // when it is in (with its grid generation, for a moving grid). Else the read (or build) is
+  // queued and `ready` is called (on any thread) when it finishes; `error` says it failed
+  // (once: asking again retries).
   virtual StepFetch fetch(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field, std::size_t step,
                           const std::vector<std::size_t>& zones, ScalarFormat format,
                           const std::function<void()>& ready) = 0;
   // The steps playback reaches next, in the order it reaches them: queue the reads of those
-  // neither in nor being read, as far as the feed's memory allows (a hint; nobody waits).
+  // neither in nor being read (and a moving grid's next generations), as far as the feed's
+  // memory allows (a hint; nobody waits).
   virtual void readAhead(const std::shared_ptr<const OpenedDataset>& dataset, std::size_t field,
                          const std::vector<std::size_t>& steps, const std::vector<std::size_t>& zones,
                          ScalarFormat format) = 0;
@@ -105,6 +110,9 @@ struct RenderedFrame {
   image::Image image;
   double drawSeconds = 0.0;      // uploads and the draw
   double readbackSeconds = 0.0;  // the image back from the GPU
+  // A moving grid: the frame changed the GPU's grid generation, in gridUploadSeconds.
+  bool gridChanged = false;
+  double gridUploadSeconds = 0.0;
 };
 
 // Draws a frame on the render thread (GlFrameRenderer in the daemon).
@@ -112,9 +120,10 @@ class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
   // `step` holds the scalars of the rendered zones to draw (those of the view's visible dataset
-  // zones) at the view's step, in stepFormat(view).
+  // zones) at the view's step, in stepFormat(view); `grid`, a moving grid's generation of that
+  // step (null: the dataset's own zones and warps).
   virtual Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view,
-                                       const stream::PreparedStep& step) = 0;
+                                       const stream::PreparedStep& step, const GridGeneration* grid) = 0;
 };
 
 // Encodes frames off the render thread (the EncoderPool in the daemon). `done` is called once

@@ -41,10 +41,14 @@ struct Metrics {
   // Per step: the float values read, what the one quantiser made of them (the cache's unit) and
   // what went to the GPU (scalar texels; a step the texture holds already uploads nothing).
   std::atomic<std::uint64_t> stepBytesRead{0}, stepBytesPrepared{0}, scalarBytesUploaded{0};
+  // Moving grids: generations whose warps were built, those found by their content hash (a grid
+  // that comes back), and generations uploaded to the GPU.
+  std::atomic<std::uint64_t> gridBuilds{0}, gridReuses{0}, gridUploads{0};
   std::atomic<std::uint64_t> errorsSent{0};
   std::atomic<std::int64_t> sessions{0};
   std::atomic<std::uint64_t> sessionsTotal{0};
   Histogram renderSeconds, encodeSeconds, queueSeconds, requestToFrameSeconds;
+  Histogram gridBuildSeconds, gridUploadSeconds;  // per generation built / uploaded
 
   std::string prometheusText() const;
 };

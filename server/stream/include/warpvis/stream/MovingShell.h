@@ -7,6 +7,8 @@
 #include <warpvis/grid/Synthetic.h>
 #include <warpvis/stream/StepSource.h>
 
+#include <filesystem>
+
 namespace warpvis::stream {
 
 struct MovingShellParams {
@@ -38,5 +40,13 @@ class MovingShellSource final : public StepSource {
  private:
   MovingShellParams mParams;
 };
+
+// The series as files, a moving grid as solvers write it: a VTK .p3d descriptor `name`.p3d in
+// `folder` naming per step a PLOT3D function file (one variable, the blobs on that step's
+// grid) and a grid file per generation — every `stepsPerGrid` steps share the grid of the
+// first of them (1: a grid per step), as a solver that remeshes every few steps writes.
+// Returns the descriptor's path.
+Result<std::filesystem::path> writeMovingShellPlot3d(const std::filesystem::path& folder, const std::string& name,
+                                                     const MovingShellParams& params, std::size_t stepsPerGrid = 1);
 
 }  // namespace warpvis::stream
