@@ -28,7 +28,7 @@ if(WARPVIS_BUILD_GL_TESTS)
     warpvis::warpvis_client warpvis::warpvis_grid)
   add_executable(warpvis_bench_daemon_playback DaemonPlaybackBench.cpp)
   target_link_libraries(warpvis_bench_daemon_playback PRIVATE warpvis::build_options warpvis::warpvis_daemon
-    warpvis::warpvis_client warpvis::warpvis_grid)
+    warpvis::warpvis_client warpvis::warpvis_grid warpvis::warpvis_stream)
 endif()
 
 add_executable(warpvis_bench_encode EncodeBench.cpp)

@@ -9,6 +9,14 @@
 //                      texels), from the daemon's counters.
 //
 //   build/dev/bench/warpvis_bench_daemon_playback [--quick] [--dims NIxNJxNK] [--steps N] [--size WxH]
+//       [--moving [--steps-per-grid K]]
+//
+// --moving: the moving shell (stream/MovingShell.h) written as a .p3d whose steps name their own
+// grid files (a new grid every K steps, default 1), played twice at float32: with the daemon's
+// grid read-ahead (the next generations' warps built on the builder thread while the current
+// one renders) and without it (each generation built when its first step is due: in line).
+// No warp disk cache, so both runs build every generation; grid_ms per step is the frames' own
+// figure (upload + build the first time shown).
 //
 // Dataset: the project's demo shell (default 192x192x64 x 100 steps, 9.4 MB a step), generated
 // into a temporary folder. The page cache is dropped for its step files before each run with
@@ -18,6 +26,7 @@
 #include <warpvis/client/Connection.h>
 #include <warpvis/daemon/Daemon.h>
 #include <warpvis/grid/DemoDataset.h>
+#include <warpvis/stream/MovingShell.h>
 
 #include <algorithm>
 #include <chrono>
@@ -59,15 +68,26 @@ struct Run {
   double seconds = 0, renderSeconds = 0;
   double readPerStep = 0, preparedPerStep = 0, uploadedPerStep = 0;
   float scalarError = 0;
+  std::uint64_t gridBuilds = 0;
+  double gridMs = 0;  // the frames' grid_ms, summed
+};
+
+// Moving runs: whether the daemon builds the next grid generations ahead of playback.
+struct MovingRun {
+  bool moving = false;
+  bool gridReadAhead = true;
 };
 
 Run play(const std::filesystem::path& folder, const std::filesystem::path& descriptor, const std::string& format,
-         int steps, int width, int height) {
+         int steps, int width, int height, MovingRun moving = {}) {
   daemon::DaemonOptions o;
   o.server.port = 0;
   o.dataset = descriptor;
   o.datasetName = "demo";
-  o.store.warpCacheDir = folder / "cache";  // the first run builds the warp, the others load it
+  // Fixed grids: the first run builds the warp, the others load it. Moving grids build every
+  // generation in every run (no cache), which is what is measured.
+  if (!moving.moving) o.store.warpCacheDir = folder / "cache";
+  o.store.gridReadAhead = moving.gridReadAhead;
   auto d = daemon::Daemon::start(o);
   if (!d) die("daemon: " + d.error().message);
   client::Endpoint e;
@@ -90,7 +110,7 @@ Run play(const std::filesystem::path& folder, const std::filesystem::path& descr
   u.step = 0;
   wait(u);
 
-  dropPageCache(folder / "demo");
+  dropPageCache(descriptor.parent_path());
   const daemon::Metrics& m = (*d)->metrics();
   const std::uint64_t read0 = m.stepBytesRead, prepared0 = m.stepBytesPrepared, uploaded0 = m.scalarBytesUploaded,
                       reads0 = m.stepReads;
@@ -110,6 +130,7 @@ Run play(const std::filesystem::path& folder, const std::filesystem::path& descr
       ++run.frames;
       run.renderSeconds += (double(f->header.renderMs) + double(f->header.readbackMs)) / 1e3;
       run.scalarError = f->header.scalarError;
+      run.gridMs += double(f->header.gridMs);
       continue;
     }
     if (client::isError(*msg)) die(client::describe(*msg));
@@ -121,6 +142,7 @@ Run play(const std::filesystem::path& folder, const std::filesystem::path& descr
   run.readPerStep = reads > 0 ? double(m.stepBytesRead - read0) / reads : 0;
   run.preparedPerStep = reads > 0 ? double(m.stepBytesPrepared - prepared0) / reads : 0;
   run.uploadedPerStep = run.frames > 0 ? double(m.scalarBytesUploaded - uploaded0) / run.frames : 0;
+  run.gridBuilds = m.gridBuilds;
   (*c)->close();
   (*d)->stop();
   return run;
@@ -133,8 +155,12 @@ int main(int argc, char** argv) {
   demo.dims = {192, 192, 64};
   demo.steps = 100;
   int width = 640, height = 480;
+  bool moving = false;
+  std::size_t stepsPerGrid = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) demo.dims = {64, 48, 32}, demo.steps = 12;
+    if (!std::strcmp(argv[i], "--moving")) moving = true;
+    if (!std::strcmp(argv[i], "--steps-per-grid") && i + 1 < argc) stepsPerGrid = std::size_t(std::atoi(argv[++i]));
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) demo.steps = std::atoi(argv[++i]);
     if (!std::strcmp(argv[i], "--dims") && i + 1 < argc &&
         std::sscanf(argv[++i], "%ldx%ldx%ld", &demo.dims.ni, &demo.dims.nj, &demo.dims.nk) != 3) {
@@ -149,6 +175,29 @@ int main(int argc, char** argv) {
   if (demo.steps < 2) die("--steps: at least 2");
   const auto folder =
       std::filesystem::temp_directory_path() / ("warpvis-bench-daemon-playback-" + std::to_string(getpid()));
+  if (moving) {
+    stream::MovingShellParams p;
+    p.shell.dims = demo.dims;
+    p.steps = std::size_t(demo.steps);
+    auto series = stream::writeMovingShellPlot3d(folder / "moving", "shell", p, std::max<std::size_t>(1, stepsPerGrid));
+    if (!series) die("moving shell: " + series.error().message);
+    std::printf(
+        "# Daemon playback of a moving grid from files: moving shell %s x %d steps, a grid every %zu step(s), "
+        "%dx%d JPEG q80, float32, page cache dropped\n\n",
+        demo.dims.toString().c_str(), demo.steps, stepsPerGrid, width, height);
+    std::printf(
+        "| grid builds | frames | delivered steps/s | render-only steps/s | generations built | mean grid_ms per "
+        "step |\n|---|---|---|---|---|---|\n");
+    for (bool ahead : {false, true}) {
+      const Run r = play(folder, *series, "float32", demo.steps, width, height, {true, ahead});
+      std::printf("| %s | %d | %.2f | %.2f | %llu | %.1f |\n", ahead ? "overlapped (read ahead)" : "in line", r.frames,
+                  r.frames / r.seconds, r.frames / r.renderSeconds, static_cast<unsigned long long>(r.gridBuilds),
+                  r.gridMs / std::max(1, r.frames));
+      std::fflush(stdout);
+    }
+    std::filesystem::remove_all(folder);
+    return 0;
+  }
   auto descriptor = grid::ensureDemoDataset(folder / "demo", demo);
   if (!descriptor) die("demo: " + descriptor.error().message);
 
