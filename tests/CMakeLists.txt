@@ -53,7 +53,7 @@ warpvis_add_test(warpvis_catalog_tests
   LIBS warpvis::warpvis_catalog)
 warpvis_add_test(warpvis_store_tests
   SOURCES daemon/DatasetStoreTest.cpp daemon/FrameSchedulerTest.cpp
-  LIBS warpvis::warpvis_daemon warpvis::warpvis_grid)
+  LIBS warpvis::warpvis_daemon warpvis::warpvis_stream warpvis::warpvis_grid)
 
 warpvis_add_test(warpvis_warp_tests
   SOURCES warp/CellInverseTest.cpp warp/WarpBuilderTest.cpp warp/WarpFileTest.cpp warp/WarpRobustnessTest.cpp

@@ -5,11 +5,14 @@
 
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/grid/DemoDataset.h>
+#include <warpvis/stream/MovingShell.h>
 
 #include "TempDir.h"
 
 #include <gtest/gtest.h>
 
+#include <condition_variable>
+#include <filesystem>
 #include <future>
 #include <mutex>
 
@@ -209,6 +212,135 @@ TEST(DatasetStoreTest, CancelOpensStopsEveryBuildAndEveryLaterOpen) {
   ASSERT_FALSE(rb);
   EXPECT_EQ(rb.error().code, ErrorCode::Cancelled);
   f.store->stop();
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+// A moving grid in the store: a .p3d of 6 steps with a grid file each, the grid of step 3 a copy
+// of step 1's (a periodic motion coming back). No GPU: generations are grids and warps.
+struct MovingFixture {
+  test::TempDir dir;
+  Metrics metrics;
+  std::unique_ptr<DatasetStore> store;
+  std::shared_ptr<const OpenedDataset> ds;
+  explicit MovingFixture(StoreOptions o = {}) {
+    stream::MovingShellParams p;
+    p.shell.dims = {20, 16, 12};
+    p.steps = 6;
+    auto written = stream::writeMovingShellPlot3d(dir.path() / "data" / "moving", "shell", p);
+    EXPECT_TRUE(written) << (written ? "" : written.error().message);
+    std::filesystem::copy_file(dir.path() / "data" / "moving" / "shell-grid1.xyz",
+                               dir.path() / "data" / "moving" / "shell-grid3.xyz",
+                               std::filesystem::copy_options::overwrite_existing);
+    auto c = catalog::Catalog::scan(dir.path() / "data");
+    EXPECT_TRUE(c) << (c ? "" : c.error().message);
+    store = std::make_unique<DatasetStore>(std::move(*c), o, render::SceneLimits{}, metrics);
+    std::promise<Result<std::shared_ptr<const OpenedDataset>>> done;
+    auto ticket = store->open(
+        "moving/shell", kSmall, [](const protocol::Progress&) {},
+        [&](Result<std::shared_ptr<const OpenedDataset>> r) { done.set_value(std::move(r)); });
+    auto r = done.get_future().get();
+    EXPECT_TRUE(r) << (r ? "" : r.error().message);
+    if (r) ds = *r;
+  }
+  // The step with its generation, waiting for the reads and builds it queues (each `ready`
+  // call is a chance to be in; no timing involved).
+  StepFetch fetchWhenIn(std::size_t step) {
+    // Shared with the callbacks: a read or build still queued when this returns calls it later.
+    struct Calls {
+      std::mutex m;
+      std::condition_variable cv;
+      std::uint64_t n = 0;
+    };
+    auto calls = std::make_shared<Calls>();
+    for (;;) {
+      std::uint64_t seen;
+      {
+        std::lock_guard g(calls->m);
+        seen = calls->n;
+      }
+      StepFetch f = store->fetch(ds, 0, step, {0}, ScalarFormat::Float32, [calls] {
+        std::lock_guard g(calls->m);
+        ++calls->n;
+        calls->cv.notify_all();
+      });
+      if (f.ready() || f.error) return f;
+      std::unique_lock lock(calls->m);
+      calls->cv.wait(lock, [&] { return calls->n != seen; });
+    }
+  }
+};
+
+TEST(DatasetStoreTest, AMovingGridsStepComesWithItsOwnGenerationBuiltOnce) {
+  MovingFixture f;
+  ASSERT_TRUE(f.ds);
+  ASSERT_TRUE(f.ds->firstGrid);
+  StepFetch s1 = f.fetchWhenIn(1);
+  ASSERT_TRUE(s1.ready()) << (s1.error ? s1.error->message : "");
+  ASSERT_TRUE(s1.grid);
+  EXPECT_EQ(s1.grid->generation, 1u);
+  auto own = f.ds->data->readGrid(1);
+  ASSERT_TRUE(own);
+  EXPECT_EQ(s1.grid->zones[0]->coords(), (*own)[0].coords());
+  EXPECT_NE(s1.grid->zones[0]->coords(), f.ds->zones[0]->coords());
+  EXPECT_EQ(s1.grid->warps[0].warp->res.toString(), f.ds->warps[0].warp->res.toString())
+      << "every generation at generation 0's resolution";
+  EXPECT_GT(s1.grid->buildSeconds, 0.0);
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 1u);
+  // Step 0 is the open's generation: nothing built.
+  StepFetch s0 = f.fetchWhenIn(0);
+  ASSERT_TRUE(s0.ready());
+  EXPECT_EQ(s0.grid, f.ds->firstGrid);
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 1u);
+
+  // Step 3's grid is step 1's again (another file, the same nodes): its warps, not a build.
+  StepFetch s3 = f.fetchWhenIn(3);
+  ASSERT_TRUE(s3.ready());
+  EXPECT_EQ(s3.grid->generation, 3u);
+  EXPECT_TRUE(s3.grid->reused);
+  EXPECT_EQ(s3.grid->warps[0].warp, s1.grid->warps[0].warp);
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 1u);
+  EXPECT_EQ(f.metrics.gridReuses.load(), 1u);
+}
+
+TEST(DatasetStoreTest, ReadAheadBuildsTheNextGenerationsWithinTheCache) {
+  StoreOptions o;
+  o.gridGenerations = 3;  // room to read ahead: one generation (the shown one and the one before stay)
+  MovingFixture f(o);
+  ASSERT_TRUE(f.ds);
+  ASSERT_TRUE(f.fetchWhenIn(1).ready());
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 1u);
+  f.store->readAhead(f.ds, 0, {2, 4, 5}, {0}, ScalarFormat::Float32);
+  StepFetch s2 = f.fetchWhenIn(2);  // queued behind (or as) the read-ahead's build
+  ASSERT_TRUE(s2.ready());
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 2u) << "generation 2 built once, generation 4 not yet";
+  EXPECT_LE(f.store->cachedGrids(), 3u);
+  for (std::size_t step : {4u, 5u, 1u}) ASSERT_TRUE(f.fetchWhenIn(step).ready()) << step;
+  EXPECT_EQ(f.metrics.gridBuilds.load(), 5u) << "generation 1 was evicted and is built again";
+  EXPECT_EQ(f.store->cachedGrids(), 3u);
+
+  o.gridReadAhead = false;
+  MovingFixture inLine(o);
+  ASSERT_TRUE(inLine.ds);
+  inLine.store->readAhead(inLine.ds, 0, {1, 2}, {0}, ScalarFormat::Float32);
+  ASSERT_TRUE(inLine.fetchWhenIn(1).ready());
+  EXPECT_EQ(inLine.metrics.gridBuilds.load(), 1u) << "without grid read-ahead only the step asked for is built";
+}
+
+TEST(DatasetStoreTest, AGenerationThatCannotBeReadIsAnErrorForItsSteps) {
+  MovingFixture f;
+  ASSERT_TRUE(f.ds);
+  std::filesystem::remove(f.dir.path() / "data" / "moving" / "shell-grid4.xyz");
+  StepFetch s4 = f.fetchWhenIn(4);
+  ASSERT_FALSE(s4.ready());
+  ASSERT_TRUE(s4.error);
+  EXPECT_NE(s4.error->message.find("grid generation 4"), std::string::npos) << s4.error->message;
+  EXPECT_NE(s4.error->message.find("shell-grid4.xyz"), std::string::npos) << s4.error->message;
+  EXPECT_TRUE(f.fetchWhenIn(5).ready()) << "the other generations play on";
 }
 
 }  // namespace

@@ -300,7 +300,12 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     first->zones = ds->zones;
     first->warps = ds->warps;
     first->costReported = true;  // the open reported it
+    std::vector<warp::Resolution> res;
+    for (const ZoneWarp& w : ds->warps) res.push_back(w.warp->res);
+    first->contentHash = gridContentHash(first->zones, res, warp.method);
     ds->firstGrid = std::move(first);
+    std::lock_guard lock(mGridMutex);  // a later generation back at the first grid finds its warps
+    mGridsByContent[ds->firstGrid->contentHash] = ds->firstGrid;
     ds->notes.push_back("a moving grid of " + std::to_string((*data)->gridGenerations()) +
                         " generations: each one's warps are built when playback nears it (kept: " +
                         std::to_string(mOptions.gridGenerations) + ")");

@@ -30,6 +30,18 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 
 }  // namespace
 
+std::uint64_t gridContentHash(const std::vector<std::shared_ptr<const grid::Zone>>& zones,
+                              const std::vector<warp::Resolution>& resolutions, warp::Method method) {
+  std::uint64_t h = mix(0, static_cast<std::uint64_t>(method));
+  for (std::size_t z = 0; z < zones.size(); ++z) {
+    const warp::Resolution& r = resolutions[z];
+    h = mix(mix(h, warp::gridHash(*zones[z])), static_cast<std::uint64_t>(r.nx) << 40 ^
+                                                   static_cast<std::uint64_t>(r.ny) << 20 ^
+                                                   static_cast<std::uint64_t>(r.nz));
+  }
+  return h;
+}
+
 DatasetStore::GridFetch DatasetStore::fetchGrid(const std::shared_ptr<const OpenedDataset>& ds, std::size_t generation,
                                                 std::function<void()> ready, WorkQueue::Priority priority) {
   if (generation == 0) return {ds->firstGrid, std::nullopt};
@@ -86,7 +98,7 @@ Result<std::shared_ptr<const GridGeneration>> DatasetStore::buildGrid(const Open
   if (!grid) return makeError(grid.error().code, what + ": " + grid.error().message);
   auto out = std::make_shared<GridGeneration>();
   out->generation = generation;
-  out->contentHash = mix(0, static_cast<std::uint64_t>(ds.warpMethod));
+  std::vector<warp::Resolution> resolutions;
   for (std::size_t z = 0; z < ds.zones.size(); ++z) {
     const ZoneSource& source = ds.sources[z];
     const grid::Zone& whole = (*grid)[source.datasetZone];

@@ -79,6 +79,11 @@ struct GridGeneration {
   mutable std::atomic<bool> costReported{false};
 };
 
+// The key that finds a generation's warps again: its zones' nodes, their warp resolutions and
+// the method (warp::gridHash per zone, mixed).
+std::uint64_t gridContentHash(const std::vector<std::shared_ptr<const grid::Zone>>& zones,
+                              const std::vector<warp::Resolution>& resolutions, warp::Method method);
+
 // Where a rendered zone comes from: a dataset zone, or a piece of one split at its seam.
 struct ZoneSource {
   std::size_t datasetZone = 0;
