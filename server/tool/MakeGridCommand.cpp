@@ -1,10 +1,12 @@
 // `warpvis make-grid`: writes a synthetic dataset (grid + time-varying analytic scalar) in the
-// warpvis-raw format, for tests, benchmarks and demos.
+// warpvis-raw format, for tests, benchmarks and demos; `moving-shell` writes a moving grid as
+// PLOT3D files with a VTK .p3d descriptor (a grid file every --steps-per-grid steps).
 
 #include <warpvis/grid/DemoDataset.h>
 #include <warpvis/grid/RawDataset.h>
 #include <warpvis/grid/Synthetic.h>
 #include <warpvis/grid/ZonePiece.h>
+#include <warpvis/stream/MovingShell.h>
 
 #include "Commands.h"
 
@@ -20,6 +22,7 @@ struct MakeGridOptions {
   std::string dims, blocks;
   int steps = 8;
   double timeStep = 0.25;
+  int stepsPerGrid = 1;
   std::string output;
 };
 
@@ -52,6 +55,29 @@ int run(const MakeGridOptions& o) {
     std::cerr << "warpvis make-grid: --steps must be 1..100000\n";
     return 2;
   }
+  if (o.kind == "moving-shell") {
+    if (o.stepsPerGrid < 1) {
+      std::cerr << "warpvis make-grid: --steps-per-grid must be at least 1\n";
+      return 2;
+    }
+    if (!o.blocks.empty()) {
+      std::cerr << "warpvis make-grid: --blocks is for the warpvis-raw kinds; moving-shell is one zone\n";
+      return 2;
+    }
+    stream::MovingShellParams p;
+    if (!o.dims.empty()) p.shell.dims = dims;
+    p.steps = static_cast<std::size_t>(o.steps);
+    p.timeStep = o.timeStep;
+    auto written = stream::writeMovingShellPlot3d(o.output, o.kind, p, static_cast<std::size_t>(o.stepsPerGrid));
+    if (!written) {
+      std::cerr << "warpvis make-grid: " << written.error().message << '\n';
+      return 1;
+    }
+    const int grids = (o.steps + o.stepsPerGrid - 1) / o.stepsPerGrid;
+    std::cout << "wrote " << written->string() << " (" << p.shell.dims.toString() << ", " << o.steps << " steps on "
+              << grids << " grid(s): a moving grid)\n";
+    return 0;
+  }
   Result<grid::Zone> zone = makeError(ErrorCode::InvalidArgument, "unknown kind");
   if (o.kind == "shell") {
     grid::ShellSectorParams p;
@@ -70,7 +96,7 @@ int run(const MakeGridOptions& o) {
     if (!o.dims.empty()) p.dims = dims;
     zone = grid::makeWallBounded(p);
   } else {
-    std::cerr << "warpvis make-grid: kind '" << o.kind << "' is not shell, box, cylinder or wall\n";
+    std::cerr << "warpvis make-grid: kind '" << o.kind << "' is not shell, box, cylinder, wall or moving-shell\n";
     return 2;
   }
   if (!zone) {
@@ -118,12 +144,15 @@ Runner addMakeGridCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("make-grid", "Write a synthetic time-varying dataset (warpvis-raw format)");
   cmd->add_option("kind", options->kind,
                   "shell (spherical-shell sector), box (sheared box), cylinder (O-grid around a tapered "
-                  "cylinder, with its seam) or wall (wall-bounded, boundary-layer clustering)")
+                  "cylinder, with its seam), wall (wall-bounded, boundary-layer clustering) or moving-shell (the "
+                  "shell turning and breathing: a moving grid, as PLOT3D files and a .p3d)")
       ->required();
   cmd->add_option("--dims", options->dims, "Grid nodes NIxNJxNK");
   cmd->add_option("--blocks", options->blocks, "Cut the grid into IxJxK abutting zones (a multi-block dataset)");
   cmd->add_option("--steps", options->steps, "Number of time steps");
   cmd->add_option("--dt", options->timeStep, "Time between steps");
+  cmd->add_option("--steps-per-grid", options->stepsPerGrid,
+                  "moving-shell: steps that share one grid file (a solver remeshing every K steps)");
   cmd->add_option("-o,--output", options->output, "Output folder")->required();
   return [options] { return run(*options); };
 }

@@ -238,8 +238,21 @@ int run(const PlayOptions& o) {
   po.prefetch.memoryBudget = o.budgetMiB << 20;
   po.prefetch.firstStep = steps->first;
   po.prefetch.stride = static_cast<std::ptrdiff_t>(steps->stride);
-  po.volumes = pipeline::volumesOf(set);
   po.warp.threads = o.threads;
+  if (source->movingGrid()) {
+    // A moving grid: Playback builds each grid generation's warps, at the first one's voxels.
+    std::int64_t voxels = 0;
+    for (const pipeline::ZonePiece& p : set.pieces) voxels += p.warp->res.voxels();
+    if (set.pieces.size() == 1) {
+      po.warp.resolution = set.pieces.front().warp->res;
+    } else {
+      const int side = std::max(2, static_cast<int>(std::lround(std::cbrt(double(voxels)))));
+      po.warp.resolution = {side, side, side};
+    }
+    po.warp.method = zo.method;
+  } else {
+    po.volumes = pipeline::volumesOf(set);
+  }
   if (*rangeMode == stream::RangeMode::Global) {
     const stream::RangeScan scan = stream::scanGlobalRange(*source);
     po.prefetch.globalRange = scan.range;
@@ -338,6 +351,11 @@ int run(const PlayOptions& o) {
       st.steps, total, seconds, seconds > 0.0 ? double(st.steps) / seconds : 0.0,
       st.steps > 0 ? double(up.scalarBytes) / double(st.steps) : 0.0,
       static_cast<unsigned long long>(up.scalarUploads));
+  if (source->movingGrid()) {
+    // The first grid's pieces (built above, for the view) and one build per grid shown after.
+    std::printf("  moving grid: %zu grid(s) built in playback (%.3f s), %zu step(s) on the grid shown before\n",
+                st.warpBuilds, st.warpBuildSeconds, st.gridsUnchanged);
+  }
   std::printf(
       "  warp: %zu built (%.3f s), %llu upload(s) (%llu bytes); prefetch: %llu reads, %.3f s reading, "
       "%llu cancelled, peak %zu of %zu bytes; render thread waited %.3f s\n",

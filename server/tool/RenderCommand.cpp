@@ -287,7 +287,18 @@ int run(const RenderOptions& o) {
     zo.resolution = *r;
   }
   const auto tWarp = std::chrono::steady_clock::now();
-  auto setOr = pipeline::prepareZoneSet(data.zones(), zo);
+  // A moving grid's step is drawn on its own generation's grid, with the warp resolution the
+  // budget gives the first grid (as `play` and the daemon build every generation), so that the
+  // frames of a series rendered step by step match theirs.
+  if (data.movingGrid() && !zo.resolution && data.zones().size() == 1) {
+    zo.resolution = warp::resolutionForBudget(data.zones().front().bounds(), o.warpVoxels);
+  }
+  auto gridOr = data.readGrid(data.gridGeneration(o.step));
+  if (!gridOr) {
+    std::cerr << cmd << ": step " << o.step << ": " << gridOr.error().message << '\n';
+    return 1;
+  }
+  auto setOr = pipeline::prepareZoneSet(*gridOr, zo);
   if (!setOr) {
     std::cerr << cmd << ": " << setOr.error().message << '\n';
     return 1;
@@ -300,7 +311,18 @@ int run(const RenderOptions& o) {
   }
   const std::vector<std::vector<float>>& values = *valuesOr;
   const render::ValueSummary summary = render::summariseValues(values, pipeline::pieceWeights(set));
-  auto sceneOr = buildScene(o, set.box, summary);
+  // A moving grid's camera frames its first grid, as `play` and the daemon do: the frames of a
+  // series rendered step by step keep one view.
+  grid::Aabb viewBox = set.box;
+  if (data.movingGrid()) {
+    viewBox = grid::Aabb::none();
+    for (std::size_t z = 0; z < data.zones().size(); ++z) {
+      if (zoneList->empty() || std::find(zoneList->begin(), zoneList->end(), z) != zoneList->end()) {
+        viewBox.extend(data.zones()[z].bounds());
+      }
+    }
+  }
+  auto sceneOr = buildScene(o, viewBox, summary);
   if (!sceneOr) {
     std::cerr << cmd << ": " << sceneOr.error().message << '\n';
     return 2;

@@ -6,6 +6,7 @@
 // grid, fixed or moving) play as one multi-zone volume, frame for frame what setVolumes and
 // per-zone setScalars render, with each step's zone read once for all of its pieces.
 
+#include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/Synthetic.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/render/ReferenceRenderer.h>
@@ -17,6 +18,7 @@
 
 #include "../render/VolumeTestScenes.h"
 #include "GlTestContext.h"
+#include "TempDir.h"
 
 #include <gtest/gtest.h>
 
@@ -255,6 +257,57 @@ TEST(PlaybackGLTest, AMovingGridRebuildsItsWarpPerStep) {
   EXPECT_EQ((*play)->stats().warpBuilds, 5u);
   EXPECT_EQ((*play)->stats().warpCacheHits, 1u);
   EXPECT_GT((*play)->stats().warpBuildSeconds, 0.0);
+}
+
+// The moving shell as files, a grid every two steps (a .p3d naming its grid per step): one warp
+// build per grid generation, the steps between on the grid already shown, every frame that of
+// the step's own grid — the same frames as the in-memory source of the same motion gives.
+TEST(PlaybackGLTest, AMovingGridFromFilesBuildsOneWarpPerGeneration) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  test::TempDir dir;
+  MovingShellParams mp;
+  mp.steps = 6;
+  mp.angularVelocity = 0.8;
+  auto descriptor = writeMovingShellPlot3d(dir.path(), "shell", mp, 2);
+  ASSERT_TRUE(descriptor) << descriptor.error().message;
+  auto data = dataset::openDataset(*descriptor);
+  ASSERT_TRUE(data) << data.error().message;
+  ASSERT_EQ((*data)->gridGenerations(), 3u);
+  auto files = DatasetStepSource::create(std::shared_ptr<const dataset::Dataset>(std::move(*data)), 0);
+  ASSERT_TRUE(files);
+  auto src = std::shared_ptr<const StepSource>(std::move(*files));
+  ASSERT_TRUE(src->movingGrid());
+  auto r = render::VolumeRenderer::create();
+  ASSERT_TRUE(r);
+  const grid::Zone first = *src->readGrid(0, 0);
+  PlaybackOptions o = playbackOptions(ScalarFormat::Float32, first.bounds());
+  o.warp.resolution = {48, 48, 32};
+  auto play = Playback::create(src, **r, o);
+  ASSERT_TRUE(play) << play.error().message;
+  const render::Scene scene = movingShellScene(first);
+  for (std::size_t s = 0; s < 6; ++s) {
+    auto frame = (*play)->renderStep(s, scene);
+    ASSERT_TRUE(frame) << frame.error().message;
+    // The step's own grid and values, handed to a renderer of its own.
+    auto grid = std::make_shared<const grid::Zone>(*src->readGrid(s, 0));
+    warp::BuildParams params = o.warp;
+    auto w = warp::buildWarp(*grid, params);
+    ASSERT_TRUE(w);
+    auto direct = render::VolumeRenderer::create();
+    ASSERT_TRUE(direct);
+    ASSERT_TRUE((*direct)->setVolume(grid, std::make_shared<const warp::Warp>(std::move(*w))));
+    auto values = src->read(s, 0);
+    ASSERT_TRUE(values);
+    ASSERT_TRUE((*direct)->setScalars(*values, s));
+    render::Scene own = scene;
+    own.step = s;
+    auto expected = (*direct)->render(own);
+    ASSERT_TRUE(expected);
+    EXPECT_EQ(rmse(frame->image, expected->image), 0.0) << "step " << s;
+  }
+  EXPECT_EQ((*play)->stats().warpBuilds, 3u);
+  EXPECT_EQ((*play)->stats().gridsUnchanged, 3u);
+  EXPECT_EQ((*r)->counters().warpUploads, 3u);
 }
 
 // The shell's node range cut in two along i: two abutting pieces.

@@ -107,7 +107,9 @@ Result<Volume> datasetVolume(const std::string& path, const std::string& q, cons
   }
   Volume v;
   for (std::size_t z : *chosen) v.zones.push_back(std::make_shared<const grid::Zone>(data->zones()[z]));
-  const std::size_t steps = data->steps().size();
+  // The steps on the first grid (a moving grid's later generations have other nodes).
+  std::size_t steps = 0;
+  while (steps < data->steps().size() && data->gridGeneration(steps) == 0) ++steps;
   // Steps are read up front (a failed read is reported here, not in the middle of a timing).
   std::vector<std::vector<std::vector<float>>> values;
   for (std::size_t s = 0; s < std::min<std::size_t>(steps, 3); ++s) {

@@ -1,6 +1,7 @@
 #include <warpvis/stream/Playback.h>
 #include <warpvis/stream/RenderUpload.h>
 #include <warpvis/warp/Seams.h>
+#include <warpvis/warp/WarpFile.h>
 
 #include <algorithm>
 
@@ -106,12 +107,27 @@ Result<void> Playback::showVolumes(const std::vector<std::shared_ptr<const grid:
   return mRenderer->setVolumes(std::move(volumes));
 }
 
+namespace {
+// The nodes of a step's zones: steps of one grid generation (a solver that writes a grid every
+// few steps) have the same, and share one warp and one upload.
+std::uint64_t contentOf(const std::vector<std::shared_ptr<const grid::Zone>>& zones) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& z : zones) h = (h ^ warp::gridHash(*z)) * 1099511628211ull;
+  return h;
+}
+}  // namespace
+
 Result<void> Playback::showGrids(const PreparedStep& step) {
   if (step.grids.size() != mZoneIndices.size()) {
     return makeError(ErrorCode::Internal, "Playback: a moving-grid step without its grids");
   }
+  const std::uint64_t content = contentOf(step.grids);
+  if (mShownContent && *mShownContent == content) {
+    ++mStats.gridsUnchanged;  // the GPU holds this grid and its warps already
+    return {};
+  }
   std::vector<std::shared_ptr<const warp::Warp>> warps;
-  auto hit = std::find_if(mWarpCache.begin(), mWarpCache.end(), [&](const auto& e) { return e.first == step.step; });
+  auto hit = std::find_if(mWarpCache.begin(), mWarpCache.end(), [&](const auto& e) { return e.first == content; });
   if (hit != mWarpCache.end()) {
     warps = hit->second;
     ++mStats.warpCacheHits;
@@ -119,11 +135,13 @@ Result<void> Playback::showGrids(const PreparedStep& step) {
     auto built = buildWarps(step.grids);
     if (!built) return built.error();
     warps = std::move(*built);
-    mWarpCache.emplace_back(step.step, warps);
+    mWarpCache.emplace_back(content, warps);
     while (mWarpCache.size() > std::max<std::size_t>(1, mOptions.warpCacheSteps)) mWarpCache.pop_front();
   }
   mZones = step.grids;
-  return showVolumes(mZones, warps);
+  if (auto ok = showVolumes(mZones, warps); !ok) return ok;
+  mShownContent = content;
+  return {};
 }
 
 Result<render::Frame> Playback::renderStep(std::size_t step, const render::Scene& sceneIn) {

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -33,7 +34,7 @@ struct PlaybackOptions {
   // A fixed grid's volumes, already built (the pipeline's zone pieces), one per prefetched zone in
   // order; empty: built here from `warp`.
   std::vector<render::ZoneVolume> volumes;
-  std::size_t warpCacheSteps = 4;             // moving grids: warps of recent steps kept
+  std::size_t warpCacheSteps = 4;             // moving grids: warps of recent grids kept
   std::chrono::milliseconds timeout{60'000};  // the longest wait for one step's read
 };
 
@@ -41,8 +42,9 @@ struct PlaybackStats {
   std::size_t steps = 0;                              // frames rendered
   std::vector<std::pair<std::size_t, Error>> failed;  // steps that could not be shown
   std::size_t warpBuilds = 0, warpCacheHits = 0;
-  double warpBuildSeconds = 0.0;  // all builds
-  double waitSeconds = 0.0;       // render thread waiting for reads
+  std::size_t gridsUnchanged = 0;  // moving grids: steps on the grid already shown
+  double warpBuildSeconds = 0.0;   // all builds
+  double waitSeconds = 0.0;        // render thread waiting for reads
 };
 
 class Playback {
@@ -77,7 +79,9 @@ class Playback {
   std::unique_ptr<Prefetcher> mPrefetcher;
   std::vector<std::size_t> mZoneIndices;  // of the source, as the prefetcher reads them
   std::vector<std::shared_ptr<const grid::Zone>> mZones;
-  std::deque<std::pair<std::size_t, std::vector<std::shared_ptr<const warp::Warp>>>> mWarpCache;
+  // Keyed by the grids' content (warp::gridHash of each zone).
+  std::deque<std::pair<std::uint64_t, std::vector<std::shared_ptr<const warp::Warp>>>> mWarpCache;
+  std::optional<std::uint64_t> mShownContent;  // the grids the renderer holds
   bool mMoving = false;
   PlaybackStats mStats;
 };
