@@ -1,6 +1,7 @@
 // The stats overlay: delivered frames per second, request-to-frame latency (measured here, from
 // sending a request to its frame's arrival, matched by request id), bytes per frame and the
-// daemon's own timings, warp error and scalar quantisation error from the frame header.
+// daemon's own timings, warp error and scalar quantisation error from the frame header, and for
+// a moving grid the cost of its last change of grid (grid_ms: upload, and build when first shown).
 
 import { PROTOCOL } from './protocol.js';
 
@@ -21,6 +22,7 @@ export class Stats {
     this.prune(receivedAt);
     this.last = header;
     if (latency !== undefined) this.lastLatency = latency;
+    if (header.grid_ms > 0) this.lastGridChange = { ms: header.grid_ms, step: header.step };
   }
 
   prune(now) {
@@ -48,6 +50,7 @@ export class Stats {
       serverMs: h ? h.queue_ms + h.render_ms + h.readback_ms + h.encode_ms : undefined,
       warpErrorPx: h?.warp_error_px,
       scalarError: h?.scalar_error,
+      gridChange: this.lastGridChange,
     };
   }
 
@@ -70,6 +73,8 @@ export class Stats {
       // The quantised scalars' bound (half a step, field units); 0: float32 scalars.
       ['scalar error', s.scalarError === undefined ? '–' : s.scalarError === 0 ? 'exact (float32)' : `± ${s.scalarError.toPrecision(3)}`],
     ];
+    // Only a moving grid changes grid: the row would say nothing for the others.
+    if (s.gridChange) rows.push(['grid change', `${ms(s.gridChange.ms)} (step ${s.gridChange.step})`]);
     this.el.replaceChildren(
       ...rows.map(([k, v]) => {
         const row = document.createElement('div');
