@@ -5,6 +5,9 @@
 
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/grid/DemoDataset.h>
+#include <warpvis/grid/RawDataset.h>
+#include <warpvis/grid/Synthetic.h>
+#include <warpvis/grid/ZonePiece.h>
 #include <warpvis/stream/MovingShell.h>
 
 #include "TempDir.h"
@@ -341,6 +344,50 @@ TEST(DatasetStoreTest, AGenerationThatCannotBeReadIsAnErrorForItsSteps) {
   EXPECT_NE(s4.error->message.find("grid generation 4"), std::string::npos) << s4.error->message;
   EXPECT_NE(s4.error->message.find("shell-grid4.xyz"), std::string::npos) << s4.error->message;
   EXPECT_TRUE(f.fetchWhenIn(5).ready()) << "the other generations play on";
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+// A closed O-grid is rendered as two pieces split at its seam; a step of both reads the zone
+// once (the pieces are slices of one read), and the slices are the zone's values at their nodes.
+TEST(DatasetStoreTest, PiecesOfOneZoneShareOneReadOfIt) {
+  test::TempDir dir;
+  grid::TaperedCylinderParams c;
+  c.dims = {32, 16, 8};
+  auto ring = grid::makeTaperedCylinder(c);
+  ASSERT_TRUE(ring);
+  const std::vector<float> values = grid::OrbitingBlobs::demo().sample(*ring, 0.0);
+  ASSERT_TRUE(grid::writeRawDataset(dir.path() / "data" / "ring" / "ring.json", "ring", {*ring}, {"density"}, {0.0},
+                                    {{{values}}}));
+  auto catalog = catalog::Catalog::scan(dir.path() / "data");
+  ASSERT_TRUE(catalog);
+  Metrics metrics;
+  DatasetStore store(std::move(*catalog), {}, render::SceneLimits{}, metrics);
+  std::promise<Opened> done;
+  auto ticket = store.open(
+      "ring/ring", kSmall, [](const protocol::Progress&) {}, [&](Opened r) { done.set_value(std::move(r)); });
+  Opened ds = done.get_future().get();
+  ASSERT_TRUE(ds) << ds.error().message;
+  ASSERT_EQ((*ds)->zones.size(), 2u) << "split at its seam";
+  std::promise<void> in;
+  auto first = store.fetch(*ds, 0, 0, {0, 1}, ScalarFormat::Float32, [&] { in.set_value(); });
+  ASSERT_FALSE(first.ready());
+  in.get_future().wait();
+  auto step = store.fetch(*ds, 0, 0, {0, 1}, ScalarFormat::Float32, nullptr);
+  ASSERT_TRUE(step.ready());
+  EXPECT_EQ(metrics.stepBytesRead.load(), values.size() * sizeof(float)) << "one read of the zone";
+  for (std::size_t k = 0; k < 2; ++k) {
+    const ZoneSource& source = (*ds)->sources[k];
+    EXPECT_FALSE(source.whole);
+    const std::vector<float> expected = grid::slicePieceScalars(ring->dims(), values, source.range);
+    const auto got = step.step->zoneValues(k);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_TRUE(std::equal(got.begin(), got.end(), expected.begin())) << "piece " << k;
+  }
 }
 
 }  // namespace

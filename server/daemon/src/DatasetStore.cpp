@@ -429,14 +429,30 @@ void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, con
   mReader.post(
       [this, ds, key, field = field, stepIndex = stepIndex, zones = zones, format = format] {
         // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
-        // piece), then one conversion with one range over all of them.
+        // piece), then one conversion with one range over all of them. The pieces of one dataset
+        // zone come one after another: the zone is read once for all of them.
         Result<std::vector<float>> all = std::vector<float>{};
         std::vector<std::size_t> offsets{0};
+        std::optional<std::size_t> wholeZone;  // the dataset zone `whole` holds
+        std::vector<float> whole;
         for (std::size_t zone : zones) {
           const ZoneSource& source = ds->sources[zone];
-          auto values = ds->data->readScalars(field, stepIndex, source.datasetZone);
-          if (values && !source.whole) {
-            values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), *values, source.range);
+          Result<std::vector<float>> values = std::vector<float>{};
+          if (source.whole) {
+            values = ds->data->readScalars(field, stepIndex, source.datasetZone);
+            if (values) mMetrics.stepBytesRead += values->size() * sizeof(float);
+          } else {
+            if (wholeZone != source.datasetZone) {
+              auto read = ds->data->readScalars(field, stepIndex, source.datasetZone);
+              if (!read) {
+                all = read.error();
+                break;
+              }
+              mMetrics.stepBytesRead += read->size() * sizeof(float);
+              whole = std::move(*read);
+              wholeZone = source.datasetZone;
+            }
+            values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), whole, source.range);
           }
           if (!values) {
             all = values.error();
@@ -449,7 +465,7 @@ void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, con
           }
           offsets.push_back(all->size());
         }
-        if (all) mMetrics.stepBytesRead += all->size() * sizeof(float);
+        whole = {};
         Result<stream::PreparedStep> prepared = all ? stream::prepareStep(*all, format, stream::finiteRange(*all))
                                                     : Result<stream::PreparedStep>(all.error());
         if (prepared) {
