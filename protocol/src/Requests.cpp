@@ -230,11 +230,39 @@ const std::vector<std::string>& requestTypes() {
   return names;
 }
 
+bool jsonNestingOver(std::string_view text, int maxDepth) {
+  int depth = 0;
+  bool inString = false, escaped = false;
+  for (const char c : text) {
+    if (inString) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        inString = false;
+      }
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > maxDepth) return true;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return false;
+}
+
 std::variant<Request, ParseFailure> parseRequest(std::string_view text, std::size_t maxBytes) {
   if (text.size() > maxBytes) {
     return ParseFailure{std::nullopt,
                         {ErrorCode::LimitExceeded, "message of " + std::to_string(text.size()) +
                                                        " bytes is over the limit of " + std::to_string(maxBytes)}};
+  }
+  if (jsonNestingOver(text, kMaxJsonDepth)) {
+    return ParseFailure{
+        std::nullopt,
+        {ErrorCode::BadMessage, "message nests deeper than " + std::to_string(kMaxJsonDepth) + " levels"}};
   }
   json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return ParseFailure{std::nullopt, {ErrorCode::BadMessage, "message is not valid JSON"}};

@@ -412,6 +412,9 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
   expectError(R"({"type":"hello","id":9,"padding":")" + std::string(5000, 'x') + "\"}", "limit_exceeded",
               "over the limit");
   expectError(R"({"type":"hello","id":10,"version":99})", "version_mismatch", "99");
+  // Nesting past any message's need: refused before it is parsed (deeper, it crashed the daemon).
+  expectError(R"({"type":"scene","id":13,"transfer":)" + std::string(1500, '[') + std::string(1500, ']') + "}",
+              "bad_message", "nests deeper than 32 levels");
   ASSERT_TRUE(c->sendBinary({1, 2, 3}));
   auto bin = c->read(30s);
   ASSERT_TRUE(bin);

@@ -92,6 +92,30 @@ TEST(ProtocolTest, MalformedRequestsAreRefusedNamingWhatIsWrong) {
   EXPECT_EQ(std::get<SceneUpdate>(parseOk(R"({"type":"scene","step":2.0})").body).step, 2);
 }
 
+// JSON nested past any message's need is refused before anything walks it: 60 000 levels in one
+// camera (a 420 KB message, within a 1 MiB limit) overflowed the stack of the thread that read it
+// (issue 18). Brackets inside strings are text, not nesting.
+TEST(ProtocolTest, DeeplyNestedJsonIsRefusedBeforeItIsWalked) {
+  std::string deep = R"({"type":"scene","id":7,"camera":{"position":)";
+  for (int i = 0; i < 60000; ++i) deep += R"({"":)";
+  deep += "1";
+  deep += std::string(60000, '}');
+  deep += "}}";
+  const ParseFailure f = parseBad(deep, std::size_t{1} << 20);
+  EXPECT_EQ(f.error.code, ErrorCode::BadMessage);
+  EXPECT_EQ(f.error.message, "message nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  std::string arrays =
+      R"({"type":"scene","id":8,"transfer":)" + std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']') + "}";
+  EXPECT_EQ(parseBad(arrays).error.message, "message nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  // At the limit: parsed (and refused for what it says, not for its depth).
+  std::string atLimit = R"({"type":"scene","transfer":)" + std::string(kMaxJsonDepth - 1, '[') +
+                        std::string(kMaxJsonDepth - 1, ']') + "}";
+  EXPECT_EQ(parseBad(atLimit).error.message.find("nests deeper"), std::string::npos);
+  EXPECT_EQ(jsonNestingOver(R"({"a":"[[[[[[[[\"{{{{"})", 2), false) << "brackets in strings are text";
+  EXPECT_EQ(jsonNestingOver(R"([[[1]]])", 2), true);
+  EXPECT_EQ(jsonNestingOver(R"([[1]])", 2), false);
+}
+
 TEST(ProtocolTest, FrameHeaderRoundTripsAndRefusesDamage) {
   FrameHeader h;
   h.requestId = 1234567890123;

@@ -195,7 +195,11 @@ Result<Message> Connection::read(std::chrono::milliseconds timeout) {
     Frame f{*header, std::vector<std::uint8_t>(message.begin() + protocol::kFrameHeaderBytes, message.end())};
     return Message(std::move(f));
   }
-  auto j = nlohmann::json::parse(std::string_view(reinterpret_cast<const char*>(bytes), data.size()), nullptr, false);
+  const std::string_view text(reinterpret_cast<const char*>(bytes), data.size());
+  if (protocol::jsonNestingOver(text, protocol::kMaxJsonDepth)) {
+    return makeError(ErrorCode::BadData, "the daemon sent JSON nested deeper than any message of the protocol");
+  }
+  auto j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) return makeError(ErrorCode::BadData, "the daemon sent text that is not JSON");
   return Message(std::move(j));
 }

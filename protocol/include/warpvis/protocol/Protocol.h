@@ -183,6 +183,15 @@ struct ParseFailure {
 };
 std::variant<Request, ParseFailure> parseRequest(std::string_view text, std::size_t maxBytes);
 
+// The deepest nesting of objects and arrays a message may have: every message of this protocol
+// needs 4 (a transfer function's points); the limit is checked on the text before it is parsed,
+// because walking (copying, destroying) deeper JSON recurses once per level and a message within
+// the size limit can nest tens of thousands deep.
+inline constexpr int kMaxJsonDepth = 32;
+// Whether `text` nests objects and arrays deeper than `maxDepth` (brackets inside strings do not
+// count). One pass, no allocation.
+bool jsonNestingOver(std::string_view text, int maxDepth);
+
 nlohmann::json toJson(const Request& request);  // the client library's serialiser
 
 // ---------------------------------------------------------------------------------------------
