@@ -54,6 +54,9 @@ int run(int argc, char** argv) {
   app.add_option("--token", o.server.token, "Access token (required off loopback; generated when not given)");
   app.add_flag("--insecure", insecure, "Serve off loopback without a token (only on a trusted network)");
   app.add_option("--allow-origin", o.server.allowedOrigins, "Extra web origin allowed to open the WebSocket");
+  app.add_option("--allow-host", o.server.allowedHosts,
+                 "Host name the daemon answers without a token, besides localhost and IP addresses (a DNS-rebinding "
+                 "guard), e.g. the name of an SSH-forwarded or proxied address");
   app.add_option("--warp-cache", warpCache, "Folder for cached warps (default ~/.cache/warpvis/warps; 'none': off)");
   app.add_option("--warp-voxels", o.store.defaultWarpVoxels, "Default warp voxel budget per zone (128^3)");
   app.add_option("--max-warp-voxels", o.store.maxWarpVoxels, "Largest warp a client may ask for (256^3)");

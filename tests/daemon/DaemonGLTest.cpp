@@ -21,6 +21,7 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -699,6 +700,29 @@ TEST_F(DaemonTokenGLTest, ATokenIsRequiredWhenSetAndTheOriginIsChecked) {
   EXPECT_NE(evil.error().message.find("403"), std::string::npos) << evil.error().message;
   e.origin = "http://127.0.0.1:" + std::to_string((*d)->port());
   EXPECT_TRUE(Connection::connect(e));
+}
+
+// DNS rebinding (issue 18): a token-less loopback daemon, reached from a page of evil.example
+// whose name resolves to 127.0.0.1, sees Host and Origin evil.example. Refused: the Host is not
+// a name a local user types, so the Origin cannot pass as the daemon's own.
+TEST_F(DaemonGLTest, ARebindingPageCannotOpenTheWebSocket) {
+  namespace beast = boost::beast;
+  namespace websocket = beast::websocket;
+  boost::asio::io_context ioc;
+  auto handshake = [&](const std::string& host, const std::string& origin) {
+    websocket::stream<beast::tcp_stream> ws(ioc);
+    ws.next_layer().connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), daemon->port()));
+    ws.set_option(websocket::stream_base::decorator(
+        [origin](websocket::request_type& r) { r.set(beast::http::field::origin, origin); }));
+    websocket::response_type res;
+    beast::error_code ec;
+    ws.handshake(res, host, "/ws", ec);
+    return res.result_int();
+  };
+  const std::string port = std::to_string(daemon->port());
+  EXPECT_EQ(handshake("evil.example:" + port, "http://evil.example:" + port), 403u);
+  EXPECT_EQ(handshake("127.0.0.1:" + port, "http://127.0.0.1:" + port), 101u);
+  EXPECT_EQ(handshake("localhost:" + port, "http://localhost:" + port), 101u);
 }
 
 }  // namespace

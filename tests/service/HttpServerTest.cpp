@@ -28,14 +28,14 @@ struct Reply {
   std::string contentLength;
 };
 
-Reply request(std::uint16_t port, http::verb verb, const std::string& target,
-              const std::string& extraHeaderValue = {}) {
+Reply request(std::uint16_t port, http::verb verb, const std::string& target, const std::string& extraHeaderValue = {},
+              const std::string& host = "127.0.0.1") {
   net::io_context ioc;
   tcp::resolver resolver(ioc);
   beast::tcp_stream stream(ioc);
   stream.connect(resolver.resolve("127.0.0.1", std::to_string(port)));
   http::request<http::string_body> req{verb, target, 11};
-  req.set(http::field::host, "127.0.0.1");
+  req.set(http::field::host, host);
   if (!extraHeaderValue.empty()) req.set("X-Padding", extraHeaderValue);
   if (verb == http::verb::post) {
     req.body() = "payload";
@@ -115,6 +115,36 @@ TEST_F(HttpServerTest, OversizedHeadersAre400) {
   const Reply r = request(server->port(), http::verb::get, "/healthz", std::string(20000, 'x'));
   EXPECT_EQ(r.status, 400u);
   EXPECT_NE(r.body.find("bad request"), std::string::npos);
+}
+
+// DNS rebinding (issue 18): a page of evil.example whose name now resolves to 127.0.0.1 reaches
+// the token-less daemon with Host evil.example; only names a local user types are answered.
+TEST_F(HttpServerTest, WithoutATokenOnlyLocalHostNamesAreAnswered) {
+  EXPECT_EQ(request(server->port(), http::verb::get, "/count", {}, "evil.example").status, 403u);
+  EXPECT_EQ(
+      request(server->port(), http::verb::get, "/count", {}, "evil.example:" + std::to_string(server->port())).status,
+      403u);
+  EXPECT_EQ(calls.load(), 0) << "the route never ran";
+  for (const std::string& host : {std::string("127.0.0.1"), "localhost:" + std::to_string(server->port()),
+                                  std::string("LocalHost"), std::string("[::1]:8080")}) {
+    EXPECT_EQ(request(server->port(), http::verb::get, "/count", {}, host).status, 200u) << host;
+  }
+  // Static files hold no data: answered whatever the Host.
+  EXPECT_EQ(request(server->port(), http::verb::get, "/app.js", {}, "evil.example").status, 200u);
+}
+
+TEST(HostAllowedTest, LocalhostAddressesAndNamesGivenPass) {
+  const std::vector<std::string> none;
+  for (const char* ok : {"", "localhost", "localhost:8080", "127.0.0.1", "127.0.0.1:80", "10.1.2.3:8080", "[::1]",
+                         "[::1]:8080", "[fe80::1]:1"}) {
+    EXPECT_TRUE(hostAllowed(ok, none)) << ok;
+  }
+  for (const char* bad : {"evil.example", "evil.example:8080", "127.0.0.1.evil.example", "localhost.evil.example",
+                          "[::1", "[evil]:80", "viewer.lab:8000"}) {
+    EXPECT_FALSE(hostAllowed(bad, none)) << bad;
+  }
+  EXPECT_TRUE(hostAllowed("Viewer.Lab:8000", {"viewer.lab"}));
+  EXPECT_FALSE(hostAllowed("viewer.lab.evil:8000", {"viewer.lab"}));
 }
 
 TEST(HttpServerStartTest, APortInUseFailsWithAClearError) {

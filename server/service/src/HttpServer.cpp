@@ -9,6 +9,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <cctype>
 #include <thread>
 #include <vector>
 
@@ -76,6 +77,30 @@ bool tokenMatches(const std::string& expected, std::string_view authorization, s
   return sameSecret(expected, queryParameter(target, "token"));
 }
 
+bool hostAllowed(std::string_view host, const std::vector<std::string>& allowed) {
+  if (host.empty()) return true;
+  std::string name(host);
+  if (name.front() == '[') {
+    // [v6]:port
+    const auto close = name.find(']');
+    if (close == std::string::npos) return false;
+    beast::error_code ec;
+    net::ip::make_address_v6(name.substr(1, close - 1), ec);
+    return !ec && (close + 1 == name.size() || name[close + 1] == ':');
+  }
+  if (const auto colon = name.rfind(':'); colon != std::string::npos) name.resize(colon);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (name == "localhost") return true;
+  beast::error_code ec;
+  net::ip::make_address_v4(name, ec);
+  if (!ec) return true;
+  for (std::string a : allowed) {
+    for (char& c : a) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (name == a) return true;
+  }
+  return false;
+}
+
 bool originAllowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed) {
   if (origin.empty()) return true;  // not a browser: the token (off loopback) is the guard
   if (origin == "http://" + std::string(host) || origin == "https://" + std::string(host)) return true;
@@ -138,8 +163,18 @@ class Session : public std::enable_shared_from_this<Session> {
     const auto& req = mParser->get();
     const std::string_view target = req.target();
     const std::string_view path = target.substr(0, target.find('?'));
-    if (mServer.webSocket && path == mServer.webSocket->path) return upgrade();
+    const bool isWebSocket = mServer.webSocket && path == mServer.webSocket->path;
     const bool isRoute = mServer.routes.count(std::string(path)) > 0;
+    if ((isWebSocket || isRoute) && mServer.options.token.empty() &&
+        !hostAllowed(req[http::field::host], mServer.options.allowedHosts)) {
+      log::info("http " + remote() + ": refused Host '" + std::string(req[http::field::host]) + "'");
+      return send(makeResponse(403, "text/plain; charset=utf-8",
+                               "host '" + std::string(req[http::field::host]) +
+                                   "' is not allowed: without a token the daemon answers localhost, IP addresses "
+                                   "and the names given with --allow-host (a guard against DNS rebinding)\n",
+                               req.version(), false));
+    }
+    if (isWebSocket) return upgrade();
     if (isRoute && path != "/healthz" &&
         !tokenMatches(mServer.options.token, req[http::field::authorization], target)) {
       auto res = makeResponse(401, "text/plain; charset=utf-8",

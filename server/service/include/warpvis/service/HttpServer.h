@@ -8,6 +8,10 @@
 // on a WebSocket); the static client files stay public (they hold no data). A WebSocket upgrade
 // whose Origin header is present must come from the server's own origin (the Host header) or
 // one of allowedOrigins, so another web site open in the user's browser cannot drive the daemon.
+// Without a token, the Host header must name the server as only a local user can — localhost, an
+// IP address, or one of allowedHosts — before any route or the WebSocket answers: a DNS-rebinding
+// page (evil.example resolved to 127.0.0.1) sends Host and Origin evil.example, which would
+// otherwise pass as "the server's own origin".
 
 #include <warpvis/core/EmbeddedFile.h>
 #include <warpvis/core/Result.h>
@@ -43,12 +47,18 @@ struct ServerOptions {
   std::chrono::seconds idleTimeout{30};     // a silent connection is closed after this
   std::string token;                        // empty: no token needed (loopback only; the daemon checks)
   std::vector<std::string> allowedOrigins;  // besides the server's own, e.g. "http://viewer.lab:8000"
+  std::vector<std::string> allowedHosts;    // names besides localhost and IP addresses (no token: see above)
 };
 
 // The token check: Bearer header or token query parameter, compared in constant time.
 bool tokenMatches(const std::string& expected, std::string_view authorizationHeader, std::string_view target);
 // The origin check for WebSocket upgrades (see above). An empty origin (not a browser) passes.
 bool originAllowed(std::string_view origin, std::string_view host, const std::vector<std::string>& allowed);
+
+// The Host check (see above): the header's name (its port dropped) is localhost, an IPv4 or
+// bracketed IPv6 address, or one of `allowed` (case-insensitive). An empty Host (a client that
+// is not a browser, HTTP/1.0) passes.
+bool hostAllowed(std::string_view host, const std::vector<std::string>& allowed);
 
 // MIME type for a file name by extension ("text/html; charset=utf-8" for .html, …).
 std::string mimeTypeFor(std::string_view path);
