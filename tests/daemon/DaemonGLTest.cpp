@@ -559,7 +559,11 @@ TEST_F(DaemonGLTest, AMissingStepFileIsAnErrorForThatStepOnly) {
   auto m = c->waitFor(*id, 60s);
   ASSERT_TRUE(m);
   ASSERT_TRUE(client::isError(*m)) << client::describe(*m);
-  EXPECT_NE(std::get<json>(*m)["message"].get<std::string>().find("step 1"), std::string::npos);
+  const std::string message = std::get<json>(*m)["message"].get<std::string>();
+  EXPECT_NE(message.find("step 1"), std::string::npos) << message;
+  // The file named as the client knows it (inside the data root), not by the server's path.
+  EXPECT_NE(message.find("small/" + file), std::string::npos) << message;
+  EXPECT_EQ(message.find(data->dir.path().string()), std::string::npos) << message;
   u.step = 2;
   Frame f = answerFrame(*c, req(u));
   EXPECT_EQ(f.header.step, 2u);

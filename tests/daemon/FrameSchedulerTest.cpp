@@ -5,6 +5,7 @@
 // threads: every outcome follows from the calls, so nothing here depends on timing.
 
 #include <warpvis/daemon/ByteBudgetLru.h>
+#include <warpvis/daemon/ClientSession.h>
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/FrameScheduler.h>
 #include <warpvis/dataset/Dataset.h>
@@ -513,6 +514,23 @@ TEST(ByteBudgetLruTest, EvictsTheLeastRecentlyUsedAndKeepsTheNewest) {
   EXPECT_EQ(lru.find(1), nullptr);
   EXPECT_EQ(lru.insert(4, std::make_unique<int>(5), 10), 0u) << "replaces the same key";
   EXPECT_EQ(lru.bytes(), 10u);
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+TEST(ClientSafeMessageTest, ServerPathsBecomeTheNamesAClientKnows) {
+  EXPECT_EQ(clientSafeMessage("/srv/data/run1/q.00002.f32: no such file; /srv/data/run1/q.00003.f32 too", "/srv/data",
+                              "/home/u/.cache/warpvis/warps"),
+            "run1/q.00002.f32: no such file; run1/q.00003.f32 too");
+  EXPECT_EQ(clientSafeMessage("/home/u/.cache/warpvis/warps/ab12.warp: checksum", "/srv/data",
+                              "/home/u/.cache/warpvis/warps"),
+            "<warp cache>/ab12.warp: checksum");
+  EXPECT_EQ(clientSafeMessage("/srv/database/x: bad", "/srv/data", ""), "/srv/database/x: bad") << "a prefix of a name";
+  EXPECT_EQ(clientSafeMessage("/a/b", "/", ""), "/a/b");
 }
 
 }  // namespace

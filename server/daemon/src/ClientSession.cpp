@@ -43,7 +43,29 @@ void ClientSession::send(const json& message) {
   if (auto c = mConnection.lock()) c->sendText(message.dump());
 }
 
+namespace {
+// Removes `prefix` + '/' from `message` wherever it occurs, writing `as` instead.
+void replaceAll(std::string& message, const std::string& prefix, const std::string& as) {
+  if (prefix.empty() || prefix == "/") return;
+  const std::string needle = prefix.back() == '/' ? prefix : prefix + "/";
+  for (auto at = message.find(needle); at != std::string::npos; at = message.find(needle, at + as.size())) {
+    message.replace(at, needle.size(), as);
+  }
+}
+}  // namespace
+
+std::string clientSafeMessage(std::string message, const std::filesystem::path& dataRoot,
+                              const std::filesystem::path& warpCache) {
+  // The server's layout is not the client's business: paths inside the data root read as the
+  // dataset-relative names a client opens, the warp cache as "<warp cache>/".
+  replaceAll(message, warpCache.string(), "<warp cache>/");
+  replaceAll(message, dataRoot.string(), "");
+  return message;
+}
+
 void ClientSession::sendError(std::optional<std::int64_t> id, protocol::ErrorCode code, std::string message) {
+  message =
+      clientSafeMessage(std::move(message), mContext.store.catalog().root(), mContext.store.options().warpCacheDir);
   mContext.metrics.errorsSent++;
   {
     std::lock_guard lock(mMutex);

@@ -8,6 +8,7 @@
 #include <warpvis/daemon/FrameScheduler.h>
 #include <warpvis/service/WebSocket.h>
 
+#include <filesystem>
 #include <mutex>
 #include <span>
 
@@ -22,6 +23,12 @@ struct SessionContext {
   std::size_t maxMessageBytes = 64 * 1024;
   std::size_t maxPublishBytes = 0;  // 0: publishing is off
 };
+
+// An error message as a client may read it: paths inside the data root made relative to it (the
+// names a client opens), the warp cache's folder named "<warp cache>/". Every error a session
+// sends goes through it.
+std::string clientSafeMessage(std::string message, const std::filesystem::path& dataRoot,
+                              const std::filesystem::path& warpCache);
 
 class ClientSession : public service::WsSession,
                       public RenderClient,
