@@ -71,6 +71,11 @@ int run(int argc, char** argv) {
   app.add_option("--live-warp-voxels", o.store.live.warpVoxels, "Warp voxel budget for live grids (128^3)");
   app.add_option("--max-width", o.sceneLimits.maxWidth, "Largest frame width");
   app.add_option("--max-height", o.sceneLimits.maxHeight, "Largest frame height");
+  app.add_option("--max-frame-samples", o.sceneLimits.maxSamplesPerFrame,
+                 "Most samples one frame may take (pixels x samples a ray, or x slices): one request cannot hold the "
+                 "render thread for minutes (default 2^35)");
+  app.add_option("--max-resampled-points", o.sceneLimits.maxResampledPoints,
+                 "Most lattice points of resampled mode (default 2^25, ~270 MB)");
   app.add_option("--session-idle", sessionIdle, "Seconds without a message before a session is closed");
   app.add_option("--encoder-threads", o.render.encoderThreads, "JPEG encoder threads");
   app.add_option("--egl-device", eglDevice, "EGL device: auto, hardware, software or an index");

@@ -92,6 +92,50 @@ TEST(SceneTest, RefusesBadDistancesAndTooManySamples) {
   EXPECT_TRUE(check(validScene(), limits));
 }
 
+// What one frame costs is bounded (issue 18: an 8192×4096 scene at 65 000 samples a ray held the
+// render thread for every session ~16 minutes; resampled 1024 took 3 GB).
+TEST(SceneTest, RefusesAFrameThatWouldCostTooMuch) {
+  SceneLimits limits;
+  limits.maxSamplesPerFrame = 1000 * 100;  // diagonal 10 at h = 0.1: 100 samples a ray
+  Scene s = validScene();
+  s.sampleDistance = 0.1;
+  s.width = 40;
+  s.height = 25;  // 1000 pixels × 100 samples: at the limit
+  EXPECT_TRUE(check(s, limits));
+  s.height = 26;
+  auto r = check(s, limits);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, ErrorCode::LimitExceeded);
+  EXPECT_EQ(r.error().message,
+            "scene: 1040 pixels × 100 samples a ray (sample_distance 0.1) is 104000 samples a frame, "
+            "over the limit of 100000: use a smaller size or a larger sample_distance");
+  // Slicing: slices × pixels.
+  s.height = 25;
+  s.mode = RenderMode::Slice;
+  s.slices = 101;
+  expectRefused([&](Scene& sc) { sc = s; }, "scene: 1000 pixels × 101 slices is 101000", limits);
+  // The issue's scene, under the default limits.
+  Scene attack = validScene();
+  attack.width = 8192;
+  attack.height = 4096;
+  attack.sampleDistance = 10.0 / 65000.0;
+  EXPECT_EQ(check(attack).error().code, ErrorCode::LimitExceeded);
+  attack.sampleDistance = 0.0;  // automatic: diagonal / 500, a saved 8K image goes through
+  EXPECT_TRUE(check(attack)) << check(attack).error().message;
+
+  // Resampled: points along the longest side, the others in proportion (kBox 6 × 8 × 0: 2 in z).
+  Scene resampled = validScene();
+  resampled.mode = RenderMode::Resampled;
+  resampled.resampledResolution = 1000;
+  limits = {};
+  limits.maxResampledPoints = 750 * 1000 * 2;
+  EXPECT_TRUE(check(resampled, limits));
+  limits.maxResampledPoints -= 1;
+  expectRefused(
+      [&](Scene& sc) { sc = resampled; },
+      "scene.resampled_resolution: 1000 gives 1500000 lattice points over this box, over the limit of 1499999", limits);
+}
+
 TEST(SceneTest, RefusesAnEmptyBox) {
   const grid::Aabb point{{1.0, 1.0, 1.0}, {1.0, 1.0, 1.0}};
   const auto r = validateScene(validScene(), {}, point, 1, 1);

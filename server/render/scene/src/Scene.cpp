@@ -167,6 +167,33 @@ Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const 
                                                    num(diagonal) + "; the limit is " +
                                                    std::to_string(limits.maxSamplesPerRay));
   }
+  // Slicing draws every slice over the pixels it covers; the others march each ray.
+  const double frameSamples =
+      (scene.mode == RenderMode::Slice ? double(scene.slices) : samples) * static_cast<double>(pixels);
+  if (!(frameSamples <= static_cast<double>(limits.maxSamplesPerFrame))) {
+    return makeError(
+        ErrorCode::LimitExceeded,
+        "scene: " + std::to_string(pixels) + " pixels × " +
+            (scene.mode == RenderMode::Slice
+                 ? std::to_string(scene.slices) + " slices"
+                 : num(std::ceil(samples)) + " samples a ray (sample_distance " + num(resolved.sampleDistance) + ")") +
+            " is " + num(frameSamples) + " samples a frame, over the limit of " +
+            std::to_string(limits.maxSamplesPerFrame) + ": use a smaller size or a larger sample_distance");
+  }
+  if (scene.mode == RenderMode::Resampled) {
+    // The lattice: resampled_resolution points along the box's longest side, the others in
+    // proportion (at least 2), as render::ResampledLattice builds it.
+    const glm::dvec3 e = box.size();
+    const double longest = std::max({e.x, e.y, e.z});
+    double points = 1.0;
+    for (int a = 0; a < 3; ++a) points *= std::max(2.0, std::ceil(scene.resampledResolution * e[a] / longest));
+    if (!(points <= static_cast<double>(limits.maxResampledPoints))) {
+      return makeError(ErrorCode::LimitExceeded,
+                       "scene.resampled_resolution: " + std::to_string(scene.resampledResolution) + " gives " +
+                           num(points) + " lattice points over this box, over the limit of " +
+                           std::to_string(limits.maxResampledPoints));
+    }
+  }
   if (!(resolved.opacityUnitDistance > 0.0)) {
     return makeError(ErrorCode::InvalidArgument,
                      "scene.opacity_unit_distance: " + num(resolved.opacityUnitDistance) + " is not positive");

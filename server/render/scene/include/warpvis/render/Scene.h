@@ -85,6 +85,12 @@ struct SceneLimits {
   int maxSlices = 16384;
   std::int64_t maxSamplesPerRay = 1 << 16;  // box diagonal / sampleDistance
   int maxResampledResolution = 1024;
+  // What one frame may cost, so that one request cannot hold the render thread (and every other
+  // session) for minutes or take the machine's memory: pixels × samples along the box diagonal
+  // (the most a frame's rays take; 2^35 lets an 8192×4096 image at ~1000 samples a ray through,
+  // not 65 000), and the resampled lattice's points (2^25: ~270 MB of lattice and texture).
+  std::int64_t maxSamplesPerFrame = std::int64_t{1} << 35;
+  std::int64_t maxResampledPoints = std::int64_t{1} << 25;
 };
 
 // Fails with a message naming the field and the allowed range: sizes < 1 or over the limits, a
