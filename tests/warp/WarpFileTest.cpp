@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <unistd.h>
 
 namespace warpvis::warp {
 namespace {
@@ -133,6 +134,30 @@ std::string vtiArray(const std::string& file, const std::string& name) {
   std::uint64_t size = 0;
   std::memcpy(&size, file.data() + base + offset, sizeof size);
   return file.substr(base + offset + sizeof size, size);
+}
+
+// kill -9 during a cache write left its temporary file forever (issue 18): the ones whose
+// process is gone are removed; a live process's (another daemon sharing the folder) stay, and
+// so do files that only look alike.
+TEST(WarpCacheTest, UnfinishedWritesOfProcessesThatAreGoneAreRemoved) {
+  test::TempDir dir;
+  auto touch = [&](const std::string& name) { std::ofstream(dir.path() / name) << "x"; };
+  const std::string mine = std::to_string(getpid());
+  touch("a.warp.tmp.2147483646.0");  // no such process (above any pid_max)
+  touch("b.warp.tmp.2147483645.7");
+  touch("c.warp.tmp." + mine + ".3");  // this process: still writing
+  touch("d.warp");
+  touch("e.warp.tmp.notapid.1");
+  touch("f.warp.tmp.12x.1");
+  const WarpCache cache(dir.path());
+  EXPECT_EQ(cache.removeStaleTemporaries(), 2u);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a.warp.tmp.2147483646.0"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "b.warp.tmp.2147483645.7"));
+  for (const std::string& kept : {"c.warp.tmp." + mine + ".3", std::string("d.warp"),
+                                  std::string("e.warp.tmp.notapid.1"), std::string("f.warp.tmp.12x.1")}) {
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / kept)) << kept;
+  }
+  EXPECT_EQ(WarpCache(dir.path() / "absent").removeStaleTemporaries(), 0u);
 }
 
 TEST(WarpVtiTest, ImageDataHoldsTheLatticeAndTheDecodedValues) {

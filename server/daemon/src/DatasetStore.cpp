@@ -172,7 +172,14 @@ DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, rende
       mLimits(limits),
       mMetrics(metrics),
       mDemands(std::make_shared<Demands>()),
-      mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {}
+      mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {
+  if (!mOptions.warpCacheDir.empty()) {
+    // Writes a killed daemon left half done would stay forever.
+    if (const std::size_t stale = warp::WarpCache(mOptions.warpCacheDir).removeStaleTemporaries(); stale > 0) {
+      log::info("warp cache: removed " + std::to_string(stale) + " unfinished write(s) of processes that are gone");
+    }
+  }
+}
 
 DatasetStore::~DatasetStore() = default;
 

@@ -3,6 +3,8 @@
 
 #include <atomic>
 #include <bit>
+#include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <unistd.h>
@@ -243,6 +245,33 @@ Result<Warp> warpFromStored(const StoredWarp& stored) {
   }
   w.cell.assign(n, -1);
   return w;
+}
+
+std::size_t WarpCache::removeStaleTemporaries() const {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(mFolder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto tmp = name.rfind(".tmp.");
+    if (tmp == std::string::npos) continue;
+    // NAME.tmp.PID.N: the writer's process id.
+    const std::string rest = name.substr(tmp + 5);
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    long long pid = 0;
+    try {
+      std::size_t used = 0;
+      pid = std::stoll(rest.substr(0, dot), &used);
+      if (used != dot) continue;
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (pid <= 0 || pid > INT32_MAX) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to judge)
+    std::error_code rm;
+    if (fs::remove(it->path(), rm)) ++removed;
+  }
+  return removed;
 }
 
 Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildParams& params, Storage storage,

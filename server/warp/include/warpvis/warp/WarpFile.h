@@ -56,6 +56,11 @@ class WarpCache {
 
   std::filesystem::path pathFor(const grid::Zone& zone, const BuildParams& params, Storage storage) const;
 
+  // Removes the temporary files of writes that never finished ("NAME.tmp.PID.N" whose process is
+  // gone: killed mid-write), leaving those of live processes (several daemons may share the
+  // folder). Returns how many went. Called when a daemon starts.
+  std::size_t removeStaleTemporaries() const;
+
  private:
   std::filesystem::path mFolder;
 };
