@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <random>
@@ -99,10 +100,12 @@ TEST(Prefetcher, DeliversStepsInOrderUnderPlayback) {
   auto p = Prefetcher::create(src, optionsFor(4));
   ASSERT_TRUE(p) << p.error().message;
   std::mutex m;
+  std::condition_variable cv;
   std::vector<std::size_t> readyOrder;
   (*p)->onReady([&](std::size_t s) {
     std::lock_guard lock(m);
     readyOrder.push_back(s);
+    cv.notify_all();
   });
   BudgetSampler sampler(**p);
   (*p)->setPlayhead(0, 1);
@@ -116,7 +119,10 @@ TEST(Prefetcher, DeliversStepsInOrderUnderPlayback) {
   EXPECT_LE(st.peakBytes, (*p)->budget());
   EXPECT_LE(sampled, (*p)->budget());
   EXPECT_GT(st.peakBytes, (*p)->readReserve()) << "the ring held steps ahead";
-  std::lock_guard lock(m);
+  // The callback runs after a step is in, so the last one may still be on its way when get()
+  // has returned it: wait for it (it comes; the bound only keeps a broken prefetcher from hanging).
+  std::unique_lock lock(m);
+  cv.wait_for(lock, 10s, [&] { return readyOrder.size() >= 40; });
   ASSERT_GE(readyOrder.size(), 40u);
   EXPECT_TRUE(std::is_sorted(readyOrder.begin(), readyOrder.end())) << "read ahead in playback order";
   EXPECT_EQ(st.cancellations, 0u);
