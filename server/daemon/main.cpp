@@ -68,6 +68,7 @@ int run(int argc, char** argv) {
   app.add_option("--max-publish-bytes", o.maxPublishBytes,
                  "Largest in-situ publish payload (grid or step; 0: publishing off; default 64 MiB)");
   app.add_option("--live-steps", o.store.live.ringSteps, "Newest steps kept per live dataset (16)");
+  app.add_option("--live-fields", o.store.live.maxFields, "Fields a live dataset may have (16)");
   app.add_option("--live-warp-voxels", o.store.live.warpVoxels, "Warp voxel budget for live grids (128^3)");
   app.add_option("--max-width", o.sceneLimits.maxWidth, "Largest frame width");
   app.add_option("--max-height", o.sceneLimits.maxHeight, "Largest frame height");

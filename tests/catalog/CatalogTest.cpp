@@ -187,6 +187,30 @@ TEST(Catalog, SymlinkOutsideRootIsNotListed) {
   EXPECT_TRUE(resolveInsideRoot(t.path(), "alias.vts"));
 }
 
+// A file listed at the scan and swapped for a link out of the root afterwards (issue 18) is
+// refused when it is next looked up, without naming where it points; a file that is gone says so.
+TEST(Catalog, AFileSwappedForALinkOutOfTheRootAfterTheScanIsRefused) {
+  test::TempDir outside, t;
+  write(outside.path() / "secret.vts");
+  write(t.path() / "inside.vts");
+  write(t.path() / "gone.vts");
+  auto c = Catalog::scan(t.path());
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_TRUE(c->find("inside"));
+  fs::remove(t.path() / "inside.vts");
+  fs::create_symlink(outside.path() / "secret.vts", t.path() / "inside.vts");
+  auto swapped = c->find("inside");
+  ASSERT_FALSE(swapped);
+  EXPECT_EQ(swapped.error().code, ErrorCode::InvalidArgument);
+  EXPECT_NE(swapped.error().message.find("inside.vts now resolves outside the data root"), std::string::npos)
+      << swapped.error().message;
+  EXPECT_EQ(swapped.error().message.find(outside.path().string()), std::string::npos) << "where it points is not said";
+  fs::remove(t.path() / "gone.vts");
+  auto gone = c->find("gone");
+  ASSERT_FALSE(gone);
+  EXPECT_EQ(gone.error().code, ErrorCode::NotFound);
+}
+
 TEST(Catalog, ResolveInsideRoot) {
   test::TempDir t;
   write(t.path() / "a" / "x.vts");

@@ -201,6 +201,13 @@ TEST(InsituGLTest, PublishRequestsAreCheckedStrictly) {
   ASSERT_FALSE(shortGrid);
   EXPECT_NE(shortGrid.error().message.find("184 bytes of data, the request needs 192"), std::string::npos)
       << shortGrid.error().message;
+  // A flat grid (every node at z = 0) is refused when published, not when its warp fails later.
+  std::vector<double> flat = xyz;
+  for (std::size_t n = 2; n < flat.size(); n += 3) flat[n] = 0.0;
+  auto flatGrid = (*c)->publishGrid(g, {reinterpret_cast<const std::uint8_t*>(flat.data()), 8 * 24});
+  ASSERT_FALSE(flatGrid);
+  EXPECT_NE(flatGrid.error().message.find("a volume needs a finite, non-zero extent on every axis"), std::string::npos)
+      << flatGrid.error().message;
   auto ok = (*c)->publishGrid(g, {reinterpret_cast<const std::uint8_t*>(xyz.data()), 8 * 24});
   ASSERT_TRUE(ok) << ok.error().message;
   EXPECT_EQ(ok->generation, 1);
@@ -228,6 +235,14 @@ TEST(InsituGLTest, PublishRequestsAreCheckedStrictly) {
   auto s1 = (*c)->publishStep({"annulus", 2.0, "t"}, values);
   ASSERT_TRUE(s1) << s1.error().message;
   EXPECT_EQ(s1->step, 1);
+  // New field names are bounded (each keeps a ring of steps): the 17th is refused.
+  for (int f = 1; f < 16; ++f) ASSERT_TRUE((*c)->publishStep({"annulus", 2.0, "f" + std::to_string(f)}, values)) << f;
+  auto extra = (*c)->publishStep({"annulus", 2.0, "f16"}, values);
+  ASSERT_FALSE(extra);
+  EXPECT_NE(extra.error().message.find("has 16 fields, the most a live dataset keeps (--live-fields)"),
+            std::string::npos)
+      << extra.error().message;
+  EXPECT_TRUE((*c)->publishStep({"annulus", 3.0, "f15"}, values)) << "a known field goes on";
 
   // Publishing off: refused with the flag to turn it on.
   auto off = liveOptions();

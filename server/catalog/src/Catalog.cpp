@@ -562,7 +562,29 @@ Result<const Entry*> Catalog::find(std::string_view name) const {
   if (wrapped.find("/../") != std::string::npos) {
     return makeError(ErrorCode::InvalidArgument, "dataset name " + inQuotes(name) + " holds \"..\"");
   }
-  if (auto it = mByName.find(name); it != mByName.end()) return &mEntries[it->second];
+  if (auto it = mByName.find(name); it != mByName.end()) {
+    // The scan saw the files inside the root; a file swapped for a link since then must not be
+    // followed out of it (issue 18). Checked again at every find, which is every open.
+    const Entry& e = mEntries[it->second];
+    std::vector<const fs::path*> files{&e.path};
+    if (e.open.q) files.push_back(&*e.open.q);
+    if (e.open.function) files.push_back(&*e.open.function);
+    for (const fs::path& piece : e.open.pieces) files.push_back(&piece);
+    for (const fs::path* f : files) {
+      std::error_code ec;
+      const fs::path now = fs::canonical(*f, ec);
+      if (ec) {
+        return makeError(ErrorCode::NotFound, "dataset " + inQuotes(name) + ": " + f->filename().string() +
+                                                  " is gone since the data root was scanned");
+      }
+      if (!isInside(mRoot, now)) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "dataset " + inQuotes(name) + ": " + f->filename().string() +
+                             " now resolves outside the data root (a link changed since the scan); refused");
+      }
+    }
+    return &e;
+  }
   std::string list;
   for (std::size_t i = 0; i < mEntries.size() && i < 10; ++i) list += (i ? ", " : "") + mEntries[i].name;
   if (mEntries.size() > 10) list += ", … (" + std::to_string(mEntries.size() - 10) + " more)";

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <cmath>
 #include <cstring>
 
 namespace warpvis::daemon {
@@ -125,6 +126,15 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
     }
     auto zone = grid::Zone::create(z.name, dims, std::move(coords));
     if (!zone) return makeError(ErrorCode::InvalidArgument, "publish_grid: " + zone.error().message);
+    // A grid without volume has no warp: say so now, not when its warp fails on the builder.
+    const glm::dvec3 extent = zone->bounds().size();
+    if (!(extent.x > 0.0 && extent.y > 0.0 && extent.z > 0.0) || !std::isfinite(extent.x + extent.y + extent.z)) {
+      return makeError(ErrorCode::InvalidArgument,
+                       "publish_grid: " + full + " zone '" + z.name + "' spans " + std::to_string(extent.x) + " x " +
+                           std::to_string(extent.y) + " x " + std::to_string(extent.z) +
+                           ": a volume needs a finite, non-zero extent on every axis (a flat or 2D grid cannot be "
+                           "ray cast)");
+    }
     zones.push_back(std::make_shared<const grid::Zone>(std::move(*zone)));
   }
 
@@ -246,6 +256,13 @@ Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishSte
                                                        std::to_string(live.times.back()));
     }
     auto f = std::find(live.fields.begin(), live.fields.end(), request.field);
+    if (f == live.fields.end() && live.fields.size() >= mOptions.maxFields) {
+      // Each field holds a ring of steps: without a bound one publisher's new names grow memory.
+      return makeError(ErrorCode::LimitExceeded, "publish_step.field: " + full + " has " +
+                                                     std::to_string(live.fields.size()) +
+                                                     " fields, the most a live dataset keeps (--live-fields); '" +
+                                                     request.field + "' would be one more");
+    }
     const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
     {
       std::lock_guard ringLock(live.ring->mutex);

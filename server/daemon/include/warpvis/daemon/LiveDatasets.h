@@ -30,6 +30,7 @@ struct LiveOptions {
   std::size_t ringSteps = 16;                 // newest steps kept per live dataset
   std::int64_t warpVoxels = 128 * 128 * 128;  // warp budget per zone
   std::size_t maxDatasets = 16;               // live datasets at most
+  std::size_t maxFields = 16;                 // fields per live dataset at most (each keeps its ring)
 };
 
 class LiveRegistry {

@@ -97,7 +97,7 @@ class Dataset {
   std::size_t gridGeneration(std::size_t step) const { return mStepGrids.empty() ? 0 : mStepGrids.at(step); }
   bool movingGrid() const { return mGenerations > 1; }
   // The zones of `generation` (0: zones()), read from its files per call; errors name the
-  // generation's file and what does not match zones() (their count, names' order, dims).
+  // generation's file and what does not match zones() (their count or dims).
   Result<std::vector<grid::Zone>> readGrid(std::size_t generation) const;
 
   // Field `field` at step `step` in zone `zone`: one value per node of the zone, i fastest.
