@@ -767,11 +767,13 @@ struct ZoneData {
   }
 };
 
-class MultiZoneDaemonGLTest : public ::testing::Test {
+// A daemon serving the data root `Data` writes (its root() in its dir), warp cache beside it.
+template <class Data>
+class DaemonOnGLTest : public ::testing::Test {
  protected:
   void SetUp() override {
     WARPVIS_REQUIRE_GL_CONTEXT();
-    data = std::make_unique<ZoneData>();
+    data = std::make_unique<Data>();
     DaemonOptions o;
     o.server.port = 0;
     o.dataRoot = data->root();
@@ -782,9 +784,11 @@ class MultiZoneDaemonGLTest : public ::testing::Test {
     ASSERT_TRUE(d) << d.error().message;
     daemon = std::move(*d);
   }
-  std::unique_ptr<ZoneData> data;
+  std::unique_ptr<Data> data;
   std::unique_ptr<Daemon> daemon;
 };
+
+using MultiZoneDaemonGLTest = DaemonOnGLTest<ZoneData>;
 
 TEST_F(MultiZoneDaemonGLTest, EveryZoneIsInTheFrameAndTheSceneChoosesTheVisibleOnes) {
   auto c = connectTo(*daemon);
@@ -919,24 +923,7 @@ image::Image directRenderOnOwnGrid(const std::filesystem::path& descriptor, cons
   return frame ? frame->image : image::Image{};
 }
 
-class MovingGridDaemonGLTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    WARPVIS_REQUIRE_GL_CONTEXT();
-    data = std::make_unique<MovingData>();
-    DaemonOptions o;
-    o.server.port = 0;
-    o.dataRoot = data->root();
-    o.store.warpCacheDir = data->dir.path() / "cache";
-    o.store.defaultWarpVoxels = kWarpVoxels;
-    o.render.encoderThreads = 2;
-    auto d = Daemon::start(o);
-    ASSERT_TRUE(d) << d.error().message;
-    daemon = std::move(*d);
-  }
-  std::unique_ptr<MovingData> data;
-  std::unique_ptr<Daemon> daemon;
-};
+using MovingGridDaemonGLTest = DaemonOnGLTest<MovingData>;
 
 TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsOnItsOwnGrid) {
   auto c = connectTo(*daemon);
