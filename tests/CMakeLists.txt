@@ -126,15 +126,19 @@ add_test(NAME tool.compare_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/t
 set_tests_properties(tool.compare_command PROPERTIES LABELS "unit")
 set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d
   tool.warp_command PROPERTIES LABELS "unit")
-# "end_to_end": whole runs of the product over real or many-zone data (the browser on the real
-# datasets and on a multi-zone set, the quick report). Their C++ is reached by the unit and GL
-# tests too, so the sanitizer preset leaves them out: under ASan they cost a third of CI's time
-# (the report alone 234 s of a 300 s limit) and add no coverage. The dev preset runs them all.
+# "end_to_end": whole runs of the product through its outermost layer (the browser on the demo, on
+# the real datasets and on a multi-zone set, the quick report). Their C++ is reached by the unit
+# and GL tests too, so the sanitizer preset leaves them out: under ASan they cost a third of CI's
+# time (the report alone 234 s of a 300 s limit, the browser on the demo 92 s) and add no
+# coverage. The dev preset runs them all.
 if(WARPVIS_BUILD_GL_TESTS)
   add_test(NAME tool.info_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/info.sh $<TARGET_FILE:warpvis>)
   add_test(NAME daemon.serves_demo_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_smoke.sh $<TARGET_FILE:warpvisd>)
+  add_test(NAME daemon.bounded_stop_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/daemon_stop.sh
+           $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis-client>)
+  set_tests_properties(daemon.bounded_stop_GLTest PROPERTIES LABELS "gl" TIMEOUT 400)
   add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
-  set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl" TIMEOUT 300)
+  set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
   add_test(NAME browser.zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-zones.sh
            $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis>)
   set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)

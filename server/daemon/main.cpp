@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <random>
+#include <thread>
 
 namespace {
 
@@ -42,8 +43,8 @@ int run(int argc, char** argv) {
   daemon::DaemonOptions o;
   std::string dataRoot, datasetFile, demoDir = "warpvis-demo", warpCache, eglDevice = "auto", logLevel;
   bool insecure = false, glDebug = false;
-  std::size_t gpuMiB = 4096, stepCacheMiB = 1024;
-  int sessionIdle = 3600;
+  std::size_t gpuMiB = 4096, stepCacheMiB = 1024, warpCacheMiB = 4096;
+  int sessionIdle = 3600, stopTimeout = 5;
   app.set_config("--config", "", "Read options from a TOML/INI file (same names as the flags)");
   app.add_option("--data-root", dataRoot, "Serve every dataset found under this folder");
   app.add_option("--dataset", datasetFile, "Serve this one dataset file instead (any format warpvis reads)");
@@ -58,6 +59,8 @@ int run(int argc, char** argv) {
                  "Host name the daemon answers without a token, besides localhost and IP addresses (a DNS-rebinding "
                  "guard), e.g. the name of an SSH-forwarded or proxied address");
   app.add_option("--warp-cache", warpCache, "Folder for cached warps (default ~/.cache/warpvis/warps; 'none': off)");
+  app.add_option("--warp-cache-mb", warpCacheMiB,
+                 "Disk bound of the warp cache: least recently used warps go past it (MiB; 0: unbounded)");
   app.add_option("--warp-voxels", o.store.defaultWarpVoxels, "Default warp voxel budget per zone (128^3)");
   app.add_option("--max-warp-voxels", o.store.maxWarpVoxels, "Largest warp a client may ask for (256^3)");
   app.add_option("--gpu-memory-mb", gpuMiB, "GPU memory budget for resident volumes (MiB)");
@@ -78,6 +81,10 @@ int run(int argc, char** argv) {
   app.add_option("--max-resampled-points", o.sceneLimits.maxResampledPoints,
                  "Most lattice points of resampled mode (default 2^25, ~270 MB)");
   app.add_option("--session-idle", sessionIdle, "Seconds without a message before a session is closed");
+  app.add_option("--stop-timeout", stopTimeout,
+                 "Seconds SIGTERM/SIGINT waits for a frame or warp build in progress before the process exits "
+                 "anyway (sessions are told first; a second signal exits at once)")
+      ->check(CLI::Range(0, 3600));
   app.add_option("--encoder-threads", o.render.encoderThreads, "JPEG encoder threads");
   app.add_option("--egl-device", eglDevice, "EGL device: auto, hardware, software or an index");
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error or off");
@@ -111,6 +118,7 @@ int run(int argc, char** argv) {
   o.render.context.debug = glDebug;
   o.render.gpuBudgetBytes = gpuMiB << 20;
   o.store.stepCacheBytes = stepCacheMiB << 20;
+  o.store.warpCacheBytes = std::uint64_t{warpCacheMiB} << 20;
   o.sessionIdle = std::chrono::seconds(sessionIdle);
   if (warpCache != "none")
     o.store.warpCacheDir = warpCache.empty() ? defaultWarpCache() : std::filesystem::path(warpCache);
@@ -155,6 +163,20 @@ int run(int argc, char** argv) {
   int sig = 0;
   sigwait(&stopSignals, &sig);
   log::info(std::string("stopping on signal ") + std::to_string(sig));
+  // Shutdown in bounded time: a frame being drawn or a warp task cannot be cut midway, and one
+  // may run for minutes, so a watchdog ends the process when stop() has not returned within
+  // --stop-timeout, or at once on a second signal. Nothing is lost by that: sessions were told
+  // (stop() closes them first) and warp-cache writes are atomic (a temporary file, renamed; the
+  // next start removes the leftover).
+  std::thread([stopSignals, stopTimeout] {
+    timespec wait{stopTimeout, 0};
+    siginfo_t info;
+    const int again = sigtimedwait(&stopSignals, &info, &wait);
+    log::warn(again > 0 ? std::string("second stop signal: exiting now")
+                        : "stop did not finish within --stop-timeout " + std::to_string(stopTimeout) +
+                              " s (a frame or warp build still running): exiting now");
+    std::_Exit(0);
+  }).detach();
   (*d)->stop();
   return 0;
 }

@@ -492,6 +492,14 @@ test('playback that cannot keep up plays smaller frames; a pause, or asking for 
 });
 
 test('the time slider changes the frame', async () => {
+  // Start from step 0: the playback test before this one pauses on whatever step it reached,
+  // which is step 12 one time in 24.
+  if ((await page.evaluate(() => window.warpvis.lastFrame.step)) !== 0) {
+    const framesPaused = await page.evaluate(() => window.warpvis.framesDrawn);
+    await page.locator('#time').fill('0');
+    await settled(page, { after: framesPaused });
+  }
+  assert.equal(await page.evaluate(() => window.warpvis.lastFrame.step), 0);
   const before_ = await signature(page);
   const frames0 = await page.evaluate(() => window.warpvis.framesDrawn);
   await page.locator('#time').fill('12');

@@ -673,6 +673,37 @@ TEST_F(DaemonGLTest, ASessionOverTheLimitIsRefusedAndAnIdleOneIsClosed) {
   EXPECT_TRUE(protocol::helloFromJson(answerJson(*c, req(protocol::Hello{}))));
 }
 
+// Issue 18: a client sending hello more often than the idle time kept its slot forever. Hellos
+// every 0.3 s with a 2 s idle time: the session is closed at the first hello after 2 s without
+// work, with an error that says why.
+TEST_F(DaemonGLTest, HellosAloneDoNotKeepASessionOpen) {
+  daemon.reset();
+  DaemonOptions o = testOptions(*data);
+  o.sessionIdle = std::chrono::seconds(2);
+  auto d = Daemon::start(o);
+  ASSERT_TRUE(d);
+  daemon = std::move(*d);
+  auto a = connectTo(*daemon);
+  bool closed = false;
+  std::string said;
+  for (int i = 0; i < 40 && !closed; ++i) {
+    if (!a->send(req(protocol::Hello{}))) break;
+    while (true) {  // the hello's answer, or the refusal and the close
+      auto m = a->read(5s);
+      if (!m) {
+        closed = true;
+        break;
+      }
+      const auto& j = std::get<nlohmann::json>(*m);
+      if (j.value("type", "") == "error") said = j.value("message", "");
+      if (j.value("type", "") == "hello" || !said.empty()) break;
+    }
+    std::this_thread::sleep_for(300ms);
+  }
+  EXPECT_TRUE(closed) << "12 s of hellos, each under the 2 s idle time, kept the session";
+  EXPECT_NE(said.find("no work asked for over 2 s"), std::string::npos) << said;
+}
+
 class DaemonTokenGLTest : public ::testing::Test {};
 
 TEST_F(DaemonTokenGLTest, ATokenIsRequiredWhenSetAndTheOriginIsChecked) {

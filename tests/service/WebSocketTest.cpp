@@ -131,6 +131,42 @@ TEST_F(WebSocketTest, AMessageOverTheHardLimitClosesTheConnection) {
   EXPECT_EQ(closed.load(), 1);
 }
 
+// Issue 18: a text message up to the hard (publish) limit was read in full before the protocol's
+// own limit refused it (8 texts of 60 MiB: +490 MB RSS). Now a text over the text limit reaches
+// the session cut to the limit and one byte (so its check refuses it), the rest dropped as it
+// arrives; binary messages keep the hard limit; the connection stays open.
+TEST(WebSocketTextLimitTest, ATextOverTheTextLimitReachesTheSessionCut) {
+  std::atomic<int> closed{0};
+  WsEndpoint ws;
+  ws.hardMessageLimit = 8 << 20;
+  ws.textMessageLimit = 1000;
+  ws.accept = [&closed](std::shared_ptr<WsConnection> c, const WsRequestInfo&, std::string&) {
+    return std::make_shared<ScriptedSession>(c, closed);
+  };
+  ServerOptions o;
+  o.port = 0;
+  auto server = HttpServer::start(o, {}, {}, ws);
+  ASSERT_TRUE(server) << server.error().message;
+  client::Endpoint e;
+  e.port = (*server)->port();
+  auto c = client::Connection::connect(e);
+  ASSERT_TRUE(c) << c.error().message;
+  auto readText = [&] {
+    auto m = (*c)->read(30s);
+    EXPECT_TRUE(m) << (m ? "" : m.error().message);
+    return m && std::holds_alternative<nlohmann::json>(*m) ? std::get<nlohmann::json>(*m).get<std::string>() : "";
+  };
+  ASSERT_TRUE((*c)->sendText(std::string(1000, 'a')));
+  EXPECT_EQ(readText().size(), 1000u);  // at the limit: whole
+  ASSERT_TRUE((*c)->sendText(std::string(6 << 20, 'b')));
+  EXPECT_EQ(readText(), std::string(1001, 'b'));
+  ASSERT_TRUE((*c)->sendBinary(std::vector<std::uint8_t>(6 << 20, 7)));
+  EXPECT_EQ(readText(), "binary " + std::to_string(6 << 20));
+  ASSERT_TRUE((*c)->sendText("after"));
+  EXPECT_EQ(readText(), "after");
+  EXPECT_EQ(closed.load(), 0);
+}
+
 TEST_F(WebSocketTest, StoppingWithOpenConnectionsIsClean) {
   auto a = connect();
   auto b = connect();

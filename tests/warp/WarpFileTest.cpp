@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
 #include <fstream>
 #include <unistd.h>
@@ -105,6 +106,110 @@ TEST(WarpCacheTest, SecondRequestHitsAndACorruptFileIsRebuilt) {
   EXPECT_FALSE(third->hit);
   EXPECT_EQ(third->warp.texture.rgba16, first->warp.texture.rgba16);
   EXPECT_TRUE(readWarpFile(path));  // and the rebuilt file is valid again
+}
+
+// Issue 18: the header was outside the checksum, so one flipped bit in the box made the dataset
+// unusable until the file was deleted by hand, another silently halved the reported error. Now
+// every single-bit flip anywhere in the header is refused, and the cache rebuilds.
+TEST(WarpFileTest, AFlippedBitInTheHeaderIsDetected) {
+  test::TempDir dir;
+  Fixture f;
+  auto w = buildWarp(f.zone, f.params);
+  ASSERT_TRUE(w);
+  const StoredWarp stored = toStored(f.zone, *w, pack(*w, Storage::Float32), ErrorStats{10, 0.1, 0.2, 0.3, 0.4});
+  ASSERT_TRUE(writeWarpFile(dir.path() / "a.warp", stored));
+  std::string bytes;
+  {
+    std::ifstream in(dir.path() / "a.warp", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t payload = stored.texture.bytes() + stored.cls.size();
+  ASSERT_GT(bytes.size(), payload);
+  const std::size_t header = bytes.size() - payload;
+  EXPECT_EQ(header, 195u);  // magic 8 + the fields of Header, unpadded
+  int refused = 0, tried = 0;
+  for (std::size_t at = 0; at < header; ++at) {
+    for (int bit : {0x01, 0x20, 0x80}) {
+      std::string flipped = bytes;
+      flipped[at] = static_cast<char>(flipped[at] ^ bit);
+      std::ofstream(dir.path() / "b.warp", std::ios::binary | std::ios::trunc) << flipped;
+      ++tried;
+      if (!readWarpFile(dir.path() / "b.warp")) ++refused;
+    }
+  }
+  EXPECT_EQ(refused, tried);
+
+  // In the cache: a flipped bit in the box (the first double after magic, version, hash,
+  // resolution and the three flag bytes) rebuilds the warp with its true box.
+  WarpCache cache(dir.path() / "cache");
+  auto first = cache.get(f.zone, f.params, Storage::Float32, {2000, 1, 2});
+  ASSERT_TRUE(first);
+  const fs::path path = cache.pathFor(f.zone, f.params, Storage::Float32);
+  {
+    std::fstream io(path, std::ios::binary | std::ios::in | std::ios::out);
+    io.seekg(8 + 4 + 8 + 12 + 3 + 6);  // a high byte of box.lo.x
+    const char c = static_cast<char>(io.get());
+    io.seekp(8 + 4 + 8 + 12 + 3 + 6);
+    io.put(static_cast<char>(c ^ 0x04));
+  }
+  auto again = cache.get(f.zone, f.params, Storage::Float32, {2000, 1, 2});
+  ASSERT_TRUE(again);
+  EXPECT_FALSE(again->hit);
+  EXPECT_EQ(again->warp.box.lo, first->warp.box.lo);
+  EXPECT_EQ(again->warp.error.max, first->warp.error.max);
+  EXPECT_TRUE(readWarpFile(path));
+}
+
+// Issue 18: the cache never shrank (one file per warp size, up to 352 MB each). With a bound,
+// the least recently used files go when a new one takes the folder over it; a hit counts as a use.
+TEST(WarpCacheTest, TheLeastRecentlyUsedWarpsGoPastTheBound) {
+  test::TempDir dir;
+  Fixture f;
+  auto paramsOf = [&](int n) { return BuildParams{Resolution{n, n, n}, Method::Trilinear, 2}; };
+  // One file's size at each resolution, to set the bound between two and three files.
+  WarpCache unbounded(dir.path() / "sizes");
+  std::vector<std::uint64_t> size;
+  for (int n : {10, 11, 12, 13}) {
+    ASSERT_TRUE(unbounded.get(f.zone, paramsOf(n), Storage::Unorm16, {0, 1, 0}));
+    size.push_back(fs::file_size(unbounded.pathFor(f.zone, paramsOf(n), Storage::Unorm16)));
+  }
+  const std::uint64_t bound = size[0] + size[1] + size[2] + size[3] - 1;  // all four do not fit
+  WarpCache cache(dir.path() / "c", bound);
+  auto path = [&](int n) { return cache.pathFor(f.zone, paramsOf(n), Storage::Unorm16); };
+  // Known ages, one hour apart, so the order does not hang on the clock's resolution.
+  const auto now = fs::file_time_type::clock::now();
+  for (int i = 0; i < 3; ++i) {
+    const int n = 10 + i;
+    auto got = cache.get(f.zone, paramsOf(n), Storage::Unorm16, {0, 1, 0});
+    ASSERT_TRUE(got);
+    EXPECT_EQ(got->evicted, 0u);
+    fs::last_write_time(path(n), now - std::chrono::hours(3 - i));
+  }
+  // Use the oldest (10): the one used least recently is now 11.
+  auto hit = cache.get(f.zone, paramsOf(10), Storage::Unorm16, {0, 1, 0});
+  ASSERT_TRUE(hit);
+  EXPECT_TRUE(hit->hit);
+  auto fourth = cache.get(f.zone, paramsOf(13), Storage::Unorm16, {0, 1, 0});
+  ASSERT_TRUE(fourth);
+  EXPECT_FALSE(fourth->hit);
+  EXPECT_EQ(fourth->evicted, 1u);
+  EXPECT_TRUE(fs::exists(path(10)));
+  EXPECT_FALSE(fs::exists(path(11)));
+  EXPECT_TRUE(fs::exists(path(12)));
+  EXPECT_TRUE(fs::exists(path(13)));
+  // A bound lowered below what is there (a restart with a smaller --warp-cache-mb): the oldest go
+  // until it holds.
+  fs::last_write_time(path(10), now - std::chrono::hours(5));
+  fs::last_write_time(path(12), now - std::chrono::hours(4));
+  fs::last_write_time(path(13), now);
+  EXPECT_EQ(WarpCache(dir.path() / "c", size[3] + 1).evictToLimit(), 2u);
+  EXPECT_TRUE(fs::exists(path(13)));
+  // A file alone over the bound stays while it is the one just written.
+  WarpCache tiny(dir.path() / "t", 1);
+  auto only = tiny.get(f.zone, paramsOf(10), Storage::Unorm16, {0, 1, 0});
+  ASSERT_TRUE(only);
+  EXPECT_TRUE(fs::exists(tiny.pathFor(f.zone, paramsOf(10), Storage::Unorm16)));
+  EXPECT_EQ(WarpCache(dir.path() / "u").evictToLimit(), 0u);  // unbounded, absent folder
 }
 
 TEST(WarpCacheTest, AMovedGridNodeChangesTheKey) {

@@ -99,6 +99,22 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
   }
   const protocol::Request& request = std::get<protocol::Request>(parsed);
   const auto id = request.id;
+  const bool work = !std::holds_alternative<protocol::Hello>(request.body) &&
+                    !std::holds_alternative<protocol::ListDatasets>(request.body) &&
+                    !std::holds_alternative<protocol::StatsRequest>(request.body);
+  const auto now = std::chrono::steady_clock::now();
+  if (work) {
+    mLastWork = now;
+  } else if (now - mLastWork > mContext.idle) {
+    // Issue 18: a client sending hello more often than the idle time kept its slot forever.
+    log::info("session " + std::to_string(mSlot) + ": no work asked for " + std::to_string(mContext.idle.count()) +
+              " s; closed");
+    sendError(id, protocol::ErrorCode::LimitExceeded,
+              "no work asked for over " + std::to_string(mContext.idle.count()) +
+                  " s (hello, list_datasets and stats do not count): the session is closed");
+    if (auto c = mConnection.lock()) c->close();
+    return;
+  }
   std::visit(
       [&](const auto& body) {
         using T = std::decay_t<decltype(body)>;

@@ -53,9 +53,9 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
                   static_cast<std::int64_t>(options.maxSessions),
                   static_cast<double>(options.sessionIdle.count()),
                   static_cast<std::int64_t>(options.maxPublishBytes)};
-  d->mSessionContext =
-      std::unique_ptr<SessionContext>(new SessionContext{*d->mStore, *d->mListing, d->mRender->scheduler(), d->mMetrics,
-                                                         hello, options.maxMessageBytes, options.maxPublishBytes});
+  d->mSessionContext = std::unique_ptr<SessionContext>(
+      new SessionContext{*d->mStore, *d->mListing, d->mRender->scheduler(), d->mMetrics, hello, options.maxMessageBytes,
+                         options.maxPublishBytes, options.sessionIdle});
 
   Daemon* self = d.get();
   std::map<std::string, service::Handler> routes;
@@ -84,6 +84,7 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   if (options.maxPublishBytes > 0) {
     ws.hardMessageLimit = std::max(ws.hardMessageLimit, options.maxPublishBytes + protocol::kPublishHeaderBytes);
   }
+  ws.textMessageLimit = options.maxMessageBytes;  // longer requests are refused without being held whole
   ws.idleTimeout = options.sessionIdle;
   ws.accept = [self](std::shared_ptr<service::WsConnection> connection, const service::WsRequestInfo& info,
                      std::string& refusal) -> std::shared_ptr<service::WsSession> {

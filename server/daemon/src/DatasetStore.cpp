@@ -175,8 +175,15 @@ DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, rende
       mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {
   if (!mOptions.warpCacheDir.empty()) {
     // Writes a killed daemon left half done would stay forever.
-    if (const std::size_t stale = warp::WarpCache(mOptions.warpCacheDir).removeStaleTemporaries(); stale > 0) {
+    const warp::WarpCache cache(mOptions.warpCacheDir, mOptions.warpCacheBytes);
+    if (const std::size_t stale = cache.removeStaleTemporaries(); stale > 0) {
       log::info("warp cache: removed " + std::to_string(stale) + " unfinished write(s) of processes that are gone");
+    }
+    // The bound may be lower than the last run's.
+    if (const std::size_t evicted = cache.evictToLimit(); evicted > 0) {
+      mMetrics.warpCacheEvictions += evicted;
+      log::info("warp cache: removed " + std::to_string(evicted) + " least recently used warp(s) to stay within " +
+                std::to_string(mOptions.warpCacheBytes >> 20) + " MiB");
     }
   }
 }
@@ -335,7 +342,7 @@ Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::Buil
   const auto t0 = std::chrono::steady_clock::now();
   ZoneWarp zw;
   if (!mOptions.warpCacheDir.empty()) {
-    warp::WarpCache cache(mOptions.warpCacheDir);
+    warp::WarpCache cache(mOptions.warpCacheDir, mOptions.warpCacheBytes);
     auto lookup = cache.get(zone, params, warp::Storage::Float32, {100'000, 1, 0}, progress);
     if (!lookup) return lookup.error();
     auto w = warp::warpFromStored(lookup->warp);
@@ -345,6 +352,7 @@ Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::Buil
     zw.summary.errorMeanPct = lookup->warp.error.mean;
     zw.summary.errorMaxPct = lookup->warp.error.max;
     (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
+    mMetrics.warpCacheEvictions += lookup->evicted;
   } else {
     auto w = warp::buildWarp(zone, params, std::int64_t{8} << 30, progress);
     if (!w) return w.error();

@@ -333,7 +333,9 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   lock.unlock();
 
+  mMetrics.framesRendering++;
   auto frame = renderer.render(*job.dataset, job.view, *step.step, step.grid.get());
+  mMetrics.framesRendering--;
   if (!frame) return fail(frame.error());
   const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);

@@ -87,6 +87,8 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_bytes_sent_total", "Frame bytes sent (headers included).", bytesSent);
   counter("warpvis_warp_cache_hits_total", "Warps loaded from the disk cache.", warpCacheHits);
   counter("warpvis_warp_cache_misses_total", "Warps built.", warpCacheMisses);
+  counter("warpvis_warp_cache_evictions_total", "Least recently used warp files removed to keep the cache bound.",
+          warpCacheEvictions);
   counter("warpvis_warp_builds_cancelled_total", "Opens stopped because nobody waited for them.", warpBuildsCancelled);
   counter("warpvis_gpu_cache_hits_total", "Frames whose volume was already resident on the GPU.", gpuCacheHits);
   counter("warpvis_gpu_cache_misses_total", "Volumes uploaded to the GPU.", gpuCacheMisses);
@@ -104,6 +106,9 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_grid_uploads_total", "Moving grids: generations uploaded to the GPU.", gridUploads);
   counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
   counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);
+  s << "# HELP warpvis_frames_rendering Frames being drawn now (the render thread: 0 or 1).\n"
+       "# TYPE warpvis_frames_rendering gauge\nwarpvis_frames_rendering "
+    << framesRendering.load() << '\n';
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()
     << '\n';
   s << renderSeconds.text("warpvis_render_seconds", "GPU render time per frame (upload, draw, readback).")

@@ -54,7 +54,9 @@ void WsConnectionImpl::onAccept(beast::error_code ec) {
 }
 
 void WsConnectionImpl::doRead() {
-  mWs.async_read(mBuffer, beast::bind_front_handler(&WsConnectionImpl::onRead, shared_from_this()));
+  // In pieces, not whole messages: a text over the text limit is dropped as it arrives (below).
+  constexpr std::size_t kReadPiece = 256 << 10;
+  mWs.async_read_some(mBuffer, kReadPiece, beast::bind_front_handler(&WsConnectionImpl::onRead, shared_from_this()));
 }
 
 void WsConnectionImpl::onRead(beast::error_code ec, std::size_t) {
@@ -66,9 +68,24 @@ void WsConnectionImpl::onRead(beast::error_code ec, std::size_t) {
     }
     return finish();
   }
-  const auto data = mBuffer.cdata();
-  const std::string_view text(static_cast<const char*>(data.data()), data.size());
-  if (mSession) mSession->onMessage(text, mWs.got_binary());
+  const std::size_t textLimit = mEndpoint.textMessageLimit;
+  if (textLimit > 0 && mWs.got_text() && !mOversizeText && mBuffer.size() > textLimit) {
+    // Keep what the session's limit check needs to refuse it (one byte over), drop the rest.
+    const auto data = mBuffer.cdata();
+    mOversizeHead.assign(static_cast<const char*>(data.data()), textLimit + 1);
+    mOversizeText = true;
+  }
+  if (mOversizeText) mBuffer.consume(mBuffer.size());
+  if (!mWs.is_message_done()) return doRead();
+  if (mOversizeText) {
+    if (mSession) mSession->onMessage(mOversizeHead, false);
+    mOversizeText = false;
+    std::string().swap(mOversizeHead);
+  } else {
+    const auto data = mBuffer.cdata();
+    const std::string_view text(static_cast<const char*>(data.data()), data.size());
+    if (mSession) mSession->onMessage(text, mWs.got_binary());
+  }
   mBuffer.consume(mBuffer.size());
   doRead();
 }

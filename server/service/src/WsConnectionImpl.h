@@ -43,6 +43,8 @@ class WsConnectionImpl : public WsConnection, public std::enable_shared_from_thi
   std::string mRemote;
   WsRequestInfo mInfo;
   boost::beast::flat_buffer mBuffer;
+  bool mOversizeText = false;  // the text being read is over textMessageLimit: dropped as it comes
+  std::string mOversizeHead;   // its first textMessageLimit + 1 bytes, for the session's refusal
   std::shared_ptr<WsSession> mSession;
 
   // Strand-only state.

@@ -1,9 +1,11 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/warp/WarpFile.h>
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <fstream>
@@ -14,7 +16,10 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr char kMagic[8] = {'W', 'V', 'W', 'A', 'R', 'P', '0', '1'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2: the checksum covers the header too (in version 1 a flipped bit in the box or the
+// error summary went unseen). Version 1 files are refused, so the cache rebuilds them.
+constexpr std::uint32_t kVersion = 2;
+constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);  // the header's last field
 
 static_assert(std::endian::native == std::endian::little, "warp files are written on little-endian hosts");
 
@@ -86,6 +91,32 @@ Error bad(const fs::path& p, const std::string& what) {
   return makeError(ErrorCode::BadData, p.string() + ": " + what);
 }
 
+// The checksum starts with every header byte before the checksum field; the payload follows.
+Fnv headerChecksum(const std::string& encodedHeader) {
+  Fnv sum;
+  sum.add(encodedHeader.data(), encodedHeader.size() - kChecksumBytes);
+  return sum;
+}
+
+bool finite(double v) {
+  return std::isfinite(v);
+}
+
+// What a header must hold beyond its checksum (a file written by a faulty writer, or a
+// checksum that happens to agree): a real box, finite texture transform and error figures, and
+// voxel classes that add up.
+bool plausible(const Header& h, std::int64_t voxels) {
+  for (int a = 0; a < 3; ++a) {
+    if (!finite(h.box[a]) || !finite(h.box[3 + a]) || h.box[a] > h.box[3 + a]) return false;
+    if (!std::isfinite(h.scale[a]) || !std::isfinite(h.bias[a])) return false;
+  }
+  if (h.interior < 0 || h.boundary < 0 || h.exterior < 0 || h.interior + h.boundary + h.exterior != voxels)
+    return false;
+  for (double e : {h.errorMean, h.errorStd, h.errorP99, h.errorMax, h.buildSeconds})
+    if (!finite(e) || e < 0) return false;
+  return h.errorSamples >= 0;
+}
+
 }  // namespace
 
 std::uint64_t gridHash(const grid::Zone& zone) {
@@ -124,15 +155,16 @@ Result<void> writeWarpFile(const fs::path& path, const StoredWarp& w) {
                                                      std::to_string(w.cls.size()) + " voxels");
   }
   h.hasLocalError = w.localError.empty() ? 0 : 1;
-  Fnv sum;
   const void* texels = t.storage == Storage::Unorm16 ? static_cast<const void*>(t.rgba16.data()) : t.rgba32f.data();
   const std::size_t texelBytes = t.bytes();
+  const std::size_t errorBytes = w.localError.size() * sizeof(float);
+  h.payloadBytes = texelBytes + w.cls.size() + errorBytes;
+  Fnv sum = headerChecksum(encodeHeader(h));
   sum.add(texels, texelBytes);
   sum.add(w.cls.data(), w.cls.size());
-  const std::size_t errorBytes = w.localError.size() * sizeof(float);
   sum.add(w.localError.data(), errorBytes);
-  h.payloadBytes = texelBytes + w.cls.size() + errorBytes;
   h.checksum = sum.h;
+  const std::string header = encodeHeader(h);
 
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
@@ -141,11 +173,11 @@ Result<void> writeWarpFile(const fs::path& path, const StoredWarp& w) {
   const fs::path tmp = path.string() + ".tmp." + std::to_string(getpid()) + "." + std::to_string(counter++);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    const std::string header = encodeHeader(h);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
     out.write(static_cast<const char*>(texels), static_cast<std::streamsize>(texelBytes));
     out.write(reinterpret_cast<const char*>(w.cls.data()), static_cast<std::streamsize>(w.cls.size()));
     out.write(reinterpret_cast<const char*>(w.localError.data()), static_cast<std::streamsize>(errorBytes));
+    out.flush();
     if (!out) {
       fs::remove(tmp, ec);
       return makeError(ErrorCode::Internal, tmp.string() + ": write failed");
@@ -183,9 +215,11 @@ Result<StoredWarp> readWarpFile(const fs::path& path) {
     return bad(path, "payload of " + std::to_string(bytes.size() - at) + " bytes, expected " +
                          std::to_string(expected) + " (truncated or corrupt)");
   }
-  Fnv sum;
+  Fnv sum = headerChecksum(bytes.substr(0, at));
   sum.add(bytes.data() + at, h.payloadBytes);
   if (sum.h != h.checksum) return bad(path, "checksum mismatch (corrupt file)");
+  if (!plausible(h, static_cast<std::int64_t>(voxels)))
+    return bad(path, "header holds a non-finite box, transform or error, or voxel counts that do not add up");
   if (t.storage == Storage::Unorm16) {
     t.rgba16.resize(voxels * 4);
     std::memcpy(t.rgba16.data(), bytes.data() + at, texelBytes);
@@ -282,6 +316,8 @@ Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildPara
     if (stored && stored->gridHash == gridHash(zone) && stored->texture.res.voxels() == params.resolution.voxels() &&
         stored->texture.res.nx == params.resolution.nx && stored->method == params.method &&
         stored->texture.storage == storage) {
+      std::error_code touched;  // the LRU's "used": best effort on a read-only cache
+      fs::last_write_time(path, fs::file_time_type::clock::now(), touched);
       return Lookup{std::move(*stored), true};
     }
     log::warn("warp cache: " + (stored ? path.string() + ": does not match the request" : stored.error().message) +
@@ -296,8 +332,50 @@ Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildPara
     stored.error = e.all;
     stored.localError = std::move(e.localMax);
   }
-  if (auto ok = writeWarpFile(path, stored); !ok) log::warn("warp cache: " + ok.error().message);
-  return Lookup{std::move(stored), false};
+  std::size_t evicted = 0;
+  if (auto ok = writeWarpFile(path, stored); !ok) {
+    log::warn("warp cache: " + ok.error().message);
+  } else {
+    evicted = evictToLimit(path);
+  }
+  return Lookup{std::move(stored), false, evicted};
+}
+
+std::size_t WarpCache::evictToLimit(const fs::path& keep) const {
+  if (mLimitBytes == 0) return 0;
+  struct File {
+    fs::path path;
+    fs::file_time_type used;
+    std::uint64_t bytes;
+  };
+  std::vector<File> files;
+  std::uint64_t total = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(mFolder, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code e1, e2;
+    if (it->path().extension() != ".warp" || !it->is_regular_file(e1)) continue;
+    const std::uint64_t bytes = it->file_size(e1);
+    const fs::file_time_type used = it->last_write_time(e2);
+    if (e1 || e2) continue;  // removed by another process meanwhile
+    files.push_back({it->path(), used, bytes});
+    total += bytes;
+  }
+  std::sort(files.begin(), files.end(),
+            [](const File& a, const File& b) { return a.used != b.used ? a.used < b.used : a.path < b.path; });
+  std::size_t removed = 0;
+  for (const File& f : files) {
+    if (total <= mLimitBytes) break;
+    if (f.path == keep) continue;
+    std::error_code rm;
+    fs::remove(f.path, rm);
+    total -= f.bytes;  // gone, by us or by another process sharing the folder
+    if (!rm) ++removed;
+  }
+  if (total > mLimitBytes && !keep.empty()) {
+    log::warn("warp cache: " + keep.filename().string() + " alone is over the cache bound of " +
+              std::to_string(mLimitBytes >> 20) + " MiB; kept until the next warp is stored");
+  }
+  return removed;
 }
 
 }  // namespace warpvis::warp

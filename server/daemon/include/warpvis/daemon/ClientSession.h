@@ -22,6 +22,10 @@ struct SessionContext {
   protocol::HelloReply hello;
   std::size_t maxMessageBytes = 64 * 1024;
   std::size_t maxPublishBytes = 0;  // 0: publishing is off
+  // A session that asks for no work (open, scene, play, pause, histogram, publish) for this long
+  // is closed at its next message: hello, list_datasets and stats alone do not hold a slot
+  // (the network layer closes a session that sends nothing at all after the same time).
+  std::chrono::seconds idle{3600};
 };
 
 // An error message as a client may read it: paths inside the data root made relative to it (the
@@ -65,6 +69,7 @@ class ClientSession : public service::WsSession,
   std::weak_ptr<service::WsConnection> mConnection;
   std::uint64_t mSlot = 0;
   bool mClosed = false;
+  std::chrono::steady_clock::time_point mLastWork = std::chrono::steady_clock::now();  // network thread
 
   std::mutex mMutex;  // the view and the counters below (network, builder, render, encoder threads)
   std::shared_ptr<const OpenedDataset> mDataset;

@@ -122,6 +122,8 @@ struct WarpRequest {
 
 struct StoreOptions {
   std::filesystem::path warpCacheDir;  // empty: no disk cache
+  // The disk cache's bound: least recently used warps go past it (0: unbounded).
+  std::uint64_t warpCacheBytes = std::uint64_t{4} << 30;
   std::int64_t maxWarpVoxels = std::int64_t{256} * 256 * 256;
   std::int64_t defaultWarpVoxels = 128 * 128 * 128;
   std::size_t stepCacheBytes = std::size_t{1} << 30;

@@ -34,7 +34,7 @@ struct Metrics {
   std::atomic<std::uint64_t> framesReused{0};       // unchanged scene: last frame sent again
   std::atomic<std::uint64_t> requestsCoalesced{0};  // scene requests superseded before rendering
   std::atomic<std::uint64_t> bytesSent{0};
-  std::atomic<std::uint64_t> warpCacheHits{0}, warpCacheMisses{0};
+  std::atomic<std::uint64_t> warpCacheHits{0}, warpCacheMisses{0}, warpCacheEvictions{0};
   std::atomic<std::uint64_t> warpBuildsCancelled{0};  // opens nobody waited for any more
   std::atomic<std::uint64_t> gpuCacheHits{0}, gpuCacheMisses{0}, gpuEvictions{0};
   std::atomic<std::uint64_t> stepReads{0}, stepReadFailures{0};
@@ -46,6 +46,7 @@ struct Metrics {
   std::atomic<std::uint64_t> gridBuilds{0}, gridReuses{0}, gridUploads{0};
   std::atomic<std::uint64_t> errorsSent{0};
   std::atomic<std::int64_t> sessions{0};
+  std::atomic<std::int64_t> framesRendering{0};  // 1 while the render thread draws a frame
   std::atomic<std::uint64_t> sessionsTotal{0};
   Histogram renderSeconds, encodeSeconds, queueSeconds, requestToFrameSeconds;
   Histogram gridBuildSeconds, gridUploadSeconds;  // per generation built / uploaded

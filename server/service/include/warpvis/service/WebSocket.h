@@ -52,6 +52,11 @@ struct WsEndpoint {
   // A message over this closes the connection (close code 1009); the protocol's own, smaller
   // message limit answers with an error and keeps the session.
   std::size_t hardMessageLimit = 1 << 20;
+  // Text messages (requests) are smaller than binary ones (publish data): one over this is cut
+  // to its first textMessageLimit + 1 bytes while it is read and the rest dropped, so the
+  // session refuses it (the protocol's limit check) without its whole length ever being held in
+  // memory (0: text is bounded by hardMessageLimit only).
+  std::size_t textMessageLimit = 0;
   std::size_t maxQueuedTextBytes = 8 << 20;
   std::chrono::seconds idleTimeout{3600};  // nothing received for this long: closed
 };

@@ -43,13 +43,19 @@ Result<StoredWarp> readWarpFile(const std::filesystem::path& path);
 
 // A folder of warp files named by the hash of (grid, resolution, method, storage). get()
 // returns the cached warp when a valid file matches, else builds, measures and stores it.
+// With a size bound, the least recently used files go when a new one takes the folder over it
+// (a hit marks its file used by setting its modification time to now: access times are not
+// kept on most mounts). Several processes may share the folder: a file removed while another
+// process reads it stays readable to that process (POSIX unlink).
 class WarpCache {
  public:
-  explicit WarpCache(std::filesystem::path folder) : mFolder(std::move(folder)) {}
+  explicit WarpCache(std::filesystem::path folder, std::uint64_t limitBytes = 0)
+      : mFolder(std::move(folder)), mLimitBytes(limitBytes) {}
 
   struct Lookup {
     StoredWarp warp;
-    bool hit = false;  // read from the cache (no build)
+    bool hit = false;         // read from the cache (no build)
+    std::size_t evicted = 0;  // files removed to make room for this one
   };
   Result<Lookup> get(const grid::Zone& zone, const BuildParams& params, Storage storage,
                      const ErrorParams& error = {100'000, 1, 0}, const Progress& progress = {});
@@ -61,8 +67,14 @@ class WarpCache {
   // folder). Returns how many went. Called when a daemon starts.
   std::size_t removeStaleTemporaries() const;
 
+  // Removes the least recently used warp files until the folder's warp files take at most the
+  // bound (none when the bound is 0); `keep` (the file just written) is never removed, even when
+  // it alone is over the bound. Returns how many went.
+  std::size_t evictToLimit(const std::filesystem::path& keep = {}) const;
+
  private:
   std::filesystem::path mFolder;
+  std::uint64_t mLimitBytes = 0;  // 0: unbounded
 };
 
 }  // namespace warpvis::warp
