@@ -36,6 +36,19 @@ if(WARPVIS_ENABLE_ASAN_UBSAN)
   target_link_options(warpvis_build_options INTERFACE ${_san})
 endif()
 
+if(WARPVIS_ENABLE_FUZZING)
+  # libFuzzer (Clang only): warpvis code gets coverage instrumentation and ASan + UBSan; the
+  # fuzz targets link libFuzzer's main (tests/fuzz).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WARPVIS_ENABLE_FUZZING needs Clang (the fuzz preset sets it)")
+  endif()
+  set(_fuzz -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # Clang's -Wconversion also means -Wsign-conversion, which GCC (the warning gate) leaves out.
+  target_compile_options(warpvis_build_options INTERFACE -Wno-sign-conversion)
+  target_compile_options(warpvis_build_options INTERFACE ${_fuzz})
+  target_link_options(warpvis_build_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 if(WARPVIS_ENABLE_TSAN)
   if(WARPVIS_ENABLE_ASAN_UBSAN)
     message(FATAL_ERROR "ThreadSanitizer and AddressSanitizer cannot be combined: pick one preset")

@@ -49,7 +49,7 @@ warpvis_add_test(warpvis_encode_tests
   LIBS warpvis::warpvis_encode warpvis::warpvis_image)
 
 warpvis_add_test(warpvis_catalog_tests
-  SOURCES catalog/CatalogTest.cpp catalog/CatalogRealDataTest.cpp catalog/ListingTest.cpp
+  SOURCES catalog/CatalogTest.cpp catalog/CatalogRealDataTest.cpp catalog/ListingTest.cpp fuzz/FuzzFindingsTest.cpp
   LIBS warpvis::warpvis_catalog)
 warpvis_add_test(warpvis_store_tests
   SOURCES daemon/DatasetStoreTest.cpp daemon/FrameSchedulerTest.cpp

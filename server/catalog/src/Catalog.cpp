@@ -342,6 +342,10 @@ Result<std::vector<Entry>> readCatalogFile(const fs::path& root, const fs::path&
     const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
     return makeError(ErrorCode::BadData, where + ": invalid JSON at byte " + std::to_string(at) + " (" +
                                              position(*text, at) + "): " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // A number out of range (1e999) throws out_of_range, not parse_error: it ended the daemon
+    // (found by the catalog fuzzer's sibling on the descriptors).
+    return makeError(ErrorCode::BadData, where + ": invalid JSON: " + e.what());
   }
   if (!j.is_object()) return makeError(ErrorCode::BadData, where + ": expected an object {\"datasets\": [...]}");
   for (const auto& [key, value] : j.items()) {

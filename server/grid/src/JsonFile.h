@@ -16,7 +16,9 @@ inline Result<nlohmann::json> readJsonFile(const std::filesystem::path& path) {
   if (!in) return makeError(ErrorCode::NotFound, path.string() + ": cannot open the descriptor");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // Not only parse_error: a number out of range (1e999) throws out_of_range, which ended the
+    // process (found by the reader fuzzer).
     return makeError(ErrorCode::BadData, path.string() + ": not valid JSON: " + e.what());
   }
 }

@@ -26,6 +26,9 @@ const char* kindName(Kind k) {
 
 constexpr std::int32_t kMaxBlocks = 1 << 20;
 constexpr std::int32_t kMaxDim = 1 << 24;
+// Nodes a file may declare over all its blocks (10^12: past any grid a file can hold), so that the
+// sizes computed from a header (nodes x reals x bytes) stay far inside int64 whatever it says.
+constexpr std::int64_t kMaxNodes = std::int64_t{1} << 40;
 
 Result<std::vector<std::uint8_t>> slurp(const fs::path& path, std::int64_t maxBytes) {
   std::error_code ec;
@@ -102,7 +105,13 @@ Result<Dims> dimsFrom(const std::int32_t* v, int perBlock, ByteCursor& c, size_t
                      std::to_string(kMaxDim));
     }
   }
-  return Dims{v[0], v[1], perBlock >= 3 ? v[2] : 1};
+  const Dims d{v[0], v[1], perBlock >= 3 ? v[2] : 1};
+  if (std::int64_t{d.ni} * d.nj > kMaxNodes / d.nk) {  // the product itself could overflow
+    return c.error("block " + std::to_string(block) + " dimensions " + std::to_string(d.ni) + "x" +
+                   std::to_string(d.nj) + "x" + std::to_string(d.nk) + " are over " + std::to_string(kMaxNodes) +
+                   " nodes");
+  }
+  return d;
 }
 
 // dimsPerBlock: 3 for 3D grid/Q, 2 for 2D, 4 for function files (ni, nj, nk, nvar).
@@ -151,6 +160,11 @@ Result<Header> parseHeader(ByteCursor& c, Encoding enc, bool multi, Kind kind, i
         return c.error("block " + std::to_string(b) + " declares " + std::to_string(v[3]) + " function variables");
       h.nvar.push_back(v[3]);
     }
+  }
+  std::int64_t nodes = 0;
+  for (const Dims& d : h.dims) {
+    nodes += d.nodes();  // each at most kMaxNodes: no overflow before the check
+    if (nodes > kMaxNodes) return c.error("the blocks declare over " + std::to_string(kMaxNodes) + " nodes");
   }
   if (h.overflow) {
     h.nq = raw[ints];
@@ -220,7 +234,10 @@ std::optional<std::pair<int, bool>> explainPayload(std::int64_t payload, std::in
   for (int rb : realSizes(hints)) {
     for (bool ib : {false, true}) {
       if (hints.iblank && *hints.iblank != ib) continue;
-      if (payload == nodes * (arrays * rb + (ib ? 4 : 0))) return std::pair{rb, ib};
+      // payload / per == nodes, not payload == nodes * per: a header's node count can be any
+      // int64 (the product overflowed: found by the reader fuzzer).
+      const std::int64_t per = arrays * rb + (ib ? 4 : 0);
+      if (nodes > 0 && payload % per == 0 && payload / per == nodes) return std::pair{rb, ib};
     }
   }
   return std::nullopt;
@@ -330,7 +347,7 @@ Result<Header> asciiHeader(const std::vector<double>& t, bool multi, int perBloc
     return static_cast<std::int64_t>(v);
   };
   Header h;
-  std::int64_t blocks = 1;
+  std::int64_t blocks = 1, nodes = 0;
   pos = 0;
   if (multi) {
     auto nb = integer(pos++, "block count");
@@ -344,7 +361,16 @@ Result<Header> asciiHeader(const std::vector<double>& t, bool multi, int perBloc
       if (!d) return d.error();
       v[a] = *d;
     }
-    h.dims.push_back({v[0], v[1], perBlock >= 3 ? v[2] : 1});
+    const Dims d{v[0], v[1], perBlock >= 3 ? v[2] : 1};
+    // As the binary header's checks: sizes computed from the header must not overflow.
+    if (d.ni * d.nj > kMaxNodes / d.nk || (nodes += d.nodes()) > kMaxNodes) {
+      return makeError(ErrorCode::BadData, file + ": the blocks declare over " + std::to_string(kMaxNodes) + " nodes");
+    }
+    if (perBlock == 4 && v[3] > 4096) {
+      return makeError(ErrorCode::BadData, file + ": block " + std::to_string(b) + " declares " + std::to_string(v[3]) +
+                                               " function variables");
+    }
+    h.dims.push_back(d);
     if (perBlock == 4) h.nvar.push_back(v[3]);
   }
   return h;
