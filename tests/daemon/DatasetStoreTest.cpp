@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <condition_variable>
+#include <cstring>
 #include <filesystem>
 #include <future>
 #include <mutex>
@@ -388,6 +389,99 @@ TEST(DatasetStoreTest, PiecesOfOneZoneShareOneReadOfIt) {
     ASSERT_EQ(got.size(), expected.size());
     EXPECT_TRUE(std::equal(got.begin(), got.end(), expected.begin())) << "piece " << k;
   }
+}
+
+}  // namespace
+}  // namespace warpvis::daemon
+
+namespace warpvis::daemon {
+namespace {
+
+// Issue 18: three slow publish_grids of one client held the builder, and another client's open
+// waited for all three (190 s). The builder takes lanes (sessions) in turns, and a lane's next
+// job waits behind the lanes that asked while its previous one ran: B's and C's first jobs run
+// right after A's running one, not after A's queue. Urgent jobs still go first.
+TEST(WorkQueueTest, LanesTakeTurnsSoOneClientsQueueDelaysAnotherByOneJob) {
+  WorkQueue q("test");
+  std::mutex m;
+  std::condition_variable cv;
+  bool open = false;
+  std::vector<std::string> order;
+  auto note = [&](std::string what) {
+    std::lock_guard lock(m);
+    order.push_back(std::move(what));
+  };
+  // The first job runs and holds the thread until everything else is queued: the order is then
+  // the queue's alone, whatever the timing.
+  bool started = false;
+  q.post(
+      [&] {
+        std::unique_lock lock(m);
+        started = true;
+        cv.notify_all();
+        cv.wait(lock, [&] { return open; });
+        order.push_back("A1");
+      },
+      WorkQueue::Priority::Normal, 1);
+  {
+    std::unique_lock lock(m);
+    cv.wait(lock, [&] { return started; });
+  }
+  for (const char* a : {"A2", "A3", "A4"}) q.post([&, a] { note(a); }, WorkQueue::Priority::Normal, 1);
+  q.post([&] { note("B1"); }, WorkQueue::Priority::Normal, 2);
+  q.post([&] { note("B2"); }, WorkQueue::Priority::Normal, 2);
+  q.post([&] { note("C1"); }, WorkQueue::Priority::Normal, 3);
+  q.post([&] { note("U"); }, WorkQueue::Priority::Urgent, 2);
+  EXPECT_EQ(q.pending(), 7u);  // A1 is running
+  {
+    std::lock_guard lock(m);
+    open = true;
+  }
+  cv.notify_all();
+  q.stop();  // runs what is queued, then joins
+  EXPECT_EQ(order, (std::vector<std::string>{"A1", "U", "B1", "C1", "A2", "B2", "A3", "A4"}));
+  EXPECT_EQ(q.pending(), 0u);
+}
+
+// A newer grid of a live dataset cancels the warp build of the older one, which nobody will see
+// (it held the builder for its whole build): only the newest grid's warp is ever finished. The
+// older build is either cancelled midway or skipped before it starts; it never completes.
+TEST(LiveWarpTest, ANewerGridCancelsTheOlderGridsBuild) {
+  StoreOptions o;
+  o.live.warpVoxels = std::int64_t{192} * 192 * 192;  // seconds of work: G2 comes while G1 builds
+  Fixture f(1, o);
+  auto shell = grid::makeShellSector({grid::Dims{24, 20, 16}});
+  ASSERT_TRUE(shell);
+  auto payloadOf = [](const grid::Zone& z, double scale) {
+    std::vector<std::uint8_t> bytes(z.coords().size() * 24);
+    for (std::size_t n = 0; n < z.coords().size(); ++n) {
+      const glm::dvec3 p = z.coords()[n] * scale;
+      std::memcpy(bytes.data() + n * 24, &p, 24);
+    }
+    return bytes;
+  };
+  protocol::PublishGrid request{"sim", {{"shell", {24, 20, 16}}}, "float64"};
+  const auto g1 = payloadOf(*shell, 1.0), g2 = payloadOf(*shell, 2.0);
+  ASSERT_TRUE(f.store->live().publishGrid(request, g1, 7));
+  ASSERT_TRUE(f.store->live().publishGrid(request, g2, 7));
+  // A step, then wait for the builder to finish everything (a job queued after both builds in
+  // the same lane runs after them).
+  std::vector<float> values(static_cast<std::size_t>(shell->dims().nodes()), 1.0f);
+  ASSERT_TRUE(f.store->live().publishStep({"sim", 0.0, "t"},
+                                          {reinterpret_cast<const std::uint8_t*>(values.data()), values.size() * 4}));
+  std::promise<void> drained;
+  auto ticket = f.store->open(
+      "live/sim", kSmall, [](const protocol::Progress&) {},
+      [&](Result<std::shared_ptr<const OpenedDataset>> r) {
+        EXPECT_TRUE(r) << (r ? "" : r.error().message);
+        if (r) {
+          EXPECT_EQ((*r)->zones.front()->bounds().hi, shell->bounds().hi * 2.0);
+        }
+        drained.set_value();
+      },
+      7);
+  drained.get_future().wait();
+  EXPECT_EQ(f.metrics.warpCacheMisses.load(), 1u) << "the older grid's warp was built too";
 }
 
 }  // namespace

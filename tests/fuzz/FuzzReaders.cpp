@@ -1,5 +1,5 @@
 // The dataset readers on any file a user may point the daemon at. The first byte chooses the
-// reader, the rest is the file: PLOT3D grid (.xyz) then solution (.q) over that grid, VTK XML
+// reader, the rest is the file: a PLOT3D grid (.xyz), a grid and a solution (.q) over it, VTK XML
 // structured grid (.vts), its collections (.pvd, .vtm), the PLOT3D descriptor (.p3d), a
 // warpvis-raw descriptor (.json, with its zone read), CGNS through libcgns (.cgns). Errors are
 // expected; crashes, hangs, leaks and allocations past libFuzzer's limit are findings.
@@ -11,7 +11,9 @@
 
 #include "FuzzInput.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace warpvis;
@@ -20,11 +22,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t which = data[0] % 8;
   ++data, --size;
   switch (which) {
-    case 0:
+    case 0: (void)grid::plot3d::readGrid(in.write("g.xyz", data, size)); break;
     case 1: {
-      const auto path = in.write("g.xyz", data, size);
-      auto g = grid::plot3d::readGrid(path);
-      if (g && which == 1) (void)grid::plot3d::readSolution(in.write("g.q", data, size), g->zones);
+      // A grid and a Q file over it: a 4-byte little-endian length, the grid's bytes, the Q's.
+      if (size < 4) break;
+      std::uint32_t gridBytes = 0;
+      std::memcpy(&gridBytes, data, 4);
+      data += 4, size -= 4;
+      gridBytes = static_cast<std::uint32_t>(std::min<std::size_t>(gridBytes, size));
+      auto g = grid::plot3d::readGrid(in.write("s.xyz", data, gridBytes));
+      if (g) (void)grid::plot3d::readSolution(in.write("s.q", data + gridBytes, size - gridBytes), g->zones);
       break;
     }
     case 2: (void)grid::vtk::readVts(in.write("s.vts", data, size)); break;

@@ -188,7 +188,8 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open&
         }
         if (!ds) return self->sendError(id, protocol::fromCoreError(ds.error().code), ds.error().message);
         self->opened(id, std::move(*ds), field);
-      });
+      },
+      mSlot);  // the builder takes sessions in turns
   // This session wants that open until it asks for another or closes: the previous ticket goes
   // now (its build stops when no other session wants it), this one with the session.
   DatasetStore::OpenTicket previous;
@@ -341,9 +342,10 @@ void ClientSession::onPublishData(std::span<const std::uint8_t> data) {
                          std::to_string(pending.bytes));
   }
   const auto payload = data.subspan(protocol::kPublishHeaderBytes);
-  auto published = std::holds_alternative<protocol::PublishGrid>(pending.request)
-                       ? mContext.store.live().publishGrid(std::get<protocol::PublishGrid>(pending.request), payload)
-                       : mContext.store.live().publishStep(std::get<protocol::PublishStep>(pending.request), payload);
+  auto published =
+      std::holds_alternative<protocol::PublishGrid>(pending.request)
+          ? mContext.store.live().publishGrid(std::get<protocol::PublishGrid>(pending.request), payload, mSlot)
+          : mContext.store.live().publishStep(std::get<protocol::PublishStep>(pending.request), payload);
   if (!published) {
     return sendError(pending.id, protocol::fromCoreError(published.error().code), published.error().message);
   }

@@ -31,23 +31,25 @@ void WorkQueue::stop() {
   if (mThread.joinable()) mThread.join();
 }
 
-void WorkQueue::post(std::function<void()> job, Priority priority) {
+void WorkQueue::post(std::function<void()> job, Priority priority, Lane lane) {
   {
     std::lock_guard lock(mMutex);
     if (mStopping) return;  // stopped: nothing runs any more
     if (priority == Priority::Urgent) {
-      mJobs.insert(mJobs.begin() + static_cast<std::ptrdiff_t>(mUrgent), std::move(job));
-      ++mUrgent;
+      mUrgent.push_back(std::move(job));
     } else {
-      mJobs.push_back(std::move(job));
+      auto& jobs = mLanes[lane];
+      if (jobs.empty() && mRunning != lane) mTurns.push_back(lane);  // a running lane rejoins when done
+      jobs.push_back(std::move(job));
     }
+    ++mPending;
   }
   mWake.notify_one();
 }
 
 std::size_t WorkQueue::pending() const {
   std::lock_guard lock(mMutex);
-  return mJobs.size();
+  return mPending;
 }
 
 void WorkQueue::run() {
@@ -55,16 +57,36 @@ void WorkQueue::run() {
     std::function<void()> job;
     {
       std::unique_lock lock(mMutex);
-      mWake.wait(lock, [&] { return mStopping || !mJobs.empty(); });
-      if (mJobs.empty()) return;  // stopping and drained
-      job = std::move(mJobs.front());
-      mJobs.pop_front();
-      if (mUrgent > 0) --mUrgent;
+      mWake.wait(lock, [&] { return mStopping || mPending > 0; });
+      if (mPending == 0) return;  // stopping and drained
+      if (!mUrgent.empty()) {
+        job = std::move(mUrgent.front());
+        mUrgent.pop_front();
+      } else {
+        mRunning = mTurns.front();
+        mTurns.pop_front();
+        auto& jobs = mLanes.at(*mRunning);
+        job = std::move(jobs.front());
+        jobs.pop_front();
+      }
+      --mPending;
     }
     try {
       job();
     } catch (const std::exception& e) {
       log::error(mName + ": job failed: " + e.what());
+    }
+    job = nullptr;  // what it holds goes before the next job starts
+    std::lock_guard lock(mMutex);
+    if (mRunning) {
+      // The lane's next job, if it has one, goes behind the lanes that asked meanwhile.
+      auto it = mLanes.find(*mRunning);
+      if (it->second.empty()) {
+        mLanes.erase(it);
+      } else {
+        mTurns.push_back(*mRunning);
+      }
+      mRunning.reset();
     }
   }
 }
@@ -172,7 +194,9 @@ DatasetStore::DatasetStore(catalog::Catalog catalog, StoreOptions options, rende
       mLimits(limits),
       mMetrics(metrics),
       mDemands(std::make_shared<Demands>()),
-      mLive(mOptions.live, limits, metrics, [this](std::function<void()> job) { mBuilder.post(std::move(job)); }) {
+      mLive(mOptions.live, limits, metrics, [this](std::function<void()> job, std::uint64_t lane) {
+        mBuilder.post(std::move(job), WorkQueue::Priority::Normal, lane);
+      }) {
   if (!mOptions.warpCacheDir.empty()) {
     // Writes a killed daemon left half done would stay forever.
     const warp::WarpCache cache(mOptions.warpCacheDir, mOptions.warpCacheBytes);
@@ -192,6 +216,7 @@ DatasetStore::~DatasetStore() = default;
 
 void DatasetStore::stop() {
   cancelOpens();  // builds stop within a task: joining the builder is bounded
+  mLive.stop();
   mGridCancel = true;
   mBuilder.stop();
   mReader.stop();
@@ -202,27 +227,29 @@ void DatasetStore::cancelOpens() {
 }
 
 DatasetStore::OpenTicket DatasetStore::open(const std::string& name, const WarpRequest& warp, ProgressFn progress,
-                                            OpenedFn done) {
+                                            OpenedFn done, WorkQueue::Lane lane) {
   if (LiveRegistry::isLive(name)) {
     // After the warps queued before it: a grid published just now is ready by then.
-    mBuilder.post([this, name, progress = std::move(progress), done = std::move(done)] {
-      auto snapshot = mLive.current(name);
-      if (!snapshot) {
-        const bool known = mLive.exists(name);
-        return done(makeError(ErrorCode::NotFound,
-                              known ? name + ": no step published yet (or its warp failed)"
-                                    : "no live dataset '" + name + "' (nothing was published under that name)"));
-      }
-      progress({"warp", 1.0, "ready"});
-      done(std::move(snapshot));
-    });
+    mBuilder.post(
+        [this, name, progress = std::move(progress), done = std::move(done)] {
+          auto snapshot = mLive.current(name);
+          if (!snapshot) {
+            const bool known = mLive.exists(name);
+            return done(makeError(ErrorCode::NotFound,
+                                  known ? name + ": no step published yet (or its warp failed)"
+                                        : "no live dataset '" + name + "' (nothing was published under that name)"));
+          }
+          progress({"warp", 1.0, "ready"});
+          done(std::move(snapshot));
+        },
+        WorkQueue::Priority::Normal, lane);
     return nullptr;  // a live dataset's warps are the registry's, built for every viewer
   }
   const std::string key = openKey(name, warp);
   auto demand = mDemands->take(key);
-  mBuilder.post([this, name, warp, demand, progress = std::move(progress), done = std::move(done)] {
-    done(openNow(name, warp, progress, demand->cancel));
-  });
+  mBuilder.post([this, name, warp, demand, progress = std::move(progress),
+                 done = std::move(done)] { done(openNow(name, warp, progress, demand->cancel)); },
+                WorkQueue::Priority::Normal, lane);
   // The ticket releases the demand when its last copy goes, wherever that is.
   return std::shared_ptr<const void>(new char(0), [demands = mDemands, key, demand](const void* p) {
     delete static_cast<const char*>(p);

@@ -78,6 +78,8 @@ struct LiveRegistry::Live {
   std::vector<protocol::PublishZone> zones;
   std::vector<std::shared_ptr<const grid::Zone>> latestGrid;  // the last published coordinates
   std::uint64_t generation = 0;                               // of latestGrid
+  // Set when a newer grid is published: the build of latestGrid's generation stops.
+  std::shared_ptr<std::atomic<bool>> buildCancel = std::make_shared<std::atomic<bool>>(false);
   // The grid generation with a warp: what snapshots render with.
   std::uint64_t readyGeneration = 0, readyId = 0;
   std::vector<std::shared_ptr<const grid::Zone>> readyZones;
@@ -95,12 +97,18 @@ LiveRegistry::LiveRegistry(LiveOptions options, render::SceneLimits limits, Metr
 
 LiveRegistry::~LiveRegistry() = default;
 
+void LiveRegistry::stop() {
+  std::lock_guard lock(mMutex);
+  mStopping = true;
+  for (auto& [name, live] : mLive) *live->buildCancel = true;
+}
+
 bool LiveRegistry::isLive(const std::string& name) {
   return name.rfind(kPrefix, 0) == 0;
 }
 
 Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGrid& request,
-                                                      std::span<const std::uint8_t> payload) {
+                                                      std::span<const std::uint8_t> payload, std::uint64_t lane) {
   const std::string full = kPrefix + request.dataset;
   const bool f32 = request.coords == "float32";
   // The zones from the payload (x y z per node, i fastest).
@@ -140,6 +148,7 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
 
   std::shared_ptr<Live> live;
   std::uint64_t generation = 0;
+  std::shared_ptr<std::atomic<bool>> cancel;
   {
     std::lock_guard lock(mMutex);
     auto it = mLive.find(full);
@@ -174,17 +183,21 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
     }
     live->latestGrid = zones;
     generation = ++live->generation;
+    *live->buildCancel = true;  // the older grid's warps are not wanted any more
+    live->buildCancel = std::make_shared<std::atomic<bool>>(mStopping);
+    cancel = live->buildCancel;
   }
-  mPost([this, live, generation, zones] { buildWarps(live, generation, zones); });
+  mPost([this, live, generation, zones, cancel] { buildWarps(live, generation, zones, *cancel); }, lane);
   return protocol::Published{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(generation), false};
 }
 
 void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t generation,
-                              std::vector<std::shared_ptr<const grid::Zone>> zones) {
+                              std::vector<std::shared_ptr<const grid::Zone>> zones, const std::atomic<bool>& cancel) {
   {
     std::lock_guard lock(mMutex);
     if (generation != live->generation) return;  // a newer grid is already published
   }
+
   std::vector<ZoneWarp> warps;
   std::vector<grid::Aabb> boxes;
   for (const auto& zone : zones) boxes.push_back(zone->bounds());
@@ -193,10 +206,17 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     const auto& zone = zones[z];
     warp::BuildParams params;
     params.resolution = resolutions[z];
+    params.cancel = &cancel;  // a newer grid, or the daemon stopping
     const auto t0 = std::chrono::steady_clock::now();
     auto w = warp::buildWarp(*zone, params);
     if (!w) {
-      log::error(live->name + ": warp of the published grid failed: " + w.error().message);
+      if (w.error().code == ErrorCode::Cancelled) {
+        mMetrics.warpBuildsCancelled++;
+        log::info(live->name + ": warp of grid " + std::to_string(generation) +
+                  " stopped (a newer grid was published, or the daemon stops)");
+      } else {
+        log::error(live->name + ": warp of the published grid failed: " + w.error().message);
+      }
       return;
     }
     ZoneWarp zw;

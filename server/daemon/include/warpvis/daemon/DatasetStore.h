@@ -23,11 +23,16 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace warpvis::daemon {
 
-// One background thread running jobs in order, urgent ones first (in their own order). The
+// One background thread running jobs: urgent ones first (in their own order), then the others
+// in turns over their lanes (round robin, each lane in its own order). A lane's next job joins
+// the turns when its previous one has finished, behind every lane that asked meanwhile, so one
+// client's queue of slow jobs delays another client's job by the one running and no more
+// (issue 18: three tangled publish_grids of one client held another's open for 190 s). The
 // destructor runs what is queued, then joins.
 class WorkQueue {
  public:
@@ -36,7 +41,8 @@ class WorkQueue {
   WorkQueue(const WorkQueue&) = delete;
   WorkQueue& operator=(const WorkQueue&) = delete;
   enum class Priority { Normal, Urgent };
-  void post(std::function<void()> job, Priority priority = Priority::Normal);
+  using Lane = std::uint64_t;  // who the job is for: a session's slot; 0: the daemon's own work
+  void post(std::function<void()> job, Priority priority = Priority::Normal, Lane lane = 0);
   std::size_t pending() const;
   // Runs what is queued, then joins; later posts are dropped. Idempotent.
   void stop();
@@ -46,8 +52,11 @@ class WorkQueue {
   std::string mName;
   mutable std::mutex mMutex;
   std::condition_variable mWake;
-  std::deque<std::function<void()>> mJobs;
-  std::size_t mUrgent = 0;  // the first mUrgent jobs are urgent
+  std::deque<std::function<void()>> mUrgent;
+  std::map<Lane, std::deque<std::function<void()>>> mLanes;  // lanes with jobs waiting
+  std::deque<Lane> mTurns;  // lanes with jobs waiting, next first; the running lane joins when done
+  std::optional<Lane> mRunning;
+  std::size_t mPending = 0;
   bool mStopping = false;
   std::thread mThread;
 };
@@ -160,7 +169,9 @@ class DatasetStore final : public StepFeed {
   // request is dropped — its sessions closed or opened something else — or the store stops, the
   // warp build stops within one of its tasks and `done` gets ErrorCode::Cancelled.
   using OpenTicket = std::shared_ptr<const void>;
-  [[nodiscard]] OpenTicket open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done);
+  // `lane`: the asking session's (WorkQueue's fair turns between sessions).
+  [[nodiscard]] OpenTicket open(const std::string& name, const WarpRequest& warp, ProgressFn progress, OpenedFn done,
+                                WorkQueue::Lane lane = 0);
 
   // The scheduler's StepFeed: one step of some rendered zones (OpenedDataset::zones) of a field,
   // prepared in `format` with one range over those zones (stream::PreparedStep: zones, offsets,

@@ -35,7 +35,8 @@ struct LiveOptions {
 
 class LiveRegistry {
  public:
-  using Post = std::function<void(std::function<void()>)>;  // runs a job on the builder thread
+  // Runs a job on the builder thread, in the lane of the session that asked (WorkQueue::Lane).
+  using Post = std::function<void(std::function<void()>, std::uint64_t lane)>;
   LiveRegistry(LiveOptions options, render::SceneLimits limits, Metrics& metrics, Post post);
   ~LiveRegistry();
   LiveRegistry(const LiveRegistry&) = delete;
@@ -46,7 +47,10 @@ class LiveRegistry {
   const LiveOptions& options() const { return mOptions; }
 
   // The payload is the request's binary data (its size already checked against the request).
-  Result<protocol::Published> publishGrid(const protocol::PublishGrid& request, std::span<const std::uint8_t> payload);
+  // The grid's warps build in the publisher's `lane`; a newer grid of the same dataset cancels
+  // the build of an older one (within one of its tasks), and stop() cancels every build.
+  Result<protocol::Published> publishGrid(const protocol::PublishGrid& request, std::span<const std::uint8_t> payload,
+                                          std::uint64_t lane = 0);
   Result<protocol::Published> publishStep(const protocol::PublishStep& request, std::span<const std::uint8_t> payload);
 
   // The zones of a live dataset (by its short name, as in publish requests), to size a step.
@@ -56,6 +60,9 @@ class LiveRegistry {
   std::shared_ptr<const OpenedDataset> current(const std::string& fullName) const;
   std::vector<protocol::DatasetSummary> list() const;
 
+  // Cancels the warp builds running or queued (the store is stopping).
+  void stop();
+
   using Listener = std::function<void(const std::shared_ptr<const OpenedDataset>&)>;
   std::uint64_t subscribe(const std::string& fullName, Listener listener);
   void unsubscribe(std::uint64_t token);
@@ -63,7 +70,7 @@ class LiveRegistry {
  private:
   struct Live;
   void buildWarps(const std::shared_ptr<Live>& live, std::uint64_t generation,
-                  std::vector<std::shared_ptr<const grid::Zone>> zones);
+                  std::vector<std::shared_ptr<const grid::Zone>> zones, const std::atomic<bool>& cancel);
   // Makes the snapshot from the live state (lock held) and returns the listeners to tell.
   std::vector<Listener> refresh(Live& live);
   void notify(const std::vector<Listener>& listeners, const std::shared_ptr<const OpenedDataset>& snapshot);
@@ -72,6 +79,7 @@ class LiveRegistry {
   render::SceneLimits mLimits;
   Metrics& mMetrics;
   Post mPost;
+  bool mStopping = false;  // after stop(): builds are cancelled as they are posted (mMutex)
 
   mutable std::mutex mMutex;
   std::map<std::string, std::shared_ptr<Live>> mLive;  // by full name
