@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <future>
 #include <mutex>
+#include <thread>
 
 namespace warpvis::daemon {
 namespace {
@@ -445,7 +446,7 @@ TEST(WorkQueueTest, LanesTakeTurnsSoOneClientsQueueDelaysAnotherByOneJob) {
 
 // A newer grid of a live dataset cancels the warp build of the older one, which nobody will see
 // (it held the builder for its whole build): only the newest grid's warp is ever finished. The
-// older build is either cancelled midway or skipped before it starts; it never completes.
+// older build, running when the newer grid comes, stops midway.
 TEST(LiveWarpTest, ANewerGridCancelsTheOlderGridsBuild) {
   StoreOptions o;
   o.live.warpVoxels = std::int64_t{192} * 192 * 192;  // seconds of work: G2 comes while G1 builds
@@ -463,6 +464,8 @@ TEST(LiveWarpTest, ANewerGridCancelsTheOlderGridsBuild) {
   protocol::PublishGrid request{"sim", {{"shell", {24, 20, 16}}}, "float64"};
   const auto g1 = payloadOf(*shell, 1.0), g2 = payloadOf(*shell, 2.0);
   ASSERT_TRUE(f.store->live().publishGrid(request, g1, 7));
+  // G2 once G1's build is running (else G1 is skipped before it starts, which proves nothing).
+  while (f.metrics.warpBuildsRunning.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_TRUE(f.store->live().publishGrid(request, g2, 7));
   // A step, then wait for the builder to finish everything (a job queued after both builds in
   // the same lane runs after them).
@@ -482,6 +485,7 @@ TEST(LiveWarpTest, ANewerGridCancelsTheOlderGridsBuild) {
       7);
   drained.get_future().wait();
   EXPECT_EQ(f.metrics.warpCacheMisses.load(), 1u) << "the older grid's warp was built too";
+  EXPECT_EQ(f.metrics.warpBuildsCancelled.load(), 1u);
 }
 
 }  // namespace

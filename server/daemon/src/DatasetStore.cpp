@@ -370,7 +370,9 @@ Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::Buil
   ZoneWarp zw;
   if (!mOptions.warpCacheDir.empty()) {
     warp::WarpCache cache(mOptions.warpCacheDir, mOptions.warpCacheBytes);
+    mMetrics.warpBuildsRunning++;
     auto lookup = cache.get(zone, params, warp::Storage::Float32, {100'000, 1, 0}, progress);
+    mMetrics.warpBuildsRunning--;
     if (!lookup) return lookup.error();
     auto w = warp::warpFromStored(lookup->warp);
     if (!w) return w.error();
@@ -381,7 +383,9 @@ Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::Buil
     (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
     mMetrics.warpCacheEvictions += lookup->evicted;
   } else {
+    mMetrics.warpBuildsRunning++;
     auto w = warp::buildWarp(zone, params, std::int64_t{8} << 30, progress);
+    mMetrics.warpBuildsRunning--;
     if (!w) return w.error();
     zw.warp = std::make_shared<const warp::Warp>(std::move(*w));
     mMetrics.warpCacheMisses++;

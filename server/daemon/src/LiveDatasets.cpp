@@ -208,7 +208,9 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     params.resolution = resolutions[z];
     params.cancel = &cancel;  // a newer grid, or the daemon stopping
     const auto t0 = std::chrono::steady_clock::now();
+    mMetrics.warpBuildsRunning++;
     auto w = warp::buildWarp(*zone, params);
+    mMetrics.warpBuildsRunning--;
     if (!w) {
       if (w.error().code == ErrorCode::Cancelled) {
         mMetrics.warpBuildsCancelled++;

@@ -109,6 +109,9 @@ std::string Metrics::prometheusText() const {
   s << "# HELP warpvis_frames_rendering Frames being drawn now (the render thread: 0 or 1).\n"
        "# TYPE warpvis_frames_rendering gauge\nwarpvis_frames_rendering "
     << framesRendering.load() << '\n';
+  s << "# HELP warpvis_warp_builds_running Warps being built now (the builder thread: 0 or 1).\n"
+       "# TYPE warpvis_warp_builds_running gauge\nwarpvis_warp_builds_running "
+    << warpBuildsRunning.load() << '\n';
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()
     << '\n';
   s << renderSeconds.text("warpvis_render_seconds", "GPU render time per frame (upload, draw, readback).")
