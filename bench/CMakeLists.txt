@@ -26,6 +26,9 @@ if(WARPVIS_BUILD_GL_TESTS)
   add_executable(warpvis_bench_daemon DaemonBench.cpp)
   target_link_libraries(warpvis_bench_daemon PRIVATE warpvis::build_options warpvis::warpvis_daemon
     warpvis::warpvis_client warpvis::warpvis_grid)
+  add_executable(warpvis_bench_soak SoakBench.cpp)
+  target_link_libraries(warpvis_bench_soak PRIVATE warpvis::build_options warpvis::warpvis_daemon
+    warpvis::warpvis_client warpvis::warpvis_grid)
   add_executable(warpvis_bench_daemon_playback DaemonPlaybackBench.cpp)
   target_link_libraries(warpvis_bench_daemon_playback PRIVATE warpvis::build_options warpvis::warpvis_daemon
     warpvis::warpvis_client warpvis::warpvis_grid warpvis::warpvis_stream)

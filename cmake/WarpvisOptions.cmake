@@ -34,6 +34,12 @@ if(WARPVIS_ENABLE_ASAN_UBSAN)
   set(_san -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(warpvis_build_options INTERFACE ${_san})
   target_link_options(warpvis_build_options INTERFACE ${_san})
+  # At the asan preset's -O1, GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s std::regex
+  # and std::function (false positives that sanitizer instrumentation is known to bring out); the
+  # dev preset keeps the warning as an error at -O2.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(warpvis_build_options INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 if(WARPVIS_ENABLE_FUZZING)
