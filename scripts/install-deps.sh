@@ -41,6 +41,7 @@ packages=(
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
   chromium                  # the web client's browser tests (tests/browser, playwright-core)
+  clang libclang-rt-dev     # the fuzz targets (libFuzzer, scripts/fuzz.sh)
 )
 if [ "$peers" -eq 1 ]; then
   packages+=(
