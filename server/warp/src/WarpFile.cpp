@@ -367,9 +367,10 @@ std::size_t WarpCache::evictToLimit(const fs::path& keep) const {
     if (total <= mLimitBytes) break;
     if (f.path == keep) continue;
     std::error_code rm;
-    fs::remove(f.path, rm);
+    const bool removedHere = fs::remove(f.path, rm);
+    if (rm) continue;  // not ours to remove (permissions): it still takes its room
     total -= f.bytes;  // gone, by us or by another process sharing the folder
-    if (!rm) ++removed;
+    if (removedHere) ++removed;
   }
   if (total > mLimitBytes && !keep.empty()) {
     log::warn("warp cache: " + keep.filename().string() + " alone is over the cache bound of " +
