@@ -41,6 +41,26 @@ TEST(FuzzFindingsTest, AGridHeaderOfAbsurdDimensionsIsRefusedNotOverflowed) {
   EXPECT_FALSE(plot3d::readGrid(dir.path() / "a.xyz"));
 }
 
+// An ASCII grid's iblank token that is no int32 (-inf, from -1e999) was cast to int: undefined (UBSan),
+// and without the sanitizer a garbage iblank.
+TEST(FuzzFindingsTest, AnAsciiIblankThatIsNoIntegerIsRefused) {
+  test::TempDir dir;
+  std::string text = "2 2 2\n";
+  for (int a = 0; a < 3; ++a)
+    for (int n = 0; n < 8; ++n) text += std::to_string((n >> a) & 1) + " ";
+  const std::string good = text + "1 1 1 1 1 1 1 1\n";
+  std::ofstream(dir.path() / "good.xyz") << good;
+  auto g = plot3d::readGrid(dir.path() / "good.xyz");
+  ASSERT_TRUE(g) << g.error().message;  // the same grid with integer iblanks reads
+  EXPECT_TRUE(g->format.iblank);
+  for (const char* bad : {"-1e999", "1e300", "0.5"}) {  // -1e999 reads as -inf
+    std::ofstream(dir.path() / "bad.xyz") << text + "1 1 1 1 1 1 1 " + bad + "\n";
+    auto b = plot3d::readGrid(dir.path() / "bad.xyz");
+    ASSERT_FALSE(b) << bad;
+    EXPECT_NE(b.error().message.find("is not an integer"), std::string::npos) << b.error().message;
+  }
+}
+
 // A number out of double's range in a JSON descriptor or catalog file threw nlohmann's
 // out_of_range, which nothing caught: the process ended (a daemon at its catalog scan).
 TEST(FuzzFindingsTest, ANumberOutOfRangeInAJsonFileIsBadDataNotACrash) {

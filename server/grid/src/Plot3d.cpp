@@ -405,7 +405,17 @@ Result<GridFile> tryAsciiGrid(const std::vector<double>& t, bool multi, const Fo
     pos += 3 * n;
     if (iblank) {
       ib[b].resize(n);
-      for (size_t i = 0; i < n; ++i) ib[b][i] = static_cast<std::int32_t>(t[pos + i]);
+      for (size_t i = 0; i < n; ++i) {
+        // A text token can be any double (-inf, 1e300): only an int32 is an iblank value
+        // (casting another was undefined: found by the reader fuzzer).
+        const double v = t[pos + i];
+        if (!(v == std::floor(v) && v >= INT32_MIN && v <= INT32_MAX)) {
+          return makeError(ErrorCode::BadData, file + ": block " + std::to_string(b) + " iblank value " +
+                                                   std::to_string(v) + " (number " + std::to_string(pos + i) +
+                                                   ") is not an integer");
+        }
+        ib[b][i] = static_cast<std::int32_t>(v);
+      }
       pos += n;
     }
   }
