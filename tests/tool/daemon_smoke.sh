@@ -5,19 +5,14 @@
 # and printed, and the API refuses requests without it.
 set -euo pipefail
 warpvisd=$1
+source "$(dirname "$0")/daemon_address.sh"
 dir=$(mktemp -d)
 log="$dir/out.log"
 "$warpvisd" --demo "$dir/demo" --port 0 >"$log" 2>&1 &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT
-url=""
-for _ in $(seq 1 300); do  # the first start writes the demo (a few seconds under ASan)
-  url=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$log" || true)
-  [ -n "$url" ] && break
-  kill -0 "$pid" 2>/dev/null || { cat "$log"; echo "warpvisd exited early"; exit 1; }
-  sleep 0.1
-done
-[ -n "$url" ] || { cat "$log"; echo "warpvisd printed no address"; exit 1; }
+# The first start writes the demo (a few seconds under ASan).
+url=$(daemon_address "$pid" "$log" 'http://127\.0\.0\.1:[0-9]*/' 300)
 cat "$log"
 [ "$(curl -fsS "${url}healthz")" = "ok" ]
 grep -q '<title>warpvis</title>' <<<"$(curl -fsS "$url")"  # not a pipe: grep -q would cut curl short
@@ -35,14 +30,7 @@ echo "ok: warpvisd stopped with status $?"
 # Off loopback: a token is generated, printed in the address, and required.
 "$warpvisd" --demo "$dir/demo" --port 0 --bind 0.0.0.0 --warp-cache none >"$log" 2>&1 &
 pid=$!
-url=""
-for _ in $(seq 1 300); do
-  url=$(grep -o 'http://0\.0\.0\.0:[0-9]*/?token=[0-9a-f]*' "$log" || true)
-  [ -n "$url" ] && break
-  kill -0 "$pid" 2>/dev/null || { cat "$log"; echo "warpvisd exited early"; exit 1; }
-  sleep 0.1
-done
-[ -n "$url" ] || { cat "$log"; echo "warpvisd printed no address with a token"; exit 1; }
+url=$(daemon_address "$pid" "$log" 'http://0\.0\.0\.0:[0-9]*/?token=[0-9a-f]*' 300)
 port=$(sed -E 's#http://0\.0\.0\.0:([0-9]+)/.*#\1#' <<<"$url")
 token=${url##*token=}
 [ "$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/status")" = "401" ]

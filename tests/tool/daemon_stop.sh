@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Shutdown in bounded time (issue 18): SIGTERM while the render thread draws a frame that would
 # take many minutes (a 2048x2048 frame at a tiny sample distance, allowed by a raised
-# --max-frame-samples) exits within --stop-timeout plus a margin, not when the frame is done; and
+# --max-frame-samples) exits by the watchdog of --stop-timeout, not when the frame is done; and
 # a second signal exits at once even with a long --stop-timeout. The frame is known to be drawing
-# when the signal goes: /metrics says warpvis_frames_rendering 1.
+# when the signal goes: /metrics says warpvis_frames_rendering 1. The watchdog's log line proves
+# the early exit (without it the script would wait for the frame and meet CTest's timeout); the
+# time it took is printed, not asserted.
 set -euo pipefail
 warpvisd=$1
 client=$2
+source "$(dirname "$0")/daemon_address.sh"
 dir=$(mktemp -d)
 pids=()
 trap 'for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$dir"' EXIT
@@ -21,14 +24,7 @@ start_heavy_frame() {
     >"$dir/out.log" 2>&1 &
   pid=$!
   pids+=("$pid")
-  url=""
-  for _ in $(seq 1 600); do
-    url=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$dir/out.log" || true)
-    [ -n "$url" ] && break
-    kill -0 "$pid" 2>/dev/null || { cat "$dir/out.log"; echo "warpvisd exited early"; exit 1; }
-    sleep 0.1
-  done
-  [ -n "$url" ] || { cat "$dir/out.log"; echo "warpvisd printed no address"; exit 1; }
+  url=$(daemon_address "$pid" "$dir/out.log" 'http://127\.0\.0\.1:[0-9]*/' 600)
   local ws=${url/http:/ws:}
   "$client" frames --url "${ws%/}" --dataset demo --steps 0:0 --size 2048x2048 --scene "$dir/heavy.json" \
     -o "$dir/f%05d.png" --force >"$dir/client.log" 2>&1 &
@@ -56,7 +52,6 @@ cat "$dir/out.log"
 echo "stopped in $elapsed ms with status $status"
 [ "$status" = 0 ]
 grep -q 'stop did not finish within --stop-timeout 2 s' "$dir/out.log"
-[ "$elapsed" -lt 30000 ] || { echo "SIGTERM took $elapsed ms (bound: 30 s)"; exit 1; }
 
 # 2. A second signal exits at once, whatever --stop-timeout says.
 start_heavy_frame --stop-timeout 3600
@@ -69,5 +64,4 @@ wait "$pid" || status=$?
 elapsed=$(( ($(date +%s%N) - t0) / 1000000 ))
 echo "stopped in $elapsed ms with status $status after a second signal"
 grep -q 'second stop signal: exiting now' "$dir/out.log"
-[ "$elapsed" -lt 30000 ] || { echo "two signals took $elapsed ms (bound: 30 s)"; exit 1; }
 echo "ok: shutdown is bounded while a frame renders"

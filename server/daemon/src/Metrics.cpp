@@ -109,7 +109,8 @@ std::string Metrics::prometheusText() const {
   s << "# HELP warpvis_frames_rendering Frames being drawn now (the render thread: 0 or 1).\n"
        "# TYPE warpvis_frames_rendering gauge\nwarpvis_frames_rendering "
     << framesRendering.load() << '\n';
-  s << "# HELP warpvis_warp_builds_running Warps being built now (the builder thread: 0 or 1).\n"
+  s << "# HELP warpvis_warp_builds_running Warps the builder thread is building or loading from the disk cache now (0 "
+       "or 1).\n"
        "# TYPE warpvis_warp_builds_running gauge\nwarpvis_warp_builds_running "
     << warpBuildsRunning.load() << '\n';
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()

@@ -98,22 +98,18 @@ Fnv headerChecksum(const std::string& encodedHeader) {
   return sum;
 }
 
-bool finite(double v) {
-  return std::isfinite(v);
-}
-
 // What a header must hold beyond its checksum (a file written by a faulty writer, or a
 // checksum that happens to agree): a real box, finite texture transform and error figures, and
 // voxel classes that add up.
 bool plausible(const Header& h, std::int64_t voxels) {
   for (int a = 0; a < 3; ++a) {
-    if (!finite(h.box[a]) || !finite(h.box[3 + a]) || h.box[a] > h.box[3 + a]) return false;
+    if (!std::isfinite(h.box[a]) || !std::isfinite(h.box[3 + a]) || h.box[a] > h.box[3 + a]) return false;
     if (!std::isfinite(h.scale[a]) || !std::isfinite(h.bias[a])) return false;
   }
   if (h.interior < 0 || h.boundary < 0 || h.exterior < 0 || h.interior + h.boundary + h.exterior != voxels)
     return false;
   for (double e : {h.errorMean, h.errorStd, h.errorP99, h.errorMax, h.buildSeconds})
-    if (!finite(e) || e < 0) return false;
+    if (!std::isfinite(e) || e < 0) return false;
   return h.errorSamples >= 0;
 }
 
