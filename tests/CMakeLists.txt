@@ -28,9 +28,14 @@ warpvis_add_test(warpvis_grid_tests
           grid/Plot3dVariantsTest.cpp grid/Plot3dDerivedTest.cpp grid/Plot3dMetaTest.cpp grid/Plot3dWriteTest.cpp grid/CellQualityTest.cpp
   LIBS warpvis::warpvis_grid nlohmann_json::nlohmann_json)
 
+# Moving CGNS series for the reader's and the daemon's tests (warpvis reads CGNS, never writes it).
+add_library(warpvis_test_cgns STATIC support/CgnsSeriesWrite.cpp)
+target_include_directories(warpvis_test_cgns PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support PRIVATE ${CGNS_INCLUDE_DIR})
+target_link_libraries(warpvis_test_cgns PUBLIC warpvis::warpvis_grid_cgns PRIVATE ${CGNS_LIBRARY} warpvis::build_options)
+
 warpvis_add_test(warpvis_cgns_tests
   SOURCES grid/CgnsTest.cpp
-  LIBS warpvis::warpvis_grid_cgns ${CGNS_LIBRARY} ZLIB::ZLIB)  # the tests write CGNS files themselves
+  LIBS warpvis::warpvis_grid_cgns warpvis::warpvis_dataset warpvis_test_cgns ${CGNS_LIBRARY} ZLIB::ZLIB)  # the tests write CGNS files themselves
 
 warpvis_add_test(warpvis_vtk_tests
   SOURCES grid/VtkTest.cpp
@@ -111,7 +116,7 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_daemon_tests LABEL gl
     SOURCES daemon/DaemonGLTest.cpp
     LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_pipeline
-         warpvis::warpvis_stream warpvis::warpvis_grid warpvis::warpvis_image Boost::headers)
+         warpvis::warpvis_stream warpvis::warpvis_grid warpvis::warpvis_image warpvis_test_cgns Boost::headers)
 endif()
 
 # Command-line behaviour of the executables, as a user sees it.

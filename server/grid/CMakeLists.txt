@@ -6,7 +6,7 @@ warpvis_add_library(warpvis_grid
 # Readers with their own third-party dependencies live in their own libraries, so a program
 # that needs only PLOT3D/raw files does not link libcgns/HDF5 or pugixml.
 warpvis_add_library(warpvis_grid_cgns
-  SOURCES src/CgnsReader.cpp src/CgnsInflate.cpp src/CgnsAverage.cpp
+  SOURCES src/CgnsReader.cpp src/CgnsMotion.cpp src/CgnsInflate.cpp src/CgnsAverage.cpp
   PUBLIC_DEPS warpvis::warpvis_grid
   PRIVATE_DEPS ${CGNS_LIBRARY} ZLIB::ZLIB)
 target_include_directories(warpvis_grid_cgns PRIVATE ${CGNS_INCLUDE_DIR})

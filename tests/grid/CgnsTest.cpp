@@ -1,11 +1,14 @@
 // CGNS reader: the real files of ../shared/data checked against the numbers in their READMEs
 // (and the delta wing against its PLOT3D copy, value for value), small files the test writes
 // itself with libcgns whose cell-centred values are linear so that node averages are known
-// exactly, and broken files (truncated, garbage, 2D, incomplete) that must give errors.
+// exactly, moving grids (deforming and rigid) whose positions are known in closed form, and
+// broken files (truncated, garbage, 2D, incomplete) that must give errors.
 
+#include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/Cgns.h>
 #include <warpvis/grid/Plot3d.h>
 
+#include "CgnsSeriesWrite.h"
 #include "SharedData.h"
 #include "TempDir.h"
 
@@ -882,6 +885,293 @@ TEST(CgnsBrokenFileTest, TemporaryFilesAreRemoved) {
   EXPECT_FALSE(failed);
   EXPECT_FALSE(limited);
   EXPECT_TRUE(fs::is_empty(tmp));
+}
+
+
+// --- Moving grids -----------------------------------------------------------------------------
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A uniform zone of kNi × kNj × kNk nodes at (i, j, k) + offset.
+Zone boxZone(const std::string& name, glm::dvec3 offset = glm::dvec3(0.0)) {
+  std::vector<glm::dvec3> coords;
+  for (int k = 0; k < kNk; ++k)
+    for (int j = 0; j < kNj; ++j)
+      for (int i = 0; i < kNi; ++i) coords.push_back(glm::dvec3(i, j, k) + offset);
+  auto zone = Zone::create(name, Dims{kNi, kNj, kNk}, std::move(coords));
+  EXPECT_TRUE(zone);
+  return std::move(*zone);
+}
+
+// The box stretched along x by `factor` and bent: a deformation no rigid motion gives.
+std::vector<glm::dvec3> deformed(const Zone& zone, double factor) {
+  std::vector<glm::dvec3> out;
+  for (const glm::dvec3& p : zone.coords()) out.push_back({p.x * factor, p.y + 0.125 * p.x * p.x, p.z});
+  return out;
+}
+
+test::CgnsZoneSeries zoneSeries(Zone zone, std::size_t steps) {
+  test::CgnsZoneSeries zs{std::move(zone), {}, {}, {}};
+  for (std::size_t s = 0; s < steps; ++s) {
+    test::CgnsZoneAt at;
+    at.density.assign(zs.zone.coords().size(), static_cast<double>(s));
+    zs.steps.push_back(at);
+  }
+  return zs;
+}
+
+void expectCoordinates(const std::vector<Zone>& zones, std::size_t z, const std::vector<glm::dvec3>& expected,
+                       double tolerance, const std::string& what) {
+  ASSERT_LT(z, zones.size()) << what;
+  ASSERT_EQ(zones[z].coords().size(), expected.size()) << what;
+  double worst = 0.0;
+  for (std::size_t n = 0; n < expected.size(); ++n) {
+    const glm::dvec3 d = glm::abs(zones[z].coords()[n] - expected[n]);
+    worst = std::max({worst, d.x, d.y, d.z});
+  }
+  EXPECT_LE(worst, tolerance) << what;
+}
+
+TEST(CgnsMotionTest, GridCoordinatesPointersGiveEachStepItsOwnNodes) {
+  test::TempDir dir;
+  const fs::path path = dir.path() / "deforming.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 0.5, 1.0, 1.5};
+  test::CgnsZoneSeries zs = zoneSeries(boxZone("box"), 4);
+  const std::vector<glm::dvec3> stretched = deformed(zs.zone, 1.5);
+  zs.grids = {{"Stretched", stretched}, {"Unused", deformed(zs.zone, 3.0)}};
+  zs.steps[1].grid = "Stretched";
+  zs.steps[2].grid = "GridCoordinates";  // the original, named outright
+  zs.steps[3].grid = "Stretched";
+  series.zones.push_back(zs);
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+
+  auto file = readCgns(path);
+  ASSERT_TRUE(file) << file.error().message;
+  ASSERT_EQ(file->steps.size(), 4u);
+  ASSERT_EQ(file->movedGrids.size(), 1u);
+  ASSERT_EQ(file->movedGrids[0].size(), 1u);  // only the grid a step names is read
+  EXPECT_EQ(file->movedGrids[0][0], stretched);
+  const std::size_t grids[4] = {0, 1, 0, 1};
+  for (std::size_t s = 0; s < 4; ++s) {
+    ASSERT_EQ(file->steps[s].placements.size(), 1u);
+    EXPECT_EQ(file->steps[s].placements[0].grid, grids[s]) << "step " << s;
+    EXPECT_FALSE(file->steps[s].placements[0].rigid) << "step " << s;
+  }
+
+  auto ds = dataset::openDataset(path);
+  ASSERT_TRUE(ds) << ds.error().message;
+  EXPECT_TRUE((*ds)->movingGrid());
+  EXPECT_EQ((*ds)->gridGenerations(), 2u);
+  for (std::size_t s = 0; s < 4; ++s) EXPECT_EQ((*ds)->gridGeneration(s), grids[s]) << "step " << s;
+  EXPECT_EQ((*ds)->zones()[0].coords(), zs.zone.coords());
+  auto moved = (*ds)->readGrid(1);
+  ASSERT_TRUE(moved) << moved.error().message;
+  expectCoordinates(*moved, 0, stretched, 0.0, "generation 1");
+  auto values = (*ds)->readScalars(0, 3, 0);
+  ASSERT_TRUE(values);
+  EXPECT_EQ(values->front(), 3.0f);  // the step's own solution, whatever its grid
+}
+
+TEST(CgnsMotionTest, RigidGridMotionMovesTheOriginalNodesByOriginAndAngle) {
+  test::TempDir dir;
+  const fs::path path = dir.path() / "rigid.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 1.0, 2.0};
+  series.anglesInDegrees = true;  // written as 90 and 180 degrees: read as radians
+  test::CgnsZoneSeries zs = zoneSeries(boxZone("box"), 3);
+  RigidMotion quarter{{1.0, 0.0, 0.0}, {1.0, 2.0, 0.0}, {0.0, 0.0, kPi / 2}};
+  RigidMotion half{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, kPi}};
+  zs.rigidMotions = {{"Quarter", quarter}, {"Half", half}};
+  zs.steps[1].rigid = "Quarter";
+  zs.steps[2].rigid = "Half";
+  series.zones.push_back(zs);
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+
+  auto ds = dataset::openDataset(path);
+  ASSERT_TRUE(ds) << ds.error().message;
+  ASSERT_EQ((*ds)->gridGenerations(), 3u);
+  // Closed forms, not applyRigidMotion: a quarter turn about z about (1, 0, 0), the origin
+  // carried to (1, 2, 0): (x, y, z) → (1 − y, 2 + x − 1, z); a half turn about the origin:
+  // (x, y, z) → (−x, −y, z).
+  std::vector<glm::dvec3> quarterTurned, halfTurned;
+  for (const glm::dvec3& p : zs.zone.coords()) {
+    quarterTurned.push_back({1.0 - p.y, 1.0 + p.x, p.z});
+    halfTurned.push_back({-p.x, -p.y, p.z});
+  }
+  auto g1 = (*ds)->readGrid(1), g2 = (*ds)->readGrid(2);
+  ASSERT_TRUE(g1) << g1.error().message;
+  ASSERT_TRUE(g2) << g2.error().message;
+  expectCoordinates(*g1, 0, quarterTurned, 1e-12, "quarter turn");
+  expectCoordinates(*g2, 0, halfTurned, 1e-12, "half turn");
+}
+
+TEST(CgnsMotionTest, RotationsAboutSeveralAxesTurnAboutXThenYThenZWithANote) {
+  // A quarter turn about x then one about z: (x, y, z) → (x, −z, y) → (z, x, y).
+  const RigidMotion both{{0.0, 0.0, 0.0}, {5.0, 0.0, 0.0}, {kPi / 2, 0.0, kPi / 2}};
+  const glm::dvec3 got = applyRigidMotion(both, {1.0, 2.0, 3.0});
+  EXPECT_NEAR(got.x, 5.0 + 3.0, 1e-12);
+  EXPECT_NEAR(got.y, 1.0, 1e-12);
+  EXPECT_NEAR(got.z, 2.0, 1e-12);
+
+  test::TempDir dir;
+  const fs::path path = dir.path() / "tumbling.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 1.0};
+  test::CgnsZoneSeries zs = zoneSeries(boxZone("box"), 2);
+  zs.rigidMotions = {{"Tumble", both}};
+  zs.steps[1].rigid = "Tumble";
+  series.zones.push_back(zs);
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+  auto file = readCgns(path);
+  ASSERT_TRUE(file) << file.error().message;
+  EXPECT_TRUE(hasNoteContaining(*file, "applied about x, then y, then z")) << ::testing::PrintToString(file->notes);
+  ASSERT_TRUE(file->steps[1].placements[0].rigid);
+  EXPECT_EQ(*file->steps[1].placements[0].rigid, both);  // radians in, radians out
+}
+
+TEST(CgnsMotionTest, ZonesMovingApartMakeOneGenerationPerDistinctPlacement) {
+  test::TempDir dir;
+  const fs::path path = dir.path() / "two.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 1.0, 2.0, 3.0, 4.0};
+  test::CgnsZoneSeries deforming = zoneSeries(boxZone("deforming"), 5);
+  test::CgnsZoneSeries turning = zoneSeries(boxZone("turning", {10.0, 0.0, 0.0}), 5);
+  deforming.grids = {{"D1", deformed(deforming.zone, 1.25)}};
+  const RigidMotion slide{{0.0, 0.0, 0.0}, {0.0, 0.0, 4.0}, {0.0, 0.0, 0.0}};
+  const RigidMotion still{{2.0, 2.0, 2.0}, {2.0, 2.0, 2.0}, {0.0, 0.0, 0.0}};  // moves nothing
+  turning.rigidMotions = {{"Slide", slide}, {"Still", still}};
+  // deforming: -, D1, D1, -, D1; turning: -, -, Slide, Slide, Still
+  for (std::size_t s : {1u, 2u, 4u}) deforming.steps[s].grid = "D1";
+  for (std::size_t s : {2u, 3u}) turning.steps[s].rigid = "Slide";
+  turning.steps[4].rigid = "Still";
+  series.zones = {deforming, turning};
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+
+  auto ds = dataset::openDataset(path);
+  ASSERT_TRUE(ds) << ds.error().message;
+  // (orig, orig) (D1, orig) (D1, slid) (orig, slid) (D1, orig): the identity motion is no move.
+  ASSERT_EQ((*ds)->gridGenerations(), 4u);
+  const std::size_t expected[5] = {0, 1, 2, 3, 1};
+  for (std::size_t s = 0; s < 5; ++s) EXPECT_EQ((*ds)->gridGeneration(s), expected[s]) << "step " << s;
+  auto g2 = (*ds)->readGrid(2);
+  ASSERT_TRUE(g2) << g2.error().message;
+  expectCoordinates(*g2, 0, deformed(deforming.zone, 1.25), 0.0, "generation 2, deforming");
+  std::vector<glm::dvec3> slid;
+  for (const glm::dvec3& p : turning.zone.coords()) slid.push_back(p + glm::dvec3(0.0, 0.0, 4.0));
+  expectCoordinates(*g2, 1, slid, 1e-12, "generation 2, slid");
+  auto g3 = (*ds)->readGrid(3);
+  ASSERT_TRUE(g3);
+  expectCoordinates(*g3, 0, deforming.zone.coords(), 0.0, "generation 3, deforming back");
+}
+
+TEST(CgnsMotionTest, AStepThatMovesAtStepZeroMakesThatTheFirstGrid) {
+  test::TempDir dir;
+  const fs::path path = dir.path() / "first.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 1.0};
+  test::CgnsZoneSeries zs = zoneSeries(boxZone("box"), 2);
+  zs.grids = {{"Start", deformed(zs.zone, 2.0)}};
+  zs.steps[0].grid = "Start";
+  series.zones.push_back(zs);
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+  auto ds = dataset::openDataset(path);
+  ASSERT_TRUE(ds) << ds.error().message;
+  EXPECT_EQ((*ds)->gridGenerations(), 2u);
+  expectCoordinates((*ds)->zones(), 0, deformed(zs.zone, 2.0), 0.0, "zones() are step 0's nodes");
+  auto g1 = (*ds)->readGrid(1);
+  ASSERT_TRUE(g1);
+  expectCoordinates(*g1, 0, zs.zone.coords(), 0.0, "step 1 on GridCoordinates");
+}
+
+TEST(CgnsMotionTest, BrokenMotionIsAnErrorNamingZoneStepAndNode) {
+  test::TempDir dir;
+  const auto openError = [&](const test::CgnsSeries& series, const std::string& name) -> std::string {
+    const fs::path path = dir.path() / name;
+    auto written = test::writeCgnsSeries(path, series);
+    EXPECT_TRUE(written) << (written ? "" : written.error().message);
+    auto file = readCgns(path);
+    return file ? std::string("(opened)") : file.error().message;
+  };
+  test::CgnsSeries base;
+  base.times = {0.0, 1.0};
+
+  test::CgnsSeries missingGrid = base;
+  missingGrid.zones.push_back(zoneSeries(boxZone("box"), 2));
+  missingGrid.zones[0].grids = {{"Here", deformed(missingGrid.zones[0].zone, 2.0)}};
+  missingGrid.zones[0].steps[1].grid = "Nowhere";
+  const std::string e1 = openError(missingGrid, "grid.cgns");
+  EXPECT_NE(e1.find("zone 'box': GridCoordinatesPointers names 'Nowhere' for step 1"), std::string::npos) << e1;
+
+  test::CgnsSeries missingMotion = base;
+  missingMotion.zones.push_back(zoneSeries(boxZone("box"), 2));
+  missingMotion.zones[0].rigidMotions = {{"Spin", RigidMotion{{}, {}, {0.0, 0.0, 1.0}}}};
+  missingMotion.zones[0].steps[1].rigid = "Spun";
+  const std::string e2 = openError(missingMotion, "rigid.cgns");
+  EXPECT_NE(e2.find("zone 'box': RigidGridMotionPointers names 'Spun' for step 1"), std::string::npos) << e2;
+
+  test::CgnsSeries notFinite = base;
+  notFinite.zones.push_back(zoneSeries(boxZone("box"), 2));
+  std::vector<glm::dvec3> holed = notFinite.zones[0].zone.coords();
+  holed[7].y = std::numeric_limits<double>::quiet_NaN();
+  notFinite.zones[0].grids = {{"Holed", holed}};
+  notFinite.zones[0].steps[1].grid = "Holed";
+  const std::string e3 = openError(notFinite, "nan.cgns");
+  EXPECT_NE(e3.find("zone 'box': Holed: holds a coordinate that is not finite"), std::string::npos) << e3;
+
+  // A motion without its OriginLocation (SIDS requires one).
+  test::CgnsSeries noOrigin = missingMotion;
+  noOrigin.zones[0].steps[1].rigid = "Spin";
+  const fs::path path = dir.path() / "origin.cgns";
+  ASSERT_TRUE(test::writeCgnsSeries(path, noOrigin));
+  int fn = 0;
+  CG_CHECK(cg_open(path.c_str(), CG_MODE_MODIFY, &fn));
+  CG_CHECK(cg_goto(fn, 1, "Zone_t", 1, "RigidGridMotion_t", 1, "end"));
+  CG_CHECK(cg_delete_node("OriginLocation"));
+  CG_CHECK(cg_close(fn));
+  auto file = readCgns(path);
+  ASSERT_FALSE(file);
+  // libcgns 3.4 (Debian 12's) checks this itself when it loads the tree; the reader's own check (for
+  // libraries that do not) names it the same way.
+  EXPECT_NE(file.error().message.find("OriginLocation"), std::string::npos) << file.error().message;
+  EXPECT_NE(file.error().message.find("'Spin'"), std::string::npos) << file.error().message;
+
+  // Pointers for another number of steps than BaseIterativeData's.
+  test::CgnsSeries fewer = base;
+  fewer.zones.push_back(zoneSeries(boxZone("box"), 2));
+  fewer.zones[0].grids = {{"Here", deformed(fewer.zones[0].zone, 2.0)}};
+  fewer.zones[0].steps[1].grid = "Here";
+  const fs::path shortPath = dir.path() / "short.cgns";
+  ASSERT_TRUE(test::writeCgnsSeries(shortPath, fewer));
+  CG_CHECK(cg_open(shortPath.c_str(), CG_MODE_MODIFY, &fn));
+  CG_CHECK(cg_goto(fn, 1, "Zone_t", 1, "ZoneIterativeData_t", 1, "end"));
+  CG_CHECK(cg_delete_node("GridCoordinatesPointers"));
+  cgsize_t one[2] = {32, 1};
+  std::string name(32, ' ');
+  name.replace(0, 4, "Here");
+  CG_CHECK(cg_array_write("GridCoordinatesPointers", CGNS_ENUMV(Character), 2, one, name.data()));
+  CG_CHECK(cg_close(fn));
+  auto shortFile = readCgns(shortPath);
+  ASSERT_FALSE(shortFile);
+  EXPECT_NE(shortFile.error().message.find("GridCoordinatesPointers"), std::string::npos) << shortFile.error().message;
+}
+
+TEST(CgnsMotionTest, AFixedGridWithIterativeDataStaysOneGeneration) {
+  test::TempDir dir;
+  const fs::path path = dir.path() / "fixed.cgns";
+  test::CgnsSeries series;
+  series.times = {0.0, 1.0, 2.0};
+  test::CgnsZoneSeries zs = zoneSeries(boxZone("box"), 3);
+  zs.rigidMotions = {{"None", RigidMotion{{1.0, 1.0, 1.0}, {1.0, 1.0, 1.0}, {0.0, 0.0, 0.0}}}};
+  for (auto& at : zs.steps) at.rigid = "None";
+  series.zones.push_back(zs);
+  ASSERT_TRUE(test::writeCgnsSeries(path, series));
+  auto file = readCgns(path);
+  ASSERT_TRUE(file) << file.error().message;
+  for (const Step& s : file->steps) EXPECT_TRUE(s.placements.empty());
+  auto ds = dataset::openDataset(path);
+  ASSERT_TRUE(ds);
+  EXPECT_FALSE((*ds)->movingGrid());
 }
 
 }  // namespace

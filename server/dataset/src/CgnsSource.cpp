@@ -1,10 +1,12 @@
 // CGNS: libcgns reads the whole file at once, so every step of every field stays in memory
-// (double) for the dataset's life.
+// (double) for the dataset's life, and so do a moving grid's coordinate sets (its rigid
+// motions are applied when a generation is read).
 
 #include <warpvis/grid/Cgns.h>
 
 #include "Sources.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace warpvis::dataset::detail {
@@ -66,9 +68,46 @@ class CgnsSource final : public Dataset {
       return makeGeometryDataset(std::move(c.name), c.format, std::move(file->zones), std::move(times),
                                  std::move(c.notes));
     }
-    c.zones = std::move(file->zones);
     for (double t : times) c.steps.push_back({t});
-    return std::unique_ptr<Dataset>(new CgnsSource(std::move(c), std::move(file->steps), std::move(where)));
+    // Grid generations: the distinct placements of all zones, in order of first use.
+    std::vector<std::vector<cgns::ZonePlacement>> generations;
+    for (const cgns::Step& s : file->steps) {
+      if (s.placements.empty()) break;
+      auto known = std::find(generations.begin(), generations.end(), s.placements);
+      if (known == generations.end()) known = generations.insert(generations.end(), s.placements);
+      c.stepGrids.push_back(static_cast<std::size_t>(known - generations.begin()));
+    }
+    // The zones' own coordinates and the moved sets stay for the later generations.
+    cgns::CgnsFile grids;
+    if (!generations.empty()) {
+      auto first = placedZones(*file, generations.front());
+      if (!first) return first.error();
+      c.zones = std::move(*first);
+      grids.zones = std::move(file->zones);
+      grids.movedGrids = std::move(file->movedGrids);
+    } else {
+      c.zones = std::move(file->zones);
+    }
+    return std::unique_ptr<Dataset>(new CgnsSource(std::move(c), std::move(file->steps), std::move(where),
+                                                   std::move(grids), std::move(generations)));
+  }
+
+  // The zones placed as every zone's placement says; a coordinate the motion makes non-finite
+  // is an error naming the zone.
+  static Result<std::vector<grid::Zone>> placedZones(const cgns::CgnsFile& file,
+                                                     const std::vector<cgns::ZonePlacement>& placements) {
+    std::vector<grid::Zone> zones;
+    for (std::size_t z = 0; z < file.zones.size(); ++z) {
+      const grid::Zone& original = file.zones[z];
+      auto zone = grid::Zone::create(original.name(), original.dims(), cgns::placedCoordinates(file, z, placements[z]));
+      if (!zone) return zone.error();
+      zones.push_back(std::move(*zone));
+    }
+    return zones;
+  }
+
+  Result<std::vector<grid::Zone>> readGridFiles(std::size_t generation) const override {
+    return placedZones(mGrids, mGenerations.at(generation));
   }
 
   Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const override {
@@ -79,11 +118,18 @@ class CgnsSource final : public Dataset {
   }
 
  private:
-  CgnsSource(Contents c, std::vector<cgns::Step> steps, std::vector<std::vector<std::vector<std::size_t>>> where)
-      : Dataset(std::move(c)), mSteps(std::move(steps)), mWhere(std::move(where)) {}
+  CgnsSource(Contents c, std::vector<cgns::Step> steps, std::vector<std::vector<std::vector<std::size_t>>> where,
+             cgns::CgnsFile grids, std::vector<std::vector<cgns::ZonePlacement>> generations)
+      : Dataset(std::move(c)),
+        mSteps(std::move(steps)),
+        mWhere(std::move(where)),
+        mGrids(std::move(grids)),
+        mGenerations(std::move(generations)) {}
 
   std::vector<cgns::Step> mSteps;
   std::vector<std::vector<std::vector<std::size_t>>> mWhere;
+  cgns::CgnsFile mGrids;  // a moving grid's original zones and moved coordinate sets (steps unused)
+  std::vector<std::vector<cgns::ZonePlacement>> mGenerations;  // every zone's placement, per generation
 };
 
 }  // namespace

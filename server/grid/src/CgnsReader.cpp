@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cgnslib.h>
+#include <cmath>
+#include <map>
 #include <mutex>
 #include <optional>
 
@@ -100,9 +102,21 @@ struct SolutionRead {
   ZoneSolution solution;
 };
 
+// The names ZoneIterativeData gives per step, by array: FlowSolutionPointers,
+// GridCoordinatesPointers, RigidGridMotionPointers.
+using StepPointers = std::map<std::string, std::vector<std::string>>;
+constexpr const char* kSolutionPointers = "FlowSolutionPointers";
+constexpr const char* kGridPointers = "GridCoordinatesPointers";
+constexpr const char* kRigidPointers = "RigidGridMotionPointers";
+
 struct ZoneRead {
+  int index = 0;  // the zone's number in the file (libcgns counts from 1)
   std::vector<SolutionRead> solutions;
-  std::optional<std::vector<std::string>> pointers;  // ZoneIterativeData FlowSolutionPointers
+  StepPointers pointers;
+  std::vector<std::pair<std::string, int>> grids;  // every GridCoordinates_t: name, libcgns index
+  std::string originalGrid;                        // the one Zone::coords holds
+  std::vector<std::pair<std::string, RigidMotion>> rigidMotions;
+  bool rigidMultiAxis = false;  // some motion turns about more than one axis
 };
 
 // Reads the first base of an open file. Every libcgns call that addresses a node of the tree
@@ -120,21 +134,26 @@ class Reader {
   Result<void> charge(std::int64_t bytes, const std::string& where);
 
   Result<std::optional<Zone>> readZone(int z, ZoneRead& zr);
-  Result<std::vector<glm::dvec3>> readCoordinates(int z, const Dims& dims, const std::string& where);
+  Result<void> readGridNames(int z, ZoneRead& zr, const std::string& where);
+  Result<std::vector<glm::dvec3>> readCoordinates(int z, int grid, const Dims& dims, const std::string& where);
+  Result<void> readRigidMotions(int z, ZoneRead& zr, const std::string& where);
+  Result<double> angleScale(int z, const std::string& where);
   Result<Rind> readRind(const std::string& where);
   Result<ArrayInfo> arrayInfo(int a, const std::string& where);
   Result<std::vector<double>> readNumericArray(int a, const ArrayInfo& info, const std::vector<std::int64_t>& expected,
                                                const std::string& where);
   Result<SolutionRead> readSolution(int z, int s, const Dims& dims, const std::string& zoneName);
-  Result<std::optional<std::vector<std::string>>> readSolutionPointers(int z, const std::string& where);
+  Result<StepPointers> readStepPointers(int z, const std::string& where);
   Result<std::optional<std::vector<double>>> readTimeValues(int& nsteps);
   Result<std::vector<Step>> buildSteps(const std::vector<Zone>& zones, std::vector<ZoneRead>& reads);
+  Result<void> placeZones(CgnsFile& out, const std::vector<ZoneRead>& reads);
 
   int mFn;
   int mBase = 1;
   std::string mFile;
   Options mOptions;
   std::int64_t mBudget = 0;  // bytes of decoded arrays still allowed
+  int mIterativeSteps = 0;   // BaseIterativeData NumberOfSteps (0: none)
   std::vector<std::string> mNotes;
 };
 
@@ -176,6 +195,7 @@ Result<CgnsFile> Reader::read() {
   auto steps = buildSteps(out.zones, reads);
   if (!steps) return steps.error();
   out.steps = std::move(*steps);
+  if (auto placed = placeZones(out, reads); !placed) return placed.error();
   out.notes = std::move(mNotes);
   return out;
 }
@@ -205,7 +225,11 @@ Result<std::optional<Zone>> Reader::readZone(int z, ZoneRead& zr) {
   if (auto ok = validateDims(dims, sizeof(glm::dvec3), mBudget, where); !ok) return ok.error();
   if (auto ok = charge(dims.nodes() * std::int64_t{sizeof(glm::dvec3)}, where); !ok) return ok.error();
 
-  auto coords = readCoordinates(z, dims, where);
+  zr.index = z;
+  if (auto ok = readGridNames(z, zr, where); !ok) return ok.error();
+  const auto original = std::find_if(zr.grids.begin(), zr.grids.end(),
+                                     [&](const auto& g) { return g.first == zr.originalGrid; });
+  auto coords = readCoordinates(z, original->second, dims, where);
   if (!coords) return coords.error();
   auto zone = Zone::create(zoneName, dims, std::move(*coords));
   if (!zone) return makeError(zone.error().code, mFile + ": " + zone.error().message);
@@ -217,10 +241,32 @@ Result<std::optional<Zone>> Reader::readZone(int z, ZoneRead& zr) {
     if (!sol) return sol.error();
     zr.solutions.push_back(std::move(*sol));
   }
-  auto pointers = readSolutionPointers(z, where);
+  auto pointers = readStepPointers(z, where);
   if (!pointers) return pointers.error();
   zr.pointers = std::move(*pointers);
+  if (zr.pointers.count(kRigidPointers)) {
+    if (auto ok = readRigidMotions(z, zr, where); !ok) return ok.error();
+  }
   return std::optional<Zone>(std::move(*zone));
+}
+
+// The zone's GridCoordinates_t nodes; the original is the one SIDS names "GridCoordinates",
+// else the first.
+Result<void> Reader::readGridNames(int z, ZoneRead& zr, const std::string& where) {
+  int ngrids = 0;
+  if (cg_ngrids(mFn, mBase, z, &ngrids) != CG_OK) return libraryError(where, "counting the GridCoordinates_t nodes");
+  if (ngrids < 1) return bad(where, "has no GridCoordinates_t node");
+  for (int g = 1; g <= ngrids; ++g) {
+    char name[kNameBytes] = {};
+    if (cg_grid_read(mFn, mBase, z, g, name) != CG_OK) {
+      return libraryError(where, "reading GridCoordinates_t " + std::to_string(g));
+    }
+    zr.grids.emplace_back(name, g);
+  }
+  const bool named = std::any_of(zr.grids.begin(), zr.grids.end(),
+                                 [](const auto& g) { return g.first == "GridCoordinates"; });
+  zr.originalGrid = named ? "GridCoordinates" : zr.grids.front().first;
+  return {};
 }
 
 Result<Rind> Reader::readRind(const std::string& where) {
@@ -270,10 +316,14 @@ Result<std::vector<double>> Reader::readNumericArray(int a, const ArrayInfo& inf
   return values;
 }
 
-Result<std::vector<glm::dvec3>> Reader::readCoordinates(int z, const Dims& dims, const std::string& where) {
-  const std::string at = where + ": GridCoordinates";
-  if (cg_goto(mFn, mBase, "Zone_t", z, "GridCoordinates_t", 1, "end") != CG_OK) {
-    return libraryError(where, "finding GridCoordinates");
+Result<std::vector<glm::dvec3>> Reader::readCoordinates(int z, int grid, const Dims& dims, const std::string& where) {
+  char gridName[kNameBytes] = {};
+  if (cg_grid_read(mFn, mBase, z, grid, gridName) != CG_OK) {
+    return libraryError(where, "reading GridCoordinates_t " + std::to_string(grid));
+  }
+  const std::string at = where + ": " + gridName;
+  if (cg_goto(mFn, mBase, "Zone_t", z, "GridCoordinates_t", grid, "end") != CG_OK) {
+    return libraryError(at, "finding it");
   }
   auto rind = readRind(at);
   if (!rind) return rind.error();
@@ -364,35 +414,103 @@ Result<SolutionRead> Reader::readSolution(int z, int s, const Dims& dims, const 
   return out;
 }
 
-Result<std::optional<std::vector<std::string>>> Reader::readSolutionPointers(int z, const std::string& where) {
-  using Pointers = std::optional<std::vector<std::string>>;
+Result<StepPointers> Reader::readStepPointers(int z, const std::string& where) {
   char name[kNameBytes] = {};
   const int rc = cg_ziter_read(mFn, mBase, z, name);
-  if (rc == CG_NODE_NOT_FOUND) return Pointers{};
+  if (rc == CG_NODE_NOT_FOUND) return StepPointers{};
   if (rc != CG_OK) return libraryError(where, "reading ZoneIterativeData");
   const std::string at = where + ": ZoneIterativeData '" + std::string(name) + "'";
   if (cg_goto(mFn, mBase, "Zone_t", z, "ZoneIterativeData_t", 1, "end") != CG_OK) return libraryError(at, "finding it");
   int narrays = 0;
   if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting its arrays");
+  StepPointers out;
   for (int a = 1; a <= narrays; ++a) {
     auto info = arrayInfo(a, at);
     if (!info) return info.error();
-    if (info->name != "FlowSolutionPointers") continue;
+    if (info->name != kSolutionPointers && info->name != kGridPointers && info->name != kRigidPointers) continue;
     if (info->type != CGNS_ENUMV(Character) || info->dims.size() != 2 || info->dims[0] < 1 || info->dims[1] < 0 ||
         info->dims[0] > 1024) {
-      return bad(at, "FlowSolutionPointers is not a character array of names (type " + std::to_string(info->type) +
+      return bad(at, info->name + " is not a character array of names (type " + std::to_string(info->type) +
                          ", dimensions " + dimsText(info->dims) + ")");
     }
     const auto width = static_cast<size_t>(info->dims[0]);
     const auto count = static_cast<size_t>(info->dims[1]);
     if (auto ok = charge(static_cast<std::int64_t>(width * count), at); !ok) return ok.error();
     std::string chars(width * count, '\0');
-    if (cg_array_read(a, chars.data()) != CG_OK) return libraryError(at, "reading FlowSolutionPointers");
+    if (cg_array_read(a, chars.data()) != CG_OK) return libraryError(at, "reading " + info->name);
     std::vector<std::string> names;
     for (size_t n = 0; n < count; ++n) names.push_back(trimmed(chars.substr(n * width, width)));
-    return Pointers(std::move(names));
+    out[info->name] = std::move(names);
   }
-  return Pointers{};
+  return out;
+}
+
+// Radians per unit of the angles below the node cg_goto reached last: DimensionalUnits of
+// the RigidGridMotion_t, else of the zone, else of the base (SIDS: units apply downwards).
+Result<double> Reader::angleScale(int z, const std::string& where) {
+  for (int level = 0; level < 3; ++level) {
+    if (level == 1 && cg_goto(mFn, mBase, "Zone_t", z, "end") != CG_OK) return libraryError(where, "finding the zone");
+    if (level == 2 && cg_goto(mFn, mBase, "end") != CG_OK) return libraryError(where, "finding the base");
+    CGNS_ENUMT(MassUnits_t) mass;
+    CGNS_ENUMT(LengthUnits_t) length;
+    CGNS_ENUMT(TimeUnits_t) time;
+    CGNS_ENUMT(TemperatureUnits_t) temperature;
+    CGNS_ENUMT(AngleUnits_t) angle;
+    const int rc = cg_units_read(&mass, &length, &time, &temperature, &angle);
+    if (rc == CG_NODE_NOT_FOUND) continue;
+    if (rc != CG_OK) return libraryError(where, "reading DimensionalUnits");
+    return angle == CGNS_ENUMV(Degree) ? std::acos(-1.0) / 180.0 : 1.0;
+  }
+  return 1.0;
+}
+
+Result<void> Reader::readRigidMotions(int z, ZoneRead& zr, const std::string& where) {
+  int n = 0;
+  if (cg_n_rigid_motions(mFn, mBase, z, &n) != CG_OK) return libraryError(where, "counting the RigidGridMotion_t nodes");
+  for (int r = 1; r <= n; ++r) {
+    char name[kNameBytes] = {};
+    CGNS_ENUMT(RigidGridMotionType_t) type = CGNS_ENUMV(RigidGridMotionTypeNull);
+    if (cg_rigid_motion_read(mFn, mBase, z, r, name, &type) != CG_OK) {
+      return libraryError(where, "reading RigidGridMotion_t " + std::to_string(r));
+    }
+    const std::string at = where + ": RigidGridMotion_t '" + std::string(name) + "'";
+    if (cg_goto(mFn, mBase, "Zone_t", z, "RigidGridMotion_t", r, "end") != CG_OK) return libraryError(at, "finding it");
+    int narrays = 0;
+    if (cg_narrays(&narrays) != CG_OK) return libraryError(at, "counting its arrays");
+    std::optional<std::vector<double>> origin, angles;
+    bool rate = false;
+    for (int a = 1; a <= narrays; ++a) {
+      auto info = arrayInfo(a, at);
+      if (!info) return info.error();
+      rate = rate || info->name == "RigidRotationRate";
+      if (info->name != "OriginLocation" && info->name != "RigidRotationAngle") continue;
+      const bool isOrigin = info->name == "OriginLocation";
+      auto values = readNumericArray(a, *info, isOrigin ? std::vector<std::int64_t>{3, 2} : std::vector<std::int64_t>{3},
+                                     at);
+      if (!values) return values.error();
+      for (double v : *values) {
+        if (!std::isfinite(v)) return bad(at, info->name + " holds a value that is not finite");
+      }
+      (isOrigin ? origin : angles) = std::move(*values);
+    }
+    if (!origin) return bad(at, "has no OriginLocation (SIDS requires it: the origin before and after the motion)");
+    RigidMotion m;
+    m.originStart = {(*origin)[0], (*origin)[1], (*origin)[2]};
+    m.originEnd = {(*origin)[3], (*origin)[4], (*origin)[5]};
+    if (angles) {
+      if (cg_goto(mFn, mBase, "Zone_t", z, "RigidGridMotion_t", r, "end") != CG_OK) return libraryError(at, "finding it");
+      auto scale = angleScale(z, at);
+      if (!scale) return scale.error();
+      m.angles = glm::dvec3{(*angles)[0], (*angles)[1], (*angles)[2]} * *scale;
+      const int turning = (m.angles.x != 0.0) + (m.angles.y != 0.0) + (m.angles.z != 0.0);
+      zr.rigidMultiAxis = zr.rigidMultiAxis || turning > 1;
+    } else if (rate) {
+      mNotes.push_back(std::string("RigidGridMotion_t '") + name + "' of zone " + std::to_string(z) +
+                       " has a RigidRotationRate but no RigidRotationAngle: only its translation is applied");
+    }
+    zr.rigidMotions.emplace_back(name, m);
+  }
+  return {};
 }
 
 // BaseIterativeData: the step count, and TimeValues when present.
@@ -427,10 +545,11 @@ Result<std::vector<Step>> Reader::buildSteps(const std::vector<Zone>& zones, std
   int nsteps = 0;
   auto times = readTimeValues(nsteps);
   if (!times) return times.error();
+  mIterativeSteps = nsteps;
   const bool baseIter = nsteps > 0;
   bool allPointers = baseIter;
   for (const ZoneRead& zr : reads) {
-    if (!zr.solutions.empty() && !zr.pointers) allPointers = false;
+    if (!zr.solutions.empty() && !zr.pointers.count(kSolutionPointers)) allPointers = false;
   }
 
   std::vector<Step> steps;
@@ -442,12 +561,13 @@ Result<std::vector<Step>> Reader::buildSteps(const std::vector<Zone>& zones, std
       for (size_t z = 0; z < reads.size(); ++z) {
         const ZoneRead& zr = reads[z];
         ZoneSolution zs;
-        if (zr.pointers) {
-          if (zr.pointers->size() != steps.size()) {
-            return bad(zoneWhere(zones[z].name()), "FlowSolutionPointers names " + std::to_string(zr.pointers->size()) +
+        if (const auto found = zr.pointers.find(kSolutionPointers); found != zr.pointers.end()) {
+          const std::vector<std::string>& pointers = found->second;
+          if (pointers.size() != steps.size()) {
+            return bad(zoneWhere(zones[z].name()), "FlowSolutionPointers names " + std::to_string(pointers.size()) +
                                                        " solutions for " + std::to_string(steps.size()) + " steps");
           }
-          const std::string& wanted = (*zr.pointers)[s];
+          const std::string& wanted = pointers[s];
           const auto it = std::find_if(zr.solutions.begin(), zr.solutions.end(),
                                        [&](const SolutionRead& r) { return r.name == wanted; });
           if (it == zr.solutions.end()) {
@@ -487,6 +607,103 @@ Result<std::vector<Step>> Reader::buildSteps(const std::vector<Zone>& zones, std
                      ": one step per solution in file order, time = " + (useTimes ? "TimeValues" : "its index"));
   }
   return steps;
+}
+
+// Each step's placement of every zone, from GridCoordinatesPointers and RigidGridMotionPointers;
+// placements stay empty when no zone moves.
+Result<void> Reader::placeZones(CgnsFile& out, const std::vector<ZoneRead>& reads) {
+  out.movedGrids.assign(out.zones.size(), {});
+  bool anyPointers = false;
+  for (const ZoneRead& zr : reads) {
+    anyPointers = anyPointers || zr.pointers.count(kGridPointers) > 0 || zr.pointers.count(kRigidPointers) > 0;
+  }
+  if (!anyPointers || out.steps.empty()) return {};
+  if (static_cast<size_t>(mIterativeSteps) != out.steps.size()) {
+    mNotes.push_back("grid motion left out: the zones' motion pointers follow BaseIterativeData's " +
+                     std::to_string(mIterativeSteps) + " steps, but the solutions make " +
+                     std::to_string(out.steps.size()));
+    return {};
+  }
+  const size_t nsteps = out.steps.size();
+  std::vector<std::vector<ZonePlacement>> placements(nsteps, std::vector<ZonePlacement>(out.zones.size()));
+  bool moves = false;
+  for (size_t z = 0; z < reads.size(); ++z) {
+    const ZoneRead& zr = reads[z];
+    const Zone& zone = out.zones[z];
+    const std::string where = zoneWhere(zone.name());
+    const std::vector<std::string>* gridNames = nullptr;
+    const std::vector<std::string>* rigidNames = nullptr;
+    for (const char* array : {kGridPointers, kRigidPointers}) {
+      const auto found = zr.pointers.find(array);
+      if (found == zr.pointers.end()) continue;
+      if (found->second.size() != nsteps) {
+        return bad(where, std::string(array) + " names " + std::to_string(found->second.size()) + " nodes for " +
+                              std::to_string(nsteps) + " steps");
+      }
+      (array == kGridPointers ? gridNames : rigidNames) = &found->second;
+    }
+    std::map<std::string, size_t> movedIndex;  // a GridCoordinates_t's name → its placement grid
+    bool rigidIgnored = false;
+    for (size_t s = 0; s < nsteps; ++s) {
+      ZonePlacement& p = placements[s][z];
+      const std::string gridName = gridNames ? (*gridNames)[s] : std::string();
+      if (!gridName.empty() && gridName != "Null" && gridName != zr.originalGrid) {
+        auto known = movedIndex.find(gridName);
+        if (known == movedIndex.end()) {
+          const auto g = std::find_if(zr.grids.begin(), zr.grids.end(),
+                                      [&](const auto& named) { return named.first == gridName; });
+          if (g == zr.grids.end()) {
+            return bad(where, "GridCoordinatesPointers names '" + gridName + "' for step " + std::to_string(s) +
+                                  ", which is no GridCoordinates_t of the zone");
+          }
+          if (auto ok = charge(zone.dims().nodes() * std::int64_t{sizeof(glm::dvec3)}, where); !ok) return ok.error();
+          auto coords = readCoordinates(zr.index, g->second, zone.dims(), where);
+          if (!coords) return coords.error();
+          for (const glm::dvec3& c : *coords) {
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
+              return bad(where + ": " + gridName, "holds a coordinate that is not finite");
+            }
+          }
+          out.movedGrids[z].push_back(std::move(*coords));
+          known = movedIndex.emplace(gridName, out.movedGrids[z].size()).first;
+        }
+        p.grid = known->second;
+      }
+      const std::string rigidName = rigidNames ? (*rigidNames)[s] : std::string();
+      if (!rigidName.empty() && rigidName != "Null") {
+        const auto m = std::find_if(zr.rigidMotions.begin(), zr.rigidMotions.end(),
+                                    [&](const auto& named) { return named.first == rigidName; });
+        if (m == zr.rigidMotions.end()) {
+          return bad(where, "RigidGridMotionPointers names '" + rigidName + "' for step " + std::to_string(s) +
+                                ", which is no RigidGridMotion_t of the zone");
+        }
+        const RigidMotion& motion = m->second;
+        const bool identity = motion.originStart == motion.originEnd && motion.angles == glm::dvec3(0.0);
+        if (p.grid != 0) {
+          rigidIgnored = true;
+        } else if (!identity) {
+          p.rigid = motion;
+        }
+      }
+      moves = moves || p.moved();
+    }
+    if (rigidIgnored) {
+      mNotes.push_back("zone '" + zone.name() +
+                       "': steps that name their own GridCoordinates take those positions; their "
+                       "RigidGridMotion is not applied on top");
+    }
+    if (zr.rigidMultiAxis) {
+      mNotes.push_back("zone '" + zone.name() +
+                       "': a RigidRotationAngle turns about several axes, applied about x, then y, then z "
+                       "(SIDS leaves the order open)");
+    }
+  }
+  if (!moves) {
+    out.movedGrids.assign(out.zones.size(), {});
+    return {};
+  }
+  for (size_t s = 0; s < nsteps; ++s) out.steps[s].placements = std::move(placements[s]);
+  return {};
 }
 
 Result<CgnsFile> readOpened(const fs::path& cgnsPath, const std::string& label, const Options& options) {
