@@ -14,6 +14,7 @@
 #include <warpvis/stream/MovingShell.h>
 #include <warpvis/warp/Warp.h>
 
+#include "CgnsSeriesWrite.h"
 #include "GlTestContext.h"
 #include "TempDir.h"
 
@@ -24,6 +25,7 @@
 #include <boost/beast/websocket.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -930,20 +932,29 @@ struct MovingData {
   }
 };
 
-// Renders `step` here on the grid of its own generation, with generation 0's warp resolution
-// (the daemon keeps one resolution for every generation): what the daemon's frame must be.
+// Renders `step` here on the grid of its own generation, cut into generation 0's pieces with
+// each piece's generation-0 warp resolution (the daemon keeps the layout and resolutions of
+// the first grid for every generation): what the daemon's frame must be.
 image::Image directRenderOnOwnGrid(const std::filesystem::path& descriptor, const ViewState& view) {
   auto ds = dataset::openDataset(descriptor);
   EXPECT_TRUE(ds);
   pipeline::ZoneSetOptions o;
   o.warpVoxels = kWarpVoxels;
-  auto first = pipeline::prepareZoneSet((*ds)->zones(), o);
-  EXPECT_TRUE(first);
-  o.resolution = first->pieces.front().warp->res;
+  auto set = pipeline::prepareZoneSet((*ds)->zones(), o);
+  EXPECT_TRUE(set);
   auto grid = (*ds)->readGrid((*ds)->gridGeneration(view.scene.step));
   EXPECT_TRUE(grid) << (grid ? "" : grid.error().message);
-  auto set = pipeline::prepareZoneSet(*grid, o);
-  EXPECT_TRUE(set);
+  for (pipeline::ZonePiece& piece : set->pieces) {
+    const grid::Zone& whole = (*grid)[piece.datasetZone];
+    auto zone = piece.whole ? Result<grid::Zone>(whole) : grid::subZone(whole, piece.range, piece.zone->name());
+    EXPECT_TRUE(zone);
+    warp::BuildParams params;
+    params.resolution = piece.warp->res;
+    auto built = warp::buildWarp(*zone, params);
+    EXPECT_TRUE(built) << (built ? "" : built.error().message);
+    piece.zone = std::make_shared<const grid::Zone>(std::move(*zone));
+    piece.warp = std::make_shared<const warp::Warp>(std::move(*built));
+  }
   auto values = pipeline::readPieceScalars(**ds, view.field, view.scene.step, *set);
   EXPECT_TRUE(values);
   auto renderer = render::VolumeRenderer::create();
@@ -954,12 +965,65 @@ image::Image directRenderOnOwnGrid(const std::filesystem::path& descriptor, cons
   return frame ? frame->image : image::Image{};
 }
 
-using MovingGridDaemonGLTest = DaemonOnGLTest<MovingData>;
+// A moving grid as a CGNS solver writes one, two zones of a new position every two steps (6
+// steps, 3 generations): the turning, breathing shell stored per generation
+// (GridCoordinatesPointers) and a block in the shell's gap turning with it as a rigid body
+// (RigidGridMotionPointers: the same nodes, OriginLocation and RigidRotationAngle).
+struct MovingCgnsData {
+  test::TempDir dir;
+  std::filesystem::path root() const { return dir.path() / "data"; }
+  std::filesystem::path descriptor;
+  MovingCgnsData() {
+    stream::MovingShellParams p;
+    p.shell.dims = {24, 20, 16};
+    p.steps = 6;
+    p.timeStep = 0.25;
+    p.angularVelocity = 0.6;  // 0.3 rad per generation, the block's turn too
+    const stream::MovingShellSource shell(p);
+    test::CgnsSeries series;
+    test::CgnsZoneSeries shellZone{*shell.readGrid(0, 0), {}, {}, {}};
+    std::vector<glm::dvec3> blockNodes;
+    const grid::Dims blockDims{8, 8, 6};
+    for (std::int64_t k = 0; k < blockDims.nk; ++k)
+      for (std::int64_t j = 0; j < blockDims.nj; ++j)
+        for (std::int64_t i = 0; i < blockDims.ni; ++i)
+          blockNodes.push_back(
+              {1.0 + 2.0 * double(i) / 7.0, -3.0 + 2.0 * double(j) / 7.0, -1.0 + 2.0 * double(k) / 5.0});
+    test::CgnsZoneSeries block{*grid::Zone::create("block", blockDims, blockNodes), {}, {}, {}};
+    for (std::size_t g = 1; g < 3; ++g) {
+      shellZone.grids.emplace_back("Grid#" + std::to_string(g), shell.readGrid(2 * g, 0)->coords());
+      block.rigidMotions.emplace_back("Turn#" + std::to_string(g),
+                                      grid::cgns::RigidMotion{{}, {}, {0.0, 0.0, 0.3 * double(g)}});
+    }
+    for (std::size_t s = 0; s < p.steps; ++s) {
+      series.times.push_back(shell.stepTime(s));
+      const std::size_t g = s / 2;
+      test::CgnsZoneAt shellAt, blockAt;
+      auto values = shell.read(s, 0);
+      shellAt.density.assign(values->begin(), values->end());
+      for (const glm::dvec3& n : blockNodes)
+        blockAt.density.push_back(0.5 + 0.4 * std::sin(3.0 * n.x + n.z) + 0.02 * double(s));
+      if (g > 0) {
+        shellAt.grid = "Grid#" + std::to_string(g);
+        blockAt.rigid = "Turn#" + std::to_string(g);
+      }
+      shellZone.steps.push_back(shellAt);
+      block.steps.push_back(blockAt);
+    }
+    series.zones = {shellZone, block};
+    std::filesystem::create_directories(root() / "cgns");
+    descriptor = root() / "cgns" / "moving.cgns";
+    auto written = test::writeCgnsSeries(descriptor, series);
+    EXPECT_TRUE(written) << (written ? "" : written.error().message);
+  }
+};
 
-TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsOnItsOwnGrid) {
-  auto c = connectTo(*daemon);
+// Plays a moving grid of 6 steps on 3 generations (a new one at steps 2 and 4) and checks
+// one warp build per generation and every frame on its own grid.
+void playsOnEachStepsOwnGrid(Daemon& daemon, const std::filesystem::path& descriptor, const std::string& name) {
+  auto c = connectTo(daemon);
   ASSERT_TRUE(c);
-  const json openedJson = answerJson(*c, req(protocol::Open{"moving/shell", {}, {}, {}}));
+  const json openedJson = answerJson(*c, req(protocol::Open{name, {}, {}, {}}));
   auto opened = protocol::openedFromJson(openedJson);
   ASSERT_TRUE(opened) << openedJson.dump();
   ASSERT_EQ(opened->times.size(), 6u);
@@ -992,12 +1056,12 @@ TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsO
   ASSERT_EQ(frames.size(), 6u);
   // Generations 1 and 2 were built once each (generation 0 by the open) and uploaded once each,
   // at their first step; the frames of the steps after show no grid change.
-  EXPECT_EQ(daemon->metrics().gridBuilds.load(), 2u);
-  EXPECT_EQ(daemon->metrics().gridUploads.load(), 2u);
+  EXPECT_EQ(daemon.metrics().gridBuilds.load(), 2u);
+  EXPECT_EQ(daemon.metrics().gridUploads.load(), 2u);
   for (std::uint32_t s : {1u, 3u, 5u}) EXPECT_EQ(frames[s].header.gridMs, 0.0f) << "step " << s;
   for (std::uint32_t s : {2u, 4u}) EXPECT_GT(frames[s].header.gridMs, 0.0f) << "step " << s;
 
-  const ViewContext ctx = contextOf(data->descriptor);
+  const ViewContext ctx = contextOf(descriptor);
   for (std::uint32_t s : {0u, 3u, 5u}) {
     ViewState view = viewFrom(opened->scene, ctx);
     view.scene.width = 80;
@@ -1005,12 +1069,12 @@ TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsO
     view.scene.step = s;
     auto got = frames[s].decode();
     ASSERT_TRUE(got) << got.error().message;
-    auto own = image::compareImages(*got, directRenderOnOwnGrid(data->descriptor, view));
+    auto own = image::compareImages(*got, directRenderOnOwnGrid(descriptor, view));
     ASSERT_TRUE(own);
     EXPECT_EQ(own->maxError, 0) << "step " << s << " RMSE " << own->rmse;
     if (s > 0) {
       // The same values on generation 0's grid are another picture: the test can tell.
-      auto firstGrid = image::compareImages(*got, directRender(data->descriptor, view));
+      auto firstGrid = image::compareImages(*got, directRender(descriptor, view));
       ASSERT_TRUE(firstGrid);
       EXPECT_GT(firstGrid->rmse, 2.0) << "step " << s;
     }
@@ -1020,8 +1084,20 @@ TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsO
   protocol::SceneUpdate back = pngScene(80, 60);
   back.step = 2;
   Frame again = answerFrame(*c, req(back));
-  EXPECT_GT(again.header.gridMs, 0.0f);                // generation 1 again, after generation 2
-  EXPECT_EQ(daemon->metrics().gridBuilds.load(), 2u);  // kept: no new build
+  EXPECT_GT(again.header.gridMs, 0.0f);               // generation 1 again, after generation 2
+  EXPECT_EQ(daemon.metrics().gridBuilds.load(), 2u);  // kept: no new build
+}
+
+using MovingGridDaemonGLTest = DaemonOnGLTest<MovingData>;
+
+TEST_F(MovingGridDaemonGLTest, PlaybackBuildsOneWarpPerGenerationAndEachFrameIsOnItsOwnGrid) {
+  playsOnEachStepsOwnGrid(*daemon, data->descriptor, "moving/shell");
+}
+
+using MovingCgnsDaemonGLTest = DaemonOnGLTest<MovingCgnsData>;
+
+TEST_F(MovingCgnsDaemonGLTest, DeformingAndRigidZonesPlayOnTheirOwnGridsWithOneBuildPerGeneration) {
+  playsOnEachStepsOwnGrid(*daemon, data->descriptor, "cgns/moving");
 }
 
 }  // namespace

@@ -887,7 +887,6 @@ TEST(CgnsBrokenFileTest, TemporaryFilesAreRemoved) {
   EXPECT_TRUE(fs::is_empty(tmp));
 }
 
-
 // --- Moving grids -----------------------------------------------------------------------------
 
 constexpr double kPi = 3.14159265358979323846;

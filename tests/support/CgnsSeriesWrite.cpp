@@ -1,8 +1,7 @@
 #include "CgnsSeriesWrite.h"
 
-#include <cgnslib.h>
-
 #include <algorithm>
+#include <cgnslib.h>
 #include <cmath>
 #include <cstring>
 
@@ -14,8 +13,8 @@ Result<void> check(int rc, const char* call) {
   if (rc == CG_OK) return {};
   return makeError(ErrorCode::Internal, std::string(call) + " failed: " + cg_get_error());
 }
-#define WARPVIS_CG(call)                                             \
-  do {                                                              \
+#define WARPVIS_CG(call)                                           \
+  do {                                                             \
     if (auto ok_ = check((call), #call); !ok_) return ok_.error(); \
   } while (false)
 
@@ -65,9 +64,15 @@ Result<void> writeCgnsSeries(const std::filesystem::path& path, const CgnsSeries
 
   for (const CgnsZoneSeries& zs : series.zones) {
     const grid::Dims& d = zs.zone.dims();
-    cgsize_t size[9] = {static_cast<cgsize_t>(d.ni),     static_cast<cgsize_t>(d.nj),     static_cast<cgsize_t>(d.nk),
-                        static_cast<cgsize_t>(d.ni - 1), static_cast<cgsize_t>(d.nj - 1), static_cast<cgsize_t>(d.nk - 1),
-                        0,                               0,                               0};
+    cgsize_t size[9] = {static_cast<cgsize_t>(d.ni),
+                        static_cast<cgsize_t>(d.nj),
+                        static_cast<cgsize_t>(d.nk),
+                        static_cast<cgsize_t>(d.ni - 1),
+                        static_cast<cgsize_t>(d.nj - 1),
+                        static_cast<cgsize_t>(d.nk - 1),
+                        0,
+                        0,
+                        0};
     int z = 0;
     WARPVIS_CG(cg_zone_write(fn, b, zs.zone.name().c_str(), size, CGNS_ENUMV(Structured), &z));
     int g = 0;

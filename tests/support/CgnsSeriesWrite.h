@@ -15,13 +15,13 @@
 namespace warpvis::test {
 
 struct CgnsZoneAt {
-  std::string grid = "Null";   // a name of CgnsZoneSeries::grids, or "Null": the zone's GridCoordinates
-  std::string rigid = "Null";  // a name of CgnsZoneSeries::rigidMotions, or "Null": not moved
+  std::string grid = "Null";    // a name of CgnsZoneSeries::grids, or "Null": the zone's GridCoordinates
+  std::string rigid = "Null";   // a name of CgnsZoneSeries::rigidMotions, or "Null": not moved
   std::vector<double> density;  // the vertex field "Density", one value per node
 };
 
 struct CgnsZoneSeries {
-  grid::Zone zone;  // its GridCoordinates
+  grid::Zone zone;                                                     // its GridCoordinates
   std::vector<std::pair<std::string, std::vector<glm::dvec3>>> grids;  // more GridCoordinates_t
   std::vector<std::pair<std::string, grid::cgns::RigidMotion>> rigidMotions;
   std::vector<CgnsZoneAt> steps;  // one per time

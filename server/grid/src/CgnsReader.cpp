@@ -227,8 +227,8 @@ Result<std::optional<Zone>> Reader::readZone(int z, ZoneRead& zr) {
 
   zr.index = z;
   if (auto ok = readGridNames(z, zr, where); !ok) return ok.error();
-  const auto original = std::find_if(zr.grids.begin(), zr.grids.end(),
-                                     [&](const auto& g) { return g.first == zr.originalGrid; });
+  const auto original =
+      std::find_if(zr.grids.begin(), zr.grids.end(), [&](const auto& g) { return g.first == zr.originalGrid; });
   auto coords = readCoordinates(z, original->second, dims, where);
   if (!coords) return coords.error();
   auto zone = Zone::create(zoneName, dims, std::move(*coords));
@@ -263,8 +263,8 @@ Result<void> Reader::readGridNames(int z, ZoneRead& zr, const std::string& where
     }
     zr.grids.emplace_back(name, g);
   }
-  const bool named = std::any_of(zr.grids.begin(), zr.grids.end(),
-                                 [](const auto& g) { return g.first == "GridCoordinates"; });
+  const bool named =
+      std::any_of(zr.grids.begin(), zr.grids.end(), [](const auto& g) { return g.first == "GridCoordinates"; });
   zr.originalGrid = named ? "GridCoordinates" : zr.grids.front().first;
   return {};
 }
@@ -466,7 +466,8 @@ Result<double> Reader::angleScale(int z, const std::string& where) {
 
 Result<void> Reader::readRigidMotions(int z, ZoneRead& zr, const std::string& where) {
   int n = 0;
-  if (cg_n_rigid_motions(mFn, mBase, z, &n) != CG_OK) return libraryError(where, "counting the RigidGridMotion_t nodes");
+  if (cg_n_rigid_motions(mFn, mBase, z, &n) != CG_OK)
+    return libraryError(where, "counting the RigidGridMotion_t nodes");
   for (int r = 1; r <= n; ++r) {
     char name[kNameBytes] = {};
     CGNS_ENUMT(RigidGridMotionType_t) type = CGNS_ENUMV(RigidGridMotionTypeNull);
@@ -485,8 +486,8 @@ Result<void> Reader::readRigidMotions(int z, ZoneRead& zr, const std::string& wh
       rate = rate || info->name == "RigidRotationRate";
       if (info->name != "OriginLocation" && info->name != "RigidRotationAngle") continue;
       const bool isOrigin = info->name == "OriginLocation";
-      auto values = readNumericArray(a, *info, isOrigin ? std::vector<std::int64_t>{3, 2} : std::vector<std::int64_t>{3},
-                                     at);
+      auto values =
+          readNumericArray(a, *info, isOrigin ? std::vector<std::int64_t>{3, 2} : std::vector<std::int64_t>{3}, at);
       if (!values) return values.error();
       for (double v : *values) {
         if (!std::isfinite(v)) return bad(at, info->name + " holds a value that is not finite");
@@ -498,7 +499,8 @@ Result<void> Reader::readRigidMotions(int z, ZoneRead& zr, const std::string& wh
     m.originStart = {(*origin)[0], (*origin)[1], (*origin)[2]};
     m.originEnd = {(*origin)[3], (*origin)[4], (*origin)[5]};
     if (angles) {
-      if (cg_goto(mFn, mBase, "Zone_t", z, "RigidGridMotion_t", r, "end") != CG_OK) return libraryError(at, "finding it");
+      if (cg_goto(mFn, mBase, "Zone_t", z, "RigidGridMotion_t", r, "end") != CG_OK)
+        return libraryError(at, "finding it");
       auto scale = angleScale(z, at);
       if (!scale) return scale.error();
       m.angles = glm::dvec3{(*angles)[0], (*angles)[1], (*angles)[2]} * *scale;

@@ -17,6 +17,8 @@
 //   .vtm             a VTK multiblock: its .vts leaves (nested blocks too) are the zones of one step.
 //   .cgns[.gz]       CGNS: structured zones of the first base, FlowSolution_t nodes as steps;
 //                    fields present in every zone and step (others are left out with a note).
+//                    Zones that ZoneIterativeData moves (GridCoordinatesPointers,
+//                    RigidGridMotionPointers) are a moving grid, below.
 //   anything else    PLOT3D grid, with OpenOptions::q (fields: the Plot3dDerived quantities,
 //                    "density" … "vorticity-magnitude"; one step at the Q header's time) and/or
 //                    OpenOptions::function (fields "f1" … "fN"; step time 0 without a Q file).
@@ -29,9 +31,9 @@
 //
 // Moving grids. Each step belongs to a grid generation: the steps of one generation share node
 // positions (a .p3d's steps naming one grid file; a .pvd's consecutive steps whose pieces have
-// the same points). Generation 0 is zones(); later ones are read on demand (readGrid), with the
-// dims of zones(). A fixed grid has one generation. PLOT3D quantities derived with the grid's
-// metrics (vorticity, …) use the step's own grid.
+// the same points; a CGNS file's steps whose zones are placed alike). Generation 0 is zones(); later ones are read on
+// demand (readGrid), with the dims of zones(). A fixed grid has one generation. PLOT3D quantities derived with the
+// grid's metrics (vorticity, …) use the step's own grid.
 //
 // Memory: zones (24 bytes per node) stay in memory. Field values are read on demand where the
 // format allows: warpvis-raw reads the step file per readScalars call; PLOT3D keeps the first
