@@ -9,7 +9,12 @@
 //                      texels), from the daemon's counters.
 //
 //   build/dev/bench/warpvis_bench_daemon_playback [--quick] [--dims NIxNJxNK] [--steps N] [--size WxH]
-//       [--moving [--steps-per-grid K]]
+//       [--moving [--steps-per-grid K]] [--clients N]
+//
+// --clients N: N clients play the same steps of the same dataset at once (float32), against one
+// client, side by side: the steps read from disk and their bytes per step played. The daemon's
+// step cache is shared by its sessions (docs/daemon.md, "One step cache for every session"), so
+// a step is read once however many play it; one prefetcher per session would read it N times.
 //
 // --moving: the moving shell (stream/MovingShell.h) written as a .p3d whose steps name their own
 // grid files (a new grid every K steps, default 1), played twice at float32: with the daemon's
@@ -33,6 +38,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <thread>
 #include <unistd.h>
 
 namespace {
@@ -148,6 +154,82 @@ Run play(const std::filesystem::path& folder, const std::filesystem::path& descr
   return run;
 }
 
+struct SharedRun {
+  int clients = 0, frames = 0;
+  std::uint64_t stepReads = 0, bytesRead = 0;
+  double seconds = 0;
+};
+
+// `clients` sessions open the dataset, show step 0, then all play steps 1 … steps-1 at once.
+SharedRun playTogether(const std::filesystem::path& folder, const std::filesystem::path& descriptor, int steps,
+                       int width, int height, int clients) {
+  daemon::DaemonOptions o;
+  o.server.port = 0;
+  o.dataset = descriptor;
+  o.datasetName = "demo";
+  o.store.warpCacheDir = folder / "cache";
+  auto d = daemon::Daemon::start(o);
+  if (!d) die("daemon: " + d.error().message);
+  client::Endpoint e;
+  e.port = (*d)->port();
+  std::vector<std::unique_ptr<client::Connection>> connections;
+  for (int k = 0; k < clients; ++k) {
+    auto c = client::Connection::connect(e);
+    if (!c) die("connect: " + c.error().message);
+    auto wait = [&](protocol::RequestBody body) {
+      auto id = (*c)->send({std::nullopt, std::move(body)});
+      if (!id) die("send: " + id.error().message);
+      auto m = (*c)->waitFor(*id, std::chrono::minutes(5));
+      if (!m || client::isError(*m)) die(m ? client::describe(*m) : m.error().message);
+    };
+    wait(protocol::Open{"demo", {}, {}, {}});
+    protocol::SceneUpdate u;
+    u.size = std::array<std::int64_t, 2>{width, height};
+    u.quality = protocol::Quality{"jpeg", 80, "420"};
+    u.step = 0;
+    wait(u);
+    connections.push_back(std::move(*c));
+  }
+  dropPageCache(descriptor.parent_path());
+  const daemon::Metrics& m = (*d)->metrics();
+  const std::uint64_t read0 = m.stepBytesRead, reads0 = m.stepReads;
+  SharedRun run;
+  run.clients = clients;
+  std::vector<int> frames(std::size_t(clients), 0);
+  const auto t0 = Clock::now();
+  std::vector<std::thread> players;
+  for (int k = 0; k < clients; ++k) {
+    players.emplace_back([&, k] {
+      client::Connection& c = *connections[std::size_t(k)];
+      protocol::Play p;
+      p.fps = 240.0;
+      p.first = 1;
+      p.last = steps - 1;
+      p.loop = false;
+      if (!c.send({std::nullopt, p})) die("play");
+      for (;;) {
+        auto msg = c.read(std::chrono::minutes(5));
+        if (!msg) die("read: " + msg.error().message);
+        if (std::get_if<client::Frame>(&*msg)) {
+          ++frames[std::size_t(k)];
+          continue;
+        }
+        if (client::isError(*msg)) die(client::describe(*msg));
+        const json& j = std::get<json>(*msg);
+        if (j.value("type", "") == "play_state" && !j.value("playing", true)) break;
+      }
+    });
+  }
+  for (auto& t : players) t.join();
+  run.seconds = since(t0);
+  for (int f : frames) run.frames += f;
+  run.stepReads = m.stepReads - reads0;
+  run.bytesRead = m.stepBytesRead - read0;
+  for (auto& c : connections) c->close();
+  (*d)->stop();
+  return run;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,11 +239,13 @@ int main(int argc, char** argv) {
   int width = 640, height = 480;
   bool moving = false;
   std::size_t stepsPerGrid = 1;
+  int clients = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) demo.dims = {64, 48, 32}, demo.steps = 12;
     if (!std::strcmp(argv[i], "--moving")) moving = true;
     if (!std::strcmp(argv[i], "--steps-per-grid") && i + 1 < argc) stepsPerGrid = std::size_t(std::atoi(argv[++i]));
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) demo.steps = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--clients") && i + 1 < argc) clients = std::atoi(argv[++i]);
     if (!std::strcmp(argv[i], "--dims") && i + 1 < argc &&
         std::sscanf(argv[++i], "%ldx%ldx%ld", &demo.dims.ni, &demo.dims.nj, &demo.dims.nk) != 3) {
       std::printf("--dims expects NIxNJxNK\n");
@@ -201,6 +285,21 @@ int main(int argc, char** argv) {
   auto descriptor = grid::ensureDemoDataset(folder / "demo", demo);
   if (!descriptor) die("demo: " + descriptor.error().message);
 
+  if (clients > 0) {
+    std::printf(
+        "# Sessions sharing the step cache: demo shell %s x %d steps, %dx%d JPEG q80, float32, page cache "
+        "dropped\n\n| clients | frames | steps read | bytes read per step played | frames/s, all clients |\n"
+        "|---|---|---|---|---|\n",
+        demo.dims.toString().c_str(), demo.steps, width, height);
+    for (int n : {1, clients}) {
+      const SharedRun r = playTogether(folder, *descriptor, demo.steps, width, height, n);
+      std::printf("| %d | %d | %llu | %.0f | %.2f |\n", n, r.frames, static_cast<unsigned long long>(r.stepReads),
+                  double(r.bytesRead) / double(demo.steps - 1), r.frames / r.seconds);
+      std::fflush(stdout);
+    }
+    std::filesystem::remove_all(folder);
+    return 0;
+  }
   std::printf("# Daemon playback from files: demo shell %s x %d steps, %dx%d JPEG q80, page cache dropped\n\n",
               demo.dims.toString().c_str(), demo.steps, width, height);
   std::printf(

@@ -4,7 +4,7 @@ warpvis_add_library(warpvis_daemon
   SOURCES src/Metrics.cpp src/ViewState.cpp src/DatasetStore.cpp src/GridGenerations.cpp src/FrameScheduler.cpp src/GlFrameRenderer.cpp src/RenderService.cpp
           src/ClientSession.cpp
           src/Daemon.cpp src/LiveDatasets.cpp
-  PUBLIC_DEPS warpvis::warpvis_quantize warpvis::warpvis_service warpvis::warpvis_protocol warpvis::warpvis_catalog warpvis::warpvis_dataset
+  PUBLIC_DEPS warpvis::warpvis_stream warpvis::warpvis_service warpvis::warpvis_protocol warpvis::warpvis_catalog warpvis::warpvis_dataset
               warpvis::warpvis_warp warpvis::warpvis_scene warpvis::warpvis_overlay warpvis::warpvis_encode warpvis::warpvis_egl
   PRIVATE_DEPS warpvis::warpvis_volume warpvis::warpvis_pipeline warpvis::warpvis_selftest warpvis::warpvis_web)
 

@@ -381,7 +381,13 @@ TEST(DatasetStoreTest, PiecesOfOneZoneShareOneReadOfIt) {
   in.get_future().wait();
   auto step = store.fetch(*ds, 0, 0, {0, 1}, ScalarFormat::Float32, nullptr);
   ASSERT_TRUE(step.ready());
-  EXPECT_EQ(metrics.stepBytesRead.load(), values.size() * sizeof(float)) << "one read of the zone";
+  // The file's zone was read once for both pieces (the step cache reads through a
+  // stream::PieceStepSource); the bytes counted are the pieces' values.
+  const auto* pieces = dynamic_cast<const stream::PieceStepSource*>((*ds)->fieldSteps[0].get());
+  ASSERT_NE(pieces, nullptr);
+  EXPECT_EQ(pieces->innerReads(), 1u) << "one read of the zone";
+  EXPECT_EQ(metrics.stepBytesRead.load(),
+            ((*ds)->sources[0].range.dims().nodes() + (*ds)->sources[1].range.dims().nodes()) * sizeof(float));
   for (std::size_t k = 0; k < 2; ++k) {
     const ZoneSource& source = (*ds)->sources[k];
     EXPECT_FALSE(source.whole);

@@ -182,6 +182,60 @@ TEST(InsituGLTest, AFollowingClientGetsFramesOfTheNewestStepWithTheDirectRenders
   EXPECT_EQ(st.droppedOldest + st.droppedTimeout + st.refused, 0u);
 }
 
+// Each field of a live dataset keeps its newest steps (--live-steps, 8 here) at the dataset's
+// step indices; a field may skip steps. Older steps and skipped ones are errors that say so.
+TEST(InsituGLTest, EachFieldKeepsItsNewestStepsAndSkippedStepsSaySo) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  LiveDaemon live;
+  ASSERT_TRUE(live.daemon);
+  AnnulusParams params;
+  params.dims = {16, 12, 8};
+  AnnulusAdvectionDiffusion sim(params);
+  auto po = publisherOptions(live.url());
+  po.queueSteps = 32;
+  auto pub = insitu::Publisher::create(po);
+  ASSERT_TRUE(pub);
+  ASSERT_TRUE((*pub)->publishGrid({{"annulus", params.dims, sim.coordinates()}}));
+  for (int s = 0; s < 10; ++s) {
+    sim.step();
+    ASSERT_TRUE((*pub)->publishStep(sim.time(), "temperature", sim.temperature()));
+    if (s == 3 || s == 9) {
+      ASSERT_TRUE((*pub)->publishStep(sim.time(), "pressure", sim.temperature()));
+    }
+  }
+  ASSERT_TRUE((*pub)->flush(30s));
+  auto c = client::Client::connect(live.url());
+  ASSERT_TRUE(c);
+  Result<protocol::Opened> opened = makeError(ErrorCode::Unavailable, "not tried");
+  for (int i = 0; i < 300; ++i) {
+    opened = openWhenReady(**c);
+    if (opened && opened->times.size() == 10u && opened->fields.size() == 2u) break;
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_TRUE(opened) << opened.error().message;
+  ASSERT_EQ(opened->times.size(), 10u);
+  const auto frameOf = [&](const std::string& field, std::int64_t step) {
+    protocol::SceneUpdate u;
+    u.field = field;
+    u.step = step;
+    u.size = std::array<std::int64_t, 2>{32, 24};
+    return (*c)->scene(u);
+  };
+  for (std::int64_t s : {0, 1}) {
+    auto gone = frameOf("temperature", s);
+    ASSERT_FALSE(gone) << "step " << s;
+    EXPECT_NE(gone.error().message.find("step " + std::to_string(s) + " is no longer kept (the newest 8 steps are)"),
+              std::string::npos)
+        << gone.error().message;
+  }
+  for (std::int64_t s : {2, 9}) EXPECT_TRUE(frameOf("temperature", s)) << "step " << s;
+  auto skipped = frameOf("pressure", 5);
+  ASSERT_FALSE(skipped);
+  EXPECT_NE(skipped.error().message.find("nothing was published at step 5"), std::string::npos)
+      << skipped.error().message;
+  for (std::int64_t s : {3, 9}) EXPECT_TRUE(frameOf("pressure", s)) << "pressure, step " << s;
+}
+
 TEST(InsituGLTest, PublishRequestsAreCheckedStrictly) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   LiveDaemon live;

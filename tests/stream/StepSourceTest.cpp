@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -52,6 +53,57 @@ TEST(StepSource, RefusesOutOfRangeIndices) {
   EXPECT_FALSE(m.read(1, 0));
   EXPECT_FALSE(m.read(0, 1));
   EXPECT_NE(m.read(1, 0).error().message.find("step 1"), std::string::npos);
+}
+
+TEST(StepSource, ALiveSeriesKeepsItsNewestStepsAndTheirTimes) {
+  MemoryStepSource m("live", {test::smallZone()}, 3);
+  for (std::size_t s = 0; s < 5; ++s) {
+    auto index = m.publish(0.5 * double(s), {test::seriesValues(s)});
+    ASSERT_TRUE(index);
+    EXPECT_EQ(*index, s);
+  }
+  ASSERT_EQ(m.stepCount(), 5u);
+  for (std::size_t s = 0; s < 5; ++s) {
+    EXPECT_EQ(m.stepTime(s), 0.5 * double(s)) << "a dropped step keeps its time";
+    auto v = m.read(s, 0);
+    if (s < 2) {
+      ASSERT_FALSE(v) << "step " << s;
+      EXPECT_EQ(v.error().code, ErrorCode::Unavailable);
+      EXPECT_NE(v.error().message.find("step " + std::to_string(s) + " is no longer kept (the newest 3 steps are)"),
+                std::string::npos)
+          << v.error().message;
+    } else {
+      ASSERT_TRUE(v) << v.error().message;
+      EXPECT_EQ(*v, test::seriesValues(s));
+    }
+  }
+}
+
+TEST(StepSource, SeriesSharingStepIndicesPublishAtAnIndexAndLeaveGaps) {
+  MemoryStepSource m("pressure", {test::smallZone()}, 2);
+  ASSERT_TRUE(m.publishAt(1, 1.0, {test::seriesValues(1)}));
+  auto at4 = m.publishAt(4, 4.0, {test::seriesValues(4)});
+  ASSERT_TRUE(at4);
+  EXPECT_EQ(*at4, 4u);
+  ASSERT_EQ(m.stepCount(), 5u);
+  for (std::size_t s : {0u, 2u, 3u}) {
+    auto v = m.read(s, 0);
+    ASSERT_FALSE(v) << "step " << s;
+    EXPECT_EQ(v.error().code, ErrorCode::NotFound);
+    EXPECT_NE(v.error().message.find("nothing was published at step " + std::to_string(s)), std::string::npos)
+        << v.error().message;
+    EXPECT_TRUE(std::isnan(m.stepTime(s)));
+  }
+  EXPECT_EQ(*m.read(1, 0), test::seriesValues(1));
+  // Not after the last step, or not later in time: refused, the series unchanged.
+  EXPECT_FALSE(m.publishAt(4, 5.0, {test::seriesValues(4)}));
+  EXPECT_FALSE(m.publishAt(5, 4.0, {test::seriesValues(5)}));
+  EXPECT_EQ(m.stepCount(), 5u);
+  // The ring counts published steps only: a third one drops the oldest published (step 1).
+  ASSERT_TRUE(m.publishAt(7, 7.0, {test::seriesValues(7)}));
+  EXPECT_EQ(m.read(1, 0).error().code, ErrorCode::Unavailable);
+  EXPECT_EQ(*m.read(4, 0), test::seriesValues(4));
+  EXPECT_EQ(*m.read(7, 0), test::seriesValues(7));
 }
 
 // A reader returning the wrong count is refused by the base, whatever the reader.

@@ -312,6 +312,19 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     ds->zones.push_back(p.zone);
     ds->sources.push_back({p.datasetZone, p.range, p.whole});
   }
+  std::shared_ptr<const dataset::Dataset> shared = std::move(*data);
+  for (std::size_t f = 0; f < shared->fields().size(); ++f) {
+    auto field = stream::DatasetStepSource::create(shared, f);
+    if (!field) return field.error();
+    std::vector<stream::PieceStepSource::Piece> pieces;
+    // A moving grid's pieces are cut from each generation's grid, never from the first one.
+    for (const pipeline::ZonePiece& p : set->pieces) {
+      pieces.push_back({p.datasetZone, p.range, shared->movingGrid() ? nullptr : p.zone});
+    }
+    auto cut = stream::PieceStepSource::create(std::move(*field), std::move(pieces));
+    if (!cut) return makeError(cut.error().code, name + ": " + cut.error().message);
+    ds->fieldSteps.push_back(std::move(*cut));
+  }
   std::vector<grid::Aabb> boxes;
   for (const auto& zone : ds->zones) boxes.push_back(zone->bounds());
   const std::vector<warp::Resolution> resolutions = warp::resolutionsForBudget(boxes, warp.voxels);
@@ -336,7 +349,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     ds->warps.push_back(std::move(*zw));
   }
   ds->warpMethod = warp.method;
-  if ((*data)->movingGrid()) {
+  if (shared->movingGrid()) {
     auto first = std::make_shared<GridGeneration>();
     first->zones = ds->zones;
     first->warps = ds->warps;
@@ -347,14 +360,14 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
     ds->firstGrid = std::move(first);
     std::lock_guard lock(mGridMutex);  // a later generation back at the first grid finds its warps
     mGridsByContent[ds->firstGrid->contentHash] = ds->firstGrid;
-    ds->notes.push_back("a moving grid of " + std::to_string((*data)->gridGenerations()) +
+    ds->notes.push_back("a moving grid of " + std::to_string(shared->gridGenerations()) +
                         " generations: each one's warps are built when playback nears it (kept: " +
                         std::to_string(mOptions.gridGenerations) + ")");
   }
-  for (const dataset::FieldInfo& f : (*data)->fields()) ds->context.fields.push_back(f.name);
-  ds->context.steps = (*data)->steps().size();
+  for (const dataset::FieldInfo& f : shared->fields()) ds->context.fields.push_back(f.name);
+  ds->context.steps = shared->steps().size();
   ds->context.limits = mLimits;
-  ds->data = std::shared_ptr<const dataset::Dataset>(std::move(*data));
+  ds->data = shared;
   progress({"warp", 1.0, "ready"});
 
   std::lock_guard lock(mOpenMutex);
@@ -474,53 +487,12 @@ void DatasetStore::queueRead(const std::shared_ptr<const OpenedDataset>& ds, con
   const auto& [id, field, stepIndex, format, zones] = key;
   mReader.post(
       [this, ds, key, field = field, stepIndex = stepIndex, zones = zones, format = format] {
-        // The zones' values one after another (a seam piece's are its dataset zone's, sliced to the
-        // piece), then one conversion with one range over all of them. The pieces of one dataset
-        // zone come one after another: the zone is read once for all of them.
-        Result<std::vector<float>> all = std::vector<float>{};
-        std::vector<std::size_t> offsets{0};
-        std::optional<std::size_t> wholeZone;  // the dataset zone `whole` holds
-        std::vector<float> whole;
-        for (std::size_t zone : zones) {
-          const ZoneSource& source = ds->sources[zone];
-          Result<std::vector<float>> values = std::vector<float>{};
-          if (source.whole) {
-            values = ds->data->readScalars(field, stepIndex, source.datasetZone);
-            if (values) mMetrics.stepBytesRead += values->size() * sizeof(float);
-          } else {
-            if (wholeZone != source.datasetZone) {
-              auto read = ds->data->readScalars(field, stepIndex, source.datasetZone);
-              if (!read) {
-                all = read.error();
-                break;
-              }
-              mMetrics.stepBytesRead += read->size() * sizeof(float);
-              whole = std::move(*read);
-              wholeZone = source.datasetZone;
-            }
-            values = grid::slicePieceScalars(ds->data->zones()[source.datasetZone].dims(), whole, source.range);
-          }
-          if (!values) {
-            all = values.error();
-            break;
-          }
-          if (zones.size() == 1) {
-            all = std::move(*values);
-          } else {
-            all->insert(all->end(), values->begin(), values->end());
-          }
-          offsets.push_back(all->size());
-        }
-        whole = {};
-        Result<stream::PreparedStep> prepared = all ? stream::prepareStep(*all, format, stream::finiteRange(*all))
-                                                    : Result<stream::PreparedStep>(all.error());
-        if (prepared) {
-          prepared->step = stepIndex;
-          prepared->zones = zones;
-          prepared->offsets = std::move(offsets);
-          prepared->time = ds->data->steps()[stepIndex].time;
-        }
-        all = std::vector<float>{};  // the floats go before the prepared step is kept
+        // The rendered zones' values, one conversion with one range over all of them (a seam
+        // piece's values are its dataset zone's, read once for all its pieces).
+        std::uint64_t bytesRead = 0;
+        Result<stream::PreparedStep> prepared =
+            readPreparedStep(*ds->fieldSteps[field], stepIndex, stream::StepRead{zones, format, {}, false}, bytesRead);
+        mMetrics.stepBytesRead += bytesRead;
         std::vector<std::function<void()>> callbacks;
         {
           std::lock_guard lock(mStepMutex);

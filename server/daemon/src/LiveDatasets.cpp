@@ -2,6 +2,7 @@
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/LiveDatasets.h>
 #include <warpvis/grid/CellQuality.h>
+#include <warpvis/stream/StepSource.h>
 #include <warpvis/warp/Seams.h>
 #include <warpvis/warp/Warp.h>
 
@@ -23,21 +24,16 @@ std::int64_t nodesOf(const protocol::PublishZone& z) {
 
 }  // namespace
 
-// The newest steps of one live dataset; shared by its snapshots (which read from it).
-struct Ring {
-  mutable std::mutex mutex;
-  std::size_t capacity = 16;
-  // step index → field index → values per zone
-  std::map<std::size_t, std::map<std::size_t, std::vector<std::shared_ptr<const std::vector<float>>>>> steps;
-};
-
-// One snapshot's view of a live dataset as a dataset::Dataset. Its zones are not held here (the
-// OpenedDataset has them, shared between snapshots): readScalars checks the indices itself.
+// Each field of a live dataset is an in-memory series (stream::MemoryStepSource) that keeps
+// its newest steps; step indices are the dataset's (a field may skip a step). Snapshots read
+// them through this Dataset view, and the step cache through OpenedDataset::fieldSteps. Its
+// zones are not held here (the OpenedDataset has them, shared between snapshots):
+// readScalars checks the indices itself.
 class LiveSnapshot final : public dataset::Dataset {
  public:
   LiveSnapshot(const std::string& name, std::vector<std::string> fields, const std::vector<double>& times,
-               std::size_t zones, std::shared_ptr<const Ring> ring)
-      : Dataset(contents(name, std::move(fields), times)), mZones(zones), mRing(std::move(ring)) {}
+               std::size_t zones, std::vector<std::shared_ptr<const stream::MemoryStepSource>> series)
+      : Dataset(contents(name, std::move(fields), times)), mZones(zones), mSeries(std::move(series)) {}
 
   Result<std::vector<float>> readScalars(std::size_t field, std::size_t step, std::size_t zone) const override {
     if (field >= fields().size() || step >= steps().size() || zone >= mZones) {
@@ -45,19 +41,11 @@ class LiveSnapshot final : public dataset::Dataset {
                                                        std::to_string(step) + ", zone " + std::to_string(zone) +
                                                        " is out of range");
     }
-    std::lock_guard lock(mRing->mutex);
-    auto s = mRing->steps.find(step);
-    if (s == mRing->steps.end()) {
-      return makeError(ErrorCode::Unavailable, name() + ": step " + std::to_string(step) +
-                                                   " is no longer kept (the newest " + std::to_string(mRing->capacity) +
-                                                   " steps are)");
-    }
-    auto f = s->second.find(field);
-    if (f == s->second.end()) {
+    if (step >= mSeries[field]->stepCount()) {
       return makeError(ErrorCode::NotFound, name() + ": field '" + fields()[field].name +
                                                 "' was not published at step " + std::to_string(step));
     }
-    return *f->second[zone];
+    return mSeries[field]->read(step, zone);
   }
 
  private:
@@ -70,7 +58,7 @@ class LiveSnapshot final : public dataset::Dataset {
     return c;
   }
   std::size_t mZones;
-  std::shared_ptr<const Ring> mRing;
+  std::vector<std::shared_ptr<const stream::MemoryStepSource>> mSeries;
 };
 
 struct LiveRegistry::Live {
@@ -87,7 +75,7 @@ struct LiveRegistry::Live {
 
   std::vector<std::string> fields;
   std::vector<double> times;  // every step published
-  std::shared_ptr<Ring> ring = std::make_shared<Ring>();
+  std::vector<std::shared_ptr<stream::MemoryStepSource>> series;  // per field
   std::shared_ptr<const OpenedDataset> snapshot;
   std::uint64_t version = 0;
 };
@@ -160,7 +148,6 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
       live = std::make_shared<Live>();
       live->name = full;
       live->zones = request.zones;
-      live->ring->capacity = mOptions.ringSteps;
       mLive[full] = live;
     } else {
       live = it->second;
@@ -258,18 +245,9 @@ Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishSte
       return makeError(ErrorCode::NotFound, "publish_step: " + full + " has no grid: send publish_grid first");
     }
     Live& live = *it->second;
-    std::vector<std::shared_ptr<const std::vector<float>>> values;
-    std::size_t offset = 0;
-    for (const protocol::PublishZone& z : live.zones) {
-      auto v = std::make_shared<std::vector<float>>(static_cast<std::size_t>(nodesOf(z)));
-      std::memcpy(v->data(), payload.data() + offset, v->size() * sizeof(float));
-      offset += v->size() * sizeof(float);
-      values.push_back(std::move(v));
-    }
     std::size_t step = 0;
     if (live.times.empty() || request.time > live.times.back()) {
       step = live.times.size();
-      live.times.push_back(request.time);
     } else if (request.time == live.times.back()) {
       step = live.times.size() - 1;
     } else {
@@ -286,18 +264,30 @@ Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishSte
                                                      request.field + "' would be one more");
     }
     const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
-    {
-      std::lock_guard ringLock(live.ring->mutex);
-      auto& fields = live.ring->steps[step];
-      if (fields.count(field)) {
-        return makeError(ErrorCode::InvalidArgument, "publish_step: field '" + request.field +
-                                                         "' was already published at time " +
-                                                         std::to_string(request.time));
-      }
-      fields[field] = std::move(values);
-      while (live.ring->steps.size() > live.ring->capacity) live.ring->steps.erase(live.ring->steps.begin());
+    if (f != live.fields.end() && live.series[field]->stepCount() > step) {
+      return makeError(ErrorCode::InvalidArgument, "publish_step: field '" + request.field +
+                                                       "' was already published at time " +
+                                                       std::to_string(request.time));
     }
-    if (f == live.fields.end()) live.fields.push_back(request.field);
+    std::vector<std::vector<float>> values;
+    std::size_t offset = 0;
+    for (const protocol::PublishZone& z : live.zones) {
+      std::vector<float> v(static_cast<std::size_t>(nodesOf(z)));
+      std::memcpy(v.data(), payload.data() + offset, v.size() * sizeof(float));
+      offset += v.size() * sizeof(float);
+      values.push_back(std::move(v));
+    }
+    std::shared_ptr<stream::MemoryStepSource> series =
+        f != live.fields.end() ? live.series[field]
+                               : std::make_shared<stream::MemoryStepSource>(full + " '" + request.field + "'",
+                                                                            live.latestGrid, mOptions.ringSteps);
+    auto index = series->publishAt(step, request.time, std::move(values));
+    if (!index) return makeError(index.error().code, "publish_step: " + index.error().message);
+    if (step == live.times.size()) live.times.push_back(request.time);
+    if (f == live.fields.end()) {
+      live.series.push_back(std::move(series));
+      live.fields.push_back(request.field);
+    }
     published.step = static_cast<std::int64_t>(step);
     published.generation = static_cast<std::int64_t>(live.generation);
     listeners = refresh(live);
@@ -319,8 +309,10 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   // Published zones are rendered as published (one block per rank, say): no seam splitting.
   for (const auto& z : live.readyZones)
     ds->sources.push_back({ds->sources.size(), grid::NodeRange::whole(z->dims()), true});
-  ds->data =
-      std::make_shared<const LiveSnapshot>(live.name, live.fields, live.times, live.readyZones.size(), live.ring);
+  std::vector<std::shared_ptr<const stream::MemoryStepSource>> series(live.series.begin(), live.series.end());
+  ds->fieldSteps.assign(live.series.begin(), live.series.end());
+  ds->data = std::make_shared<const LiveSnapshot>(live.name, live.fields, live.times, live.readyZones.size(),
+                                                  std::move(series));
   ds->context.fields = live.fields;
   for (const auto& z : live.readyZones) {
     ds->context.zoneBoxes.push_back(z->bounds());
@@ -329,7 +321,7 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   }
   ds->context.steps = live.times.size();
   ds->context.limits = mLimits;
-  ds->notes.push_back("live dataset: the newest " + std::to_string(live.ring->capacity) + " steps are kept");
+  ds->notes.push_back("live dataset: the newest " + std::to_string(mOptions.ringSteps) + " steps of each field are kept");
   live.snapshot = ds;
   std::vector<Listener> out;
   for (const auto& [token, entry] : mListeners)

@@ -15,10 +15,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // The bytes of live PreparedSteps. Shared with the deleters of the steps handed out, which may
 // outlive the prefetcher and run on any thread (they must not take the prefetcher's lock: the
 // last reference is often dropped while it is held, when the ring evicts).
@@ -137,59 +133,15 @@ struct Prefetcher::State {
       ++stats.reads;
       lock.unlock();
 
-      const auto t0 = Clock::now();
-      Result<PreparedStep> prepared = makeError(ErrorCode::Internal, "not read");
-      double readSeconds = 0.0, prepareSeconds = 0.0;
       std::uint64_t bytesRead = 0;
-      // Every zone's values one after another (and each one's grid when it moves).
-      Result<std::vector<float>> values = std::vector<float>{};
-      std::vector<std::size_t> offsets{0};
-      std::vector<std::shared_ptr<const grid::Zone>> grids;
-      for (std::size_t z : zones) {
-        auto v = source->read(*step, z);
-        if (!v) {
-          values = v.error();
-          break;
-        }
-        if (zones.size() == 1) {
-          values = std::move(*v);
-        } else {
-          values->insert(values->end(), v->begin(), v->end());
-        }
-        offsets.push_back(values->size());
-        if (readGrids) {
-          auto g = source->readGrid(*step, z);
-          if (!g) {
-            values = g.error();
-            break;
-          }
-          grids.push_back(std::make_shared<const grid::Zone>(std::move(*g)));
-          bytesRead += grids.back()->coords().size() * sizeof(glm::dvec3);
-        }
-      }
-      readSeconds = secondsSince(t0);
-      bool cancelled = false;
-      {
+      StepRead what{zones, options.format, std::nullopt, readGrids};
+      if (options.rangeMode == RangeMode::Global) what.range = options.globalRange;
+      Result<PreparedStep> prepared = readPreparedStep(*source, *step, what, bytesRead, [this] {
         std::lock_guard peek(mutex);
-        cancelled = inFlightCancelled;
-      }
-      if (!values) {
-        prepared = values.error();
-      } else if (!cancelled) {
-        bytesRead += values->size() * sizeof(float);
-        const ValueRange range = options.rangeMode == RangeMode::Global ? options.globalRange : finiteRange(*values);
-        prepared = prepareStep(*values, options.format, range);
-        if (prepared) {
-          prepared->step = *step;
-          prepared->zones = zones;
-          prepared->offsets = std::move(offsets);
-          prepared->time = source->stepTime(*step);
-          prepared->grids = std::move(grids);
-          prepared->readSeconds = readSeconds;
-          prepareSeconds = prepared->prepareSeconds;
-        }
-      }
-      values = Result<std::vector<float>>(std::vector<float>{});  // the read buffer goes before we publish
+        return inFlightCancelled;
+      });
+      const double readSeconds = prepared ? prepared->readSeconds : 0.0;
+      const double prepareSeconds = prepared ? prepared->prepareSeconds : 0.0;
 
       StepPtr done;
       std::size_t bytes = 0;

@@ -109,11 +109,25 @@ bool DatasetStepSource::movingGrid() const {
 
 // --- MemoryStepSource ----------------------------------------------------------------------------
 
-MemoryStepSource::MemoryStepSource(std::string name, std::vector<grid::Zone> zones)
-    : mName(std::move(name)), mZones(std::move(zones)) {}
+namespace {
+
+std::vector<std::shared_ptr<const grid::Zone>> shareZones(std::vector<grid::Zone> zones) {
+  std::vector<std::shared_ptr<const grid::Zone>> out;
+  for (grid::Zone& z : zones) out.push_back(std::make_shared<const grid::Zone>(std::move(z)));
+  return out;
+}
+
+}  // namespace
+
+MemoryStepSource::MemoryStepSource(std::string name, std::vector<grid::Zone> zones, std::size_t keepSteps)
+    : MemoryStepSource(std::move(name), shareZones(std::move(zones)), keepSteps) {}
+
+MemoryStepSource::MemoryStepSource(std::string name, std::vector<std::shared_ptr<const grid::Zone>> zones,
+                                   std::size_t keepSteps)
+    : mName(std::move(name)), mZones(std::move(zones)), mKeepSteps(keepSteps) {}
 
 grid::Dims MemoryStepSource::dims(std::size_t zone) const {
-  return mZones.at(zone).dims();
+  return mZones.at(zone)->dims();
 }
 
 std::size_t MemoryStepSource::stepCount() const {
@@ -132,7 +146,7 @@ bool MemoryStepSource::movingGrid() const {
 }
 
 Result<std::size_t> MemoryStepSource::publish(double time, std::vector<std::vector<float>> valuesPerZone) {
-  return append(time, std::move(valuesPerZone), {});
+  return append(std::nullopt, time, std::move(valuesPerZone), {});
 }
 
 Result<std::size_t> MemoryStepSource::publish(double time, std::vector<std::vector<float>> valuesPerZone,
@@ -141,11 +155,16 @@ Result<std::size_t> MemoryStepSource::publish(double time, std::vector<std::vect
     return makeError(ErrorCode::InvalidArgument, mName + ": publish with " + std::to_string(grids.size()) +
                                                      " grids for " + std::to_string(mZones.size()) + " zones");
   }
-  return append(time, std::move(valuesPerZone), std::move(grids));
+  return append(std::nullopt, time, std::move(valuesPerZone), std::move(grids));
 }
 
-Result<std::size_t> MemoryStepSource::append(double time, std::vector<std::vector<float>> values,
-                                             std::vector<grid::Zone> grids) {
+Result<std::size_t> MemoryStepSource::publishAt(std::size_t step, double time,
+                                                std::vector<std::vector<float>> valuesPerZone) {
+  return append(step, time, std::move(valuesPerZone), {});
+}
+
+Result<std::size_t> MemoryStepSource::append(std::optional<std::size_t> at, double time,
+                                             std::vector<std::vector<float>> values, std::vector<grid::Zone> grids) {
   // Everything is checked before the lock: a refused step leaves the series as it was.
   if (values.size() != mZones.size()) {
     return makeError(ErrorCode::InvalidArgument, mName + ": publish with values for " + std::to_string(values.size()) +
@@ -154,36 +173,70 @@ Result<std::size_t> MemoryStepSource::append(double time, std::vector<std::vecto
   Step step;
   step.time = time;
   for (std::size_t z = 0; z < values.size(); ++z) {
-    const std::int64_t nodes = mZones[z].dims().nodes();
+    const std::int64_t nodes = mZones[z]->dims().nodes();
     if (static_cast<std::int64_t>(values[z].size()) != nodes) {
       return makeError(ErrorCode::BadData, mName + ": a step of " + std::to_string(values[z].size()) +
                                                " values for zone " + std::to_string(z) + " of " +
                                                std::to_string(nodes) + " nodes is refused");
     }
-    if (!grids.empty() && !(grids[z].dims() == mZones[z].dims())) {
+    if (!grids.empty() && !(grids[z].dims() == mZones[z]->dims())) {
       return makeError(ErrorCode::BadData, mName + ": a step's grid of dims " + grids[z].dims().toString() +
                                                " for zone " + std::to_string(z) + " of dims " +
-                                               mZones[z].dims().toString() +
+                                               mZones[z]->dims().toString() +
                                                " is refused (a series whose grid changes dimensions)");
     }
     step.values.push_back(std::make_shared<const std::vector<float>>(std::move(values[z])));
     if (!grids.empty()) step.grids.push_back(std::make_shared<const grid::Zone>(std::move(grids[z])));
   }
   std::unique_lock lock(mMutex);
-  if (!mSteps.empty() && !(time > mSteps.back().time)) {
+  if (mLastTime && !(time > *mLastTime)) {
     return makeError(ErrorCode::InvalidArgument, mName + ": step time " + std::to_string(time) +
-                                                     " does not follow the last step's " +
-                                                     std::to_string(mSteps.back().time));
+                                                     " does not follow the last step's " + std::to_string(*mLastTime));
   }
+  const std::size_t index = at.value_or(mSteps.size());
+  if (index < mSteps.size()) {
+    return makeError(ErrorCode::InvalidArgument, mName + ": step " + std::to_string(index) +
+                                                     " is not after the last one (" +
+                                                     std::to_string(mSteps.size() - 1) + ")");
+  }
+  Step leftOut;
+  leftOut.time = std::numeric_limits<double>::quiet_NaN();
+  leftOut.held = Held::LeftOut;
+  mSteps.resize(index, leftOut);
   if (!step.grids.empty()) mMoving = true;
   mSteps.push_back(std::move(step));
-  return mSteps.size() - 1;
+  mLastTime = time;
+  if (mKeepSteps > 0) {
+    mHeld.push_back(index);
+    while (mHeld.size() > mKeepSteps) {
+      Step& old = mSteps[mHeld.front()];
+      old.held = Held::Dropped;
+      old.values.clear();
+      old.grids.clear();
+      mHeld.pop_front();
+    }
+  }
+  return index;
+}
+
+Result<void> MemoryStepSource::checkHeld(std::size_t step) const {
+  switch (mSteps[step].held) {
+    case Held::Values: return {};
+    case Held::LeftOut:
+      return makeError(ErrorCode::NotFound, mName + ": nothing was published at step " + std::to_string(step));
+    case Held::Dropped:
+      return makeError(ErrorCode::Unavailable, mName + ": step " + std::to_string(step) +
+                                                   " is no longer kept (the newest " + std::to_string(mKeepSteps) +
+                                                   " steps are)");
+  }
+  return {};
 }
 
 Result<std::vector<float>> MemoryStepSource::readValues(std::size_t step, std::size_t zone) const {
   std::shared_ptr<const std::vector<float>> v;
   {
     std::shared_lock lock(mMutex);
+    if (auto ok = checkHeld(step); !ok) return ok.error();
     v = mSteps[step].values[zone];
   }
   return *v;  // the copy outside the lock: publishers are not held up by a reader
@@ -193,9 +246,10 @@ Result<grid::Zone> MemoryStepSource::readZone(std::size_t step, std::size_t zone
   std::shared_ptr<const grid::Zone> g;
   {
     std::shared_lock lock(mMutex);
+    if (auto ok = checkHeld(step); !ok) return ok.error();
     if (!mSteps[step].grids.empty()) g = mSteps[step].grids[zone];
   }
-  return g ? *g : mZones[zone];
+  return g ? *g : *mZones[zone];
 }
 
 // --- PieceStepSource -----------------------------------------------------------------------------
@@ -269,6 +323,14 @@ Result<std::vector<float>> PieceStepSource::readValues(std::size_t step, std::si
     mLastStep = step;
     mLastZone = p.zone;
   }
+  // After the zone's last piece nothing more of it is asked in the usual order: the copy goes,
+  // so a read between steps holds no zone outside its caller's budget.
+  const bool lastOfZone = std::none_of(mPieces.begin() + static_cast<std::ptrdiff_t>(piece) + 1, mPieces.end(),
+                                       [&](const Piece& q) { return q.zone == p.zone; });
+  if (lastOfZone) {
+    std::lock_guard lock(mMutex);
+    if (mLast == values) mLast.reset();
+  }
   if (isWhole(piece)) return *values;
   return grid::slicePieceScalars(mInner->dims(p.zone), *values, p.range);
 }
@@ -304,6 +366,46 @@ RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> z
   if (lo <= hi) scan.range = {lo, hi};
   scan.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return scan;
+}
+
+// --- readPreparedStep -------------------------------------------------------------------------
+
+Result<PreparedStep> readPreparedStep(const StepSource& source, std::size_t step, const StepRead& what,
+                                      std::uint64_t& bytesRead, const std::function<bool()>& stale) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> values;
+  std::vector<std::size_t> offsets{0};
+  std::vector<std::shared_ptr<const grid::Zone>> grids;
+  for (std::size_t z : what.zones) {
+    auto v = source.read(step, z);
+    if (!v) return v.error();
+    bytesRead += v->size() * sizeof(float);
+    if (what.zones.size() == 1) {
+      values = std::move(*v);
+    } else {
+      values.insert(values.end(), v->begin(), v->end());
+    }
+    offsets.push_back(values.size());
+    if (what.withGrids) {
+      auto g = source.readGrid(step, z);
+      if (!g) return g.error();
+      grids.push_back(std::make_shared<const grid::Zone>(std::move(*g)));
+      bytesRead += grids.back()->coords().size() * sizeof(glm::dvec3);
+    }
+  }
+  const double readSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (stale && stale()) {
+    return makeError(ErrorCode::Cancelled, source.name() + ": step " + std::to_string(step) + " is no longer wanted");
+  }
+  auto prepared = prepareStep(values, what.format, what.range ? *what.range : finiteRange(values));
+  if (!prepared) return prepared.error();
+  prepared->step = step;
+  prepared->zones = what.zones;
+  prepared->offsets = std::move(offsets);
+  prepared->time = source.stepTime(step);
+  prepared->grids = std::move(grids);
+  prepared->readSeconds = readSeconds;
+  return prepared;
 }
 
 }  // namespace warpvis::stream

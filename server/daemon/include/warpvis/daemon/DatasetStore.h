@@ -12,6 +12,7 @@
 #include <warpvis/dataset/Dataset.h>
 #include <warpvis/grid/ZonePiece.h>
 #include <warpvis/protocol/Protocol.h>
+#include <warpvis/stream/StepSource.h>
 #include <warpvis/warp/Warp.h>
 
 #include <atomic>
@@ -110,6 +111,11 @@ struct OpenedDataset {
   std::vector<std::shared_ptr<const grid::Zone>> zones;
   std::vector<ZoneWarp> warps;      // one per rendered zone
   std::vector<ZoneSource> sources;  // one per rendered zone
+  // Per field: the rendered zones' steps, what the step cache reads (stream::readPreparedStep).
+  // A file's are the dataset's field cut into the pieces above (stream::PieceStepSource over a
+  // DatasetStepSource); a live dataset's are the in-memory series its publisher fills
+  // (stream::MemoryStepSource).
+  std::vector<std::shared_ptr<const stream::StepSource>> fieldSteps;
   ViewContext context;
   std::vector<std::string> notes;
   std::vector<std::string> warnings;  // problems of the picture itself (protocol::Opened::warnings)

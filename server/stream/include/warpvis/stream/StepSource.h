@@ -15,8 +15,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 #include <vector>
@@ -83,13 +86,20 @@ class DatasetStepSource final : public StepSource {
   std::size_t mField;
 };
 
-// Steps held in memory, appended while others read (in-situ publishers, tests). A step holds
-// its values per zone and, for a moving grid, its own zones. Readers get copies; publishing
-// and reading may run on different threads.
+// Steps held in memory, appended while others read (in-situ publishers, the daemon's live
+// datasets, tests). A step holds its values per zone and, for a moving grid, its own zones.
+// Readers get copies; publishing and reading may run on different threads.
+//
+// A live series keeps only its newest steps (`keepSteps`): older steps keep their index and
+// time but read as Unavailable. Series that share step indices with others (the fields of one
+// live dataset, where a step is one time of the simulation and a field may skip it) publish at
+// a given index; steps left out read as NotFound.
 class MemoryStepSource final : public StepSource {
  public:
   // `zones` fixes the zone count and dims (and is the grid of steps published without one).
-  MemoryStepSource(std::string name, std::vector<grid::Zone> zones);
+  // `keepSteps` 0 keeps every step.
+  MemoryStepSource(std::string name, std::vector<grid::Zone> zones, std::size_t keepSteps = 0);
+  MemoryStepSource(std::string name, std::vector<std::shared_ptr<const grid::Zone>> zones, std::size_t keepSteps = 0);
 
   // Appends a step; its time must exceed the last one's and every zone's value count must match.
   // Returns the new step's index.
@@ -97,39 +107,51 @@ class MemoryStepSource final : public StepSource {
   // The same with the step's own grid (Lagrangian); its zones must have the dims of the first.
   Result<std::size_t> publish(double time, std::vector<std::vector<float>> valuesPerZone,
                               std::vector<grid::Zone> grids);
+  // Publishes step `step`, which must come after every step so far (the ones between are left
+  // out); its time must exceed the last published one's.
+  Result<std::size_t> publishAt(std::size_t step, double time, std::vector<std::vector<float>> valuesPerZone);
 
   std::string name() const override { return mName; }
   std::size_t zoneCount() const override { return mZones.size(); }
   grid::Dims dims(std::size_t zone) const override;
   std::size_t stepCount() const override;
-  double stepTime(std::size_t step) const override;
+  double stepTime(std::size_t step) const override;  // NaN for a step left out
   bool movingGrid() const override;
+  std::size_t keepSteps() const { return mKeepSteps; }
 
  protected:
   Result<std::vector<float>> readValues(std::size_t step, std::size_t zone) const override;
   Result<grid::Zone> readZone(std::size_t step, std::size_t zone) const override;
 
  private:
+  enum class Held { Values, LeftOut, Dropped };
   struct Step {
     double time = 0.0;
+    Held held = Held::Values;
     std::vector<std::shared_ptr<const std::vector<float>>> values;
     std::vector<std::shared_ptr<const grid::Zone>> grids;  // empty: the fixed zones
   };
-  Result<std::size_t> append(double time, std::vector<std::vector<float>> values, std::vector<grid::Zone> grids);
+  Result<std::size_t> append(std::optional<std::size_t> at, double time, std::vector<std::vector<float>> values,
+                             std::vector<grid::Zone> grids);
+  // Unavailable or NotFound for a step without values (lock held).
+  Result<void> checkHeld(std::size_t step) const;
 
   std::string mName;
-  std::vector<grid::Zone> mZones;
+  std::vector<std::shared_ptr<const grid::Zone>> mZones;
+  std::size_t mKeepSteps = 0;
   mutable std::shared_mutex mMutex;
   std::vector<Step> mSteps;
+  std::deque<std::size_t> mHeld;  // the steps with values, oldest first (keepSteps > 0)
+  std::optional<double> mLastTime;
   bool mMoving = false;
 };
 
 // Another source's zones as pieces (node boxes of them: seam splits, the pipeline's ZoneSet):
 // piece k reads its zone's values and keeps those of its nodes; a moving grid's piece is cut
 // from that step's grid. The pieces of one zone are usually read one after another, so the
-// last zone read of those split into several pieces is kept (one step of one zone, outside a
-// prefetcher's budget) and its next pieces slice it without a re-read; a zone's only piece keeps
-// nothing.
+// last zone read of those split into several pieces is kept until its last piece is read (one
+// step of one zone, outside a prefetcher's budget, only while a step is being read) and its
+// next pieces slice it without a re-read; a zone's only piece keeps nothing.
 class PieceStepSource final : public StepSource {
  public:
   struct Piece {
@@ -174,5 +196,21 @@ struct RangeScan {
   double seconds = 0.0;
 };
 RangeScan scanGlobalRange(const StepSource& source, std::optional<std::size_t> zone = std::nullopt);
+
+// One step of some zones of a source, as the renderer takes it: the zones' values read one
+// after another (and each zone's grid too when `withGrids`: a moving grid's playback), then one
+// conversion to `format` over `range`, or over the values' own finite range when none is given.
+// The Prefetcher (one playhead) and the daemon's step cache (shared by sessions) both read
+// through here. `stale`, asked between the read and the conversion, lets a caller whose read is
+// no longer wanted skip the conversion (the result is then a Cancelled error). The float values
+// are freed before the step is returned. `bytesRead` gets what was read (values and grids).
+struct StepRead {
+  std::vector<std::size_t> zones;  // of the source, in order
+  ScalarFormat format = ScalarFormat::Float32;
+  std::optional<ValueRange> range;
+  bool withGrids = false;
+};
+Result<PreparedStep> readPreparedStep(const StepSource& source, std::size_t step, const StepRead& what,
+                                      std::uint64_t& bytesRead, const std::function<bool()>& stale = {});
 
 }  // namespace warpvis::stream
