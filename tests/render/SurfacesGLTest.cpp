@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace warpvis::render {
 namespace {
@@ -118,6 +119,61 @@ TEST(SurfacesGLTest, AnOpaqueBoundaryHidesTheVolumeInEveryMode) {
     EXPECT_LE(differs, mode == RenderMode::Resampled ? covered / 10 : covered / 200) << toString(mode);
     EXPECT_GT(volumeDiffers, covered / 2) << toString(mode) << ": the check must see the volume if it showed";
   }
+}
+
+// The daemon draws costly frames in bands of rows, other sessions' frames in between: a band
+// must be exactly those rows of the whole frame, with every pass (surfaces, outlines, the
+// gradient under the volume, slices' resolve) scissored to it.
+TEST(SurfacesGLTest, ABandOfRowsIsExactlyThoseRowsOfTheWholeFrameInEveryMode) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  auto zone = shearedBox();
+  auto r = test::makeRenderer();
+  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
+  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 96, 72);
+  s.slices = 300;
+  s.resampledResolution = 48;
+  s.surfaces = {surface("k=0:0.6,0.3,0.2")};
+  s.outline = true;
+  s.backgroundTop = glm::dvec4(0.1, 0.2, 0.5, 1.0);
+  for (RenderMode mode : kGpuModes) {
+    s.mode = mode;
+    const image::Image whole = renderOrDie(*r, s);
+    image::Image assembled = image::Image::blank(s.width, s.height);
+    for (const RowBand band : {RowBand{0, 17}, RowBand{17, 30}, RowBand{47, 25}}) {
+      auto part = r->render(s, {}, band);
+      ASSERT_TRUE(part) << part.error().message;
+      ASSERT_EQ(part->image.width, s.width);
+      ASSERT_EQ(part->image.height, band.rows);
+      for (int y = 0; y < band.rows; ++y) {
+        std::memcpy(assembled.pixel(0, band.top + y), part->image.pixel(0, y), std::size_t(s.width) * 4);
+      }
+    }
+    auto same = image::compareImages(assembled, whole);
+    ASSERT_TRUE(same);
+    EXPECT_EQ(same->maxError, 0) << toString(mode) << " RMSE " << same->rmse;
+  }
+  // A band is drawn alone: the frame drawn after it is whole again, and a band outside is refused.
+  s.mode = RenderMode::Raycast;
+  const image::Image before = renderOrDie(*r, s);
+  ASSERT_TRUE(r->render(s, {}, RowBand{10, 5}));
+  auto after = image::compareImages(renderOrDie(*r, s), before);
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->maxError, 0);
+  // Only the band is marched: a sixth of the rows (across the volume's middle) takes under half.
+  render::RendererOptions counting;
+  counting.countSamples = true;
+  auto counter = test::makeRenderer(counting);
+  ASSERT_TRUE(counter->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
+  ASSERT_TRUE(counter->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto all = counter->render(s), sixth = counter->render(s, {}, RowBand{30, 12});
+  ASSERT_TRUE(all && sixth);
+  EXPECT_GT(all->stats.samples, 0u);
+  EXPECT_LT(sixth->stats.samples, all->stats.samples / 2) << sixth->stats.samples << " of " << all->stats.samples;
+  auto outside = r->render(s, {}, RowBand{70, 5});
+  ASSERT_FALSE(outside);
+  EXPECT_NE(outside.error().message.find("render band: rows 70 + 5 are outside the frame's 72"), std::string::npos)
+      << outside.error().message;
 }
 
 TEST(SurfacesGLTest, APlaneEndsTheRaysWhereItCutsTheVolume) {

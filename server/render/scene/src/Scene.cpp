@@ -92,6 +92,14 @@ Result<warp::Storage> parseWarpPrecision(const std::string& text) {
                                   {{"float32", warp::Storage::Float32}, {"unorm16", warp::Storage::Unorm16}});
 }
 
+double frameSamples(const Scene& scene, const grid::Aabb& box) {
+  // Slicing draws every slice over the pixels it covers; the others march each ray.
+  const double pixels = double(scene.width) * double(scene.height);
+  if (scene.mode == RenderMode::Slice) return double(scene.slices) * pixels;
+  const Scene resolved = resolveScene(scene, box);
+  return box.diagonal() / resolved.sampleDistance * pixels;
+}
+
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
                            std::size_t steps) {
   if (auto r = checkIndex("zone", scene.zone, zones, "zone"); !r) return r;
@@ -167,17 +175,15 @@ Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const 
                                                    num(diagonal) + "; the limit is " +
                                                    std::to_string(limits.maxSamplesPerRay));
   }
-  // Slicing draws every slice over the pixels it covers; the others march each ray.
-  const double frameSamples =
-      (scene.mode == RenderMode::Slice ? double(scene.slices) : samples) * static_cast<double>(pixels);
-  if (!(frameSamples <= static_cast<double>(limits.maxSamplesPerFrame))) {
+  const double samplesPerFrame = frameSamples(scene, box);
+  if (!(samplesPerFrame <= static_cast<double>(limits.maxSamplesPerFrame))) {
     return makeError(
         ErrorCode::LimitExceeded,
         "scene: " + std::to_string(pixels) + " pixels × " +
             (scene.mode == RenderMode::Slice
                  ? std::to_string(scene.slices) + " slices"
                  : num(std::ceil(samples)) + " samples a ray (sample_distance " + num(resolved.sampleDistance) + ")") +
-            " is " + num(frameSamples) + " samples a frame, over the limit of " +
+            " is " + num(samplesPerFrame) + " samples a frame, over the limit of " +
             std::to_string(limits.maxSamplesPerFrame) + ": use a smaller size or a larger sample_distance");
   }
   if (scene.mode == RenderMode::Resampled) {

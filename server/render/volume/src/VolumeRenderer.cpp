@@ -459,7 +459,29 @@ ShaderFeatures VolumeRenderer::featuresFor(const Scene& scene) const {
   return f;
 }
 
-Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& limits) {
+namespace {
+
+// Scissors every pass to a band of rows while it lives (GL rows count from the bottom).
+class BandScissor {
+ public:
+  BandScissor(const std::optional<RowBand>& band, int width, int height) : mOn(band.has_value()) {
+    if (!mOn) return;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, height - band->top - band->rows, width, band->rows);
+  }
+  ~BandScissor() {
+    if (mOn) glDisable(GL_SCISSOR_TEST);
+  }
+  BandScissor(const BandScissor&) = delete;
+  BandScissor& operator=(const BandScissor&) = delete;
+
+ private:
+  bool mOn;
+};
+
+}  // namespace
+
+Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& limits, std::optional<RowBand> band) {
   if (!mZone && !mMulti) return makeError(ErrorCode::InvalidArgument, "render before setVolume");
   if (sceneIn.mode == RenderMode::Reference) {
     return makeError(ErrorCode::InvalidArgument, "mode 'reference' is the CPU reference renderer, not the GPU's");
@@ -474,6 +496,11 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   Scene checked = sceneIn;
   if (mMulti) checked.zone = 0;
   if (auto ok = validateScene(checked, limits, box, zones, sceneIn.step + 1); !ok) return ok.error();
+  if (band && (band->top < 0 || band->rows < 1 || band->top + band->rows > sceneIn.height)) {
+    return makeError(ErrorCode::InvalidArgument, "render band: rows " + std::to_string(band->top) + " + " +
+                                                     std::to_string(band->rows) + " are outside the frame's " +
+                                                     std::to_string(sceneIn.height));
+  }
   const Scene scene = resolveScene(sceneIn, box);
   Gpu& g = *mGpu;
   g.uploadSeconds = 0.0;
@@ -595,6 +622,7 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   const auto t0 = Clock::now();
   const bool visible = dmax > 0.0;
   bool surfaces = false;
+  const BandScissor scissor(band, scene.width, scene.height);
   if (features.surfaces && visible) {
     auto drawn = drawSurfaces(scene, glm::mat4(projection * view), toVec3(eye), toVec3(frame.forward));
     if (!drawn) return drawn.error();
@@ -668,24 +696,26 @@ Result<Frame> VolumeRenderer::render(const Scene& sceneIn, const SceneLimits& li
   out.stats.drawSeconds = secondsSince(t0);
   if (auto ok = gl::checkError("drawing the volume"); !ok) return ok.error();
 
-  // Readback through the PBO, flipped to row 0 at the top.
+  // Readback through the PBO (the band's rows only), flipped to row 0 at the top.
   const auto t1 = Clock::now();
+  const int rows = band ? band->rows : scene.height;
+  const int bottom = band ? scene.height - band->top - band->rows : 0;
   const std::size_t rowBytes = static_cast<std::size_t>(scene.width) * 4;
-  const std::size_t bytes = rowBytes * static_cast<std::size_t>(scene.height);
+  const std::size_t bytes = rowBytes * static_cast<std::size_t>(rows);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo.id());
   glNamedFramebufferReadBuffer(g.fbo.id(), GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, g.pbo.id());
-  glReadPixels(0, 0, scene.width, scene.height, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+  glReadPixels(0, bottom, scene.width, rows, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
   const auto* mapped = static_cast<const std::uint8_t*>(
       glMapNamedBufferRange(g.pbo.id(), 0, static_cast<GLsizeiptr>(bytes), GL_MAP_READ_BIT));
   if (mapped == nullptr) {
     glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
     return makeError(ErrorCode::Internal, "mapping the pixel-buffer object for readback failed");
   }
-  out.image = image::Image::blank(scene.width, scene.height);
-  for (int y = 0; y < scene.height; ++y) {
-    std::memcpy(out.image.pixel(0, y), mapped + rowBytes * static_cast<std::size_t>(scene.height - 1 - y), rowBytes);
+  out.image = image::Image::blank(scene.width, rows);
+  for (int y = 0; y < rows; ++y) {
+    std::memcpy(out.image.pixel(0, y), mapped + rowBytes * static_cast<std::size_t>(rows - 1 - y), rowBytes);
   }
   glUnmapNamedBuffer(g.pbo.id());
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);

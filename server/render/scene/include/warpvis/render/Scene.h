@@ -97,6 +97,17 @@ struct SceneLimits {
 // bad camera or transfer function, a non-finite or negative distance, too many samples per ray,
 // background components outside [0, 1], a zone or step index the dataset does not have, a zone
 // list that is not ascending and distinct.
+// What a frame of `scene` costs at most, in samples: pixels × samples along the box diagonal
+// (slice mode: pixels × slices). The limit maxSamplesPerFrame and the daemon's banded frames
+// (a costly frame drawn in bands of rows, other sessions' frames in between) both use it.
+double frameSamples(const Scene& scene, const grid::Aabb& box);
+
+// Rows `top` … `top + rows - 1` of a frame (0 at the top, as images are stored): a band drawn
+// on its own, each pixel exactly as in the whole frame.
+struct RowBand {
+  int top = 0, rows = 0;
+};
+
 Result<void> validateScene(const Scene& scene, const SceneLimits& limits, const grid::Aabb& box, std::size_t zones,
                            std::size_t steps);
 

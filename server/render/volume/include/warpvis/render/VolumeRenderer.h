@@ -126,8 +126,10 @@ class VolumeRenderer {
   void resetCounters() { mCounters = {}; }
 
   // Renders a scene (raycast, slice or resampled; reference is the CPU renderer's job). The scene
-  // is resolved against the zone's box and validated against `limits` first.
-  Result<Frame> render(const Scene& scene, const SceneLimits& limits = {});
+  // is resolved against the zone's box and validated against `limits` first. With `band`, only
+  // those rows are drawn (every pass scissored to them) and read back: an image of the scene's
+  // width and band.rows rows whose pixels are exactly the whole frame's there.
+  Result<Frame> render(const Scene& scene, const SceneLimits& limits = {}, std::optional<RowBand> band = {});
 
   // The features render() would compile for this scene.
   ShaderFeatures featuresFor(const Scene& scene) const;
