@@ -78,6 +78,10 @@ int run(int argc, char** argv) {
   app.add_option("--max-frame-samples", o.sceneLimits.maxSamplesPerFrame,
                  "Most samples one frame may take (pixels x samples a ray, or x slices): one request cannot hold the "
                  "render thread for minutes (default 2^35)");
+  app.add_option("--band-samples", o.render.bandSamples,
+                 "A frame of more samples is drawn a band of rows per turn of the render thread, other sessions' "
+                 "frames in between (default 2^27, ~0.4 s of llvmpipe; 0: never)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--max-resampled-points", o.sceneLimits.maxResampledPoints,
                  "Most lattice points of resampled mode (default 2^25, ~270 MB)");
   app.add_option("--session-idle", sessionIdle, "Seconds without a message before a session is closed");

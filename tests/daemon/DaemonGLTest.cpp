@@ -515,6 +515,59 @@ TEST_F(DaemonGLTest, AClientThatDisconnectsMidRenderLeavesTheDaemonServing) {
   EXPECT_EQ(f.header.width, 64);
 }
 
+// A frame drawn in bands (36 bands of 2 rows: --band-samples 2^16 for a 96×72 frame) is the
+// frame a direct render draws whole, pixel for pixel.
+TEST(BandedFrameDaemonGLTest, AFrameDrawnInBandsIsTheDirectRendersPixels) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  TestData data;
+  DaemonOptions o = testOptions(data);
+  o.render.bandSamples = std::int64_t{1} << 16;
+  auto d = Daemon::start(o);
+  ASSERT_TRUE(d) << d.error().message;
+  auto c = connectTo(**d);
+  ASSERT_TRUE(c);
+  const json openedJson = answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  Frame f = answerFrame(*c, req(pngScene(96, 72)));
+  EXPECT_GT((*d)->metrics().frameBands.load(), 10u);
+  auto got = f.decode();
+  ASSERT_TRUE(got) << got.error().message;
+  ViewState view = viewFrom(openedJson["scene"], contextOf(descriptorOf(data, "shell")));
+  view.scene.width = 96;
+  view.scene.height = 72;
+  auto same = image::compareImages(*got, directRender(descriptorOf(data, "shell"), view));
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->maxError, 0) << "RMSE " << same->rmse;
+}
+
+// The fair share: beside the heaviest frame the limits allow (2^35 samples: 1024×1024 at 32 000
+// samples a ray, about a minute and a half of llvmpipe), another session's small frame is drawn
+// after one band of it (2^27 samples), not after the whole frame. Its wait is printed.
+TEST_F(DaemonGLTest, ASmallFrameIsDrawnBetweenTheBandsOfTheHeaviestAllowedOne) {
+  auto heavy = connectTo(*daemon);
+  ASSERT_TRUE(heavy);
+  answerJson(*heavy, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  const double diagonal = contextOf(descriptorOf(*data, "shell")).zoneBoxes[0].diagonal();
+  protocol::SceneUpdate big = pngScene(1024, 1024);
+  big.sampleDistance = diagonal / 32000.0;
+  ASSERT_TRUE(heavy->send(req(big)));
+  const std::uint64_t bands = (std::uint64_t{1} << 35) / (std::uint64_t{1} << 27);  // 256: one per 4 rows
+  for (int i = 0; i < 6000 && daemon->metrics().frameBands.load() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(daemon->metrics().frameBands.load(), 0u) << "the heavy frame's first band never came";
+
+  auto small = connectTo(*daemon);
+  ASSERT_TRUE(small);
+  answerJson(*small, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));
+  const auto t0 = std::chrono::steady_clock::now();
+  Frame f = answerFrame(*small, req(pngScene(64, 48)), 120s);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(f.header.width, 64);
+  const std::uint64_t drawn = daemon->metrics().frameBands.load();
+  EXPECT_LT(drawn, bands) << "the heavy frame was finished before the small one";
+  std::printf("small frame beside the heaviest allowed one: %.3f s (its %llu of %llu bands drawn by then)\n", waited,
+              static_cast<unsigned long long>(drawn), static_cast<unsigned long long>(bands));
+  heavy.reset();  // its session closes: the rest of its frame is dropped
+}
+
 TEST_F(DaemonGLTest, PlaybackSendsEveryStepInOrderThenStops) {
   auto c = connectTo(*daemon);
   answerJson(*c, req(protocol::Open{"shell/demo-shell", {}, {}, {}}));

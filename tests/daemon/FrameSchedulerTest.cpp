@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 #include <set>
 
@@ -112,29 +113,44 @@ struct Drawn {
   double cameraX = 0.0;
 };
 
-// Draws nothing: a 2×2 image, and a record of what it was asked.
+// Draws nothing: a 2×2 image (a band: the scene's width × its rows, red = the row number),
+// and a record of what it was asked.
 class NullRenderer final : public FrameRenderer {
  public:
   Result<RenderedFrame> render(const OpenedDataset&, const ViewState& view, const stream::PreparedStep& step,
-                               const GridGeneration*) override {
+                               const GridGeneration*, std::optional<render::RowBand> band) override {
     EXPECT_EQ(step.step, view.scene.step);
     drawn.push_back({view.scene.step, view.scene.camera.position.x});
+    bands.push_back(band);
     if (failNext) {
       failNext = false;
       return makeError(ErrorCode::Internal, "the GPU fell over");
     }
     RenderedFrame f;
-    f.image = image::Image::blank(2, 2);
+    if (band) {
+      f.image = image::Image::blank(view.scene.width, band->rows);
+      for (int y = 0; y < band->rows; ++y)
+        for (int x = 0; x < view.scene.width; ++x) f.image.pixel(x, y)[0] = std::uint8_t(band->top + y);
+    } else {
+      f.image = image::Image::blank(2, 2);
+    }
     return f;
   }
+  Result<void> finish(const OpenedDataset&, const ViewState&, image::Image& frame) override {
+    finished.push_back(frame.height);
+    return {};
+  }
   std::vector<Drawn> drawn;
+  std::vector<std::optional<render::RowBand>> bands;
+  std::vector<int> finished;  // the height of each frame finish() was given
   bool failNext = false;
 };
 
 // Holds every frame until the test completes it.
 class ManualEncoder final : public FrameEncoder {
  public:
-  void submit(std::shared_ptr<const image::Image>, const encode::EncodeOptions&, Done done) override {
+  void submit(std::shared_ptr<const image::Image> image, const encode::EncodeOptions&, Done done) override {
+    images.push_back(std::move(image));
     jobs.push_back(std::move(done));
   }
   void complete(std::size_t index) {
@@ -155,6 +171,7 @@ class ManualEncoder final : public FrameEncoder {
     return n;
   }
   std::vector<Done> jobs;
+  std::vector<std::shared_ptr<const image::Image>> images;
 };
 
 struct Received {
@@ -188,16 +205,25 @@ class RecordingClient final : public RenderClient {
   std::vector<std::string> events;
 };
 
+// Whole frames unless a test asks for bands.
+SchedulerOptions unbanded() {
+  SchedulerOptions o;
+  o.bandSamples = 0;
+  return o;
+}
+
 struct Fixture {
   FakeClock clock;
   ManualSteps steps;
   NullRenderer renderer;
   ManualEncoder encoder;
   Metrics metrics;
-  FrameScheduler scheduler{steps, encoder, metrics, [this] { return clock.now; }};
+  FrameScheduler scheduler;
   std::shared_ptr<const OpenedDataset> dataset = makeDataset(1);
 
-  Fixture() {
+  explicit Fixture(SchedulerOptions options = unbanded())
+      : scheduler(
+            steps, encoder, metrics, [this] { return clock.now; }, options) {
     for (std::size_t s = 0; s < 8; ++s) steps.release(s);
   }
   std::pair<std::uint64_t, std::shared_ptr<RecordingClient>> session() {
@@ -232,6 +258,94 @@ TEST(FrameSchedulerTest, ABurstOfRequestsRendersOnceWithTheLatestView) {
   EXPECT_EQ(client->frames[0].requestId, 100);
   EXPECT_EQ(f.scheduler.counters().coalesced, 99u);
   EXPECT_EQ(f.metrics.requestsCoalesced.load(), 99u);
+}
+
+// A costly view (64×48 at the automatic sample distance) and the band budget that makes it
+// exactly four bands of 12 rows.
+ViewState costlyView(double cameraX = 0.0) {
+  ViewState v = Fixture::view(cameraX);
+  v.scene.width = 64;
+  v.scene.height = 48;
+  return v;
+}
+SchedulerOptions fourBands(const OpenedDataset& ds) {
+  SchedulerOptions o;
+  const double samples = render::frameSamples(costlyView().scene, ds.zones[0]->bounds());
+  o.bandSamples = static_cast<std::int64_t>(std::ceil(samples / 4.0));
+  return o;
+}
+
+TEST(FrameSchedulerTest, OtherSessionsFramesAreDrawnBetweenTheBandsOfACostlyFrame) {
+  Fixture f(fourBands(*makeDataset(1)));
+  auto heavy = f.session(), light = f.session();
+  f.scheduler.submit(heavy.first, f.dataset, costlyView(1.0), 1);
+  ViewState small = Fixture::view(2.0);
+  small.scene.width = 8;
+  small.scene.height = 6;
+  f.scheduler.submit(light.first, f.dataset, small, 2);
+  f.drain();
+  // Band 1 of the costly frame, the small frame whole, then the costly frame's other bands.
+  ASSERT_EQ(f.renderer.bands.size(), 5u);
+  EXPECT_EQ(f.renderer.bands[0]->top, 0);
+  EXPECT_EQ(f.renderer.bands[0]->rows, 12);
+  EXPECT_FALSE(f.renderer.bands[1].has_value());
+  EXPECT_EQ(f.renderer.drawn[1].cameraX, 2.0);
+  for (int k = 2; k < 5; ++k) {
+    ASSERT_TRUE(f.renderer.bands[std::size_t(k)]);
+    EXPECT_EQ(f.renderer.bands[std::size_t(k)]->top, 12 * (k - 1));
+    EXPECT_EQ(f.renderer.bands[std::size_t(k)]->rows, 12);
+  }
+  EXPECT_EQ(f.metrics.frameBands.load(), 4u);
+  // The small frame was delivered first; the costly one is its bands in place, finished once whole.
+  ASSERT_EQ(light.second->frames.size(), 1u);
+  ASSERT_EQ(heavy.second->frames.size(), 1u);
+  EXPECT_EQ(heavy.second->frames[0].requestId, 1);
+  ASSERT_EQ(f.encoder.images.size(), 2u);
+  const image::Image& whole = *f.encoder.images[1];
+  ASSERT_EQ(whole.width, 64);
+  ASSERT_EQ(whole.height, 48);
+  for (int y = 0; y < 48; ++y) EXPECT_EQ(whole.pixel(5, y)[0], y) << "row " << y;
+  EXPECT_EQ(f.renderer.finished, (std::vector<int>{2, 48}));
+}
+
+TEST(FrameSchedulerTest, ANewRequestDropsTheFrameBeingDrawnInBands) {
+  Fixture f(fourBands(*makeDataset(1)));
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, costlyView(1.0), 1);
+  ASSERT_TRUE(f.scheduler.serveOne(f.renderer));  // band 1 of 4
+  ViewState small = Fixture::view(3.0);
+  small.scene.width = 8;
+  small.scene.height = 6;
+  f.scheduler.submit(id, f.dataset, small, 2);
+  f.drain();
+  ASSERT_EQ(f.renderer.bands.size(), 2u) << "the old view's other bands are not drawn";
+  EXPECT_FALSE(f.renderer.bands[1].has_value());
+  ASSERT_EQ(client->frames.size(), 1u);
+  EXPECT_EQ(client->frames[0].requestId, 2);
+}
+
+TEST(FrameSchedulerTest, PlaybackWaitsForItsFrameDrawnInBands) {
+  Fixture f(fourBands(*makeDataset(1)));
+  auto [id, client] = f.session();
+  PlayRequest p;
+  p.fps = 10.0;
+  p.first = 0;
+  p.last = 1;
+  p.loop = false;
+  f.scheduler.play(id, f.dataset, costlyView(), p, 7);
+  for (int band = 0; band < 4; ++band) {
+    ASSERT_TRUE(f.scheduler.serveOne(f.renderer)) << "band " << band;
+    f.clock.advance(1s);  // far past the next step's time: it still waits for this frame
+  }
+  f.encoder.completeAll();
+  ASSERT_EQ(client->frames.size(), 1u);
+  EXPECT_EQ(client->frames[0].step, 0u);
+  f.drain();
+  std::vector<std::size_t> steps;
+  for (const Drawn& d : f.renderer.drawn) steps.push_back(d.step);
+  EXPECT_EQ(steps, (std::vector<std::size_t>{0, 0, 0, 0, 1, 1, 1, 1}));
+  ASSERT_EQ(client->frames.size(), 2u);
+  EXPECT_EQ(client->frames[1].step, 1u);
 }
 
 TEST(FrameSchedulerTest, SessionsAreServedRoundRobin) {

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Shutdown in bounded time (issue 18): SIGTERM while the render thread draws a frame that would
 # take many minutes (a 2048x2048 frame at a tiny sample distance, allowed by a raised
-# --max-frame-samples) exits by the watchdog of --stop-timeout, not when the frame is done; and
-# a second signal exits at once even with a long --stop-timeout. The frame is known to be drawing
+# --max-frame-samples) and cannot be cut (--band-samples 0) exits by the watchdog of
+# --stop-timeout, not when the frame is done; a second signal exits at once even with a long
+# --stop-timeout; and drawn in bands (the default) the same frame lets the stop finish after
+# its current band, with no watchdog at all. The frame is known to be drawing
 # when the signal goes: /metrics says warpvis_frames_rendering 1. The watchdog's log line proves
 # the early exit (without it the script would wait for the frame and meet CTest's timeout); the
 # time it took is printed, not asserted.
@@ -42,7 +44,7 @@ start_heavy_frame() {
 }
 
 # 1. One SIGTERM, --stop-timeout 2: out within 2 s and the margin of the 2 s session close.
-start_heavy_frame --stop-timeout 2
+start_heavy_frame --stop-timeout 2 --band-samples 0
 t0=$(date +%s%N)
 kill -TERM "$pid"
 status=0
@@ -54,7 +56,7 @@ echo "stopped in $elapsed ms with status $status"
 grep -q 'stop did not finish within --stop-timeout 2 s' "$dir/out.log"
 
 # 2. A second signal exits at once, whatever --stop-timeout says.
-start_heavy_frame --stop-timeout 3600
+start_heavy_frame --stop-timeout 3600 --band-samples 0
 t0=$(date +%s%N)
 kill -TERM "$pid"
 sleep 1
@@ -64,4 +66,20 @@ wait "$pid" || status=$?
 elapsed=$(( ($(date +%s%N) - t0) / 1000000 ))
 echo "stopped in $elapsed ms with status $status after a second signal"
 grep -q 'second stop signal: exiting now' "$dir/out.log"
+
+# 3. In bands (2 rows of 2048 a band here), one SIGTERM with a long --stop-timeout: the render
+# thread stops after its band and the process exits by itself, neither watchdog nor second signal.
+start_heavy_frame --stop-timeout 3600
+t0=$(date +%s%N)
+kill -TERM "$pid"
+status=0
+wait "$pid" || status=$?
+elapsed=$(( ($(date +%s%N) - t0) / 1000000 ))
+echo "stopped in $elapsed ms with status $status while a frame was drawn in bands"
+[ "$status" = 0 ]
+if grep -q 'stop did not finish within' "$dir/out.log"; then
+  cat "$dir/out.log"
+  echo "the watchdog was needed although the frame was drawn in bands"
+  exit 1
+fi
 echo "ok: shutdown is bounded while a frame renders"

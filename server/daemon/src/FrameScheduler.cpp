@@ -2,6 +2,8 @@
 #include <warpvis/daemon/FrameScheduler.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 namespace warpvis::daemon {
 
@@ -39,6 +41,7 @@ struct FrameScheduler::Slot {
   std::atomic<std::uint32_t> sequence{0};     // frames produced
   std::atomic<std::uint32_t> delivered{0};    // highest sequence handed to the client (+1)
   std::optional<LastFrame> last;              // under the scheduler's mutex
+  std::unique_ptr<Banded> banded;             // a frame drawn in bands, between its turns
 };
 
 // A slot's pending request, taken for serving (a request arriving meanwhile waits for the next round).
@@ -51,6 +54,18 @@ struct FrameScheduler::Job {
   bool fromTick = false;
   std::uint64_t epoch = 0;  // the data epoch when taken
   std::vector<std::size_t> visible;
+  bool continuing = false;  // the slot's banded frame's next band
+};
+
+// A frame drawn a band per turn: what it needs between turns. Its job holds no slot (the slot
+// holds this).
+struct FrameScheduler::Banded {
+  Job job;
+  StepFetch step;
+  image::Image image;  // filled band by band
+  int nextRow = 0, rowsPerBand = 0;
+  RenderedFrame totals;  // draw and readback seconds summed, a grid change
+  TimePoint started;
 };
 
 namespace {
@@ -123,6 +138,7 @@ void FrameScheduler::submit(std::uint64_t session, std::shared_ptr<const OpenedD
     }
     s.dataset = std::move(dataset);
     s.view = view;
+    s.banded.reset();                               // latest wins, also over a frame drawn in bands
     if (s.playing) s.view.scene.step = s.playStep;  // playback owns the step
     s.pending = true;
     s.fromTick = false;
@@ -142,6 +158,7 @@ void FrameScheduler::play(std::uint64_t session, std::shared_ptr<const OpenedDat
     Slot& s = *it->second;
     s.dataset = std::move(dataset);
     s.view = view;
+    s.banded.reset();
     s.play = request;
     s.playing = true;
     s.playRequestId = requestId;
@@ -195,7 +212,7 @@ std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoi
   // Playing slots that are due become pending with their next step.
   for (auto& [id, slot] : mSlots) {
     Slot& s = *slot;
-    if (!s.playing || s.pending) continue;
+    if (!s.playing || s.pending || s.banded) continue;  // a step waits for the frame drawn in bands
     if (s.nextDue <= now) {
       s.view.scene.step = s.playStep;
       s.pending = true;
@@ -210,7 +227,7 @@ std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoi
   if (nextDue) *nextDue = due;
   // Round-robin: the first ready slot after the one served last.
   auto ready = [&](const Slot& s) {
-    return s.pending && (!s.waitingEpoch || *s.waitingEpoch != mDataEpoch) &&
+    return (s.banded || (s.pending && (!s.waitingEpoch || *s.waitingEpoch != mDataEpoch))) &&
            s.encoding.load() < mOptions.maxEncodesInFlightPerSession;
   };
   std::uint64_t chosen = 0;
@@ -220,6 +237,12 @@ std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoi
     if (ready(*it->second)) chosen = it->first;
   if (!chosen) return std::nullopt;
   mLastServed = chosen;
+  if (!mSlots[chosen]->pending) {
+    Job job = mSlots[chosen]->banded->job;
+    job.slot = mSlots[chosen];
+    job.continuing = true;
+    return job;
+  }
   Job job;
   job.slot = mSlots[chosen];
   Slot& s = *job.slot;
@@ -270,14 +293,19 @@ void FrameScheduler::advancePlayback(const Job& job, std::unique_lock<std::mutex
 
 void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   Slot& s = *job.slot;
+  if (job.continuing) {
+    std::unique_ptr<Banded> banded;
+    {
+      std::lock_guard g(mMutex);
+      banded = std::move(s.banded);
+    }
+    if (banded) drawBand(job, std::move(banded), renderer);
+    return;
+  }
   const TimePoint started = mClock();
   const std::size_t stepIndex = job.view.scene.step;
   std::unique_lock lock(mMutex, std::defer_lock);
-  auto fail = [&](const Error& e) {
-    if (auto c = s.client.lock()) c->renderFailed(job.requestId, protocol::fromCore(e));
-    lock.lock();
-    advancePlayback(job, lock);
-  };
+  auto fail = [&](const Error& e) { failJob(job, e); };
 
   // The rendered zones (seam pieces included) of the visible dataset zones, and their values.
   job.visible = visibleZones(*job.dataset, job.view.scene.zones);
@@ -333,10 +361,79 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   lock.unlock();
 
+  if (const int bands = bandsFor(job); bands > 1) {
+    auto banded = std::make_unique<Banded>();
+    banded->job = job;
+    banded->job.slot.reset();
+    banded->step = step;
+    banded->image = image::Image::blank(job.view.scene.width, job.view.scene.height);
+    banded->rowsPerBand = (job.view.scene.height + bands - 1) / bands;
+    banded->started = started;
+    return drawBand(job, std::move(banded), renderer);
+  }
   mMetrics.framesRendering++;
-  auto frame = renderer.render(*job.dataset, job.view, *step.step, step.grid.get());
+  auto frame = renderer.render(*job.dataset, job.view, *step.step, step.grid.get(), std::nullopt);
   mMetrics.framesRendering--;
   if (!frame) return fail(frame.error());
+  if (auto ok = renderer.finish(*job.dataset, job.view, frame->image); !ok) return fail(ok.error());
+  deliver(job, step, std::move(*frame), started);
+}
+
+int FrameScheduler::bandsFor(const Job& job) const {
+  if (mOptions.bandSamples <= 0) return 1;
+  grid::Aabb box = grid::Aabb::none();
+  for (std::size_t z : job.visible) box.extend(job.dataset->zones[z]->bounds());
+  const double samples = render::frameSamples(job.view.scene, box);
+  if (!(samples > double(mOptions.bandSamples))) return 1;
+  const double bands = std::ceil(samples / double(mOptions.bandSamples));
+  return static_cast<int>(std::min(bands, double(job.view.scene.height)));
+}
+
+void FrameScheduler::drawBand(Job& job, std::unique_ptr<Banded> banded, FrameRenderer& renderer) {
+  Banded& b = *banded;
+  const int height = job.view.scene.height;
+  const render::RowBand band{b.nextRow, std::min(b.rowsPerBand, height - b.nextRow)};
+  mMetrics.framesRendering++;
+  auto part = renderer.render(*job.dataset, job.view, *b.step.step, b.step.grid.get(), band);
+  mMetrics.framesRendering--;
+  if (!part) return failJob(job, part.error());
+  const std::size_t rowBytes = std::size_t(job.view.scene.width) * 4;
+  for (int y = 0; y < band.rows; ++y) std::memcpy(b.image.pixel(0, band.top + y), part->image.pixel(0, y), rowBytes);
+  b.totals.drawSeconds += part->drawSeconds;
+  b.totals.readbackSeconds += part->readbackSeconds;
+  if (part->gridChanged) {
+    b.totals.gridChanged = true;
+    b.totals.gridUploadSeconds += part->gridUploadSeconds;
+  }
+  b.nextRow += band.rows;
+  mMetrics.frameBands++;
+  if (b.nextRow < height) {
+    {
+      std::lock_guard lock(mMutex);
+      Slot& s = *job.slot;
+      if (!s.pending) s.banded = std::move(banded);  // else a newer request replaces the frame
+      ++mWorkEpoch;
+    }
+    mWake.notify_all();
+    return;
+  }
+  RenderedFrame frame = std::move(b.totals);
+  frame.image = std::move(b.image);
+  if (auto ok = renderer.finish(*job.dataset, job.view, frame.image); !ok) return failJob(job, ok.error());
+  deliver(job, b.step, std::move(frame), b.started);
+}
+
+void FrameScheduler::failJob(const Job& job, const Error& error) {
+  if (auto c = job.slot->client.lock()) c->renderFailed(job.requestId, protocol::fromCore(error));
+  std::unique_lock lock(mMutex);
+  advancePlayback(job, lock);
+}
+
+void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame frameIn, TimePoint started) {
+  Slot& s = *job.slot;
+  const std::size_t stepIndex = job.view.scene.step;
+  std::unique_lock lock(mMutex, std::defer_lock);
+  RenderedFrame* frame = &frameIn;
   const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
   mMetrics.queueSeconds.observe(seconds(started - job.received));

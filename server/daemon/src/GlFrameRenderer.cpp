@@ -55,7 +55,8 @@ Result<GlFrameRenderer::Volume*> GlFrameRenderer::volumeOf(const OpenedDataset& 
 }
 
 Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, const ViewState& view,
-                                              const stream::PreparedStep& step, const GridGeneration* grid) {
+                                              const stream::PreparedStep& step, const GridGeneration* grid,
+                                              std::optional<render::RowBand> band) {
   auto volume = volumeOf(dataset);
   if (!volume) return volume.error();
   render::VolumeRenderer& renderer = *(*volume)->renderer;
@@ -101,15 +102,18 @@ Result<RenderedFrame> GlFrameRenderer::render(const OpenedDataset& dataset, cons
   render::Scene scene = view.scene;
   scene.scalarPrecision = step.format;
   scene.zones = zones.size() == dataset.zones.size() ? std::vector<std::size_t>{} : zones;
-  auto frame = renderer.render(scene, dataset.context.limits);
+  auto frame = renderer.render(scene, dataset.context.limits, band);
   mMetrics.scalarBytesUploaded += renderer.counters().scalarBytes - uploadedBefore;
   if (!frame) return frame.error();
-  if (scene.scalarBar) {
-    auto bar = render::drawScalarBar(frame->image, scene.transfer, dataset.context.fields[view.field]);
-    if (!bar) return bar.error();
-  }
   return RenderedFrame{std::move(frame->image), frame->stats.uploadSeconds + frame->stats.drawSeconds,
                        frame->stats.readbackSeconds, gridChanged, gridUploadSeconds};
+}
+
+Result<void> GlFrameRenderer::finish(const OpenedDataset& dataset, const ViewState& view, image::Image& frame) {
+  if (!view.scene.scalarBar) return {};
+  auto bar = render::drawScalarBar(frame, view.scene.transfer, dataset.context.fields[view.field]);
+  if (!bar) return bar.error();
+  return {};
 }
 
 }  // namespace warpvis::daemon

@@ -15,7 +15,9 @@ class GlFrameRenderer final : public FrameRenderer {
  public:
   GlFrameRenderer(std::size_t gpuBudgetBytes, Metrics& metrics);
   Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view, const stream::PreparedStep& step,
-                               const GridGeneration* grid) override;
+                               const GridGeneration* grid, std::optional<render::RowBand> band) override;
+  // The scalar bar, over the whole frame.
+  Result<void> finish(const OpenedDataset& dataset, const ViewState& view, image::Image& frame) override;
 
  private:
   struct Volume {

@@ -74,7 +74,7 @@ struct LiveRegistry::Live {
   std::vector<ZoneWarp> readyWarps;
 
   std::vector<std::string> fields;
-  std::vector<double> times;  // every step published
+  std::vector<double> times;                                      // every step published
   std::vector<std::shared_ptr<stream::MemoryStepSource>> series;  // per field
   std::shared_ptr<const OpenedDataset> snapshot;
   std::uint64_t version = 0;
@@ -265,9 +265,9 @@ Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishSte
     }
     const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
     if (f != live.fields.end() && live.series[field]->stepCount() > step) {
-      return makeError(ErrorCode::InvalidArgument, "publish_step: field '" + request.field +
-                                                       "' was already published at time " +
-                                                       std::to_string(request.time));
+      return makeError(
+          ErrorCode::InvalidArgument,
+          "publish_step: field '" + request.field + "' was already published at time " + std::to_string(request.time));
     }
     std::vector<std::vector<float>> values;
     std::size_t offset = 0;
@@ -321,7 +321,8 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   }
   ds->context.steps = live.times.size();
   ds->context.limits = mLimits;
-  ds->notes.push_back("live dataset: the newest " + std::to_string(mOptions.ringSteps) + " steps of each field are kept");
+  ds->notes.push_back("live dataset: the newest " + std::to_string(mOptions.ringSteps) +
+                      " steps of each field are kept");
   live.snapshot = ds;
   std::vector<Listener> out;
   for (const auto& [token, entry] : mListeners)

@@ -105,6 +105,8 @@ std::string Metrics::prometheusText() const {
           gridReuses);
   counter("warpvis_grid_uploads_total", "Moving grids: generations uploaded to the GPU.", gridUploads);
   counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
+  counter("warpvis_frame_bands_total",
+          "Bands drawn of costly frames drawn a band of rows per turn, other sessions' frames in between.", frameBands);
   counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);
   s << "# HELP warpvis_frames_rendering Frames being drawn now (the render thread: 0 or 1).\n"
        "# TYPE warpvis_frames_rendering gauge\nwarpvis_frames_rendering "

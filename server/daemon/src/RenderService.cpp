@@ -25,6 +25,7 @@ RenderService::RenderService(const RenderServiceOptions& options, DatasetStore& 
   mEncoder = std::make_unique<PoolEncoder>(options.encoderThreads);
   SchedulerOptions so;
   so.maxEncodesInFlightPerSession = options.maxEncodesInFlightPerSession;
+  so.bandSamples = options.bandSamples;
   mScheduler = std::make_unique<FrameScheduler>(
       store, *mEncoder, metrics, [] { return SteadyClock::now(); }, so);
 }

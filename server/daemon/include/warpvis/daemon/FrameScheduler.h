@@ -20,6 +20,12 @@
 // during playback applies to the next played frame. Before a played step renders, the next
 // readAheadSteps steps of its progression (stride, wrap-around) are asked of the step feed, so
 // their reads overlap this render.
+//
+// Costly frames are drawn in bands. A frame whose cost (render::frameSamples) exceeds
+// bandSamples is drawn a band of rows per turn, each band costing about bandSamples, and the
+// round-robin serves the other slots between its bands: a small frame beside the heaviest
+// allowed one waits for one band, not for the whole frame. A new request of the slot drops the
+// frame being banded (latest wins); a playing slot's next step waits for it.
 
 #include <warpvis/core/Result.h>
 #include <warpvis/daemon/Metrics.h>
@@ -122,8 +128,15 @@ class FrameRenderer {
   // `step` holds the scalars of the rendered zones to draw (those of the view's visible dataset
   // zones) at the view's step, in stepFormat(view); `grid`, a moving grid's generation of that
   // step (null: the dataset's own zones and warps).
+  // With `band`, only those rows (RenderedFrame::image is band->rows high), each pixel as in
+  // the whole frame.
   virtual Result<RenderedFrame> render(const OpenedDataset& dataset, const ViewState& view,
-                                       const stream::PreparedStep& step, const GridGeneration* grid) = 0;
+                                       const stream::PreparedStep& step, const GridGeneration* grid,
+                                       std::optional<render::RowBand> band) = 0;
+  // What is drawn over the whole frame once all of it is in (the scalar bar).
+  virtual Result<void> finish(const OpenedDataset& /*dataset*/, const ViewState& /*view*/, image::Image& /*frame*/) {
+    return {};
+  }
 };
 
 // Encodes frames off the render thread (the EncoderPool in the daemon). `done` is called once
@@ -140,6 +153,9 @@ struct SchedulerOptions {
   // Playback asks the feed for this many steps beyond the one it renders, before rendering it,
   // so reading and converting them overlaps the render (the feed bounds it by its memory).
   int readAheadSteps = 3;
+  // A frame of more samples than this is drawn in bands of about this many (0: never). 2^27 is
+  // ~0.4 s of llvmpipe on 2 cores (3.6·10^8 samples/s) and a few ms of a GPU.
+  std::int64_t bandSamples = std::int64_t{1} << 27;
 };
 
 // The rendered zones whose dataset zone is listed in `zones` (ascending; empty: all).
@@ -190,8 +206,16 @@ class FrameScheduler {
 
  private:
   struct Job;
+  struct Banded;
   std::optional<Job> takeJob(std::optional<TimePoint>* nextDue);  // lock held
   void serve(Job& job, FrameRenderer& renderer);
+  // The bands a frame is drawn in (1: whole).
+  int bandsFor(const Job& job) const;
+  // Draws the banded frame's next band; puts it back in its slot, or delivers it after the last.
+  void drawBand(Job& job, std::unique_ptr<Banded> banded, FrameRenderer& renderer);
+  // A whole frame drawn: its header, the encoder, the playback's next step.
+  void deliver(Job& job, const StepFetch& step, RenderedFrame frame, TimePoint started);
+  void failJob(const Job& job, const Error& error);
   // After a played frame: the slot's next step, or the end of playback (told to the client
   // unless announceEnd is false: then the caller tells it after the frame). Lock held.
   void advancePlayback(const Job& job, std::unique_lock<std::mutex>& lock, bool announceEnd = true);

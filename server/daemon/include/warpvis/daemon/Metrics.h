@@ -45,6 +45,7 @@ struct Metrics {
   // that comes back), and generations uploaded to the GPU.
   std::atomic<std::uint64_t> gridBuilds{0}, gridReuses{0}, gridUploads{0};
   std::atomic<std::uint64_t> errorsSent{0};
+  std::atomic<std::uint64_t> frameBands{0};  // bands drawn of frames drawn in bands (FrameScheduler.h)
   std::atomic<std::int64_t> sessions{0};
   std::atomic<std::int64_t> framesRendering{0};    // 1 while the render thread draws a frame
   std::atomic<std::int64_t> warpBuildsRunning{0};  // a warp being built or loaded now (the builder: 0 or 1)

@@ -21,6 +21,7 @@ struct RenderServiceOptions {
   int encoderThreads = 2;
   std::size_t gpuBudgetBytes = std::size_t{4} << 30;
   int maxEncodesInFlightPerSession = 2;
+  std::int64_t bandSamples = SchedulerOptions{}.bandSamples;  // a costlier frame is drawn in bands
 };
 
 class RenderService {
