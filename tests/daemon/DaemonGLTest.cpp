@@ -615,7 +615,8 @@ TEST_F(DaemonGLTest, AMissingStepFileIsAnErrorForThatStepOnly) {
   ASSERT_TRUE(m);
   ASSERT_TRUE(client::isError(*m)) << client::describe(*m);
   const std::string message = std::get<json>(*m)["message"].get<std::string>();
-  EXPECT_NE(message.find("step 1"), std::string::npos) << message;
+  EXPECT_EQ(message.rfind("step 1: ", 0), 0u) << message;
+  EXPECT_EQ(message.find("step 1: step 1"), std::string::npos) << "said once: " << message;
   // The file named as the client knows it (inside the data root), not by the server's path.
   EXPECT_NE(message.find("small/" + file), std::string::npos) << message;
   EXPECT_EQ(message.find(data->dir.path().string()), std::string::npos) << message;

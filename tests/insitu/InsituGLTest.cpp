@@ -227,6 +227,10 @@ TEST(InsituGLTest, EachFieldKeepsItsNewestStepsAndSkippedStepsSaySo) {
     EXPECT_NE(gone.error().message.find("step " + std::to_string(s) + " is no longer kept (the newest 8 steps are)"),
               std::string::npos)
         << gone.error().message;
+    const std::string once = "step " + std::to_string(s) + ": live/annulus 'temperature': step ";
+    EXPECT_NE(gone.error().message.find(once), std::string::npos) << gone.error().message;
+    EXPECT_EQ(gone.error().message.find("step " + std::to_string(s) + ": step"), std::string::npos)
+        << "said once: " << gone.error().message;
   }
   for (std::int64_t s : {2, 9}) EXPECT_TRUE(frameOf("temperature", s)) << "step " << s;
   auto skipped = frameOf("pressure", 5);

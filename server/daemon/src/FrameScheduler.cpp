@@ -341,7 +341,10 @@ void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   }
   if (step.error) {
     // The step cannot be read: say so for this step; playback goes on with the next.
-    return fail(makeError(ErrorCode::Unavailable, "step " + std::to_string(stepIndex) + ": " + step.error->message));
+    // Step sources' messages start with "step N: " already; others get it.
+    const std::string prefix = "step " + std::to_string(stepIndex) + ": ";
+    const std::string& m = step.error->message;
+    return fail(makeError(ErrorCode::Unavailable, m.rfind(prefix, 0) == 0 ? m : prefix + m));
   }
   if (!step.ready()) {
     lock.lock();
@@ -429,12 +432,11 @@ void FrameScheduler::failJob(const Job& job, const Error& error) {
   advancePlayback(job, lock);
 }
 
-void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame frameIn, TimePoint started) {
+void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame frame, TimePoint started) {
   Slot& s = *job.slot;
   const std::size_t stepIndex = job.view.scene.step;
   std::unique_lock lock(mMutex, std::defer_lock);
-  RenderedFrame* frame = &frameIn;
-  const double renderSeconds = frame->drawSeconds + frame->readbackSeconds;
+  const double renderSeconds = frame.drawSeconds + frame.readbackSeconds;
   mMetrics.renderSeconds.observe(renderSeconds);
   mMetrics.queueSeconds.observe(seconds(started - job.received));
 
@@ -448,8 +450,8 @@ void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame fram
   header.playing = job.fromTick;
   header.time = job.dataset->data->steps()[stepIndex].time;
   header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);
-  header.renderMs = static_cast<float>(frame->drawSeconds * 1e3);
-  header.readbackMs = static_cast<float>(frame->readbackSeconds * 1e3);
+  header.renderMs = static_cast<float>(frame.drawSeconds * 1e3);
+  header.readbackMs = static_cast<float>(frame.readbackSeconds * 1e3);
   // The zones and warps drawn: the dataset's, or a moving grid's generation of this step.
   const auto& zones = step.grid ? step.grid->zones : job.dataset->zones;
   const auto& warps = step.grid ? step.grid->warps : job.dataset->warps;
@@ -458,10 +460,10 @@ void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame fram
     warpErrorPx = std::max(warpErrorPx, errorInPixels(view.scene, zones[z]->bounds(), warps[z].maxErrorWorld));
   }
   header.warpErrorPx = static_cast<float>(warpErrorPx);
-  if (frame->gridChanged) {
+  if (frame.gridChanged) {
     // What showing this generation cost: its upload, and its build the first time it is shown.
     const bool firstShown = step.grid && !step.grid->costReported.exchange(true);
-    header.gridMs = static_cast<float>((frame->gridUploadSeconds + (firstShown ? step.grid->buildSeconds : 0.0)) * 1e3);
+    header.gridMs = static_cast<float>((frame.gridUploadSeconds + (firstShown ? step.grid->buildSeconds : 0.0)) * 1e3);
   }
   header.scalarError = static_cast<float>(step.step->error.bound);
   header.sequence = s.sequence++;
@@ -477,7 +479,7 @@ void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame fram
   s.encoding++;
   lock.unlock();
 
-  auto image = std::make_shared<const image::Image>(std::move(frame->image));
+  auto image = std::make_shared<const image::Image>(std::move(frame.image));
   std::shared_ptr<Slot> slot = job.slot;
   mEncoder.submit(image, view.encode,
                   [this, slot, header, job, started, renderSeconds, endState, playId](Result<encode::Encoded> result) {
