@@ -348,6 +348,32 @@ TEST(DatasetStoreTest, AGenerationThatCannotBeReadIsAnErrorForItsSteps) {
   EXPECT_TRUE(f.fetchWhenIn(5).ready()) << "the other generations play on";
 }
 
+// Files a dataset names are checked at every read, not only when it opens (issue 18): a step's
+// function file or a later grid file swapped for a link out of the data root after the open is
+// refused for its step, naming only the file; the other steps play on.
+TEST(DatasetStoreTest, AStepFileSwappedForALinkOutOfTheRootIsRefusedWhenRead) {
+  MovingFixture f;
+  ASSERT_TRUE(f.ds);
+  test::TempDir outside;
+  const std::filesystem::path folder = f.dir.path() / "data" / "moving";
+  for (const char* name : {"shell-5.f", "shell-grid4.xyz"}) {
+    std::filesystem::copy_file(folder / name, outside.path() / name);
+    std::filesystem::remove(folder / name);
+    std::filesystem::create_symlink(outside.path() / name, folder / name);  // the same bytes, outside
+  }
+  StepFetch s5 = f.fetchWhenIn(5);
+  ASSERT_FALSE(s5.ready());
+  ASSERT_TRUE(s5.error);
+  EXPECT_NE(s5.error->message.find("shell-5.f now resolves outside the data root"), std::string::npos)
+      << s5.error->message;
+  EXPECT_EQ(s5.error->message.find(outside.path().string()), std::string::npos) << "where the link points is not said";
+  StepFetch s4 = f.fetchWhenIn(4);
+  ASSERT_TRUE(s4.error);
+  EXPECT_NE(s4.error->message.find("shell-grid4.xyz now resolves outside the data root"), std::string::npos)
+      << s4.error->message;
+  EXPECT_TRUE(f.fetchWhenIn(2).ready()) << "the other steps play on";
+}
+
 }  // namespace
 }  // namespace warpvis::daemon
 

@@ -162,6 +162,32 @@ fs::path writeRaw(const fs::path& dir, std::size_t fieldCount = 2) {
   return p;
 }
 
+// OpenOptions::guard is asked for every file the dataset names before it is read, at open and
+// at every later read, and a refusal is the read's error (the daemon refuses files outside its
+// data root that way).
+TEST(DatasetRawTest, TheGuardIsAskedForEveryFileBeforeItIsRead) {
+  test::TempDir dir;
+  const fs::path descriptor = writeRaw(dir.path());
+  std::vector<std::string> asked;
+  bool refuse = false;
+  OpenOptions o;
+  o.guard = [&](const fs::path& file) -> Result<void> {
+    asked.push_back(file.filename().string());
+    if (refuse) return makeError(ErrorCode::InvalidArgument, file.filename().string() + " refused");
+    return {};
+  };
+  auto ds = openDataset(descriptor, o);
+  ASSERT_TRUE(ds) << ds.error().message;
+  EXPECT_FALSE(asked.empty()) << "the grid files at open";
+  asked.clear();
+  ASSERT_TRUE((*ds)->readScalars(0, 1, 1));
+  ASSERT_EQ(asked.size(), 1u);
+  refuse = true;
+  auto refused = (*ds)->readScalars(0, 1, 1);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find(asked.front() + " refused"), std::string::npos) << refused.error().message;
+}
+
 TEST(DatasetRawTest, FieldsStepsAndZonesAsWritten) {
   test::TempDir dir;
   auto ds = openOrFail(writeRaw(dir.path()));

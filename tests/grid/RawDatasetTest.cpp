@@ -206,7 +206,7 @@ TEST(RawDatasetTest, ArrayLimitIsEnforcedBeforeReading) {
   test::TempDir dir;
   writeBytes(dir.path() / "c.f64", encode(std::vector<double>(24, 0.0), false));
   writeJson(dir.path() / "d.json", descriptor("c.f64", "float64", "little", "interleaved"));
-  auto ds = RawDataset::open(dir.path() / "d.json", ReadLimits{100});
+  auto ds = RawDataset::open(dir.path() / "d.json", ReadLimits{.maxBytesPerArray = 100});
   ASSERT_TRUE(ds);
   auto z = ds->readZone(0);
   ASSERT_FALSE(z);

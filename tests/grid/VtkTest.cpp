@@ -438,7 +438,7 @@ TEST(VtkRealDataTest, TruncatedCombustorPieceIsAnErrorAtEveryLength) {
 
 TEST(VtkRealDataTest, LimitIsCheckedBeforeReading) {
   WARPVIS_SHARED_DATA(path, "combustor/vts-pieces/multicomb_0.vts");
-  auto g = readVts(path, Options{1000});
+  auto g = readVts(path, Options{.maxBytes = 1000});
   ASSERT_FALSE(g);
   EXPECT_EQ(g.error().code, ErrorCode::LimitExceeded) << g.error().message;
 }
@@ -625,7 +625,7 @@ TEST(VtkBadInputTest, CompressionHeaderSizesAreCheckedBeforeAllocating) {
               "exceeds its block size");
   // The declared decompressed size against a limit the file itself is well under.
   const std::string small = withDensityPayload(comp, headerInt(3, comp) + headerInt(50000, comp) + headerInt(0, comp));
-  const Options limit{static_cast<std::int64_t>(small.size()) + 1000};
+  const Options limit{.maxBytes = static_cast<std::int64_t>(small.size()) + 1000};
   e = expectError(small, "the compression header's block size declares 50000 bytes, over the limit", limit);
   EXPECT_EQ(e.code, ErrorCode::LimitExceeded);
   e = expectError(withDensityPayload(comp, headerInt(100, comp) + headerInt(1000, comp) + headerInt(0, comp)),
@@ -634,7 +634,8 @@ TEST(VtkBadInputTest, CompressionHeaderSizesAreCheckedBeforeAllocating) {
   // Components × nodes against the limit, before any data is read.
   const std::string many =
       replaced(goodFile({.format = Format::Binary}), "NumberOfComponents=\"1\"", "NumberOfComponents=\"100000\"");
-  e = expectError(many, "components exceed the limit", Options{static_cast<std::int64_t>(many.size()) + 1000});
+  e = expectError(many, "components exceed the limit",
+                  Options{.maxBytes = static_cast<std::int64_t>(many.size()) + 1000});
   EXPECT_EQ(e.code, ErrorCode::LimitExceeded);
 }
 

@@ -46,6 +46,23 @@ bool isInside(const fs::path& canonicalRoot, const fs::path& canonicalPath) {
   return true;
 }
 
+// A file seen inside the root when it was scanned or named, as it resolves now. The message
+// names the file only, never where a link points. A file that is not there is NotFound, or
+// passes when `missingIsFine` (a reader then says it cannot read it, naming it as usual).
+Result<void> stillInside(const fs::path& canonicalRoot, const fs::path& file, bool missingIsFine = false) {
+  std::error_code ec;
+  const fs::path now = fs::canonical(file, ec);
+  if (ec) {
+    if (missingIsFine) return {};
+    return makeError(ErrorCode::NotFound, file.filename().string() + " is gone since the data root was scanned");
+  }
+  if (!isInside(canonicalRoot, now)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     file.filename().string() + " now resolves outside the data root (a link out of it); refused");
+  }
+  return {};
+}
+
 bool endsWith(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
 }
@@ -552,6 +569,10 @@ Result<Catalog> Catalog::single(const fs::path& file, std::string name) {
   return c;
 }
 
+grid::FileGuard Catalog::guard() const {
+  return [root = mRoot](const fs::path& file) { return stillInside(root, file, /*missingIsFine=*/true); };
+}
+
 Result<const Entry*> Catalog::find(std::string_view name) const {
   for (char ch : name) {
     if (ch == '\0' || isControl(ch) || ch == '\\') {
@@ -575,16 +596,8 @@ Result<const Entry*> Catalog::find(std::string_view name) const {
     if (e.open.function) files.push_back(&*e.open.function);
     for (const fs::path& piece : e.open.pieces) files.push_back(&piece);
     for (const fs::path* f : files) {
-      std::error_code ec;
-      const fs::path now = fs::canonical(*f, ec);
-      if (ec) {
-        return makeError(ErrorCode::NotFound, "dataset " + inQuotes(name) + ": " + f->filename().string() +
-                                                  " is gone since the data root was scanned");
-      }
-      if (!isInside(mRoot, now)) {
-        return makeError(ErrorCode::InvalidArgument,
-                         "dataset " + inQuotes(name) + ": " + f->filename().string() +
-                             " now resolves outside the data root (a link changed since the scan); refused");
+      if (auto ok = stillInside(mRoot, *f); !ok) {
+        return makeError(ok.error().code, "dataset " + inQuotes(name) + ": " + ok.error().message);
       }
     }
     return &e;

@@ -285,6 +285,7 @@ Result<std::shared_ptr<const OpenedDataset>> DatasetStore::openNow(const std::st
   progress({"reading", 0.0, "reading " + (*entry)->path.filename().string()});
   dataset::OpenOptions openOptions = (*entry)->open;
   openOptions.maxBytes = mOptions.maxFileBytes;
+  openOptions.guard = mCatalog.guard();  // every file the dataset names, at open and at every read
   auto data = dataset::openDataset((*entry)->path, openOptions);
   if (!data) return data.error();
   if ((*data)->fields().empty() || (*data)->steps().empty() || (*data)->zones().empty()) {

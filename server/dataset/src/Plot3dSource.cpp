@@ -210,6 +210,7 @@ Result<std::unique_ptr<Dataset>> openPlot3d(const fs::path& path, const OpenOpti
   p3d::Options p3dOptions;
   p3dOptions.hints = options.hints;
   p3dOptions.maxFileBytes = options.maxBytes;
+  p3dOptions.guard = options.guard;
   return Plot3dSource::open(datasetName(path), GridFormat::Plot3d, {path}, {{0.0, options.q, options.function, 0}},
                             p3dOptions, {}, true);
 }
@@ -219,6 +220,7 @@ Result<std::unique_ptr<Dataset>> openPlot3dMeta(const fs::path& path, const Open
   if (!meta) return meta.error();
   applyUserHints(meta->options.hints, options.hints);
   meta->options.maxFileBytes = options.maxBytes;
+  meta->options.guard = options.guard;
   const p3d::MetaStep& first = meta->steps.front();
   std::vector<StepFiles> files;
   std::vector<fs::path> grids;  // one per generation, in order of first use

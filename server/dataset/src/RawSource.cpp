@@ -12,6 +12,7 @@ class RawSource final : public Dataset {
   static Result<std::unique_ptr<Dataset>> open(const std::filesystem::path& path, const OpenOptions& options) {
     grid::ReadLimits limits;
     limits.maxBytesPerArray = options.maxBytes;
+    limits.guard = options.guard;
     auto raw = grid::RawDataset::open(path, limits);
     if (!raw) return raw.error();
     const grid::RawDatasetDesc& desc = raw->desc();

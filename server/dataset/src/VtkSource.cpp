@@ -184,6 +184,7 @@ class VtkSource final : public Dataset {
 Result<std::unique_ptr<Dataset>> openVtk(const fs::path& path, const OpenOptions& options) {
   vtk::Options vtkOptions;
   vtkOptions.maxBytes = options.maxBytes;
+  vtkOptions.guard = options.guard;
   if (path.extension() == ".vtm") {
     if (!options.pieces.empty()) {
       return makeError(ErrorCode::InvalidArgument,

@@ -30,7 +30,8 @@ constexpr std::int32_t kMaxDim = 1 << 24;
 // sizes computed from a header (nodes x reals x bytes) stay far inside int64 whatever it says.
 constexpr std::int64_t kMaxNodes = std::int64_t{1} << 40;
 
-Result<std::vector<std::uint8_t>> slurp(const fs::path& path, std::int64_t maxBytes) {
+Result<std::vector<std::uint8_t>> slurp(const fs::path& path, std::int64_t maxBytes, const FileGuard& guard) {
+  if (auto ok = checkFile(guard, path); !ok) return ok.error();
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) return makeError(ErrorCode::NotFound, path.string() + ": cannot read (" + ec.message() + ")");
@@ -668,7 +669,7 @@ std::string Format::toString() const {
 }
 
 Result<GridFile> readGrid(const fs::path& path, const Options& options) {
-  auto bytes = slurp(path, options.maxFileBytes);
+  auto bytes = slurp(path, options.maxFileBytes, options.guard);
   if (!bytes) return bytes.error();
   const std::string file = path.string();
   const FormatHints& hints = options.hints;
@@ -735,7 +736,7 @@ Result<GridFile> readGrid(const fs::path& path, const Options& options) {
 }
 
 Result<SolutionFile> readSolution(const fs::path& path, std::span<const Zone> grid, const Options& options) {
-  auto bytes = slurp(path, options.maxFileBytes);
+  auto bytes = slurp(path, options.maxFileBytes, options.guard);
   if (!bytes) return bytes.error();
   const std::string file = path.string();
   const FormatHints& hints = options.hints;
@@ -761,7 +762,7 @@ Result<SolutionFile> readSolution(const fs::path& path, std::span<const Zone> gr
 }
 
 Result<FunctionFile> readFunction(const fs::path& path, std::span<const Zone> grid, const Options& options) {
-  auto bytes = slurp(path, options.maxFileBytes);
+  auto bytes = slurp(path, options.maxFileBytes, options.guard);
   if (!bytes) return bytes.error();
   const std::string file = path.string();
   if (options.hints.encoding == Encoding::Ascii || looksAscii(*bytes)) {

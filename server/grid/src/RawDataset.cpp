@@ -200,6 +200,7 @@ Result<Zone> RawDataset::readZone(size_t zone) const {
   }
   const RawZoneDesc& zd = mDesc.zones[zone];
   const fs::path path = mFolder / zd.coordinates.file;
+  if (auto ok = checkFile(mLimits.guard, path); !ok) return ok.error();
   auto values =
       readArray(path, zd.coordinates.dtype, zd.coordinates.endian, 3 * zd.dims.nodes(), mLimits.maxBytesPerArray);
   if (!values) return values.error();
@@ -222,6 +223,7 @@ Result<std::vector<float>> RawDataset::readStep(size_t field, size_t step, size_
   }
   const RawFieldDesc& fd = mDesc.fields[field];
   const fs::path path = mFolder / fd.steps[step].files[zone];
+  if (auto ok = checkFile(mLimits.guard, path); !ok) return ok.error();
   auto values = readArray(path, fd.dtype, fd.endian, mDesc.zones[zone].dims.nodes(), mLimits.maxBytesPerArray);
   if (!values) return values.error();
   std::vector<float> out(values->size());
@@ -260,6 +262,7 @@ Result<MappedFloats> RawDataset::mapStep(size_t field, size_t step, size_t zone)
   }
   const RawFieldDesc& fd = mDesc.fields[field];
   const fs::path path = mFolder / fd.steps[step].files[zone];
+  if (auto ok = checkFile(mLimits.guard, path); !ok) return ok.error();
   const bool native = (fd.endian == Endian::Little) == (std::endian::native == std::endian::little);
   if (fd.dtype != DType::Float32 || !native) {
     return makeError(ErrorCode::InvalidArgument, path.string() + ": " + toString(fd.dtype) + " " +

@@ -321,6 +321,7 @@ Result<pugi::xml_node> onlyPiece(const pugi::xml_node& grid, const std::string& 
 
 Result<StructuredGrid> readVts(const std::filesystem::path& path, const Options& options) {
   const std::string file = path.string();
+  if (auto ok = checkFile(options.guard, path); !ok) return ok.error();
   auto text = slurp(path, options.maxBytes);
   if (!text) return text.error();
   auto split = splitAppended(*text, file);

@@ -70,6 +70,11 @@ class Catalog {
   // What discovery skipped and why, for the daemon's log.
   const std::vector<std::string>& notes() const { return mNotes; }
 
+  // The check for every file an opened dataset names (OpenOptions::guard): it must still lie
+  // inside the root when it is read (InvalidArgument naming only its file name otherwise; NotFound
+  // when it is gone).
+  grid::FileGuard guard() const;
+
   // The entry called `name`. InvalidArgument (before any lookup) for names that are empty or
   // hold "..", a leading '/', a backslash, NUL or another control character; NotFound listing
   // up to 10 of the available names otherwise.

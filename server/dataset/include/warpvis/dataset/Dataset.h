@@ -44,6 +44,7 @@
 
 #include <warpvis/core/Result.h>
 #include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/FileGuard.h>
 #include <warpvis/grid/Plot3d.h>
 
 #include <cstddef>
@@ -78,6 +79,9 @@ struct OpenOptions {
   // opened as the zones after the file's own, in this order; an error with any other format.
   std::vector<std::filesystem::path> pieces;
   std::int64_t maxBytes = std::int64_t{16} << 30;  // the largest file or array any reader accepts
+  // Asked before every file the dataset names is read, at open and at every later read (the
+  // daemon: inside its data root; grid/FileGuard.h). CGNS files name no other file.
+  grid::FileGuard guard;
 };
 
 class Dataset {

@@ -8,6 +8,7 @@
 // 2D files are recognised and refused: warpvis renders volumes.
 
 #include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/FileGuard.h>
 
 #include <array>
 #include <filesystem>
@@ -42,6 +43,7 @@ struct FormatHints {
 struct Options {
   FormatHints hints;
   std::int64_t maxFileBytes = std::int64_t{16} << 30;  // refuse files over 16 GiB by default
+  FileGuard guard = {};                                // asked before every file is read
 };
 
 struct GridFile {

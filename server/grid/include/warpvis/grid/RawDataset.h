@@ -16,6 +16,7 @@
 // PLOT3D). File names are relative to the descriptor and may not leave its folder.
 
 #include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/FileGuard.h>
 
 #include <filesystem>
 #include <span>
@@ -61,6 +62,7 @@ struct RawDatasetDesc {
 
 struct ReadLimits {
   std::int64_t maxBytesPerArray = std::int64_t{8} << 30;  // refuse arrays over 8 GiB by default
+  FileGuard guard = {};                                   // asked before every grid and step file is read or mapped
 };
 
 // A step file mapped read-only into memory: float32 values of the host's byte order used in

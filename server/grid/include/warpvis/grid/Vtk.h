@@ -7,6 +7,7 @@
 // Integer arrays become doubles: 64-bit values above 2^53 lose their low bits.
 
 #include <warpvis/grid/CurvilinearGrid.h>
+#include <warpvis/grid/FileGuard.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +18,7 @@ namespace warpvis::grid::vtk {
 
 struct Options {
   std::int64_t maxBytes = std::int64_t{16} << 30;
+  FileGuard guard = {};  // asked before every piece is read
 };
 
 struct PointArray {
