@@ -64,9 +64,9 @@ TEST(StepSource, ALiveSeriesKeepsItsNewestStepsAndTheirTimes) {
   }
   ASSERT_EQ(m.stepCount(), 5u);
   for (std::size_t s = 0; s < 5; ++s) {
-    EXPECT_EQ(m.stepTime(s), 0.5 * double(s)) << "a dropped step keeps its time";
     auto v = m.read(s, 0);
     if (s < 2) {
+      EXPECT_TRUE(std::isnan(m.stepTime(s))) << "a dropped step keeps its index, not its time";
       ASSERT_FALSE(v) << "step " << s;
       EXPECT_EQ(v.error().code, ErrorCode::Unavailable);
       EXPECT_NE(v.error().message.find("step " + std::to_string(s) + " is no longer kept (the newest 3 steps are)"),
@@ -75,6 +75,7 @@ TEST(StepSource, ALiveSeriesKeepsItsNewestStepsAndTheirTimes) {
     } else {
       ASSERT_TRUE(v) << v.error().message;
       EXPECT_EQ(*v, test::seriesValues(s));
+      EXPECT_EQ(m.stepTime(s), 0.5 * double(s));
     }
   }
 }

@@ -132,12 +132,13 @@ grid::Dims MemoryStepSource::dims(std::size_t zone) const {
 
 std::size_t MemoryStepSource::stepCount() const {
   std::shared_lock lock(mMutex);
-  return mSteps.size();
+  return mFirst + mSteps.size();
 }
 
 double MemoryStepSource::stepTime(std::size_t step) const {
   std::shared_lock lock(mMutex);
-  return mSteps.at(step).time;
+  if (step < mFirst) return std::numeric_limits<double>::quiet_NaN();
+  return mSteps.at(step - mFirst).time;
 }
 
 bool MemoryStepSource::movingGrid() const {
@@ -193,41 +194,43 @@ Result<std::size_t> MemoryStepSource::append(std::optional<std::size_t> at, doub
     return makeError(ErrorCode::InvalidArgument, mName + ": step time " + std::to_string(time) +
                                                      " does not follow the last step's " + std::to_string(*mLastTime));
   }
-  const std::size_t index = at.value_or(mSteps.size());
-  if (index < mSteps.size()) {
+  const std::size_t count = mFirst + mSteps.size();
+  const std::size_t index = at.value_or(count);
+  if (index < count) {
     return makeError(ErrorCode::InvalidArgument, mName + ": step " + std::to_string(index) +
-                                                     " is not after the last one (" +
-                                                     std::to_string(mSteps.size() - 1) + ")");
+                                                     " is not after the last one (" + std::to_string(count - 1) + ")");
   }
   Step leftOut;
   leftOut.time = std::numeric_limits<double>::quiet_NaN();
-  leftOut.held = Held::LeftOut;
-  mSteps.resize(index, leftOut);
+  leftOut.leftOut = true;
+  mSteps.resize(index - mFirst, leftOut);
   if (!step.grids.empty()) mMoving = true;
   mSteps.push_back(std::move(step));
   mLastTime = time;
-  if (mKeepSteps > 0) {
-    mHeld.push_back(index);
-    while (mHeld.size() > mKeepSteps) {
-      Step& old = mSteps[mHeld.front()];
-      old.held = Held::Dropped;
-      old.values.clear();
-      old.grids.clear();
-      mHeld.pop_front();
-    }
+  ++mHeld;
+  // Past the ring: the oldest held step goes, with the steps left out around it.
+  bool dropped = false;
+  while (mKeepSteps > 0 && mHeld > mKeepSteps) {
+    if (!mSteps.front().leftOut) --mHeld;
+    mSteps.pop_front();
+    ++mFirst;
+    dropped = true;
+  }
+  while (dropped && mSteps.front().leftOut) {
+    mSteps.pop_front();
+    ++mFirst;
   }
   return index;
 }
 
 Result<void> MemoryStepSource::checkHeld(std::size_t step) const {
-  switch (mSteps[step].held) {
-    case Held::Values: return {};
-    case Held::LeftOut:
-      return makeError(ErrorCode::NotFound, mName + ": nothing was published at step " + std::to_string(step));
-    case Held::Dropped:
-      return makeError(ErrorCode::Unavailable, mName + ": step " + std::to_string(step) +
-                                                   " is no longer kept (the newest " + std::to_string(mKeepSteps) +
-                                                   " steps are)");
+  if (step < mFirst) {
+    return makeError(ErrorCode::Unavailable, mName + ": step " + std::to_string(step) +
+                                                 " is no longer kept (the newest " + std::to_string(mKeepSteps) +
+                                                 " steps are)");
+  }
+  if (mSteps[step - mFirst].leftOut) {
+    return makeError(ErrorCode::NotFound, mName + ": nothing was published at step " + std::to_string(step));
   }
   return {};
 }
@@ -237,7 +240,7 @@ Result<std::vector<float>> MemoryStepSource::readValues(std::size_t step, std::s
   {
     std::shared_lock lock(mMutex);
     if (auto ok = checkHeld(step); !ok) return ok.error();
-    v = mSteps[step].values[zone];
+    v = mSteps[step - mFirst].values[zone];
   }
   return *v;  // the copy outside the lock: publishers are not held up by a reader
 }
@@ -247,7 +250,7 @@ Result<grid::Zone> MemoryStepSource::readZone(std::size_t step, std::size_t zone
   {
     std::shared_lock lock(mMutex);
     if (auto ok = checkHeld(step); !ok) return ok.error();
-    if (!mSteps[step].grids.empty()) g = mSteps[step].grids[zone];
+    if (!mSteps[step - mFirst].grids.empty()) g = mSteps[step - mFirst].grids[zone];
   }
   return g ? *g : *mZones[zone];
 }

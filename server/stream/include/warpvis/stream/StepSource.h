@@ -90,10 +90,11 @@ class DatasetStepSource final : public StepSource {
 // datasets, tests). A step holds its values per zone and, for a moving grid, its own zones.
 // Readers get copies; publishing and reading may run on different threads.
 //
-// A live series keeps only its newest steps (`keepSteps`): older steps keep their index and
-// time but read as Unavailable. Series that share step indices with others (the fields of one
-// live dataset, where a step is one time of the simulation and a field may skip it) publish at
-// a given index; steps left out read as NotFound.
+// A live series keeps only its newest steps (`keepSteps`): older steps keep their index but
+// read as Unavailable (their values and times are gone, so a series that runs for days holds
+// only its window). Series that share step indices with others (the fields of one live
+// dataset, where a step is one time of the simulation and a field may skip it) publish at a
+// given index; steps left out read as NotFound.
 class MemoryStepSource final : public StepSource {
  public:
   // `zones` fixes the zone count and dims (and is the grid of steps published without one).
@@ -115,7 +116,7 @@ class MemoryStepSource final : public StepSource {
   std::size_t zoneCount() const override { return mZones.size(); }
   grid::Dims dims(std::size_t zone) const override;
   std::size_t stepCount() const override;
-  double stepTime(std::size_t step) const override;  // NaN for a step left out
+  double stepTime(std::size_t step) const override;  // NaN for a step left out or no longer kept
   bool movingGrid() const override;
   std::size_t keepSteps() const { return mKeepSteps; }
 
@@ -124,10 +125,9 @@ class MemoryStepSource final : public StepSource {
   Result<grid::Zone> readZone(std::size_t step, std::size_t zone) const override;
 
  private:
-  enum class Held { Values, LeftOut, Dropped };
   struct Step {
     double time = 0.0;
-    Held held = Held::Values;
+    bool leftOut = false;  // an index skipped by publishAt
     std::vector<std::shared_ptr<const std::vector<float>>> values;
     std::vector<std::shared_ptr<const grid::Zone>> grids;  // empty: the fixed zones
   };
@@ -140,8 +140,9 @@ class MemoryStepSource final : public StepSource {
   std::vector<std::shared_ptr<const grid::Zone>> mZones;
   std::size_t mKeepSteps = 0;
   mutable std::shared_mutex mMutex;
-  std::vector<Step> mSteps;
-  std::deque<std::size_t> mHeld;  // the steps with values, oldest first (keepSteps > 0)
+  std::deque<Step> mSteps;  // steps mFirst, mFirst + 1, …; those before mFirst are no longer kept
+  std::size_t mFirst = 0;
+  std::size_t mHeld = 0;  // steps of mSteps with values
   std::optional<double> mLastTime;
   bool mMoving = false;
 };
