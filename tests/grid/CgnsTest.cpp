@@ -1128,7 +1128,11 @@ TEST(CgnsMotionTest, BrokenMotionIsAnErrorNamingZoneStepAndNode) {
   CG_CHECK(cg_goto(fn, 1, "Zone_t", 1, "RigidGridMotion_t", 1, "end"));
   CG_CHECK(cg_delete_node("OriginLocation"));
   CG_CHECK(cg_close(fn));
-  auto file = readCgns(path);
+  Result<CgnsFile> file = makeError(ErrorCode::Internal, "not read");
+  {
+    const IgnoreLibcgnsLeaks ignore;  // libcgns refuses the file in cg_open, leaking its node lists
+    file = readCgns(path);
+  }
   ASSERT_FALSE(file);
   // libcgns 3.4 (Debian 12's) checks this itself when it loads the tree; the reader's own check (for
   // libraries that do not) names it the same way.
@@ -1150,7 +1154,11 @@ TEST(CgnsMotionTest, BrokenMotionIsAnErrorNamingZoneStepAndNode) {
   name.replace(0, 4, "Here");
   CG_CHECK(cg_array_write("GridCoordinatesPointers", CGNS_ENUMV(Character), 2, one, name.data()));
   CG_CHECK(cg_close(fn));
-  auto shortFile = readCgns(shortPath);
+  Result<CgnsFile> shortFile = makeError(ErrorCode::Internal, "not read");
+  {
+    const IgnoreLibcgnsLeaks ignore;
+    shortFile = readCgns(shortPath);
+  }
   ASSERT_FALSE(shortFile);
   EXPECT_NE(shortFile.error().message.find("GridCoordinatesPointers"), std::string::npos) << shortFile.error().message;
 }
