@@ -55,7 +55,7 @@ TEST(StepSource, RefusesOutOfRangeIndices) {
   EXPECT_NE(m.read(1, 0).error().message.find("step 1"), std::string::npos);
 }
 
-TEST(StepSource, ALiveSeriesKeepsItsNewestStepsAndTheirTimes) {
+TEST(StepSource, ALiveSeriesKeepsItsNewestStepsAndOnlyThem) {
   MemoryStepSource m("live", {test::smallZone()}, 3);
   for (std::size_t s = 0; s < 5; ++s) {
     auto index = m.publish(0.5 * double(s), {test::seriesValues(s)});
