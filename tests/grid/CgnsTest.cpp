@@ -1130,7 +1130,7 @@ TEST(CgnsMotionTest, BrokenMotionIsAnErrorNamingZoneStepAndNode) {
   CG_CHECK(cg_close(fn));
   Result<CgnsFile> file = makeError(ErrorCode::Internal, "not read");
   {
-    const IgnoreLibcgnsLeaks ignore;  // libcgns refuses the file in cg_open, leaking its node lists
+    [[maybe_unused]] const IgnoreLibcgnsLeaks ignore;  // libcgns refuses it in cg_open, leaking its node lists
     file = readCgns(path);
   }
   ASSERT_FALSE(file);
@@ -1156,7 +1156,7 @@ TEST(CgnsMotionTest, BrokenMotionIsAnErrorNamingZoneStepAndNode) {
   CG_CHECK(cg_close(fn));
   Result<CgnsFile> shortFile = makeError(ErrorCode::Internal, "not read");
   {
-    const IgnoreLibcgnsLeaks ignore;
+    [[maybe_unused]] const IgnoreLibcgnsLeaks ignore;
     shortFile = readCgns(shortPath);
   }
   ASSERT_FALSE(shortFile);
