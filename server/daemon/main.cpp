@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -173,9 +175,20 @@ int run(int argc, char** argv) {
   // (stop() closes them first) and warp-cache writes are atomic (a temporary file, renamed; the
   // next start removes the leftover).
   std::thread([stopSignals, stopTimeout] {
-    timespec wait{stopTimeout, 0};
+    // sigtimedwait returns early (EINTR) when another signal interrupts it (the sanitizers'
+    // runtimes send some): wait again for what is left, so only a timeout or a second stop
+    // signal ends the process early.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(stopTimeout);
     siginfo_t info;
-    const int again = sigtimedwait(&stopSignals, &info, &wait);
+    int again = -1;
+    for (;;) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      timespec wait{static_cast<time_t>(left.count() / 1000000000), static_cast<long>(left.count() % 1000000000)};
+      again = sigtimedwait(&stopSignals, &info, &wait);
+      if (again > 0 || errno != EINTR) break;
+    }
     log::warn(again > 0 ? std::string("second stop signal: exiting now")
                         : "stop did not finish within --stop-timeout " + std::to_string(stopTimeout) +
                               " s (a frame or warp build still running): exiting now");
