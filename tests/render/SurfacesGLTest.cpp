@@ -57,6 +57,17 @@ bool isBackground(const image::Image& im, int x, int y, const glm::dvec4& bg) {
   return true;
 }
 
+// A renderer holding `zone` (32³ warp) with the ramp x / 30 as its scalars; null after a
+// failure it reports.
+std::unique_ptr<VolumeRenderer> rampRenderer(const ZonePtr& zone, const RendererOptions& options = {}) {
+  auto r = test::makeRenderer(options);
+  if (!r) return nullptr;
+  auto volume = r->setVolume(zone, test::buildWarpOrDie(*zone, 32));
+  auto scalars = r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0);
+  EXPECT_TRUE(volume && scalars);
+  return volume && scalars ? std::move(r) : nullptr;
+}
+
 const RenderMode kGpuModes[] = {RenderMode::Raycast, RenderMode::Slice, RenderMode::Resampled};
 
 TEST(SurfacesTest, TheTextFormReadsBackAndBadTextIsNamed) {
@@ -90,9 +101,8 @@ TEST(SurfacesTest, TheTextFormReadsBackAndBadTextIsNamed) {
 TEST(SurfacesGLTest, AnOpaqueBoundaryHidesTheVolumeInEveryMode) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = test::makeRenderer();
-  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
-  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto r = rampRenderer(zone);
+  ASSERT_TRUE(r);
   Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 96, 72);
   s.slices = 300;
   s.resampledResolution = 48;
@@ -127,9 +137,8 @@ TEST(SurfacesGLTest, AnOpaqueBoundaryHidesTheVolumeInEveryMode) {
 TEST(SurfacesGLTest, ABandOfRowsIsExactlyThoseRowsOfTheWholeFrameInEveryMode) {
   WARPVIS_REQUIRE_GL_CONTEXT();
   auto zone = shearedBox();
-  auto r = test::makeRenderer();
-  ASSERT_TRUE(r->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
-  ASSERT_TRUE(r->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto r = rampRenderer(zone);
+  ASSERT_TRUE(r);
   Scene s = test::fittedScene(zone->bounds(), 0.0, 1.0, 96, 72);
   s.slices = 300;
   s.resampledResolution = 48;
@@ -163,9 +172,8 @@ TEST(SurfacesGLTest, ABandOfRowsIsExactlyThoseRowsOfTheWholeFrameInEveryMode) {
   // Only the band is marched: a sixth of the rows (across the volume's middle) takes under half.
   render::RendererOptions counting;
   counting.countSamples = true;
-  auto counter = test::makeRenderer(counting);
-  ASSERT_TRUE(counter->setVolume(zone, test::buildWarpOrDie(*zone, 32)));
-  ASSERT_TRUE(counter->setScalars(test::nodeField(*zone, [](const glm::dvec3& p) { return p.x / 30.0; }), 0));
+  auto counter = rampRenderer(zone, counting);
+  ASSERT_TRUE(counter);
   auto all = counter->render(s), sixth = counter->render(s, {}, RowBand{30, 12});
   ASSERT_TRUE(all && sixth);
   EXPECT_GT(all->stats.samples, 0u);
