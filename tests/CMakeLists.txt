@@ -20,7 +20,7 @@ function(warpvis_add_test name)
 endfunction()
 
 warpvis_add_test(warpvis_core_tests
-  SOURCES core/ResultTest.cpp core/LogTest.cpp core/EnvironmentTest.cpp core/CompilerTest.cpp
+  SOURCES core/ResultTest.cpp core/LogTest.cpp core/FileLockTest.cpp core/EnvironmentTest.cpp core/CompilerTest.cpp
   LIBS warpvis::warpvis_core)
 
 warpvis_add_test(warpvis_grid_tests

@@ -1,3 +1,4 @@
+#include <warpvis/core/FileLock.h>
 #include <warpvis/grid/Synthetic.h>
 #include <warpvis/warp/WarpFile.h>
 
@@ -8,6 +9,8 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <optional>
+#include <thread>
 #include <unistd.h>
 
 namespace warpvis::warp {
@@ -263,6 +266,56 @@ TEST(WarpCacheTest, UnfinishedWritesOfProcessesThatAreGoneAreRemoved) {
     EXPECT_TRUE(std::filesystem::exists(dir.path() / kept)) << kept;
   }
   EXPECT_EQ(WarpCache(dir.path() / "absent").removeStaleTemporaries(), 0u);
+}
+
+// Issue 19: daemons sharing one cache folder build a key once. Two caches asking at once (each
+// as a process would, with its own lock) give one build and one read of what it wrote, in
+// whichever order they run.
+TEST(WarpCacheTest, TwoCachesAskingForOneKeyAtOnceBuildItOnce) {
+  test::TempDir dir;
+  Fixture f;
+  std::optional<Result<WarpCache::Lookup>> a, b;
+  std::thread ta([&] { a = WarpCache(dir.path()).get(f.zone, f.params, Storage::Float32, {2000, 1, 2}); });
+  std::thread tb([&] { b = WarpCache(dir.path()).get(f.zone, f.params, Storage::Float32, {2000, 1, 2}); });
+  ta.join();
+  tb.join();
+  ASSERT_TRUE(*a && *b);
+  EXPECT_EQ(int((*a)->hit) + int((*b)->hit), 1) << "built " << 2 - int((*a)->hit) - int((*b)->hit) << " times";
+  EXPECT_EQ((*a)->warp.texture.rgba32f, (*b)->warp.texture.rgba32f);
+  EXPECT_FALSE(fs::exists(WarpCache(dir.path()).pathFor(f.zone, f.params, Storage::Float32).string() + ".lock"));
+}
+
+// While another process holds the key's lock, the cache does not build: it reads the file that
+// process publishes. A lock file its killed builder left (no holder) blocks nothing.
+TEST(WarpCacheTest, AKeyBeingBuiltElsewhereIsWaitedForAndAStaleLockFileIsNot) {
+  test::TempDir dir;
+  Fixture f;
+  WarpCache cache(dir.path());
+  const fs::path path = cache.pathFor(f.zone, f.params, Storage::Float32);
+  const fs::path lockPath = path.string() + ".lock";
+  {
+    auto taken = FileLock::acquire(lockPath);  // "another daemon" builds the key
+    ASSERT_TRUE(taken);
+    std::optional<FileLock> other(std::move(*taken));
+    std::optional<Result<WarpCache::Lookup>> got;
+    std::thread asker([&] { got = cache.get(f.zone, f.params, Storage::Float32, {2000, 1, 2}); });
+    auto w = buildWarp(f.zone, f.params);
+    ASSERT_TRUE(w);
+    StoredWarp stored = toStored(f.zone, *w, pack(*w, Storage::Float32), ErrorStats{7, 0.5, 0.1, 0.9, 1.25});
+    ASSERT_TRUE(writeWarpFile(path, stored));
+    other.reset();  // published, then lets go
+    asker.join();
+    ASSERT_TRUE(*got) << (*got).error().message;
+    EXPECT_TRUE((*got)->hit);
+    EXPECT_EQ((*got)->warp.error.max, 1.25);  // what the other one wrote, not a build of its own
+  }
+  // A stale lock file, as a builder killed with -9 leaves it.
+  fs::remove(path);
+  std::ofstream(lockPath) << "";
+  auto rebuilt = cache.get(f.zone, f.params, Storage::Float32, {2000, 1, 2});
+  ASSERT_TRUE(rebuilt);
+  EXPECT_FALSE(rebuilt->hit);
+  EXPECT_FALSE(fs::exists(lockPath));
 }
 
 TEST(WarpVtiTest, ImageDataHoldsTheLatticeAndTheDecodedValues) {

@@ -395,6 +395,7 @@ Result<ZoneWarp> DatasetStore::zoneWarp(const grid::Zone& zone, const warp::Buil
     zw.summary.errorMeanPct = lookup->warp.error.mean;
     zw.summary.errorMaxPct = lookup->warp.error.max;
     (lookup->hit ? mMetrics.warpCacheHits : mMetrics.warpCacheMisses)++;
+    if (lookup->waited) mMetrics.warpCacheWaits++;
     mMetrics.warpCacheEvictions += lookup->evicted;
   } else {
     mMetrics.warpBuildsRunning++;

@@ -87,6 +87,9 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_bytes_sent_total", "Frame bytes sent (headers included).", bytesSent);
   counter("warpvis_warp_cache_hits_total", "Warps loaded from the disk cache.", warpCacheHits);
   counter("warpvis_warp_cache_misses_total", "Warps built.", warpCacheMisses);
+  counter("warpvis_warp_cache_waits_total",
+          "Warps another process sharing the cache was building: waited for and read, not built again.",
+          warpCacheWaits);
   counter("warpvis_warp_cache_evictions_total", "Least recently used warp files removed to keep the cache bound.",
           warpCacheEvictions);
   counter("warpvis_warp_builds_cancelled_total", "Opens stopped because nobody waited for them.", warpBuildsCancelled);

@@ -1,3 +1,4 @@
+#include <warpvis/core/FileLock.h>
 #include <warpvis/core/Log.h>
 #include <warpvis/warp/WarpFile.h>
 
@@ -304,20 +305,37 @@ std::size_t WarpCache::removeStaleTemporaries() const {
   return removed;
 }
 
+std::optional<StoredWarp> WarpCache::readValid(const fs::path& path, const grid::Zone& zone, const BuildParams& params,
+                                               Storage storage) const {
+  if (!fs::exists(path)) return std::nullopt;
+  auto stored = readWarpFile(path);
+  if (stored && stored->gridHash == gridHash(zone) && stored->texture.res.voxels() == params.resolution.voxels() &&
+      stored->texture.res.nx == params.resolution.nx && stored->method == params.method &&
+      stored->texture.storage == storage) {
+    std::error_code touched;  // the LRU's "used": best effort on a read-only cache
+    fs::last_write_time(path, fs::file_time_type::clock::now(), touched);
+    return std::move(*stored);
+  }
+  log::warn("warp cache: " + (stored ? path.string() + ": does not match the request" : stored.error().message) +
+            "; rebuilding");
+  return std::nullopt;
+}
+
 Result<WarpCache::Lookup> WarpCache::get(const grid::Zone& zone, const BuildParams& params, Storage storage,
                                          const ErrorParams& error, const Progress& progress) {
   const fs::path path = pathFor(zone, params, storage);
-  if (fs::exists(path)) {
-    auto stored = readWarpFile(path);
-    if (stored && stored->gridHash == gridHash(zone) && stored->texture.res.voxels() == params.resolution.voxels() &&
-        stored->texture.res.nx == params.resolution.nx && stored->method == params.method &&
-        stored->texture.storage == storage) {
-      std::error_code touched;  // the LRU's "used": best effort on a read-only cache
-      fs::last_write_time(path, fs::file_time_type::clock::now(), touched);
-      return Lookup{std::move(*stored), true};
-    }
-    log::warn("warp cache: " + (stored ? path.string() + ": does not match the request" : stored.error().message) +
-              "; rebuilding");
+  if (auto stored = readValid(path, zone, params, storage)) return Lookup{std::move(*stored), true};
+  // One build per key among every process sharing the folder: the builder holds KEY.warp.lock
+  // until its file is published; the others wait, then read what it wrote. A lock that cannot
+  // be taken (a read-only folder) does not stop the build, only its sharing.
+  std::error_code made;
+  fs::create_directories(mFolder, made);
+  auto lock = FileLock::acquire(path.string() + ".lock", [&] {
+    log::info("warp cache: " + path.filename().string() + " is being built by another process; waiting for it");
+  });
+  if (!lock) log::warn("warp cache: " + lock.error().message + "; building without the lock");
+  if (lock && lock->waited()) {
+    if (auto stored = readValid(path, zone, params, storage)) return Lookup{std::move(*stored), true, 0, true};
   }
   auto w = buildWarp(zone, params, std::int64_t{8} << 30, progress);
   if (!w) return w.error();

@@ -35,6 +35,7 @@ struct Metrics {
   std::atomic<std::uint64_t> requestsCoalesced{0};  // scene requests superseded before rendering
   std::atomic<std::uint64_t> bytesSent{0};
   std::atomic<std::uint64_t> warpCacheHits{0}, warpCacheMisses{0}, warpCacheEvictions{0};
+  std::atomic<std::uint64_t> warpCacheWaits{0};  // hits built by another daemon sharing the cache while this one waited
   std::atomic<std::uint64_t> warpBuildsCancelled{0};  // opens nobody waited for any more
   std::atomic<std::uint64_t> gpuCacheHits{0}, gpuCacheMisses{0}, gpuEvictions{0};
   std::atomic<std::uint64_t> stepReads{0}, stepReadFailures{0};

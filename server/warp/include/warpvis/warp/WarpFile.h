@@ -56,7 +56,12 @@ class WarpCache {
     StoredWarp warp;
     bool hit = false;         // read from the cache (no build)
     std::size_t evicted = 0;  // files removed to make room for this one
+    bool waited = false;      // built by another process (a daemon sharing the folder) while this one waited
   };
+  // The stored warp when its file is valid for the request, else builds, stores and returns it.
+  // Several processes may share the folder: a key is built by one of them at a time (a FileLock
+  // on KEY.warp.lock), the others wait for its file and read it; files appear whole (written to
+  // a temporary, renamed), so a reader never sees a partial one.
   Result<Lookup> get(const grid::Zone& zone, const BuildParams& params, Storage storage,
                      const ErrorParams& error = {100'000, 1, 0}, const Progress& progress = {});
 
@@ -73,6 +78,9 @@ class WarpCache {
   std::size_t evictToLimit(const std::filesystem::path& keep = {}) const;
 
  private:
+  std::optional<StoredWarp> readValid(const std::filesystem::path& path, const grid::Zone& zone,
+                                      const BuildParams& params, Storage storage) const;
+
   std::filesystem::path mFolder;
   std::uint64_t mLimitBytes = 0;  // 0: unbounded
 };
