@@ -42,6 +42,9 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
   chromium                  # the web client's browser tests (tests/browser, playwright-core)
   clang libclang-rt-dev     # the fuzz targets (libFuzzer, scripts/fuzz.sh)
+  # deploy/ checked offline (tests/deploy): the proxy config, the Kubernetes manifests against
+  # the client's models (for /usr/bin/python3), the systemd unit (systemd-analyze)
+  haproxy python3-kubernetes python3-yaml systemd
 )
 if [ "$peers" -eq 1 ]; then
   packages+=(

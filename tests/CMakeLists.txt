@@ -131,6 +131,31 @@ add_test(NAME tool.compare_command COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/t
 set_tests_properties(tool.compare_command PROPERTIES LABELS "unit")
 set_tests_properties(tool.version tool.make_grid_and_info tool.info_without_egl_driver tool.info_plot3d
   tool.warp_command PROPERTIES LABELS "unit")
+
+# deploy/: the fleet's manifests and configs, validated offline (no cluster, no daemon, no root).
+# Debian's python3-kubernetes and python3-yaml live in the system interpreter, not in a pyenv or
+# venv python3 that may come first on PATH, hence /usr/bin only. Each test exits 77 (skipped,
+# with the reason) when its tool is not installed; scripts/install-deps.sh installs them all.
+find_program(WARPVIS_SYSTEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(WARPVIS_SYSTEM_PYTHON3)
+  set(_warpvis_deploy_python ${WARPVIS_SYSTEM_PYTHON3})
+else()
+  # No system python3: the tests still register, and skip with a message.
+  set(_warpvis_deploy_python ${BASH} -c "echo 'deploy: SKIP: no /usr/bin/python3' && exit 77" --)
+endif()
+add_test(NAME deploy.k8s_manifests COMMAND ${_warpvis_deploy_python}
+  ${CMAKE_CURRENT_SOURCE_DIR}/deploy/validate_manifests.py ${PROJECT_SOURCE_DIR}/deploy/k8s)
+add_test(NAME deploy.k8s_manifests_selftest COMMAND ${_warpvis_deploy_python}
+  ${CMAKE_CURRENT_SOURCE_DIR}/deploy/validate_manifests.py --self-test ${PROJECT_SOURCE_DIR}/deploy/k8s)
+find_program(WARPVIS_HAPROXY haproxy PATHS /usr/sbin /sbin)
+if(NOT WARPVIS_HAPROXY)
+  set(WARPVIS_HAPROXY "")  # the script then looks on PATH at test time, or skips
+endif()
+add_test(NAME deploy.haproxy_config COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_haproxy.sh ${WARPVIS_HAPROXY})
+# With warpvisd given, the example instance config's keys are compared with its --help.
+add_test(NAME deploy.systemd_unit COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_systemd.sh $<TARGET_FILE:warpvisd>)
+set_tests_properties(deploy.k8s_manifests deploy.k8s_manifests_selftest deploy.haproxy_config deploy.systemd_unit
+  PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77)
 # "end_to_end": whole runs of the product through its outermost layer (the browser on the demo, on
 # the real datasets and on a multi-zone set, the quick report). Their C++ is reached by the unit
 # and GL tests too, so the sanitizer preset leaves them out: under ASan they cost a third of CI's
@@ -157,6 +182,10 @@ if(WARPVIS_BUILD_GL_TESTS)
   set_tests_properties(tool.play_command_GLTest tool.moving_grid_GLTest PROPERTIES LABELS "gl")
   add_test(NAME tool.report_quick_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/tool/report_quick.sh $<TARGET_FILE:warpvis>)
   set_tests_properties(tool.report_quick_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
+  # Three daemons behind a real HAProxy on deploy/haproxy/haproxy.cfg: routing, a kill, a drain.
+  add_test(NAME deploy.fleet_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/fleet.sh
+           $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis> $<TARGET_FILE:warpvis-client> ${WARPVIS_HAPROXY})
+  set_tests_properties(deploy.fleet_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300 SKIP_RETURN_CODE 77)
   set_tests_properties(tool.info_GLTest daemon.serves_demo_GLTest tool.render_command_GLTest tool.render_zones_GLTest PROPERTIES LABELS "gl")
 endif()
 

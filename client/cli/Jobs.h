@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ Result<std::string> outputPath(const std::string& pattern, std::int64_t frame);
 Result<std::vector<std::int64_t>> parseSteps(const std::string& text, std::int64_t stepCount);
 
 struct RunOptions {
+  // A lost daemon (killed; draining: it says `reconnect`) is reconnected to for this long, the
+  // view restored and the job carried on (Client::setReconnect); 0: a lost daemon ends the run.
+  std::chrono::seconds reconnect{30};
   bool progress = false;  // draw a progress bar on stderr
   bool force = false;     // render frames whose file exists too
 };

@@ -24,9 +24,11 @@ int fail(int code, const std::string& message) {
   return code;
 }
 
-Result<std::unique_ptr<client::Client>> connect(const std::string& url, const std::string& token) {
+Result<std::unique_ptr<client::Client>> connect(const std::string& url, const std::string& token,
+                                                std::chrono::seconds reconnect) {
   auto c = client::Client::connect(url, token);
   if (!c) return c.error();
+  (*c)->setReconnect(reconnect);
   if (auto h = (*c)->hello(); !h) return h.error();
   return c;
 }
@@ -36,13 +38,16 @@ int runJobs(const cli::Batch& batch, const cli::RunOptions& options) {
     if (auto ok = cli::checkJob(batch.jobs[i], i); !ok) return fail(2, ok.error().message);
   }
   if (batch.url.empty()) return fail(2, "no --url (ws://HOST:PORT)");
-  auto c = connect(batch.url, batch.token);
+  auto c = connect(batch.url, batch.token, options.reconnect);
   if (!c) return fail(1, c.error().message);
   for (std::size_t i = 0; i < batch.jobs.size(); ++i) {
     auto r = cli::runJob(**c, batch.jobs[i], i, options);
     if (!r) return fail(1, r.error().message);
     std::cerr << "warpvis-client: job " << i + 1 << ": " << r->written << " frames written, " << r->skipped
               << " already there, " << r->seconds << " s\n";
+  }
+  if ((*c)->reconnects() > 0) {
+    std::cerr << "warpvis-client: reconnected " << (*c)->reconnects() << " time(s), the view restored each time\n";
   }
   return 0;
 }
@@ -52,9 +57,14 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   std::string url, token;
   bool progress = false, noProgress = false, force = false;
+  int reconnectSeconds = 30;
   auto common = [&](CLI::App* sub) {
     sub->add_option("--url", url, "The daemon: ws://HOST:PORT[?token=T]");
     sub->add_option("--token", token, "Access token (or in the URL)");
+    sub->add_option("--reconnect", reconnectSeconds,
+                    "Seconds to keep reconnecting to a lost daemon (killed, or draining behind a fleet's proxy), "
+                    "restoring the view and carrying on (0: a lost daemon ends the run)")
+        ->check(CLI::Range(0, 3600));
   };
 
   auto* list = app.add_subcommand("list", "List the daemon's datasets");
@@ -107,10 +117,11 @@ int run(int argc, char** argv) {
   cli::RunOptions options;
   options.progress = !noProgress && (progress || isatty(2));
   options.force = force;
+  options.reconnect = std::chrono::seconds(reconnectSeconds);
 
   if (list->parsed()) {
     if (url.empty()) return fail(2, "no --url (ws://HOST:PORT)");
-    auto c = connect(url, token);
+    auto c = connect(url, token, std::chrono::seconds(0));
     if (!c) return fail(1, c.error().message);
     auto l = (*c)->list();
     if (!l) return fail(1, l.error().message);

@@ -47,6 +47,7 @@ let opening = null; // a token while an open is under way
 let inflight = null; // {id, at}: the scene request not yet answered
 let dirty = false; // the view changed since the last scene was sent
 let reconnects = 0;
+let routed = false; // the session ended to move to the dataset's daemon (Connection.route)
 // The daemon's render + readback + encode per pixel, smoothed, of reduced (drag) frames and of
 // stills (which sample the rays about 3× as densely).
 const msPerPixel = { drag: 0, still: 0 };
@@ -57,7 +58,7 @@ let playMsPerPixel = 0;
 let playAdjustedAt = 0;
 let sessions = 0;
 
-const conn = new Connection(socketUrl(location));
+const conn = new Connection((dataset) => socketUrl(location, dataset));
 const display = new Display($('view'));
 const scalarBar = new ScalarBar($('scalar-bar'));
 const orientation = new OrientationAxes($('orientation'));
@@ -317,6 +318,13 @@ async function openDataset(name, { restore = false, reset = false } = {}) {
   inflight = null;
   view.dataset = name;
   $('dataset').value = name;
+  // A session for another dataset moves to a socket for this one (a fleet routes on it); the new
+  // session opens view.dataset, keeping the view.
+  if (conn.route(name)) {
+    opening = null;
+    routed = true;
+    return;
+  }
   showProgress(`Opening ${name}…`);
   const request = { type: 'open', dataset: name };
   if (restore && view.field) request.field = view.field;
@@ -435,7 +443,8 @@ $('zones-none').addEventListener('click', () => setAllZones(true));
 
 async function startSession() {
   sessions += 1;
-  if (sessions > 1) reconnects += 1;
+  if (sessions > 1 && !routed) reconnects += 1; // a move to the dataset's daemon is not a reconnect
+  routed = false;
   display.resetSequence();
   inflight = null;
   try {

@@ -12,19 +12,29 @@ import { parseFrameHeader } from './protocol.js';
 
 const BACKOFF_MS = [250, 500, 1000, 2000, 4000, 8000];
 
-export function socketUrl(pageLocation) {
+// The socket's URL: the token of the page's URL and, when given, the dataset the session opens
+// (`?dataset=`: a fleet's proxy routes on it, so a dataset's sessions share one daemon).
+export function socketUrl(pageLocation, dataset) {
   const url = new URL('ws', pageLocation);
   url.protocol = url.protocol === 'https:' ? 'wss:' : 'ws:';
   url.hash = '';
+  const params = new URLSearchParams();
   const token = new URLSearchParams(pageLocation.search).get('token');
-  url.search = token ? `?token=${encodeURIComponent(token)}` : '';
+  if (token) params.set('token', token);
+  if (dataset) params.set('dataset', dataset);
+  const query = params.toString();
+  url.search = query ? `?${query}` : '';
   return url.href;
 }
 
 export class Connection extends EventTarget {
-  constructor(url) {
+  // `urlFor(dataset)`: the socket URL for a dataset (socketUrl bound to the page).
+  constructor(urlFor) {
     super();
-    this.url = url;
+    this.urlFor = urlFor;
+    this.dataset = null;
+    this.url = urlFor(null);
+    this.moving = false; // the close in progress is a move (route, reconnect notice), not a loss
     this.ws = null;
     this.nextId = 1;
     this.attempt = 0;
@@ -60,7 +70,11 @@ export class Connection extends EventTarget {
       this.failPending(new Error('the connection to the daemon closed'));
       const reason = closeReason(event);
       if (this.stopped) this.setState('closed', { reason });
-      else this.scheduleReconnect(reason);
+      else if (this.moving) {
+        this.moving = false;
+        this.attempt = 0;
+        this.timer = setTimeout(() => this.connect(), this.moveAfterMs ?? 0);
+      } else this.scheduleReconnect(reason);
     };
     ws.onerror = () => {}; // onclose follows with the details a browser gives
   }
@@ -82,6 +96,25 @@ export class Connection extends EventTarget {
       this.attempt = 0;
       this.connect();
     }
+  }
+
+  // The session is for `dataset` from now on: when the socket was for another one, it moves to a
+  // socket for this one (routed by the proxy) and 'open' follows there; returns true then.
+  route(dataset) {
+    if (dataset === this.dataset) return false;
+    this.dataset = dataset;
+    this.url = this.urlFor(dataset);
+    if (!this.ws) return false; // the next connect uses the new URL
+    this.moveNow(0, 'moving to the daemon of the dataset');
+    return true;
+  }
+
+  // Closes the socket and connects again after `afterMs` (no back-off): a route, or the daemon's
+  // `reconnect` (it drains: through the proxy, another daemon takes the session).
+  moveNow(afterMs, reason) {
+    this.moving = true;
+    this.moveAfterMs = afterMs;
+    this.ws.close(4001, reason);
   }
 
   get isOpen() {
@@ -155,6 +188,11 @@ export class Connection extends EventTarget {
     } catch {
       return;
     }
+    if (message.type === 'reconnect' && this.ws) {
+      this.moveNow(message.after_ms ?? 0, 'the daemon is draining');
+      this.dispatchEvent(new CustomEvent('message', { detail: message }));
+      return;
+    }
     const p = message.id !== null && message.id !== undefined ? this.pending.get(message.id) : undefined;
     if (p) {
       if (message.type === 'error') {
@@ -180,6 +218,7 @@ function closeReason(event) {
     case 1011: return 'the daemon hit an internal error';
     case 1013: return 'the daemon has too many sessions; trying again later';
     case 4000: return 'dropped';
+    case 4001: return event.reason || 'moved';
     default: return event.reason || `closed (code ${event.code})`;
   }
 }

@@ -156,7 +156,8 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
     "histogram",
     "stats",
     "error",
-    "published"
+    "published",
+    "reconnect"
   ],
   "publish": {
     "fields": [

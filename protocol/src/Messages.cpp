@@ -27,8 +27,8 @@ const CodeName kCodes[] = {
     {ErrorCode::Unavailable, "unavailable"},          {ErrorCode::Internal, "internal"},
 };
 
-const char* const kServerTypes[] = {"hello",     "datasets", "progress", "opened",   "play_state",
-                                    "histogram", "stats",    "error",    "published"};
+const char* const kServerTypes[] = {"hello",     "datasets", "progress", "opened",    "play_state",
+                                    "histogram", "stats",    "error",    "published", "reconnect"};
 
 json withId(json j, const char* type, std::optional<std::int64_t> id) {
   j["type"] = type;
@@ -223,6 +223,11 @@ json playStateJson(std::optional<std::int64_t> id, const PlayState& s) {
   return withId({{"playing", s.playing}, {"fps", s.fps}, {"step", s.step}}, "play_state", id);
 }
 
+json reconnectJson(const Reconnect& r) {
+  return withId({{"reason", r.reason}, {"after_ms", r.afterMs}, {"close_in_ms", r.closeInMs}}, "reconnect",
+                std::nullopt);
+}
+
 json histogramJson(std::optional<std::int64_t> id, const Histogram& h) {
   json j{{"field", h.field},   {"step", h.step},           {"lo", h.lo}, {"hi", h.hi}, {"log", h.log},
          {"counts", h.counts}, {"non_finite", h.nonFinite}};
@@ -385,6 +390,16 @@ Result<Published> publishedFromJson(const json& j) {
     p.generation = r.integer("generation", 0).value_or(0);
     p.unchanged = r.boolean("unchanged").value_or(false);
     return p;
+  });
+}
+
+Result<Reconnect> reconnectFromJson(const json& j) {
+  return readMessage(j, "reconnect", [](ObjectReader& r) {
+    Reconnect m;
+    m.reason = requiredString(r, "reason");
+    m.afterMs = r.integer("after_ms", 0).value_or(0);
+    m.closeInMs = r.integer("close_in_ms", 0).value_or(0);
+    return m;
   });
 }
 

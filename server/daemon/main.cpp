@@ -46,7 +46,7 @@ int run(int argc, char** argv) {
   std::string dataRoot, datasetFile, demoDir = "warpvis-demo", warpCache, eglDevice = "auto", logLevel;
   bool insecure = false, glDebug = false;
   std::size_t gpuMiB = 4096, stepCacheMiB = 1024, warpCacheMiB = 4096;
-  int sessionIdle = 3600, stopTimeout = 5;
+  int sessionIdle = 3600, stopTimeout = 5, drainSeconds = 10;
   app.set_config("--config", "", "Read options from a TOML/INI file (same names as the flags)");
   app.add_option("--data-root", dataRoot, "Serve every dataset found under this folder");
   app.add_option("--dataset", datasetFile, "Serve this one dataset file instead (any format warpvis reads)");
@@ -90,6 +90,10 @@ int run(int argc, char** argv) {
   app.add_option("--stop-timeout", stopTimeout,
                  "Seconds SIGTERM/SIGINT waits for a frame or warp build in progress before the process exits "
                  "anyway (sessions are told first; a second signal exits at once)")
+      ->check(CLI::Range(0, 3600));
+  app.add_option("--drain-seconds", drainSeconds,
+                 "Seconds SIGTERM/SIGINT gives connected clients to move to another daemon before the stop: they "
+                 "are told to reconnect, frames in flight still arrive, new sessions and /readyz get 503 (0: none)")
       ->check(CLI::Range(0, 3600));
   app.add_option("--encoder-threads", o.render.encoderThreads, "JPEG encoder threads");
   app.add_option("--egl-device", eglDevice, "EGL device: auto, hardware, software or an index");
@@ -169,16 +173,18 @@ int run(int argc, char** argv) {
   int sig = 0;
   sigwait(&stopSignals, &sig);
   log::info(std::string("stopping on signal ") + std::to_string(sig));
+  // First the drain (Daemon::drain): clients are told to reconnect — behind a fleet's proxy they
+  // move to another daemon — and leave, usually long before --drain-seconds. Then the stop.
   // Shutdown in bounded time: a frame being drawn or a warp task cannot be cut midway, and one
   // may run for minutes, so a watchdog ends the process when stop() has not returned within
   // --stop-timeout, or at once on a second signal. Nothing is lost by that: sessions were told
   // (stop() closes them first) and warp-cache writes are atomic (a temporary file, renamed; the
   // next start removes the leftover).
-  std::thread([stopSignals, stopTimeout] {
+  std::thread([stopSignals, stopTimeout, drainSeconds] {
     // sigtimedwait returns early (EINTR) when another signal interrupts it (the sanitizers'
     // runtimes send some): wait again for what is left, so only a timeout or a second stop
     // signal ends the process early.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(stopTimeout);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(drainSeconds + stopTimeout);
     siginfo_t info;
     int again = -1;
     for (;;) {
@@ -190,10 +196,15 @@ int run(int argc, char** argv) {
       if (again > 0 || errno != EINTR) break;
     }
     log::warn(again > 0 ? std::string("second stop signal: exiting now")
-                        : "stop did not finish within --stop-timeout " + std::to_string(stopTimeout) +
+                        : "stop did not finish within --drain-seconds " + std::to_string(drainSeconds) +
+                              " + --stop-timeout " + std::to_string(stopTimeout) +
                               " s (a frame or warp build still running): exiting now");
     std::_Exit(0);
   }).detach();
+  if (drainSeconds > 0) {
+    const std::size_t left = (*d)->drain(std::chrono::seconds(drainSeconds));
+    if (left > 0) log::info("drained: " + std::to_string(left) + " sessions still open are closed now");
+  }
   (*d)->stop();
   return 0;
 }

@@ -247,6 +247,7 @@ TEST(ProtocolConformanceTest, EveryExampleInProtocolMdIsValid) {
     if (type == "stats" && j.contains("stats")) isMessage = true;
     if (type == "error") isMessage = bool(errorFromJson(j));
     if (type == "published") isMessage = bool(publishedFromJson(j));
+    if (type == "reconnect") isMessage = bool(reconnectFromJson(j));
     EXPECT_TRUE(isRequest || isMessage) << "PROTOCOL.md example is neither a valid request nor message:\n" << text;
     (isMessage ? messages : requests).insert(type);
     static_cast<void>(direction);

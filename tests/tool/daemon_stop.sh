@@ -44,7 +44,7 @@ start_heavy_frame() {
 }
 
 # 1. One SIGTERM, --stop-timeout 2: out within 2 s and the margin of the 2 s session close.
-start_heavy_frame --stop-timeout 2 --band-samples 0
+start_heavy_frame --drain-seconds 0 --stop-timeout 2 --band-samples 0
 t0=$(date +%s%N)
 kill -TERM "$pid"
 status=0
@@ -53,10 +53,10 @@ elapsed=$(( ($(date +%s%N) - t0) / 1000000 ))
 cat "$dir/out.log"
 echo "stopped in $elapsed ms with status $status"
 [ "$status" = 0 ]
-grep -q 'stop did not finish within --stop-timeout 2 s' "$dir/out.log"
+grep -q 'stop did not finish within --drain-seconds 0 + --stop-timeout 2 s' "$dir/out.log"
 
 # 2. A second signal exits at once, whatever --stop-timeout says.
-start_heavy_frame --stop-timeout 3600 --band-samples 0
+start_heavy_frame --drain-seconds 0 --stop-timeout 3600 --band-samples 0
 t0=$(date +%s%N)
 kill -TERM "$pid"
 sleep 1
@@ -69,7 +69,7 @@ grep -q 'second stop signal: exiting now' "$dir/out.log"
 
 # 3. In bands (2 rows of 2048 a band here), one SIGTERM with a long --stop-timeout: the render
 # thread stops after its band and the process exits by itself, neither watchdog nor second signal.
-start_heavy_frame --stop-timeout 3600
+start_heavy_frame --drain-seconds 0 --stop-timeout 3600
 t0=$(date +%s%N)
 kill -TERM "$pid"
 status=0

@@ -1,5 +1,8 @@
 #include <warpvis/client/Client.h>
 
+#include <algorithm>
+#include <thread>
+
 namespace warpvis::client {
 
 using nlohmann::json;
@@ -21,7 +24,91 @@ Error errorOf(const json& message) {
 Result<std::unique_ptr<Client>> Client::connect(const Endpoint& endpoint, std::chrono::milliseconds timeout) {
   auto c = Connection::connect(endpoint, timeout);
   if (!c) return c.error();
-  return std::unique_ptr<Client>(new Client(std::move(*c)));
+  return std::unique_ptr<Client>(new Client(std::move(*c), endpoint));
+}
+
+namespace {
+
+// Scene keys whose value is all there is to them: a later update that sets one makes the earlier
+// ones moot. The others (zones, size, camera, view, fit) feed the camera's fitting, which depends
+// on the order they came in, so they are replayed as they were.
+void dropSuperseded(protocol::SceneUpdate& e, const protocol::SceneUpdate& u) {
+  const auto drop = [](auto& earlier, const auto& later) {
+    if (later) earlier.reset();
+  };
+  drop(e.field, u.field), drop(e.step, u.step), drop(e.transfer, u.transfer), drop(e.mode, u.mode);
+  drop(e.filter, u.filter), drop(e.scalarPrecision, u.scalarPrecision), drop(e.sampleDistance, u.sampleDistance);
+  drop(e.opacityUnitDistance, u.opacityUnitDistance), drop(e.slices, u.slices), drop(e.resampled, u.resampled);
+  drop(e.background, u.background), drop(e.surfaces, u.surfaces), drop(e.outline, u.outline);
+  drop(e.shading, u.shading), drop(e.scalarBar, u.scalarBar), drop(e.quality, u.quality), drop(e.follow, u.follow);
+}
+
+bool isEmpty(const protocol::SceneUpdate& e) {
+  return !e.field && !e.zones && !e.step && !e.camera && !e.view && !e.fit && !e.transfer && !e.size && !e.mode &&
+         !e.filter && !e.scalarPrecision && !e.sampleDistance && !e.opacityUnitDistance && !e.slices && !e.resampled &&
+         !e.background && !e.surfaces && !e.outline && !e.shading && !e.scalarBar && !e.quality && !e.follow;
+}
+
+bool isReconnectNotice(const Message& m) {
+  const auto* j = std::get_if<json>(&m);
+  return j && j->value("type", "") == "reconnect";
+}
+
+}  // namespace
+
+void Client::logScene(const protocol::SceneUpdate& update) {
+  for (protocol::SceneUpdate& e : mSceneLog) dropSuperseded(e, update);
+  std::erase_if(mSceneLog, isEmpty);
+  mSceneLog.push_back(update);
+}
+
+void Client::noteMessage(const Message& m) {
+  if (isReconnectNotice(m)) mReconnectAsked = true;
+}
+
+bool Client::shouldRestore() const {
+  return mReconnectWithin.count() > 0 && (mReconnectAsked || !mConnection->isOpen());
+}
+
+Result<void> Client::connectAgain(const std::string& dataset, const std::string& why) {
+  Endpoint e = mEndpoint;
+  e.dataset = dataset;
+  mConnection->close();
+  const auto deadline = std::chrono::steady_clock::now() + mReconnectWithin;
+  auto wait = std::chrono::milliseconds(50);
+  for (;;) {
+    // A draining daemon (or a proxy that has not seen it go) refuses with 503: try again.
+    auto c = Connection::connect(e, std::chrono::seconds(5));
+    if (c) {
+      mConnection = std::move(*c);
+      mEndpoint = e;
+      mReconnectAsked = false;
+      return {};
+    }
+    if (mReconnectWithin.count() == 0 || std::chrono::steady_clock::now() + wait > deadline) {
+      return makeError(c.error().code, "reconnecting (" + why + "): " + c.error().message);
+    }
+    std::this_thread::sleep_for(wait);
+    wait = std::min(wait * 2, std::chrono::milliseconds(1000));
+  }
+}
+
+Result<std::optional<std::int64_t>> Client::restore(const std::string& why) {
+  if (auto ok = connectAgain(mLastOpen ? mLastOpen->dataset : mEndpoint.dataset, why); !ok) return ok.error();
+  ++mReconnects;
+  if (!mLastOpen) return std::optional<std::int64_t>();
+  auto id = mConnection->send({std::nullopt, *mLastOpen});
+  if (!id) return id.error();
+  auto opened = mConnection->waitFor(*id, mTimeout);
+  if (!opened) return opened.error();
+  if (isError(*opened)) return errorOf(std::get<json>(*opened));
+  std::optional<std::int64_t> last;
+  for (const protocol::SceneUpdate& u : mSceneLog) {
+    auto sent = mConnection->send({std::nullopt, u});
+    if (!sent) return sent.error();
+    last = *sent;
+  }
+  return last;
 }
 
 Result<std::unique_ptr<Client>> Client::connect(const std::string& url, const std::string& token) {
@@ -56,6 +143,13 @@ Result<std::vector<protocol::DatasetSummary>> Client::list() {
 }
 
 Result<protocol::Opened> Client::open(const protocol::Open& request, const ProgressFn& progress) {
+  // Routed: a connection for another dataset (or none named) moves to one for this dataset, so a
+  // fleet's proxy sends it to the daemon of this dataset. One daemon: a new handshake, ~1 ms.
+  if (request.dataset != mEndpoint.dataset) {
+    if (auto ok = connectAgain(request.dataset, "routing to " + request.dataset); !ok) return ok.error();
+  }
+  mLastOpen = request;
+  mSceneLog.clear();
   auto j = answerJson(request, [&](const Message& m) {
     const auto* pj = std::get_if<json>(&m);
     if (!progress || !pj || pj->value("type", "") != "progress") return;
@@ -66,9 +160,27 @@ Result<protocol::Opened> Client::open(const protocol::Open& request, const Progr
 }
 
 Result<Frame> Client::scene(const protocol::SceneUpdate& update) {
-  auto id = mConnection->send({std::nullopt, update});
-  if (!id) return id.error();
-  auto m = mConnection->waitFor(*id, mTimeout);
+  logScene(update);
+  std::optional<std::int64_t> id;
+  if (shouldRestore()) {
+    auto last = restore("the daemon asked");
+    if (!last) return last.error();
+    id = *last;
+  } else if (auto sent = mConnection->send({std::nullopt, update})) {
+    id = *sent;
+  } else if (mReconnectWithin.count() == 0) {
+    return sent.error();
+  }
+  auto m = id ? mConnection->waitFor(*id, mTimeout, [&](const Message& o) { noteMessage(o); })
+              : Result<Message>(makeError(ErrorCode::Unavailable, "the connection is closed"));
+  // Lost before the frame came (the daemon was killed, or closed after its drain): the frame of
+  // the restored view on a new connection answers instead.
+  if (!m && mReconnectWithin.count() > 0) {
+    auto last = restore(m.error().message);
+    if (!last) return last.error();
+    if (!*last) return makeError(ErrorCode::Internal, "scene: nothing to replay after reconnecting");
+    m = mConnection->waitFor(**last, mTimeout, [&](const Message& o) { noteMessage(o); });
+  }
   if (!m) return m.error();
   if (auto* f = std::get_if<Frame>(&*m)) return std::move(*f);
   if (isError(*m)) return errorOf(std::get<json>(*m));
@@ -76,14 +188,38 @@ Result<Frame> Client::scene(const protocol::SceneUpdate& update) {
 }
 
 Result<std::size_t> Client::play(const protocol::Play& request, const std::function<bool(const Frame&)>& onFrame) {
+  if (shouldRestore()) {
+    if (auto r = restore("the daemon asked"); !r) return r.error();
+  }
   auto id = mConnection->send({std::nullopt, request});
-  if (!id) return id.error();
+  if (!id && mReconnectWithin.count() == 0) return id.error();
   std::size_t frames = 0;
+  std::optional<std::int64_t> lastStep;
+  protocol::Play resumed = request;
   for (;;) {
-    auto m = mConnection->read(mTimeout);
+    auto m = id ? mConnection->read(mTimeout) : Result<Message>(id.error());
+    // Asked to move (a drain): at once, not when the daemon closes — playback frames never end.
+    if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
+      m = makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
+    }
+    if (!m && mReconnectWithin.count() > 0) {
+      // Lost mid-playback: the view back on a new connection, playback from the next step.
+      if (auto r = restore(m.error().message); !r) return r.error();
+      if (lastStep) {
+        const std::int64_t next = *lastStep + resumed.stride;
+        const bool past = resumed.last && (resumed.stride > 0 ? next > *resumed.last : next < *resumed.last);
+        if (past && !resumed.loop) return frames;
+        if (!past) resumed.first = next;
+      }
+      id = mConnection->send({std::nullopt, resumed});
+      if (!id) return id.error();
+      continue;
+    }
     if (!m) return m.error();
+    noteMessage(*m);
     if (auto* f = std::get_if<Frame>(&*m)) {
       if (f->header.requestId != *id) continue;
+      lastStep = f->header.step;
       ++frames;
       if (!onFrame(*f)) {
         if (auto p = pause(); !p) return p.error();
@@ -114,7 +250,16 @@ Result<Frame> Client::nextFrame(std::chrono::milliseconds timeout) {
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return makeError(ErrorCode::Unavailable, "no frame in time");
     auto m = mConnection->read(left);
+    if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
+      m = makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
+    }
+    if (!m && mReconnectWithin.count() > 0) {
+      // A follower that lost its daemon: the view (and its `follow`) back on a new connection.
+      if (auto r = restore(m.error().message); !r) return r.error();
+      continue;
+    }
     if (!m) return m.error();
+    noteMessage(*m);
     if (auto* f = std::get_if<Frame>(&*m)) return std::move(*f);
     if (isError(*m)) return errorOf(std::get<json>(*m));
   }

@@ -8,12 +8,33 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <algorithm>
+#include <cctype>
+
 namespace warpvis::client {
 
 namespace beast = boost::beast;
 namespace websocket = beast::websocket;
 namespace net = boost::asio;
 using tcp = net::ip::tcp;
+
+namespace {
+
+std::string urlDecode(const std::string& in) {
+  std::string out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (in[i] == '%' && i + 2 < in.size() && std::isxdigit(static_cast<unsigned char>(in[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(in[i + 2]))) {
+      out += static_cast<char>(std::stoi(in.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += in[i] == '+' ? ' ' : in[i];
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 Result<Endpoint> parseUrl(const std::string& url) {
   Endpoint e;
@@ -43,8 +64,30 @@ Result<Endpoint> parseUrl(const std::string& url) {
   } catch (const std::exception&) {
     return makeError(ErrorCode::InvalidArgument, "url '" + url + "': bad port");
   }
-  if (query.rfind("token=", 0) == 0) e.token = query.substr(6);
+  for (std::size_t at = 0; at <= query.size();) {
+    const std::size_t end = std::min(query.find('&', at), query.size());
+    const std::string pair = query.substr(at, end - at);
+    if (pair.rfind("token=", 0) == 0) e.token = pair.substr(6);
+    if (pair.rfind("dataset=", 0) == 0) e.dataset = urlDecode(pair.substr(8));
+    at = end + 1;
+  }
   return e;
+}
+
+std::string upgradeTarget(const Endpoint& e) {
+  if (e.dataset.empty()) return e.path;
+  std::string out = e.path + "?dataset=";
+  static const char* hex = "0123456789ABCDEF";
+  for (unsigned char c : e.dataset) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~' || c == '/') {
+      out += static_cast<char>(c);
+    } else {
+      out += '%';
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
 }
 
 Result<image::Image> Frame::decode() const {
@@ -98,7 +141,7 @@ Result<std::unique_ptr<Connection>> Connection::connect(const Endpoint& e, std::
   impl->ws.read_message_max(std::size_t{1} << 30);
   websocket::response_type response;
   bool done = false;
-  impl->ws.async_handshake(response, e.host + ":" + std::to_string(e.port), e.path, [&](beast::error_code c) {
+  impl->ws.async_handshake(response, e.host + ":" + std::to_string(e.port), upgradeTarget(e), [&](beast::error_code c) {
     ec = c;
     done = true;
   });

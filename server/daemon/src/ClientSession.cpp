@@ -151,6 +151,8 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Open& open) {
+  // Which daemon of a fleet serves which dataset is read off this line (tests/deploy/fleet.sh).
+  log::info("session " + std::to_string(mSlot) + " opens '" + open.dataset + "'");
   WarpRequest warp;
   warp.voxels = open.warpVoxels.value_or(mContext.store.options().defaultWarpVoxels);
   if (open.warpMethod) {

@@ -9,6 +9,10 @@ namespace warpvis::daemon {
 
 using nlohmann::json;
 
+namespace {
+constexpr const char* kDrainingRefusal = "the daemon is draining (stopping): reconnect to be served by another";
+}  // namespace
+
 Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   std::unique_ptr<Daemon> d(new Daemon());
   d->mOptions = options;
@@ -60,6 +64,7 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   Daemon* self = d.get();
   std::map<std::string, service::Handler> routes;
   routes["/healthz"] = [] { return service::HttpResponse{200, "text/plain; charset=utf-8", "ok\n"}; };
+  routes["/readyz"] = [self] { return self->readiness(); };
   routes["/metrics"] = [self] {
     return service::HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", self->mMetrics.prometheusText()};
   };
@@ -86,8 +91,13 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   }
   ws.textMessageLimit = options.maxMessageBytes;  // longer requests are refused without being held whole
   ws.idleTimeout = options.sessionIdle;
+  ws.refuseBeforeUpgrade = [self]() -> std::string { return self->mDraining.load() ? kDrainingRefusal : ""; };
   ws.accept = [self](std::shared_ptr<service::WsConnection> connection, const service::WsRequestInfo& info,
                      std::string& refusal) -> std::shared_ptr<service::WsSession> {
+    if (self->mDraining.load()) {
+      refusal = kDrainingRefusal;
+      return nullptr;
+    }
     if (self->mMetrics.sessions.load() >= static_cast<std::int64_t>(self->mOptions.maxSessions)) {
       refusal = "the daemon serves at most " + std::to_string(self->mOptions.maxSessions) + " sessions";
       return nullptr;
@@ -117,6 +127,42 @@ std::uint16_t Daemon::port() const {
 
 const egl::ContextInfo& Daemon::renderer() const {
   return mRender->contextInfo();
+}
+
+service::HttpResponse Daemon::readiness() const {
+  const std::int64_t sessions = mMetrics.sessions.load();
+  const bool draining = mDraining.load();
+  const bool ready = !draining && sessions < static_cast<std::int64_t>(mOptions.maxSessions);
+  const json body{{"ready", ready},
+                  {"draining", draining},
+                  {"sessions", sessions},
+                  {"max_sessions", mOptions.maxSessions},
+                  {"gpu_memory_bytes", mMetrics.gpuResidentBytes.load()},
+                  {"gpu_budget_bytes", mOptions.render.gpuBudgetBytes},
+                  {"render_queue", mRender->scheduler().queued()}};
+  return service::HttpResponse{ready ? 200u : 503u, "application/json", body.dump() + "\n"};
+}
+
+std::size_t Daemon::drain(std::chrono::milliseconds grace) {
+  if (!mHttp) return 0;
+  const bool already = mDraining.exchange(true);
+  if (!already) {
+    std::vector<std::shared_ptr<service::WsConnection>> open;
+    {
+      std::lock_guard lock(mSessionsMutex);
+      for (auto& w : mConnections)
+        if (auto c = w.lock()) open.push_back(std::move(c));
+    }
+    const std::string notice = protocol::reconnectJson({"draining", 0, grace.count()}).dump();
+    for (auto& c : open) c->sendText(notice);
+    log::info("draining: " + std::to_string(open.size()) + " sessions told to reconnect; new sessions refused");
+  }
+  // Sessions end as their clients leave (each closes after the frames it waits for).
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (mMetrics.sessions.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return static_cast<std::size_t>(std::max<std::int64_t>(mMetrics.sessions.load(), 0));
 }
 
 void Daemon::stop() {

@@ -176,6 +176,15 @@ std::optional<std::size_t> FrameScheduler::pause(std::uint64_t session) {
   return it->second->playStep;
 }
 
+std::size_t FrameScheduler::queued() const {
+  std::lock_guard lock(mMutex);
+  std::size_t n = 0;
+  for (const auto& [id, slot] : mSlots) {
+    n += (slot->pending || slot->banded ? 1 : 0) + static_cast<std::size_t>(slot->encoding.load());
+  }
+  return n;
+}
+
 FrameScheduler::Counters FrameScheduler::counters() const {
   std::lock_guard lock(mMutex);
   return mCounters;

@@ -51,6 +51,7 @@ Result<GlFrameRenderer::Volume*> GlFrameRenderer::volumeOf(const OpenedDataset& 
   auto volume = std::make_unique<Volume>(Volume{std::move(*renderer), 0});
   Volume* held = volume.get();
   mMetrics.gpuEvictions += mVolumes.insert(dataset.id, std::move(volume), estimateBytes(dataset));
+  mMetrics.gpuResidentBytes = static_cast<std::int64_t>(mVolumes.bytes());
   return held;
 }
 

@@ -120,6 +120,9 @@ std::string Metrics::prometheusText() const {
     << warpBuildsRunning.load() << '\n';
   s << "# HELP warpvis_sessions Open sessions.\n# TYPE warpvis_sessions gauge\nwarpvis_sessions " << sessions.load()
     << '\n';
+  s << "# HELP warpvis_gpu_resident_bytes Volumes (warps and scalars) held on the GPU.\n"
+       "# TYPE warpvis_gpu_resident_bytes gauge\nwarpvis_gpu_resident_bytes "
+    << gpuResidentBytes.load() << '\n';
   s << renderSeconds.text("warpvis_render_seconds", "GPU render time per frame (upload, draw, readback).")
     << encodeSeconds.text("warpvis_encode_seconds", "Image encode time per frame.")
     << queueSeconds.text("warpvis_queue_seconds", "Time a request waited for the render thread.")

@@ -9,6 +9,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <thread>
 #include <vector>
@@ -175,7 +176,8 @@ class Session : public std::enable_shared_from_this<Session> {
                                req.version(), false));
     }
     if (isWebSocket) return upgrade();
-    if (isRoute && path != "/healthz" &&
+    const auto& open = mServer.options.publicRoutes;
+    if (isRoute && std::find(open.begin(), open.end(), path) == open.end() &&
         !tokenMatches(mServer.options.token, req[http::field::authorization], target)) {
       auto res = makeResponse(401, "text/plain; charset=utf-8",
                               "a token is required (Authorization: Bearer or ?token=)\n", req.version(), false);
@@ -211,6 +213,9 @@ class Session : public std::enable_shared_from_this<Session> {
     }
     if (!tokenMatches(mServer.options.token, req[http::field::authorization], req.target())) {
       return refuse(401, "a token is required (Authorization: Bearer or ?token=)");
+    }
+    if (mServer.webSocket->refuseBeforeUpgrade) {
+      if (std::string why = mServer.webSocket->refuseBeforeUpgrade(); !why.empty()) return refuse(503, why);
     }
     WsRequestInfo info{remote(), std::string(req.target())};
     auto connection = std::make_shared<detail::WsConnectionImpl>(std::move(mStream), *mServer.webSocket, info.remote);

@@ -295,7 +295,17 @@ struct Published {
   bool unchanged = false;       // a grid equal to the current one (a reconnecting publisher)
 };
 
+// The daemon is going away (a drain: SIGTERM, a rolling restart): the client should reconnect
+// now (through the proxy it came by, which sends it to another daemon) and restore its view
+// there. Frames already in flight still arrive before the daemon closes the connection.
+struct Reconnect {
+  std::string reason;          // "draining"
+  std::int64_t afterMs = 0;    // wait this long before reconnecting (spreads a fleet's clients)
+  std::int64_t closeInMs = 0;  // the daemon closes the connection after at most this long
+};
+
 nlohmann::json helloJson(std::optional<std::int64_t> id, const HelloReply& reply);
+nlohmann::json reconnectJson(const Reconnect& reconnect);
 nlohmann::json publishedJson(std::optional<std::int64_t> id, const Published& published);
 nlohmann::json datasetsJson(std::optional<std::int64_t> id, const std::vector<DatasetSummary>& datasets);
 nlohmann::json progressJson(std::optional<std::int64_t> id, const Progress& progress);
@@ -316,6 +326,7 @@ Result<PlayState> playStateFromJson(const nlohmann::json& j);
 Result<Histogram> histogramFromJson(const nlohmann::json& j);
 Result<ProtocolError> errorFromJson(const nlohmann::json& j);
 Result<Published> publishedFromJson(const nlohmann::json& j);
+Result<Reconnect> reconnectFromJson(const nlohmann::json& j);
 
 // ---------------------------------------------------------------------------------------------
 // The binary frame: a 72-byte little-endian header, then `payloadBytes` of JPEG or PNG.

@@ -10,6 +10,7 @@
 #include <deque>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace warpvis::client {
@@ -26,6 +27,15 @@ class Client {
 
   // The wait for any one answer (a warp build can take minutes on a big grid).
   void setTimeout(std::chrono::milliseconds timeout) { mTimeout = timeout; }
+
+  // Reconnection (a fleet: the daemon was killed, or drains and sends `reconnect`): when the
+  // connection is lost, or the daemon asked, scene(), play() and nextFrame() connect again
+  // (backing off from 50 ms to 1 s, for at most `within`), restore the view — the last open,
+  // then the scene updates since, replayed in order — and carry on: scene() returns the frame of
+  // the restored view, play() resumes at the step after the last one it had. 0 (the default): off,
+  // a lost connection is an error. reconnects() counts them.
+  void setReconnect(std::chrono::milliseconds within) { mReconnectWithin = within; }
+  std::size_t reconnects() const { return mReconnects; }
 
   Result<protocol::HelloReply> hello(const std::string& clientName = "warpvis-client");
   Result<std::vector<protocol::DatasetSummary>> list();
@@ -47,11 +57,28 @@ class Client {
   Connection& connection() { return *mConnection; }
 
  private:
-  explicit Client(std::unique_ptr<Connection> connection) : mConnection(std::move(connection)) {}
+  Client(std::unique_ptr<Connection> connection, Endpoint endpoint)
+      : mConnection(std::move(connection)), mEndpoint(std::move(endpoint)) {}
+  // A new connection to the endpoint (routed by `dataset`), retried within the reconnect bound.
+  Result<void> connectAgain(const std::string& dataset, const std::string& why);
+  // connectAgain, then the last open and the scene log; returns the id of the last replayed scene
+  // (nullopt: none).
+  Result<std::optional<std::int64_t>> restore(const std::string& why);
+  // Whether a failed exchange should reconnect: reconnection on, and the connection is gone or
+  // the daemon asked.
+  bool shouldRestore() const;
+  void noteMessage(const Message& m);  // remembers a `reconnect` notice
+  void logScene(const protocol::SceneUpdate& update);
   Result<nlohmann::json> answerJson(protocol::RequestBody body, const std::function<void(const Message&)>& other = {});
   Result<protocol::Published> publish(protocol::RequestBody body, std::span<const std::uint8_t> payload);
   std::unique_ptr<Connection> mConnection;
+  Endpoint mEndpoint;
   std::chrono::milliseconds mTimeout{std::chrono::minutes(10)};
+  std::chrono::milliseconds mReconnectWithin{0};
+  std::size_t mReconnects = 0;
+  bool mReconnectAsked = false;
+  std::optional<protocol::Open> mLastOpen;
+  std::vector<protocol::SceneUpdate> mSceneLog;  // since the last open, compacted (logScene)
 };
 
 // A Client on a background thread: every call queues and returns a future; calls run in order.

@@ -24,9 +24,15 @@ struct Endpoint {
   std::string token;   // sent as "Authorization: Bearer"
   std::string origin;  // sent as the Origin header when not empty (browser-like)
   std::string path = "/ws";
+  // The dataset this connection is for, sent as "?dataset=NAME" (URL-encoded): a fleet's proxy
+  // routes on it so a dataset's sessions share one daemon (deploy/README.md). Empty: none.
+  std::string dataset;
 };
 
-// "ws://HOST:PORT[/PATH][?token=T]" into an Endpoint.
+// The request target of the upgrade: the path, then "?dataset=…" when the endpoint has one.
+std::string upgradeTarget(const Endpoint& endpoint);
+
+// "ws://HOST:PORT[/PATH][?token=T][&dataset=NAME]" into an Endpoint (query keys in any order).
 Result<Endpoint> parseUrl(const std::string& url);
 
 struct Frame {

@@ -10,6 +10,8 @@
 #include <warpvis/daemon/RenderService.h>
 #include <warpvis/service/HttpServer.h>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
 
 namespace warpvis::daemon {
@@ -42,6 +44,17 @@ class Daemon {
   const catalog::Catalog& catalog() const { return mStore->catalog(); }
   LiveRegistry& live() { return mStore->live(); }
   Metrics& metrics() { return mMetrics; }
+  // The first half of a graceful stop (SIGTERM; a fleet's rolling restart): from now on new
+  // sessions are refused (HTTP 503) and /readyz answers 503, so the proxy sends them elsewhere;
+  // every open session is told to reconnect (protocol `reconnect`) and keeps being served —
+  // frames in flight arrive — until its client leaves or `grace` has passed. Returns the
+  // sessions still open then (stop() closes them). Idempotent.
+  std::size_t drain(std::chrono::milliseconds grace);
+  bool draining() const { return mDraining.load(); }
+
+  // /readyz: 200 when it takes sessions, 503 when draining or full; the load as JSON.
+  service::HttpResponse readiness() const;
+
   // Closes the sessions, stops serving, joins every thread. Idempotent.
   void stop();
 
@@ -53,7 +66,8 @@ class Daemon {
   std::unique_ptr<DatasetStore> mStore;
   std::unique_ptr<RenderService> mRender;
   std::unique_ptr<SessionContext> mSessionContext;
-  std::mutex mSessionsMutex;
+  std::atomic<bool> mDraining{false};
+  mutable std::mutex mSessionsMutex;
   std::vector<std::weak_ptr<service::WsConnection>> mConnections;
   std::unique_ptr<service::HttpServer> mHttp;  // last: stopped and destroyed first
 };

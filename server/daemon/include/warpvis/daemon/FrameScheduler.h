@@ -182,6 +182,10 @@ class FrameScheduler {
   // Stops playback; returns the step it stopped at (nullopt when not playing).
   std::optional<std::size_t> pause(std::uint64_t session);
 
+  // Frames asked for and not yet delivered: slots with a view waiting (or a band between its
+  // turns) plus frames in the encoder. The load a fleet's readiness probe reports.
+  std::size_t queued() const;
+
   struct Counters {
     std::uint64_t rendered = 0, reused = 0, coalesced = 0;
   };

@@ -48,6 +48,7 @@ struct Metrics {
   std::atomic<std::uint64_t> errorsSent{0};
   std::atomic<std::uint64_t> frameBands{0};  // bands drawn of frames drawn in bands (FrameScheduler.h)
   std::atomic<std::int64_t> sessions{0};
+  std::atomic<std::int64_t> gpuResidentBytes{0};   // volumes held on the GPU (under --gpu-memory-mb)
   std::atomic<std::int64_t> framesRendering{0};    // 1 while the render thread draws a frame
   std::atomic<std::int64_t> warpBuildsRunning{0};  // a warp being built or loaded now (the builder: 0 or 1)
   std::atomic<std::uint64_t> sessionsTotal{0};

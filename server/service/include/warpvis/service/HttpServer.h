@@ -3,7 +3,7 @@
 // fallback, explicit limits on request size and idle time, and the WebSocket endpoint on the
 // same port (WebSocket.h).
 //
-// Access: with a token set, routes (except /healthz) and the WebSocket need it, as
+// Access: with a token set, routes (except the probes in publicRoutes) and the WebSocket need it, as
 // "Authorization: Bearer TOKEN" or a "token=TOKEN" query parameter (browsers cannot set headers
 // on a WebSocket); the static client files stay public (they hold no data). A WebSocket upgrade
 // whose Origin header is present must come from the server's own origin (the Host header) or
@@ -48,6 +48,8 @@ struct ServerOptions {
   std::string token;                        // empty: no token needed (loopback only; the daemon checks)
   std::vector<std::string> allowedOrigins;  // besides the server's own, e.g. "http://viewer.lab:8000"
   std::vector<std::string> allowedHosts;    // names besides localhost and IP addresses (no token: see above)
+  // Routes answered without a token: a proxy's or an orchestrator's health probes carry none.
+  std::vector<std::string> publicRoutes = {"/healthz", "/readyz"};
 };
 
 // The token check: Bearer header or token query parameter, compared in constant time.

@@ -45,8 +45,12 @@ struct WsRequestInfo {
 
 struct WsEndpoint {
   std::string path = "/ws";
-  // Called on the network thread after the origin and token checks. Return nullptr and set
-  // `refusal` to refuse the upgrade with 503 (e.g. the session limit is reached).
+  // Called before the upgrade, after the origin and token checks: a non-empty answer refuses it
+  // with HTTP 503 and that text, so a proxy can retry the request on another server (a
+  // draining daemon). Empty function: always admitted.
+  std::function<std::string()> refuseBeforeUpgrade;
+  // Called on the network thread after the handshake. Return nullptr and set `refusal` to close
+  // the new connection with 1013 "try again later" and that reason (e.g. the session limit).
   std::function<std::shared_ptr<WsSession>(std::shared_ptr<WsConnection>, const WsRequestInfo&, std::string& refusal)>
       accept;
   // A message over this closes the connection (close code 1009); the protocol's own, smaller

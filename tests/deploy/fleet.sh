@@ -1,0 +1,181 @@
+#!/usr/bin/env bash
+# A fleet on loopback (issue 19): three warpvisd sharing one warp cache behind a real HAProxy
+# running deploy/haproxy/haproxy.cfg as shipped (addresses from its environment variables).
+#  1. Two daemons asked for the same uncached warp at once build it once (the cache's lock).
+#  2. 24 sessions over 6 datasets through the proxy: every dataset's sessions land on one daemon
+#     (consistent hashing on ?dataset=), every session gets its frame.
+#  3. kill -9 the daemon of one dataset while a client renders 24 steps of it: the client
+#     reconnects through the proxy, restores its view and finishes; every frame equals the
+#     frame of an undisturbed run (same pixels); a client of a dataset on another daemon,
+#     running meanwhile, never reconnects.
+#  4. SIGTERM (drain) another daemon while a client renders: the client is told, moves, finishes
+#     with the same pixels; the daemon exits by itself with status 0.
+# Times (reconnect after the kill, drain) are printed, not asserted.
+set -euo pipefail
+warpvisd=$1
+warpvis=$2
+client=$3
+haproxy=${4:-haproxy}
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/../tool/daemon_address.sh"
+if ! command -v "$haproxy" >/dev/null 2>&1; then
+  echo "fleet: haproxy not installed (scripts/install-deps.sh installs it): skipped"
+  exit 77
+fi
+dir=$(mktemp -d)
+pids=()
+trap 'for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$dir"' EXIT
+ms() { echo $(( $(date +%s%N) / 1000000 )); }
+
+# Six small datasets, each of its own shape.
+mkdir -p "$dir/data"
+i=0
+for spec in "shell 20x16x12" "box 18x14x12" "wall 20x14x10" "shell 14x18x10" "box 12x12x16" "wall 16x16x8"; do
+  set -- $spec
+  "$warpvis" make-grid "$1" --dims "$2" --steps 24 -o "$dir/data/ds$i" >/dev/null
+  i=$((i + 1))
+done
+
+# Three daemons: one data root, one warp cache folder.
+ports=()
+for n in 1 2 3; do
+  "$warpvisd" --data-root "$dir/data" --port 0 --warp-cache "$dir/warps" --warp-voxels 32768 \
+    --drain-seconds 20 --stop-timeout 10 >"$dir/d$n.log" 2>&1 &
+  pid=$!
+  pids+=("$pid")
+  eval "pid$n=$pid"
+done
+for n in 1 2 3; do
+  eval "pid=\$pid$n"
+  url=$(daemon_address "$pid" "$dir/d$n.log" 'http://127\.0\.0\.1:[0-9]*/' 600)
+  port=${url#http://127.0.0.1:}
+  ports+=("${port%/}")
+done
+echo "daemons on ports ${ports[*]}"
+names=()
+while IFS=$'\t' read -r name _; do names+=("$name"); done < <("$client" list --url "ws://127.0.0.1:${ports[0]}")
+[ "${#names[@]}" -eq 6 ] || { echo "expected 6 datasets, got: ${names[*]}"; exit 1; }
+echo "datasets: ${names[*]}"
+
+metric() {  # metric PORT NAME: the value of a counter on that daemon
+  curl -fsS "http://127.0.0.1:$1/metrics" | awk -v n="$2" '$1 == n { print $2 }'
+}
+
+# 1. The same uncached warp asked of daemons 1 and 2 at once (straight, not through the proxy).
+"$client" frames --url "ws://127.0.0.1:${ports[0]}" --dataset "${names[0]}" --steps 0:0 --size 96x72 \
+  -o "$dir/w1/%05d.png" >"$dir/w1.log" 2>&1 &
+a=$!
+"$client" frames --url "ws://127.0.0.1:${ports[1]}" --dataset "${names[0]}" --steps 0:0 --size 96x72 \
+  -o "$dir/w2/%05d.png" >"$dir/w2.log" 2>&1 &
+b=$!
+wait "$a" && wait "$b" || { cat "$dir/w1.log" "$dir/w2.log"; exit 1; }
+built=$(( $(metric "${ports[0]}" warpvis_warp_cache_misses_total) + $(metric "${ports[1]}" warpvis_warp_cache_misses_total) ))
+read_back=$(( $(metric "${ports[0]}" warpvis_warp_cache_hits_total) + $(metric "${ports[1]}" warpvis_warp_cache_hits_total) ))
+waited=$(( $(metric "${ports[0]}" warpvis_warp_cache_waits_total) + $(metric "${ports[1]}" warpvis_warp_cache_waits_total) ))
+echo "one warp asked of two daemons at once: built $built time(s), read $read_back time(s) ($waited after waiting for the other)"
+[ "$built" -eq 1 ] && [ "$read_back" -eq 1 ]
+cmp "$dir/w1/00000.png" "$dir/w2/00000.png"
+
+# The proxy, as deploy/ ships it; its check interval short so a lost daemon is seen in ~0.4 s.
+free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+for attempt in 1 2 3 4 5; do
+  proxy=$(free_port)
+  stats=$(free_port)
+  WARPVIS_PROXY_BIND="127.0.0.1:$proxy" WARPVIS_STATS_BIND="127.0.0.1:$stats" \
+    WARPVIS_DAEMON_1="127.0.0.1:${ports[0]}" WARPVIS_DAEMON_2="127.0.0.1:${ports[1]}" \
+    WARPVIS_DAEMON_3="127.0.0.1:${ports[2]}" WARPVIS_CHECK_INTER=200ms WARPVIS_CHECK_FALL=2 WARPVIS_CHECK_RISE=1 \
+    "$haproxy" -db -f "$here/../../deploy/haproxy/haproxy.cfg" >"$dir/haproxy.log" 2>&1 &
+  hp=$!
+  up=0
+  for _ in $(seq 1 100); do
+    kill -0 "$hp" 2>/dev/null || break
+    if curl -fsS "http://127.0.0.1:$proxy/readyz" >/dev/null 2>&1; then up=1; break; fi
+    sleep 0.1
+  done
+  [ "$up" -eq 1 ] && break
+  kill -9 "$hp" 2>/dev/null || true  # the port was taken meanwhile: another pair
+done
+[ "$up" -eq 1 ] || { cat "$dir/haproxy.log"; echo "haproxy did not start"; exit 1; }
+pids+=("$hp")
+# Wait until the proxy has seen all three daemons ready.
+for _ in $(seq 1 100); do
+  n=$(curl -fsS "http://127.0.0.1:$stats/;csv" | awk -F, '$1 == "warpvisd" && $2 ~ /^warpvisd[0-9]$/ && $18 == "UP"' | wc -l)
+  [ "$n" -eq 3 ] && break
+  sleep 0.1
+done
+echo "haproxy on $proxy (stats $stats), $n daemons up"
+[ "$n" -eq 3 ]
+via="ws://127.0.0.1:$proxy"
+
+# 2. 24 sessions over the 6 datasets, 4 each, all at once.
+client_pids=()
+for k in $(seq 0 23); do
+  d=$((k % 6))
+  "$client" frames --url "$via" --dataset "${names[$d]}" --steps 0:1 --size 96x72 \
+    -o "$dir/s$k/%05d.png" >"$dir/s$k.log" 2>&1 &
+  client_pids+=("$!")
+done
+for k in $(seq 0 23); do wait "${client_pids[$k]}" || { cat "$dir/s$k.log"; exit 1; }; done
+for k in $(seq 0 23); do [ -f "$dir/s$k/00001.png" ] || { echo "session $k got no frames"; exit 1; }; done
+declare -A home
+for d in $(seq 0 5); do
+  held=()
+  for n in 1 2 3; do
+    c=$(grep -c "opens '${names[$d]}'" "$dir/d$n.log" || true)
+    [ "$n" -le 2 ] && [ "$d" -eq 0 ] && c=$((c - 1))  # step 1's straight sessions
+    [ "$c" -gt 0 ] && held+=("$n:$c")
+  done
+  echo "dataset ${names[$d]}: sessions per daemon ${held[*]}"
+  [ "${#held[@]}" -eq 1 ] || { echo "the sessions of ${names[$d]} are on several daemons"; exit 1; }
+  [ "${held[0]#*:}" -eq 4 ]
+  home[$d]=${held[0]%:*}
+done
+
+# 3. kill -9 the home of dataset 0 mid-run; a client of a dataset at home elsewhere runs meanwhile.
+victim=${home[0]}
+other=""
+for d in 1 2 3 4 5; do [ "${home[$d]}" != "$victim" ] && { other=$d; break; }; done
+[ -n "$other" ] || { echo "every dataset hashed to one daemon"; exit 1; }
+run_frames() {  # run_frames DATASET OUT: 24 steps through the proxy
+  "$client" frames --url "$via" --dataset "$1" --steps 0:23 --size 160x120 -o "$2/%05d.png"
+}
+run_frames "${names[0]}" "$dir/ref0" >"$dir/ref0.log" 2>&1
+run_frames "${names[$other]}" "$dir/refo" >"$dir/refo.log" 2>&1
+run_frames "${names[0]}" "$dir/cut0" >"$dir/cut0.log" 2>&1 &
+cut=$!
+run_frames "${names[$other]}" "$dir/calm" >"$dir/calm.log" 2>&1 &
+calm=$!
+for _ in $(seq 1 600); do [ "$(ls "$dir/cut0" 2>/dev/null | wc -l)" -ge 4 ] && break; sleep 0.05; done
+before=$(ls "$dir/cut0" | wc -l)
+eval "vpid=\$pid$victim"
+t0=$(ms)
+kill -9 "$vpid"
+for _ in $(seq 1 1200); do [ "$(ls "$dir/cut0" | wc -l)" -gt "$before" ] && break; sleep 0.025; done
+echo "killed daemon $victim after $before frames: the next frame came $(( $(ms) - t0 )) ms later"
+wait "$cut" || { cat "$dir/cut0.log"; exit 1; }
+wait "$calm" || { cat "$dir/calm.log"; exit 1; }
+cat "$dir/cut0.log"
+grep -q 'reconnected 1 time' "$dir/cut0.log"
+if grep -q reconnected "$dir/calm.log"; then echo "a client of another daemon was disturbed"; exit 1; fi
+for f in "$dir"/ref0/*.png; do cmp "$f" "$dir/cut0/$(basename "$f")"; done
+for f in "$dir"/refo/*.png; do cmp "$f" "$dir/calm/$(basename "$f")"; done
+echo "24 frames after the kill equal the undisturbed run's"
+
+# 4. Drain the home of the other dataset while a client renders it.
+drained=${home[$other]}
+eval "dpid=\$pid$drained"
+run_frames "${names[$other]}" "$dir/drain" >"$dir/drain.log" 2>&1 &
+moving=$!
+for _ in $(seq 1 600); do [ "$(ls "$dir/drain" 2>/dev/null | wc -l)" -ge 4 ] && break; sleep 0.05; done
+t0=$(ms)
+kill -TERM "$dpid"
+status=0
+wait "$dpid" || status=$?
+echo "daemon $drained drained and exited with status $status in $(( $(ms) - t0 )) ms"
+[ "$status" -eq 0 ]
+grep -q 'draining: 1 sessions told to reconnect' "$dir/d$drained.log"
+wait "$moving" || { cat "$dir/drain.log"; exit 1; }
+cat "$dir/drain.log"
+grep -q 'reconnected 1 time' "$dir/drain.log"
+for f in "$dir"/refo/*.png; do cmp "$f" "$dir/drain/$(basename "$f")"; done
+echo "ok: the fleet keeps every session through a kill and a drain"
