@@ -45,6 +45,8 @@ packages=(
   # deploy/ checked offline (tests/deploy): the proxy config, the Kubernetes manifests against
   # the client's models (for /usr/bin/python3), the systemd unit (systemd-analyze)
   haproxy python3-kubernetes python3-yaml systemd
+  # parallel in situ: the example simulation over MPI ranks (insitu.mpi_example_GLTest)
+  openmpi-bin libopenmpi-dev
 )
 if [ "$peers" -eq 1 ]; then
   packages+=(

@@ -272,4 +272,14 @@ if(WARPVIS_BUILD_GL_TESTS)
          warpvis::warpvis_grid)
   target_compile_definitions(warpvis_insitu_tests PRIVATE WARPVIS_DAEMON_BIN="$<TARGET_FILE:warpvisd>")
   add_dependencies(warpvis_insitu_tests warpvisd)
+  # mpirun -np 4 of the example against the same blocks from one process: equal frames.
+  if(TARGET warpvis-insitu-example-mpi)
+    set(_warpvis_example_mpi $<TARGET_FILE:warpvis-insitu-example-mpi>)
+  else()
+    set(_warpvis_example_mpi "")  # the script skips, saying what to install
+  endif()
+  add_test(NAME insitu.mpi_example_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/insitu/mpi_example.sh
+           $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis-insitu-example> "${_warpvis_example_mpi}"
+           $<TARGET_FILE:warpvis-client> $<TARGET_FILE:warpvis>)
+  set_tests_properties(insitu.mpi_example_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()

@@ -148,7 +148,8 @@ json publishedJson(std::optional<std::int64_t> id, const Published& p) {
                  {"step", p.step ? json(*p.step) : json(nullptr)},
                  {"time", p.time},
                  {"generation", p.generation},
-                 {"unchanged", p.unchanged}},
+                 {"unchanged", p.unchanged},
+                 {"waiting_for", p.waitingFor}},
                 "published", id);
 }
 
@@ -389,6 +390,13 @@ Result<Published> publishedFromJson(const json& j) {
     p.time = r.number("time").value_or(0.0);
     p.generation = r.integer("generation", 0).value_or(0);
     p.unchanged = r.boolean("unchanged").value_or(false);
+    if (const json* w = r.raw("waiting_for")) {
+      if (!w->is_array()) ObjectReader::fail("published.waiting_for", "expected an array of ranks");
+      for (const json& v : *w) {
+        if (!v.is_number_integer()) ObjectReader::fail("published.waiting_for", "expected integer ranks");
+        p.waitingFor.push_back(v.get<std::int64_t>());
+      }
+    }
     return p;
   });
 }

@@ -146,6 +146,15 @@ PublishGrid readBody(ObjectReader& r, TypeTag<PublishGrid>) {
       ObjectReader::fail(r.path("coords"), "'" + *c + "' is not float64 or float32");
     g.coords = *c;
   }
+  g.ranks = r.integer("ranks", 1, 1 << 16);
+  g.rank = r.integer("rank", 0, (1 << 16) - 1);
+  if (g.rank.has_value() != g.ranks.has_value()) {
+    ObjectReader::fail(r.path(g.rank ? "ranks" : "rank"), "required with '" + std::string(g.rank ? "rank" : "ranks") +
+                                                              "': a parallel publisher gives both");
+  }
+  if (g.rank && *g.rank >= *g.ranks) {
+    ObjectReader::fail(r.path("rank"), std::to_string(*g.rank) + " is not below ranks " + std::to_string(*g.ranks));
+  }
   return g;
 }
 
@@ -158,6 +167,7 @@ PublishStep readBody(ObjectReader& r, TypeTag<PublishStep>) {
   auto f = r.string("field");
   if (!f || f->empty()) ObjectReader::fail(r.path("field"), "required: the field's name");
   s.field = *f;
+  s.rank = r.integer("rank", 0, (1 << 16) - 1);
   return s;
 }
 
@@ -376,10 +386,15 @@ json bodyJson(const HistogramRequest& h) {
 json bodyJson(const PublishGrid& g) {
   json zones = json::array();
   for (const PublishZone& z : g.zones) zones.push_back({{"name", z.name}, {"dims", z.dims}});
-  return {{"dataset", g.dataset}, {"zones", zones}, {"coords", g.coords}};
+  json j{{"dataset", g.dataset}, {"zones", zones}, {"coords", g.coords}};
+  put(j, "rank", g.rank);
+  put(j, "ranks", g.ranks);
+  return j;
 }
 json bodyJson(const PublishStep& s) {
-  return {{"dataset", s.dataset}, {"time", s.time}, {"field", s.field}};
+  json j{{"dataset", s.dataset}, {"time", s.time}, {"field", s.field}};
+  put(j, "rank", s.rank);
+  return j;
 }
 
 }  // namespace

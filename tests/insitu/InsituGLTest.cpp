@@ -315,6 +315,177 @@ TEST(InsituGLTest, PublishRequestsAreCheckedStrictly) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Parallel simulations (issue 19): ranks publish their own blocks; the daemon assembles them.
+
+// The decomposed solver (slabs in k with halo planes) is the single run, bit for bit: the
+// blocks a parallel run publishes hold exactly the values the whole annulus has there.
+TEST(InsituParallelTest, SlabsWithHaloExchangeEqualTheSingleRunBitForBit) {
+  AnnulusParams params;
+  params.dims = {20, 12, 11};
+  AnnulusAdvectionDiffusion whole(params);
+  std::vector<AnnulusAdvectionDiffusion> slabs;
+  for (int r = 0; r < 4; ++r) slabs.emplace_back(params, insitu::example::Slab{r, 4});
+  for (int s = 0; s < 60; ++s) {
+    whole.step();
+    for (auto& slab : slabs) slab.step();
+    insitu::example::exchangeHalos(slabs);
+  }
+  const std::int64_t plane = params.dims.ni * params.dims.nj;
+  std::int64_t k0 = 0, planes = 0;
+  double heat = 0.0;
+  for (const auto& slab : slabs) {
+    const grid::Dims d = slab.zoneDims();
+    const auto t = slab.temperature();
+    ASSERT_EQ(static_cast<std::int64_t>(t.size()), d.nodes());
+    for (std::int64_t n = 0; n < d.nodes(); ++n) {
+      ASSERT_EQ(t[static_cast<std::size_t>(n)], whole.temperature()[static_cast<std::size_t>(k0 * plane + n)])
+          << "rank " << slab.slab().rank << " node " << n;
+    }
+    for (std::size_t c = 0; c < slab.coordinates().size(); ++c) {
+      ASSERT_EQ(slab.coordinates()[c], whole.coordinates()[static_cast<std::size_t>(k0 * plane * 3) + c]);
+    }
+    k0 += d.nk - 1;  // the next block starts at this one's last (shared) plane
+    planes += d.nk;
+    heat += slab.heat();
+  }
+  EXPECT_EQ(planes, params.dims.nk + 3) << "four blocks share three planes";
+  EXPECT_NEAR(heat, whole.heat(), 1e-9 * std::abs(whole.heat()));
+  EXPECT_GT(whole.heat(), 0.0);
+  EXPECT_THROW(AnnulusAdvectionDiffusion(params, insitu::example::Slab{0, 11}), std::invalid_argument);
+}
+
+// Four ranks, each on its own connection, send their blocks out of order: the grid is built
+// when the last rank's part is in, each step when its last part is; answers say which ranks
+// are missing. The assembled dataset renders exactly as one publisher sending the same blocks.
+TEST(InsituParallelGLTest, RanksPartsAssembleIntoTheDatasetOnePublisherOfTheBlocksMakes) {
+  WARPVIS_REQUIRE_GL_CONTEXT();
+  LiveDaemon live;
+  ASSERT_TRUE(live.daemon);
+  AnnulusParams params;
+  params.dims = {24, 16, 13};
+  std::vector<AnnulusAdvectionDiffusion> slabs;
+  for (int r = 0; r < 4; ++r) slabs.emplace_back(params, insitu::example::Slab{r, 4});
+  const auto bytesOf = [](const auto& v) {
+    return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v.data()), v.size() * sizeof(v[0]));
+  };
+
+  // The reference: one publisher, the four blocks as four zones.
+  auto one = client::Client::connect(live.url());
+  ASSERT_TRUE(one);
+  protocol::PublishGrid all{"blocks", {}, "float64"};
+  std::vector<double> allXyz;
+  for (int r = 0; r < 4; ++r) {
+    const grid::Dims d = slabs[r].zoneDims();
+    all.zones.push_back({"annulus." + std::to_string(r), {d.ni, d.nj, d.nk}});
+    allXyz.insert(allXyz.end(), slabs[r].coordinates().begin(), slabs[r].coordinates().end());
+  }
+  ASSERT_TRUE((*one)->publishGrid(all, bytesOf(allXyz)));
+
+  std::vector<std::unique_ptr<client::Client>> ranks;
+  for (int r = 0; r < 4; ++r) {
+    auto c = client::Client::connect(live.url());
+    ASSERT_TRUE(c);
+    ranks.push_back(std::move(*c));
+  }
+  const auto gridOf = [&](int r) {
+    const grid::Dims d = slabs[r].zoneDims();
+    return protocol::PublishGrid{"annulus", {{"annulus." + std::to_string(r), {d.ni, d.nj, d.nk}}}, "float64", r, 4};
+  };
+  const std::vector<int> order{2, 0, 3, 1};
+  for (std::size_t n = 0; n < order.size(); ++n) {
+    const int r = order[n];
+    auto p = ranks[r]->publishGrid(gridOf(r), bytesOf(slabs[r].coordinates()));
+    ASSERT_TRUE(p) << p.error().message;
+    std::vector<std::int64_t> missing;
+    for (int q = 0; q < 4; ++q)
+      if (std::find(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n) + 1, q) ==
+          order.begin() + static_cast<std::ptrdiff_t>(n) + 1)
+        missing.push_back(q);
+    EXPECT_EQ(p->waitingFor, missing) << "after rank " << r;
+    EXPECT_EQ(p->generation, n + 1 == order.size() ? 1 : 0);
+  }
+  // Refused: no rank, a rank out of range, another rank count, a rank's part twice.
+  std::vector<float> zeros(slabs[0].temperature().size(), 0.0f);
+  auto noRank = ranks[0]->publishStep({"annulus", 0.5, "temperature"}, zeros);
+  ASSERT_FALSE(noRank);
+  EXPECT_NE(noRank.error().message.find("publish_step.rank: required: live/annulus is published by 4 ranks"),
+            std::string::npos)
+      << noRank.error().message;
+  auto threeRanks = ranks[0]->publishGrid(protocol::PublishGrid{"annulus", gridOf(0).zones, "float64", 0, 3},
+                                          bytesOf(slabs[0].coordinates()));
+  ASSERT_FALSE(threeRanks);
+  EXPECT_NE(threeRanks.error().message.find("is published by 4 rank(s); this says 3"), std::string::npos)
+      << threeRanks.error().message;
+
+  for (int s = 1; s <= 3; ++s) {
+    for (int k = 0; k < 20; ++k) {
+      for (auto& slab : slabs) slab.step();
+      insitu::example::exchangeHalos(slabs);
+    }
+    std::vector<float> joined;
+    for (const auto& slab : slabs) joined.insert(joined.end(), slab.temperature().begin(), slab.temperature().end());
+    auto ref = (*one)->publishStep({"blocks", slabs[0].time(), "temperature"}, joined);
+    ASSERT_TRUE(ref) << ref.error().message;
+    for (std::size_t n = 0; n < order.size(); ++n) {
+      const int r = order[(n + static_cast<std::size_t>(s)) % 4];  // another order each step
+      const auto t = slabs[r].temperature();
+      auto p = ranks[r]->publishStep({"annulus", slabs[0].time(), "temperature", r}, std::span<const float>(t));
+      ASSERT_TRUE(p) << p.error().message;
+      EXPECT_EQ(p->waitingFor.size(), 3 - n);
+      if (n + 1 < order.size()) {
+        EXPECT_FALSE(p->step) << "assembled before every rank's part";
+        if (n == 0) {
+          auto twice = ranks[r]->publishStep({"annulus", slabs[0].time(), "temperature", r}, std::span<const float>(t));
+          ASSERT_FALSE(twice);
+          EXPECT_NE(twice.error().message.find("rank " + std::to_string(r) + " already sent its part"),
+                    std::string::npos)
+              << twice.error().message;
+        }
+      } else {
+        ASSERT_TRUE(p->step);
+        EXPECT_EQ(*p->step, s - 1);
+      }
+    }
+  }
+
+  // Same scene, both datasets: the same pixels.
+  auto viewer = client::Client::connect(live.url());
+  ASSERT_TRUE(viewer);
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (const char* name : {"live/blocks", "live/annulus"}) {
+    auto opened = openWhenReady(**viewer, name);
+    ASSERT_TRUE(opened) << name << ": " << opened.error().message;
+    ASSERT_EQ(opened->zones.size(), 4u);
+    EXPECT_EQ(opened->times.size(), 3u);
+    protocol::SceneUpdate u;
+    u.step = 2;
+    u.size = std::array<std::int64_t, 2>{96, 72};
+    u.view = std::array<double, 2>{30.0, 20.0};
+    u.transfer = json{{"preset", "viridis"}, {"range", {0.0, 2.0}}};
+    u.quality = protocol::Quality{"png", std::nullopt, std::nullopt};
+    auto f = (*viewer)->scene(u);
+    ASSERT_TRUE(f) << f.error().message;
+    frames.push_back(f->payload);
+  }
+  EXPECT_EQ(frames[0], frames[1]) << "the assembled dataset renders differently from the same blocks sent whole";
+
+  // A rank that never sends: later steps wait behind it, and past --live-steps (8) waiting steps
+  // the oldest is dropped unassembled (counted), the daemon going on.
+  const auto dropped = live.daemon->metrics().liveStepsDropped.load();
+  for (int s = 0; s < 9; ++s) {
+    for (int r = 0; r < 3; ++r) {
+      const auto t = slabs[r].temperature();
+      auto p = ranks[r]->publishStep({"annulus", 10.0 + s, "temperature", r}, std::span<const float>(t));
+      ASSERT_TRUE(p) << p.error().message;
+      if (r == 2) {
+        EXPECT_EQ(p->waitingFor, std::vector<std::int64_t>{3});
+      }
+    }
+  }
+  EXPECT_EQ(live.daemon->metrics().liveStepsDropped.load(), dropped + 1);
+}
+
+// ---------------------------------------------------------------------------------------------
 // warpvisd as a process on a fixed port, killed and started again.
 
 std::uint16_t freePort() {

@@ -2,11 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace warpvis::insitu::example {
 
-AnnulusAdvectionDiffusion::AnnulusAdvectionDiffusion(const AnnulusParams& p) : mP(p) {
+AnnulusAdvectionDiffusion::AnnulusAdvectionDiffusion(const AnnulusParams& p, Slab slab) : mP(p), mSlab(slab) {
   const auto& d = p.dims;
+  if (slab.ranks < 1 || slab.rank < 0 || slab.rank >= slab.ranks || slab.ranks > d.nk - 1) {
+    throw std::invalid_argument("AnnulusAdvectionDiffusion: rank " + std::to_string(slab.rank) + " of " +
+                                std::to_string(slab.ranks) + " cannot split " + std::to_string(d.nk) + " planes");
+  }
+  mK0 = d.nk * slab.rank / slab.ranks;
+  mK1 = d.nk * (slab.rank + 1) / slab.ranks;
+  mLo = std::max<std::int64_t>(mK0 - 1, 0);
+  mHi = std::min<std::int64_t>(mK1 + 1, d.nk);
   mDphi = p.sector / double(d.ni - 1);
   mDr = (p.outerRadius - p.innerRadius) / double(d.nj - 1);
   mDz = p.height / double(d.nk - 1);
@@ -15,31 +24,71 @@ AnnulusAdvectionDiffusion::AnnulusAdvectionDiffusion(const AnnulusParams& p) : m
   const double rmin = p.innerRadius * mDphi;
   const double diff = 1.0 / (2.0 * p.kappa * (1.0 / (mDr * mDr) + 1.0 / (rmin * rmin) + 1.0 / (mDz * mDz)));
   mDt = 0.4 * std::min(adv, diff);
-  const auto n = static_cast<std::size_t>(d.nodes());
-  mXyz.resize(n * 3);
-  mT.assign(n, 0.0f);
-  mNext.assign(n, 0.0f);
-  mSource.assign(n, 0.0f);
+  const auto held = static_cast<std::size_t>(d.ni * d.nj * (mHi - mLo));
+  mT.assign(held, 0.0f);
+  mNext.assign(held, 0.0f);
+  mSource.assign(held, 0.0f);
+  const grid::Dims zd = zoneDims();
+  mZoneXyz.resize(static_cast<std::size_t>(zd.nodes()) * 3);
   const double phiS = p.sector / 8.0, rS = 0.5 * (p.innerRadius + p.outerRadius), zS = 0.5 * p.height;
   const double xs = rS * std::cos(phiS), ys = rS * std::sin(phiS);
-  for (std::int64_t k = 0; k < d.nk; ++k)
+  for (std::int64_t k = mLo; k < mHi; ++k)
     for (std::int64_t j = 0; j < d.nj; ++j)
       for (std::int64_t i = 0; i < d.ni; ++i) {
-        const auto idx = static_cast<std::size_t>(d.index(i, j, k));
         const double phi = double(i) * mDphi, r = p.innerRadius + double(j) * mDr, z = double(k) * mDz;
         const double x = r * std::cos(phi), y = r * std::sin(phi);
-        mXyz[3 * idx] = x;
-        mXyz[3 * idx + 1] = y;
-        mXyz[3 * idx + 2] = z;
         const double dist2 = (x - xs) * (x - xs) + (y - ys) * (y - ys) + (z - zS) * (z - zS);
-        mSource[idx] = static_cast<float>(p.sourceStrength * std::exp(-dist2 / (p.sourceWidth * p.sourceWidth)));
+        mSource[local(i, j, k)] =
+            static_cast<float>(p.sourceStrength * std::exp(-dist2 / (p.sourceWidth * p.sourceWidth)));
+        if (k < mK0 || k >= mK0 + zd.nk) continue;
+        const auto n = static_cast<std::size_t>(zd.index(i, j, k - mK0));
+        mZoneXyz[3 * n] = x;
+        mZoneXyz[3 * n + 1] = y;
+        mZoneXyz[3 * n + 2] = z;
       }
 }
 
+grid::Dims AnnulusAdvectionDiffusion::zoneDims() const {
+  // Owned planes, and the next rank's first one (shared) but on the last rank.
+  return {mP.dims.ni, mP.dims.nj, std::min(mK1 + 1, mP.dims.nk) - mK0};
+}
+
+std::size_t AnnulusAdvectionDiffusion::local(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  return static_cast<std::size_t>(i + mP.dims.ni * (j + mP.dims.nj * (k - mLo)));
+}
+
+std::span<float> AnnulusAdvectionDiffusion::plane(std::int64_t k) {
+  const auto n = static_cast<std::size_t>(mP.dims.ni * mP.dims.nj);
+  return {mT.data() + local(0, 0, k), n};
+}
+
+std::span<const float> AnnulusAdvectionDiffusion::plane(std::int64_t k) const {
+  const auto n = static_cast<std::size_t>(mP.dims.ni * mP.dims.nj);
+  return {mT.data() + local(0, 0, k), n};
+}
+
+std::span<const float> AnnulusAdvectionDiffusion::firstOwnedPlane() const {
+  return mK0 > 0 ? plane(mK0) : std::span<const float>();
+}
+std::span<const float> AnnulusAdvectionDiffusion::lastOwnedPlane() const {
+  return mK1 < mP.dims.nk ? plane(mK1 - 1) : std::span<const float>();
+}
+std::span<float> AnnulusAdvectionDiffusion::lowerGhost() {
+  return mK0 > 0 ? plane(mK0 - 1) : std::span<float>();
+}
+std::span<float> AnnulusAdvectionDiffusion::upperGhost() {
+  return mK1 < mP.dims.nk ? plane(mK1) : std::span<float>();
+}
+
+std::span<const float> AnnulusAdvectionDiffusion::temperature() const {
+  const grid::Dims zd = zoneDims();
+  return {mT.data() + local(0, 0, mK0), static_cast<std::size_t>(zd.nodes())};
+}
+
 grid::Zone AnnulusAdvectionDiffusion::zone() const {
-  std::vector<glm::dvec3> c(mXyz.size() / 3);
-  for (std::size_t n = 0; n < c.size(); ++n) c[n] = {mXyz[3 * n], mXyz[3 * n + 1], mXyz[3 * n + 2]};
-  return *grid::Zone::create("annulus", mP.dims, std::move(c));
+  std::vector<glm::dvec3> c(mZoneXyz.size() / 3);
+  for (std::size_t n = 0; n < c.size(); ++n) c[n] = {mZoneXyz[3 * n], mZoneXyz[3 * n + 1], mZoneXyz[3 * n + 2]};
+  return *grid::Zone::create("annulus", zoneDims(), std::move(c));
 }
 
 void AnnulusAdvectionDiffusion::step() {
@@ -47,14 +96,14 @@ void AnnulusAdvectionDiffusion::step() {
   const double dt = mDt, kappa = mP.kappa, omega = mP.omega;
   const double idphi = 1.0 / mDphi, idr2 = 1.0 / (mDr * mDr), idz2 = 1.0 / (mDz * mDz);
   const std::int64_t si = 1, sj = d.ni, sk = d.ni * d.nj;
-  for (std::int64_t k = 0; k < d.nk; ++k) {
+  for (std::int64_t k = mK0; k < mK1; ++k) {
     for (std::int64_t j = 0; j < d.nj; ++j) {
       const double r = mP.innerRadius + double(j) * mDr;
       // Radial faces: no flux through the walls.
       const double rm = j > 0 ? r - 0.5 * mDr : 0.0, rp = j + 1 < d.nj ? r + 0.5 * mDr : 0.0;
       const double iphi2 = 1.0 / (r * r * mDphi * mDphi);
       for (std::int64_t i = 0; i < d.ni; ++i) {
-        const auto n = static_cast<std::size_t>(d.index(i, j, k));
+        const std::size_t n = local(i, j, k);
         const double t = double(mT[n]);
         const double tw = i > 0 ? double(mT[n - si]) : 0.0;  // inflow T = 0
         const double te = i + 1 < d.ni ? double(mT[n + si]) : t;
@@ -69,6 +118,12 @@ void AnnulusAdvectionDiffusion::step() {
       }
     }
   }
+  // Ghost planes keep their values until the next exchange overwrites them.
+  for (std::int64_t k : {mK0 - 1, mK1}) {
+    if (k < mLo || k >= mHi) continue;
+    auto from = plane(k);
+    std::copy(from.begin(), from.end(), mNext.begin() + static_cast<std::ptrdiff_t>(local(0, 0, k)));
+  }
   mT.swap(mNext);
   mTime += dt;
 }
@@ -76,12 +131,21 @@ void AnnulusAdvectionDiffusion::step() {
 double AnnulusAdvectionDiffusion::heat() const {
   const auto& d = mP.dims;
   double sum = 0.0;
-  for (std::int64_t k = 0; k < d.nk; ++k)
+  for (std::int64_t k = mK0; k < mK1; ++k)
     for (std::int64_t j = 0; j < d.nj; ++j) {
       const double r = mP.innerRadius + double(j) * mDr;
-      for (std::int64_t i = 0; i < d.ni; ++i) sum += double(mT[static_cast<std::size_t>(d.index(i, j, k))]) * r;
+      for (std::int64_t i = 0; i < d.ni; ++i) sum += double(mT[local(i, j, k)]) * r;
     }
   return sum * mDphi * mDr * mDz;
+}
+
+void exchangeHalos(std::vector<AnnulusAdvectionDiffusion>& slabs) {
+  for (std::size_t r = 0; r + 1 < slabs.size(); ++r) {
+    auto up = slabs[r].lastOwnedPlane();
+    auto down = slabs[r + 1].firstOwnedPlane();
+    std::copy(up.begin(), up.end(), slabs[r + 1].lowerGhost().begin());
+    std::copy(down.begin(), down.end(), slabs[r].upperGhost().begin());
+  }
 }
 
 }  // namespace warpvis::insitu::example

@@ -14,8 +14,16 @@ extern "C" {
 
 warpvis_publisher* warpvis_publisher_create(const char* url, const char* dataset, int queue_steps, int policy,
                                             int block_timeout_ms) {
+  return warpvis_publisher_create_rank(url, dataset, 0, 1, queue_steps, policy, block_timeout_ms);
+}
+
+warpvis_publisher* warpvis_publisher_create_rank(const char* url, const char* dataset, int rank, int ranks,
+                                                 int queue_steps, int policy, int block_timeout_ms) {
   if (!url || !dataset || queue_steps < 1 || (policy != WARPVIS_DROP_OLDEST && policy != WARPVIS_BLOCK)) return nullptr;
+  if (ranks < 1 || rank < 0 || rank >= ranks) return nullptr;
   warpvis::insitu::PublisherOptions o;
+  o.rank = rank;
+  o.ranks = ranks;
   o.url = url;
   o.dataset = dataset;
   o.queueSteps = static_cast<std::size_t>(queue_steps);

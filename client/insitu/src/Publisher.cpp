@@ -61,6 +61,13 @@ Result<std::unique_ptr<Publisher>> Publisher::create(PublisherOptions options) {
   if (!endpoint) return endpoint.error();
   if (!options.token.empty()) endpoint->token = options.token;
   if (options.queueSteps < 1) return makeError(ErrorCode::InvalidArgument, "insitu: the queue needs room for a step");
+  if (options.ranks < 1 || options.rank < 0 || options.rank >= options.ranks) {
+    return makeError(ErrorCode::InvalidArgument, "insitu: rank " + std::to_string(options.rank) + " of " +
+                                                     std::to_string(options.ranks) + " ranks is not a rank");
+  }
+  // Routed like a viewer of the dataset: behind a fleet's proxy every rank, and every session
+  // that watches, reach the one daemon that assembles it.
+  endpoint->dataset = std::string("live/") + options.dataset;
   auto impl = std::make_unique<Impl>();
   impl->options = std::move(options);
   impl->endpoint = *endpoint;
@@ -87,6 +94,10 @@ Result<void> Publisher::publishGrid(std::vector<ZoneGrid> zones) {
   protocol::PublishGrid request;
   request.dataset = mImpl->options.dataset;
   request.coords = mImpl->options.coordsFloat32 ? "float32" : "float64";
+  if (mImpl->options.ranks > 1) {
+    request.rank = mImpl->options.rank;
+    request.ranks = mImpl->options.ranks;
+  }
   const std::size_t bytesPer = mImpl->options.coordsFloat32 ? 4 : 8;
   auto payload = std::make_shared<std::vector<std::uint8_t>>(nodesOf(zones) * 3 * bytesPer);
   std::uint8_t* out = payload->data();
@@ -293,7 +304,9 @@ void Publisher::Impl::run() {
     sending = true;
     lock.unlock();
     space.notify_all();
-    auto r = client->publishStep({options.dataset, step.time, step.field}, step.values);
+    protocol::PublishStep part{options.dataset, step.time, step.field, std::nullopt};
+    if (options.ranks > 1) part.rank = options.rank;
+    auto r = client->publishStep(part, step.values);
     lock.lock();
     sending = false;
     if (r) {

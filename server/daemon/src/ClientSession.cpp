@@ -314,7 +314,7 @@ void ClientSession::handlePublish(std::optional<std::int64_t> id, protocol::Requ
     pending.bytes = protocol::publishPayloadBytes(*grid);
   } else {
     const auto& step = std::get<protocol::PublishStep>(request);
-    auto zones = mContext.store.live().zonesOf(step.dataset);
+    auto zones = mContext.store.live().zonesOf(step.dataset, step.rank);
     if (!zones) return refuse(protocol::fromCoreError(zones.error().code), zones.error().message);
     pending.bytes = protocol::publishPayloadBytes(step, *zones);
   }

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <optional>
 
 namespace warpvis::daemon {
 
@@ -72,6 +74,31 @@ struct LiveRegistry::Live {
   std::uint64_t readyGeneration = 0, readyId = 0;
   std::vector<std::shared_ptr<const grid::Zone>> readyZones;
   std::vector<ZoneWarp> readyWarps;
+
+  // A parallel simulation (publish_grid's `ranks` > 1): each rank's own zones, its last grid and
+  // how many grids it sent (a moved grid is built when every rank has sent its part of it), and
+  // the steps whose parts are still coming in, oldest first.
+  std::int64_t ranks = 1;
+  struct RankGrid {
+    std::vector<protocol::PublishZone> zones;
+    std::vector<std::shared_ptr<const grid::Zone>> grid;
+    std::uint64_t sent = 0;
+  };
+  std::vector<RankGrid> rankGrids;
+  struct PendingStep {
+    double time = 0.0;
+    std::string field;
+    std::vector<std::optional<std::vector<std::vector<float>>>> parts;  // per rank, per zone
+    std::int64_t arrived = 0;
+    bool lateReported = false;
+    std::vector<std::int64_t> missing() const {
+      std::vector<std::int64_t> m;
+      for (std::size_t r = 0; r < parts.size(); ++r)
+        if (!parts[r]) m.push_back(static_cast<std::int64_t>(r));
+      return m;
+    }
+  };
+  std::deque<PendingStep> pending;
 
   std::vector<std::string> fields;
   std::vector<double> times;                                      // every step published
@@ -140,6 +167,12 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
   {
     std::lock_guard lock(mMutex);
     auto it = mLive.find(full);
+    const std::int64_t ranks = request.ranks.value_or(1);
+    if (it != mLive.end() && it->second->ranks != ranks) {
+      return makeError(ErrorCode::InvalidArgument, "publish_grid: " + full + " is published by " +
+                                                       std::to_string(it->second->ranks) + " rank(s); this says " +
+                                                       std::to_string(ranks) + " (publish under a new name)");
+    }
     if (it == mLive.end()) {
       if (mLive.size() >= mOptions.maxDatasets) {
         return makeError(ErrorCode::LimitExceeded, "publish_grid: the daemon holds at most " +
@@ -147,10 +180,54 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
       }
       live = std::make_shared<Live>();
       live->name = full;
-      live->zones = request.zones;
+      live->ranks = ranks;
+      if (ranks == 1) live->zones = request.zones;
+      live->rankGrids.resize(ranks > 1 ? static_cast<std::size_t>(ranks) : 0);
       mLive[full] = live;
     } else {
       live = it->second;
+    }
+    if (ranks > 1) {
+      // One rank's part: the dataset's grid is every rank's, in rank order, once all are in.
+      Live::RankGrid& mine = live->rankGrids[static_cast<std::size_t>(*request.rank)];
+      if (mine.sent > 0) {
+        bool same = mine.zones.size() == request.zones.size();
+        for (std::size_t z = 0; same && z < request.zones.size(); ++z)
+          same = mine.zones[z].dims == request.zones[z].dims;
+        if (!same) {
+          return makeError(ErrorCode::InvalidArgument, "publish_grid: rank " + std::to_string(*request.rank) + " of " +
+                                                           full + " published other zones or dims before");
+        }
+        bool unchanged = true;
+        for (std::size_t z = 0; unchanged && z < zones.size(); ++z)
+          unchanged = zones[z]->coords() == mine.grid[z]->coords();
+        if (unchanged) {
+          return protocol::Published{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(live->generation),
+                                     true};
+        }
+      } else {
+        mine.zones = request.zones;
+      }
+      mine.grid = zones;
+      ++mine.sent;
+      std::uint64_t most = 0;
+      for (const auto& g : live->rankGrids) most = std::max(most, g.sent);
+      std::vector<std::int64_t> waiting;
+      for (std::size_t r = 0; r < live->rankGrids.size(); ++r)
+        if (live->rankGrids[r].sent < most) waiting.push_back(static_cast<std::int64_t>(r));
+      if (!waiting.empty()) {
+        protocol::Published p{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(live->generation), false};
+        p.waitingFor = std::move(waiting);
+        return p;
+      }
+      zones.clear();
+      std::vector<protocol::PublishZone> all;
+      for (const auto& g : live->rankGrids) {
+        zones.insert(zones.end(), g.grid.begin(), g.grid.end());
+        all.insert(all.end(), g.zones.begin(), g.zones.end());
+      }
+      live->zones = std::move(all);
+    } else if (!live->latestGrid.empty()) {
       bool same = live->zones.size() == request.zones.size();
       for (std::size_t z = 0; same && z < request.zones.size(); ++z)
         same = live->zones[z].dims == request.zones[z].dims;
@@ -232,6 +309,77 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
   notify(listeners, snapshot);
 }
 
+namespace {
+
+// The values of `zones` from a step's payload, zone after zone (its size was checked).
+std::vector<std::vector<float>> zoneValues(const std::vector<protocol::PublishZone>& zones,
+                                           std::span<const std::uint8_t> payload) {
+  std::vector<std::vector<float>> values;
+  std::size_t offset = 0;
+  for (const protocol::PublishZone& z : zones) {
+    std::vector<float> v(static_cast<std::size_t>(nodesOf(z)));
+    std::memcpy(v.data(), payload.data() + offset, v.size() * sizeof(float));
+    offset += v.size() * sizeof(float);
+    values.push_back(std::move(v));
+  }
+  return values;
+}
+
+std::string rankList(const std::vector<std::int64_t>& ranks) {
+  std::string out;
+  for (std::int64_t r : ranks) out += (out.empty() ? "" : ", ") + std::to_string(r);
+  return out;
+}
+
+}  // namespace
+
+Result<std::size_t> LiveRegistry::stepIndex(const Live& live, const protocol::PublishStep& request) const {
+  const std::string& full = live.name;
+  std::size_t step = 0;
+  if (live.times.empty() || request.time > live.times.back()) {
+    step = live.times.size();
+  } else if (request.time == live.times.back()) {
+    step = live.times.size() - 1;
+  } else {
+    return makeError(ErrorCode::InvalidArgument, "publish_step.time: " + std::to_string(request.time) +
+                                                     " is before the last step's time " +
+                                                     std::to_string(live.times.back()));
+  }
+  auto f = std::find(live.fields.begin(), live.fields.end(), request.field);
+  if (f == live.fields.end() && live.fields.size() >= mOptions.maxFields) {
+    // Each field holds a ring of steps: without a bound one publisher's new names grow memory.
+    return makeError(ErrorCode::LimitExceeded, "publish_step.field: " + full + " has " +
+                                                   std::to_string(live.fields.size()) +
+                                                   " fields, the most a live dataset keeps (--live-fields); '" +
+                                                   request.field + "' would be one more");
+  }
+  if (f != live.fields.end() && live.series[static_cast<std::size_t>(f - live.fields.begin())]->stepCount() > step) {
+    return makeError(ErrorCode::InvalidArgument, "publish_step: field '" + request.field +
+                                                     "' was already published at time " + std::to_string(request.time));
+  }
+  return step;
+}
+
+Result<std::size_t> LiveRegistry::commitStep(Live& live, const protocol::PublishStep& request,
+                                             std::vector<std::vector<float>> values) {
+  auto step = stepIndex(live, request);
+  if (!step) return step.error();
+  auto f = std::find(live.fields.begin(), live.fields.end(), request.field);
+  const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
+  std::shared_ptr<stream::MemoryStepSource> series =
+      f != live.fields.end() ? live.series[field]
+                             : std::make_shared<stream::MemoryStepSource>(live.name + " '" + request.field + "'",
+                                                                          live.latestGrid, mOptions.ringSteps);
+  auto index = series->publishAt(*step, request.time, std::move(values));
+  if (!index) return makeError(index.error().code, "publish_step: " + index.error().message);
+  if (*step == live.times.size()) live.times.push_back(request.time);
+  if (f == live.fields.end()) {
+    live.series.push_back(std::move(series));
+    live.fields.push_back(request.field);
+  }
+  return *step;
+}
+
 Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishStep& request,
                                                       std::span<const std::uint8_t> payload) {
   const std::string full = kPrefix + request.dataset;
@@ -245,56 +393,86 @@ Result<protocol::Published> LiveRegistry::publishStep(const protocol::PublishSte
       return makeError(ErrorCode::NotFound, "publish_step: " + full + " has no grid: send publish_grid first");
     }
     Live& live = *it->second;
-    std::size_t step = 0;
-    if (live.times.empty() || request.time > live.times.back()) {
-      step = live.times.size();
-    } else if (request.time == live.times.back()) {
-      step = live.times.size() - 1;
-    } else {
-      return makeError(ErrorCode::InvalidArgument, "publish_step.time: " + std::to_string(request.time) +
-                                                       " is before the last step's time " +
-                                                       std::to_string(live.times.back()));
-    }
-    auto f = std::find(live.fields.begin(), live.fields.end(), request.field);
-    if (f == live.fields.end() && live.fields.size() >= mOptions.maxFields) {
-      // Each field holds a ring of steps: without a bound one publisher's new names grow memory.
-      return makeError(ErrorCode::LimitExceeded, "publish_step.field: " + full + " has " +
-                                                     std::to_string(live.fields.size()) +
-                                                     " fields, the most a live dataset keeps (--live-fields); '" +
-                                                     request.field + "' would be one more");
-    }
-    const std::size_t field = static_cast<std::size_t>(f - live.fields.begin());
-    if (f != live.fields.end() && live.series[field]->stepCount() > step) {
-      return makeError(
-          ErrorCode::InvalidArgument,
-          "publish_step: field '" + request.field + "' was already published at time " + std::to_string(request.time));
-    }
-    std::vector<std::vector<float>> values;
-    std::size_t offset = 0;
-    for (const protocol::PublishZone& z : live.zones) {
-      std::vector<float> v(static_cast<std::size_t>(nodesOf(z)));
-      std::memcpy(v.data(), payload.data() + offset, v.size() * sizeof(float));
-      offset += v.size() * sizeof(float);
-      values.push_back(std::move(v));
-    }
-    std::shared_ptr<stream::MemoryStepSource> series =
-        f != live.fields.end() ? live.series[field]
-                               : std::make_shared<stream::MemoryStepSource>(full + " '" + request.field + "'",
-                                                                            live.latestGrid, mOptions.ringSteps);
-    auto index = series->publishAt(step, request.time, std::move(values));
-    if (!index) return makeError(index.error().code, "publish_step: " + index.error().message);
-    if (step == live.times.size()) live.times.push_back(request.time);
-    if (f == live.fields.end()) {
-      live.series.push_back(std::move(series));
-      live.fields.push_back(request.field);
-    }
-    published.step = static_cast<std::int64_t>(step);
     published.generation = static_cast<std::int64_t>(live.generation);
+    std::vector<std::vector<float>> values;
+    if (live.ranks > 1) {
+      // A rank's part: held until every rank's part of (time, field) is in.
+      auto rank = checkRank(live, request.rank, "publish_step");
+      if (!rank) return rank.error();
+      if (auto ok = stepIndex(live, request); !ok) return ok.error();
+      auto part = std::find_if(live.pending.begin(), live.pending.end(), [&](const Live::PendingStep& p) {
+        return p.time == request.time && p.field == request.field;
+      });
+      if (part == live.pending.end()) {
+        if (live.pending.size() >= mOptions.ringSteps) {
+          const Live::PendingStep& old = live.pending.front();
+          log::warn(full + ": step at time " + std::to_string(old.time) + " of '" + old.field +
+                    "' dropped unassembled: ranks " + rankList(old.missing()) + " never sent their parts (" +
+                    std::to_string(live.pending.size()) + " steps waiting, --live-steps)");
+          mMetrics.liveStepsDropped++;
+          live.pending.pop_front();
+        }
+        live.pending.push_back({request.time, request.field, {}, 0, false});
+        live.pending.back().parts.resize(static_cast<std::size_t>(live.ranks));
+        part = std::prev(live.pending.end());
+      }
+      auto& slot = part->parts[static_cast<std::size_t>(*rank)];
+      if (slot) {
+        return makeError(ErrorCode::InvalidArgument, "publish_step: rank " + std::to_string(*rank) +
+                                                         " already sent its part of '" + request.field + "' at time " +
+                                                         std::to_string(request.time));
+      }
+      slot = zoneValues(live.rankGrids[static_cast<std::size_t>(*rank)].zones, payload);
+      ++part->arrived;
+      mMetrics.liveParts++;
+      // Older steps still waiting when a later one's part comes: their missing ranks are late.
+      for (auto older = live.pending.begin(); older != part; ++older) {
+        if (older->lateReported) continue;
+        older->lateReported = true;
+        log::warn(full + ": step at time " + std::to_string(older->time) + " of '" + older->field +
+                  "' waits for ranks " + rankList(older->missing()) + " (rank " + std::to_string(*rank) +
+                  " is at time " + std::to_string(request.time) + ")");
+      }
+      if (part->arrived < live.ranks) {
+        published.waitingFor = part->missing();
+        return published;
+      }
+      for (auto& p : part->parts)
+        for (auto& zone : *p) values.push_back(std::move(zone));
+      live.pending.erase(part);
+    } else {
+      if (request.rank) {
+        return makeError(ErrorCode::InvalidArgument,
+                         "publish_step.rank: " + full + " is published by one publisher (its grid had no ranks)");
+      }
+      values = zoneValues(live.zones, payload);
+    }
+    auto step = commitStep(live, request, std::move(values));
+    if (!step) return step.error();
+    published.step = static_cast<std::int64_t>(*step);
     listeners = refresh(live);
     snapshot = live.snapshot;
   }
   notify(listeners, snapshot);
   return published;
+}
+
+Result<std::int64_t> LiveRegistry::checkRank(const Live& live, std::optional<std::int64_t> rank,
+                                             const char* what) const {
+  if (!rank) {
+    return makeError(ErrorCode::InvalidArgument, std::string(what) + ".rank: required: " + live.name +
+                                                     " is published by " + std::to_string(live.ranks) + " ranks");
+  }
+  if (*rank >= live.ranks) {
+    return makeError(ErrorCode::InvalidArgument, std::string(what) + ".rank: " + std::to_string(*rank) +
+                                                     " is not below the " + std::to_string(live.ranks) + " ranks of " +
+                                                     live.name);
+  }
+  if (live.rankGrids[static_cast<std::size_t>(*rank)].sent == 0) {
+    return makeError(ErrorCode::NotFound, std::string(what) + ": rank " + std::to_string(*rank) + " of " + live.name +
+                                              " has sent no grid: send publish_grid first");
+  }
+  return *rank;
 }
 
 std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
@@ -336,14 +514,19 @@ void LiveRegistry::notify(const std::vector<Listener>& listeners,
   for (const Listener& l : listeners) l(snapshot);
 }
 
-Result<std::vector<protocol::PublishZone>> LiveRegistry::zonesOf(const std::string& shortName) const {
+Result<std::vector<protocol::PublishZone>> LiveRegistry::zonesOf(const std::string& shortName,
+                                                                 std::optional<std::int64_t> rank) const {
   std::lock_guard lock(mMutex);
   auto it = mLive.find(kPrefix + shortName);
   if (it == mLive.end()) {
     return makeError(ErrorCode::NotFound,
                      "publish_step: " + std::string(kPrefix) + shortName + " has no grid: send publish_grid first");
   }
-  return it->second->zones;
+  const Live& live = *it->second;
+  if (live.ranks == 1) return live.zones;  // a rank given here is refused by publishStep, naming it
+  auto r = checkRank(live, rank, "publish_step");
+  if (!r) return r.error();
+  return live.rankGrids[static_cast<std::size_t>(*r)].zones;
 }
 
 bool LiveRegistry::exists(const std::string& fullName) const {

@@ -108,6 +108,9 @@ std::string Metrics::prometheusText() const {
           gridReuses);
   counter("warpvis_grid_uploads_total", "Moving grids: generations uploaded to the GPU.", gridUploads);
   counter("warpvis_errors_sent_total", "Error messages sent to clients.", errorsSent);
+  counter("warpvis_live_parts_total", "Parallel in-situ publishing: ranks' parts of steps received.", liveParts);
+  counter("warpvis_live_steps_dropped_total",
+          "Parallel in-situ publishing: steps dropped unassembled (a rank's part never came).", liveStepsDropped);
   counter("warpvis_frame_bands_total",
           "Bands drawn of costly frames drawn a band of rows per turn, other sessions' frames in between.", frameBands);
   counter("warpvis_sessions_total", "Sessions accepted since start.", sessionsTotal);

@@ -154,6 +154,9 @@ struct PublishGrid {
   std::string dataset;  // without the "live/" prefix
   std::vector<PublishZone> zones;
   std::string coords = "float64";  // "float64" or "float32"
+  // A parallel simulation: rank `rank` of `ranks` publishes its own blocks (`zones`); the
+  // dataset's grid is every rank's zones in rank order, built once every rank has sent its part.
+  std::optional<std::int64_t> rank = std::nullopt, ranks = std::nullopt;  // none: one publisher
 };
 
 // One field at one time: float32 values of every zone in order (the grid's node counts). A
@@ -162,6 +165,9 @@ struct PublishStep {
   std::string dataset;
   double time = 0.0;
   std::string field;
+  // A parallel simulation: this rank's part (its zones' values); the step is assembled when
+  // every rank's part of (time, field) has arrived.
+  std::optional<std::int64_t> rank = std::nullopt;
 };
 
 using RequestBody = std::variant<Hello, ListDatasets, Open, SceneUpdate, Play, Pause, StatsRequest, HistogramRequest,
@@ -293,6 +299,9 @@ struct Published {
   double time = 0.0;
   std::int64_t generation = 0;  // grid generation: 1 for the first grid, +1 per moved grid
   bool unchanged = false;       // a grid equal to the current one (a reconnecting publisher)
+  // A rank's part: the ranks whose parts of this grid or step have not arrived yet (then `step`
+  // is null: the step is not assembled); empty when this part completed it.
+  std::vector<std::int64_t> waitingFor = {};
 };
 
 // The daemon is going away (a drain: SIGTERM, a rolling restart): the client should reconnect

@@ -36,6 +36,11 @@ struct PublisherOptions {
   std::chrono::milliseconds answerTimeout{30000};
   std::chrono::milliseconds closeTimeout{2000};  // the destructor's wait for queued steps
   bool coordsFloat32 = true;                     // halves the grid's bytes (a 192×192×64 grid: 28 MB instead of 56)
+  // A parallel simulation: this process is rank `rank` of `ranks` and publishes only its own
+  // zones (its blocks of the decomposed grid) and their values; the daemon assembles the
+  // dataset's grid and each step from every rank's part (PROTOCOL.md). Each rank has its own
+  // Publisher and connection; MpiPublisher.h fills these from an MPI communicator.
+  int rank = 0, ranks = 1;
   // Reports (connected, lost, dropping, refused); default: stderr. Called on either thread.
   std::function<void(const std::string&)> report;
 };

@@ -23,6 +23,11 @@ typedef struct warpvis_publisher_stats {
 /* url "ws://HOST:PORT"; dataset: shown as live/DATASET. NULL on a bad argument. */
 warpvis_publisher* warpvis_publisher_create(const char* url, const char* dataset, int queue_steps, int policy,
                                             int block_timeout_ms);
+/* A parallel simulation's publisher: this process is rank `rank` of `ranks` (MPI_Comm_rank and
+   MPI_Comm_size of its communicator) and publishes its own zones; the daemon assembles the grid
+   and each step from every rank's part. NULL on bad arguments. */
+warpvis_publisher* warpvis_publisher_create_rank(const char* url, const char* dataset, int rank, int ranks,
+                                                 int queue_steps, int policy, int block_timeout_ms);
 /* One zone: ni*nj*nk node coordinates in separate arrays, i fastest. 0 or WARPVIS_ERROR. */
 int warpvis_publish_grid(warpvis_publisher* p, const char* zone, int ni, int nj, int nk, const double* x,
                          const double* y, const double* z);

@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -54,7 +55,9 @@ class LiveRegistry {
   Result<protocol::Published> publishStep(const protocol::PublishStep& request, std::span<const std::uint8_t> payload);
 
   // The zones of a live dataset (by its short name, as in publish requests), to size a step.
-  Result<std::vector<protocol::PublishZone>> zonesOf(const std::string& shortName) const;
+  // A parallel dataset's: those of `rank` (its step payloads hold those zones' values).
+  Result<std::vector<protocol::PublishZone>> zonesOf(const std::string& shortName,
+                                                     std::optional<std::int64_t> rank = std::nullopt) const;
   bool exists(const std::string& fullName) const;
   // The newest snapshot, or nullptr while there is no warp or no step yet.
   std::shared_ptr<const OpenedDataset> current(const std::string& fullName) const;
@@ -71,6 +74,14 @@ class LiveRegistry {
   struct Live;
   void buildWarps(const std::shared_ptr<Live>& live, std::uint64_t generation,
                   std::vector<std::shared_ptr<const grid::Zone>> zones, const std::atomic<bool>& cancel);
+  // The step a publish_step adds to (a new one, or the last one's time: another field), or why
+  // it cannot (an older time, a field published twice, too many fields). Lock held.
+  Result<std::size_t> stepIndex(const Live& live, const protocol::PublishStep& request) const;
+  // Adds a whole step's values (every zone) of one field; returns its index. Lock held.
+  Result<std::size_t> commitStep(Live& live, const protocol::PublishStep& request,
+                                 std::vector<std::vector<float>> values);
+  // A parallel dataset's rank of a request: given, in range, its grid sent. Lock held.
+  Result<std::int64_t> checkRank(const Live& live, std::optional<std::int64_t> rank, const char* what) const;
   // Makes the snapshot from the live state (lock held) and returns the listeners to tell.
   std::vector<Listener> refresh(Live& live);
   void notify(const std::vector<Listener>& listeners, const std::shared_ptr<const OpenedDataset>& snapshot);

@@ -46,6 +46,9 @@ struct Metrics {
   // that comes back), and generations uploaded to the GPU.
   std::atomic<std::uint64_t> gridBuilds{0}, gridReuses{0}, gridUploads{0};
   std::atomic<std::uint64_t> errorsSent{0};
+  // Parallel in-situ publishing: ranks' parts of steps received, and steps dropped unassembled
+  // (a rank never sent its part while --live-steps later ones waited).
+  std::atomic<std::uint64_t> liveParts{0}, liveStepsDropped{0};
   std::atomic<std::uint64_t> frameBands{0};  // bands drawn of frames drawn in bands (FrameScheduler.h)
   std::atomic<std::int64_t> sessions{0};
   std::atomic<std::int64_t> gpuResidentBytes{0};   // volumes held on the GPU (under --gpu-memory-mb)
