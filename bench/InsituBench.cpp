@@ -5,6 +5,11 @@
 //   BM_SolverStep/NI/NJ/NK      the example solver's time per step (the 100 % reference).
 //   BM_PublishToFrame/NI/NJ/NK  publishStep until a following client has a frame of that step
 //                               (send, daemon ingest, render 320×240, encode JPEG, receive).
+//   BM_StepAssembly/RANKS       one step of the 64×64×32 annulus cut in 4 blocks reaching the
+//                               daemon: RANKS 1 is one connection sending the 4 blocks whole,
+//                               RANKS 4 four connections (the ranks) sending a block each, the
+//                               daemon assembling; the difference is what parallel publishing
+//                               adds per step.
 
 #include <warpvis/client/Client.h>
 #include <warpvis/daemon/Daemon.h>
@@ -153,6 +158,58 @@ void BM_PublishToFrame(benchmark::State& state) {
   }
 }
 
+void BM_StepAssembly(benchmark::State& state) {
+  const int ranks = static_cast<int>(state.range(0));
+  insitu::example::AnnulusParams params;
+  params.dims = {64, 64, 32};
+  std::vector<insitu::example::AnnulusAdvectionDiffusion> slabs;
+  for (int r = 0; r < 4; ++r) slabs.emplace_back(params, insitu::example::Slab{r, 4});
+  const std::string name = "assembly-" + std::to_string(ranks);
+  const std::string url = "ws://127.0.0.1:" + std::to_string(sharedDaemon().port());
+  std::vector<std::unique_ptr<client::Client>> clients;
+  for (int c = 0; c < ranks; ++c) {
+    auto cl = client::Client::connect(url);
+    if (!cl) {
+      state.SkipWithError("client");
+      return;
+    }
+    clients.push_back(std::move(*cl));
+  }
+  const auto bytes = [](const std::vector<double>& v) {
+    return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(v.data()), v.size() * 8);
+  };
+  if (ranks == 1) {
+    protocol::PublishGrid g{name, {}, "float64"};
+    std::vector<double> xyz;
+    for (int r = 0; r < 4; ++r) {
+      const auto d = slabs[r].zoneDims();
+      g.zones.push_back({"annulus." + std::to_string(r), {d.ni, d.nj, d.nk}});
+      xyz.insert(xyz.end(), slabs[r].coordinates().begin(), slabs[r].coordinates().end());
+    }
+    if (!clients[0]->publishGrid(g, bytes(xyz))) state.SkipWithError("grid");
+  } else {
+    for (int r = 0; r < 4; ++r) {
+      const auto d = slabs[r].zoneDims();
+      protocol::PublishGrid g{name, {{"annulus." + std::to_string(r), {d.ni, d.nj, d.nk}}}, "float64", r, 4};
+      if (!clients[r]->publishGrid(g, bytes(slabs[r].coordinates()))) state.SkipWithError("grid");
+    }
+  }
+  std::vector<float> joined;
+  for (const auto& slab : slabs) joined.insert(joined.end(), slab.temperature().begin(), slab.temperature().end());
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1.0;
+    if (ranks == 1) {
+      if (!clients[0]->publishStep({name, t, "temperature"}, joined)) state.SkipWithError("step");
+      continue;
+    }
+    for (int r = 0; r < 4; ++r) {
+      auto p = clients[r]->publishStep({name, t, "temperature", r}, slabs[r].temperature());
+      if (!p || (r == 3 && !p->step)) state.SkipWithError("part");
+    }
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_SolverStep)->Args({64, 64, 32})->Args({192, 192, 64})->Unit(benchmark::kMillisecond);
@@ -164,4 +221,5 @@ BENCHMARK(BM_PublishToFrame)
     ->Iterations(10)
     ->Unit(benchmark::kMillisecond);
 
+BENCHMARK(BM_StepAssembly)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

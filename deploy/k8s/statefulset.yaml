@@ -25,8 +25,9 @@ spec:
         app.kubernetes.io/name: warpvisd
         app.kubernetes.io/component: daemon
     spec:
-      # Longer than --stop-timeout (30) below: SIGTERM starts the drain (new sessions refused,
-      # viewers told to reconnect, frames in flight finished); SIGKILL only after this.
+      # Longer than --drain-seconds (10) + --stop-timeout (25) below: SIGTERM starts the drain (new
+      # sessions refused, viewers told to reconnect, frames in flight finished), then the stop;
+      # SIGKILL only after this.
       terminationGracePeriodSeconds: 45
       # The daemon talks to no API server.
       automountServiceAccountToken: false
@@ -75,8 +76,10 @@ spec:
             # sessions of its datasets go to the next pod on the hash ring until it has room.
             - --max-sessions
             - "16"
+            - --drain-seconds
+            - "10"
             - --stop-timeout
-            - "30"
+            - "25"
           env:
             - name: WARPVIS_TOKEN
               valueFrom:

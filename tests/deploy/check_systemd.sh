@@ -6,7 +6,7 @@
 #     names the unit counts as a failure. It also insists that ExecStart's binary exists: the
 #     check runs on a copy whose /usr/local/bin/warpvisd points at a stub (nothing is installed).
 #  2. Static checks of what the fleet relies on and systemd cannot know: SIGTERM drain with
-#     TimeoutStopSec longer than --stop-timeout, the GPU index passed as --egl-device, device
+#     TimeoutStopSec longer than --drain-seconds + --stop-timeout, the GPU index passed as --egl-device, device
 #     nodes left visible, the shared cache, the config handed over.
 #  3. 0.toml parses as TOML and uses only names warpvisd knows (from `warpvisd --help` when the
 #     binary is given), and none of the ones the unit sets itself.
@@ -89,13 +89,15 @@ esac
 
 stop_timeout="$(printf '%s\n' "$exec_start" | sed -n 's/.*--stop-timeout[ =]\([0-9][0-9]*\).*/\1/p')"
 stop_timeout="${stop_timeout:-5}" # warpvisd's default
+drain_seconds="$(printf '%s\n' "$exec_start" | sed -n 's/.*--drain-seconds[ =]\([0-9][0-9]*\).*/\1/p')"
+drain_seconds="${drain_seconds:-10}" # warpvisd's default
 timeout_stop="$(service_key TimeoutStopSec)"
 if ! [[ "$timeout_stop" =~ ^[0-9]+s?$ ]]; then
   fail "TimeoutStopSec='$timeout_stop' is not a plain number of seconds"
-elif [ "${timeout_stop%s}" -le "$stop_timeout" ]; then
-  fail "TimeoutStopSec=$timeout_stop must exceed --stop-timeout $stop_timeout (drain would be SIGKILLed)"
+elif [ "${timeout_stop%s}" -le $((drain_seconds + stop_timeout)) ]; then
+  fail "TimeoutStopSec=$timeout_stop must exceed --drain-seconds $drain_seconds + --stop-timeout $stop_timeout (drain would be SIGKILLed)"
 else
-  ok "TimeoutStopSec=$timeout_stop > --stop-timeout $stop_timeout"
+  ok "TimeoutStopSec=$timeout_stop > --drain-seconds $drain_seconds + --stop-timeout $stop_timeout"
 fi
 
 # EGL needs the GPU's device nodes: nothing may hide them.
@@ -131,7 +133,7 @@ with open(path, "rb") as f:
     except tomllib.TOMLDecodeError as e:
         sys.exit(f"check_systemd: FAIL: {path}: not TOML: {e}")
 bad = 0
-for key in sorted(set(cfg) & {"egl-device", "warp-cache", "stop-timeout"}):
+for key in sorted(set(cfg) & {"egl-device", "warp-cache", "stop-timeout", "drain-seconds"}):
     print(f"check_systemd: FAIL: {path}: '{key}' is set by the unit; the file must not set it")
     bad += 1
 if known:

@@ -27,30 +27,11 @@ pids=()
 trap 'for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done; rm -rf "$dir"' EXIT
 ms() { echo $(( $(date +%s%N) / 1000000 )); }
 
-# Six small datasets, each of its own shape.
-mkdir -p "$dir/data"
-i=0
-for spec in "shell 20x16x12" "box 18x14x12" "wall 20x14x10" "shell 14x18x10" "box 12x12x16" "wall 16x16x8"; do
-  set -- $spec
-  "$warpvis" make-grid "$1" --dims "$2" --steps 24 -o "$dir/data/ds$i" >/dev/null
-  i=$((i + 1))
-done
-
+source "$here/fleet_lib.sh"
+fleet_datasets "$warpvis"
 # Three daemons: one data root, one warp cache folder.
-ports=()
-for n in 1 2 3; do
-  "$warpvisd" --data-root "$dir/data" --port 0 --warp-cache "$dir/warps" --warp-voxels 32768 \
-    --drain-seconds 20 --stop-timeout 10 >"$dir/d$n.log" 2>&1 &
-  pid=$!
-  pids+=("$pid")
-  eval "pid$n=$pid"
-done
-for n in 1 2 3; do
-  eval "pid=\$pid$n"
-  url=$(daemon_address "$pid" "$dir/d$n.log" 'http://127\.0\.0\.1:[0-9]*/' 600)
-  port=${url#http://127.0.0.1:}
-  ports+=("${port%/}")
-done
+for n in 1 2 3; do fleet_daemon "$n" "$warpvisd" 0 --drain-seconds 20 --stop-timeout 10; done
+ports=("$port1" "$port2" "$port3")
 echo "daemons on ports ${ports[*]}"
 names=()
 while IFS=$'\t' read -r name _; do names+=("$name"); done < <("$client" list --url "ws://127.0.0.1:${ports[0]}")
@@ -77,34 +58,8 @@ echo "one warp asked of two daemons at once: built $built time(s), read $read_ba
 cmp "$dir/w1/00000.png" "$dir/w2/00000.png"
 
 # The proxy, as deploy/ ships it; its check interval short so a lost daemon is seen in ~0.4 s.
-free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
-for attempt in 1 2 3 4 5; do
-  proxy=$(free_port)
-  stats=$(free_port)
-  WARPVIS_PROXY_BIND="127.0.0.1:$proxy" WARPVIS_STATS_BIND="127.0.0.1:$stats" \
-    WARPVIS_DAEMON_1="127.0.0.1:${ports[0]}" WARPVIS_DAEMON_2="127.0.0.1:${ports[1]}" \
-    WARPVIS_DAEMON_3="127.0.0.1:${ports[2]}" WARPVIS_CHECK_INTER=200ms WARPVIS_CHECK_FALL=2 WARPVIS_CHECK_RISE=1 \
-    "$haproxy" -db -f "$here/../../deploy/haproxy/haproxy.cfg" >"$dir/haproxy.log" 2>&1 &
-  hp=$!
-  up=0
-  for _ in $(seq 1 100); do
-    kill -0 "$hp" 2>/dev/null || break
-    if curl -fsS "http://127.0.0.1:$proxy/readyz" >/dev/null 2>&1; then up=1; break; fi
-    sleep 0.1
-  done
-  [ "$up" -eq 1 ] && break
-  kill -9 "$hp" 2>/dev/null || true  # the port was taken meanwhile: another pair
-done
-[ "$up" -eq 1 ] || { cat "$dir/haproxy.log"; echo "haproxy did not start"; exit 1; }
-pids+=("$hp")
-# Wait until the proxy has seen all three daemons ready.
-for _ in $(seq 1 100); do
-  n=$(curl -fsS "http://127.0.0.1:$stats/;csv" | awk -F, '$1 == "warpvisd" && $2 ~ /^warpvisd[0-9]$/ && $18 == "UP"' | wc -l)
-  [ "$n" -eq 3 ] && break
-  sleep 0.1
-done
-echo "haproxy on $proxy (stats $stats), $n daemons up"
-[ "$n" -eq 3 ]
+fleet_proxy "$haproxy"
+echo "haproxy on $proxy (stats $stats), $(fleet_up) daemons up"
 via="ws://127.0.0.1:$proxy"
 
 # 2. 24 sessions over the 6 datasets, 4 each, all at once.

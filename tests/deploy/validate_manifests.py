@@ -299,12 +299,16 @@ def check_references(objects, checker):
                         checker.error(f, f"{cpath}.args", f"$({var}) is not an env var of the container")
             # The fleet's own rules for warpvisd containers.
             if "warpvisd" in str(c.get("image", "")) or c.get("name") == "warpvisd":
+                # SIGTERM: --drain-seconds for viewers to move, then --stop-timeout for the stop.
                 stop = flag_value(args, "--stop-timeout")
                 stop = int(stop) if stop and stop.isdigit() else 5
+                drain = flag_value(args, "--drain-seconds")
+                drain = int(drain) if drain and drain.isdigit() else 10
                 grace = pod.get("terminationGracePeriodSeconds", 30)
-                if not isinstance(grace, int) or grace <= stop:
+                if not isinstance(grace, int) or grace <= drain + stop:
                     checker.error(f, "spec.template.spec.terminationGracePeriodSeconds",
-                                  f"{grace} must exceed --stop-timeout {stop}, or the drain is SIGKILLed")
+                                  f"{grace} must exceed --drain-seconds {drain} + --stop-timeout {stop}, "
+                                  "or the drain is SIGKILLed")
                 if ((c.get("resources") or {}).get("limits") or {}).get("nvidia.com/gpu") is None:
                     checker.error(f, f"{cpath}.resources.limits", "no nvidia.com/gpu: one GPU per pod")
                 if (((c.get("readinessProbe") or {}).get("httpGet")) or {}).get("path") != "/readyz":
@@ -458,9 +462,9 @@ BREAKAGES = [
     ("claimName names no PVC",
      lambda d: _doc(d, "statefulset.yaml")["spec"]["template"]["spec"]["volumes"][0]["persistentVolumeClaim"].update(claimName="warp-cache"),
      "claimName: names PVC 'warp-cache'"),
-    ("grace period not longer than --stop-timeout",
-     lambda d: _doc(d, "statefulset.yaml")["spec"]["template"]["spec"].update(terminationGracePeriodSeconds=30),
-     "terminationGracePeriodSeconds: 30 must exceed --stop-timeout 30"),
+    ("grace period not longer than the drain and the stop",
+     lambda d: _doc(d, "statefulset.yaml")["spec"]["template"]["spec"].update(terminationGracePeriodSeconds=35),
+     "terminationGracePeriodSeconds: 35 must exceed --drain-seconds 10 + --stop-timeout 25"),
     ("token env var not defined", lambda d: _container(d)["env"].pop(0),
      "$(WARPVIS_TOKEN) is not an env var"),
     ("hash key not the dataset",
