@@ -196,16 +196,19 @@ void BM_StepAssembly(benchmark::State& state) {
   }
   std::vector<float> joined;
   for (const auto& slab : slabs) joined.insert(joined.end(), slab.temperature().begin(), slab.temperature().end());
-  double t = 0.0;
+  static double time[5] = {};  // per RANKS, on from the last run: steps go forward in time
+  double& t = time[ranks];
   for (auto _ : state) {
     t += 1.0;
     if (ranks == 1) {
-      if (!clients[0]->publishStep({name, t, "temperature"}, joined)) state.SkipWithError("step");
+      auto p = clients[0]->publishStep({name, t, "temperature"}, joined);
+      if (!p) state.SkipWithError(p.error().message.c_str());
       continue;
     }
     for (int r = 0; r < 4; ++r) {
       auto p = clients[r]->publishStep({name, t, "temperature", r}, slabs[r].temperature());
-      if (!p || (r == 3 && !p->step)) state.SkipWithError("part");
+      if (!p) state.SkipWithError(p.error().message.c_str());
+      if (p && r == 3 && !p->step) state.SkipWithError("the last part did not assemble the step");
     }
   }
 }

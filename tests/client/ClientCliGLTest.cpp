@@ -128,6 +128,27 @@ image::Image directRender(const dataset::Dataset& ds, const daemon::ViewState& v
   return frame ? frame->image : image::Image{};
 }
 
+// Issue 19: the dataset a session is for travels in the upgrade URL (a fleet's proxy hashes
+// it), URL-encoded, and a URL carrying it reads back to the same endpoint.
+TEST(ClientUrlTest, TheDatasetTravelsInTheUpgradeUrlEncoded) {
+  client::Endpoint e;
+  EXPECT_EQ(client::upgradeTarget(e), "/ws");
+  e.dataset = "live/annulus";
+  EXPECT_EQ(client::upgradeTarget(e), "/ws?dataset=live/annulus");
+  e.dataset = "runs/a b&c=d%";
+  EXPECT_EQ(client::upgradeTarget(e), "/ws?dataset=runs/a%20b%26c%3Dd%25");
+  auto back = client::parseUrl("ws://10.0.0.7:8080/ws?dataset=runs/a%20b%26c%3Dd%25&token=abc");
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->dataset, "runs/a b&c=d%");
+  EXPECT_EQ(back->token, "abc");
+  EXPECT_EQ(back->host, "10.0.0.7");
+  auto other = client::parseUrl("ws://[::1]:9000?token=t&dataset=x");
+  ASSERT_TRUE(other);
+  EXPECT_EQ(other->dataset, "x");
+  EXPECT_EQ(other->token, "t");
+  EXPECT_EQ(other->host, "::1");
+}
+
 TEST_F(ClientCliGLTest, FramesMatchDirectRendersAndARerunResumes) {
   const auto out = dir.path() / "out";
   const std::string args = "frames --url " + url +

@@ -77,6 +77,21 @@ std::unique_ptr<Connection> connectTo(const Daemon& d, const std::string& token 
   return c ? std::move(*c) : nullptr;
 }
 
+// GET `path` from the daemon on `port` (Host 127.0.0.1, no token).
+boost::beast::http::response<boost::beast::http::string_body> httpGet(std::uint16_t port, const std::string& path) {
+  namespace beast = boost::beast;
+  boost::asio::io_context ioc;
+  beast::tcp_stream s(ioc);
+  s.connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port));
+  beast::http::request<beast::http::string_body> r{beast::http::verb::get, path, 11};
+  r.set(beast::http::field::host, "127.0.0.1");
+  beast::http::write(s, r);
+  beast::flat_buffer b;
+  beast::http::response<beast::http::string_body> res;
+  beast::http::read(s, b, res);
+  return res;
+}
+
 json answerJson(Connection& c, protocol::Request r, std::chrono::milliseconds timeout = 120s) {
   auto id = c.send(std::move(r));
   EXPECT_TRUE(id);
@@ -643,20 +658,58 @@ TEST_F(DaemonGLTest, MetricsReportFramesAndLatencies) {
   auto c = connectTo(*daemon);
   answerJson(*c, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
   answerFrame(*c, req(pngScene(32, 24)));
-  namespace beast = boost::beast;
-  boost::asio::io_context ioc;
-  beast::tcp_stream s(ioc);
-  s.connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), daemon->port()));
-  beast::http::request<beast::http::string_body> r{beast::http::verb::get, "/metrics", 11};
-  r.set(beast::http::field::host, "127.0.0.1");
-  beast::http::write(s, r);
-  beast::flat_buffer b;
-  beast::http::response<beast::http::string_body> res;
-  beast::http::read(s, b, res);
+  const auto res = httpGet(daemon->port(), "/metrics");
   EXPECT_EQ(res.result_int(), 200u);
   EXPECT_NE(res.body().find("warpvis_frames_sent_total 1\n"), std::string::npos) << res.body();
   EXPECT_NE(res.body().find("warpvis_render_seconds_count 1\n"), std::string::npos);
   EXPECT_NE(res.body().find("warpvis_sessions 1\n"), std::string::npos);
+}
+
+// Issue 19: the drain (SIGTERM in warpvisd) tells open sessions to reconnect and keeps serving
+// them until they leave; new sessions and /readyz get 503 from the moment it begins.
+TEST_F(DaemonGLTest, ADrainTellsSessionsToReconnectAndRefusesNewOnes) {
+  const auto ready = httpGet(daemon->port(), "/readyz");
+  EXPECT_EQ(ready.result_int(), 200u);
+  const json before = json::parse(ready.body());
+  EXPECT_EQ(before["ready"], true);
+  EXPECT_EQ(before["draining"], false);
+  EXPECT_EQ(before["max_sessions"], 64);
+  for (const char* key : {"sessions", "gpu_memory_bytes", "gpu_budget_bytes", "render_queue"}) {
+    EXPECT_TRUE(before[key].is_number_integer()) << key;
+  }
+  auto a = connectTo(*daemon);
+  answerJson(*a, req(protocol::Open{"small/demo-shell", {}, {}, {}}));
+  answerFrame(*a, req(pngScene(32, 24)));
+  const json open = json::parse(httpGet(daemon->port(), "/readyz").body());
+  EXPECT_EQ(open["sessions"], 1);
+  EXPECT_GT(open["gpu_memory_bytes"].get<std::int64_t>(), 0) << "the opened dataset's volume is on the GPU";
+
+  std::size_t left = 99;
+  std::thread drain([&] { left = daemon->drain(30s); });
+  // The notice, unasked, with no id.
+  Result<Message> m = a->read(10s);
+  ASSERT_TRUE(m) << m.error().message;
+  ASSERT_TRUE(std::holds_alternative<json>(*m)) << client::describe(*m);
+  auto notice = protocol::reconnectFromJson(std::get<json>(*m));
+  ASSERT_TRUE(notice) << std::get<json>(*m).dump();
+  EXPECT_EQ(notice->reason, "draining");
+  EXPECT_EQ(notice->closeInMs, 30000);
+  EXPECT_TRUE(std::get<json>(*m)["id"].is_null());
+  // Draining: not ready, and a new session is refused before the upgrade (a proxy retries it).
+  const auto draining = httpGet(daemon->port(), "/readyz");
+  EXPECT_EQ(draining.result_int(), 503u);
+  EXPECT_EQ(json::parse(draining.body())["draining"], true);
+  client::Endpoint e;
+  e.port = daemon->port();
+  auto refused = Connection::connect(e);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("503"), std::string::npos) << refused.error().message;
+  // The session still being served gets its frame, then leaves: the drain ends with none left.
+  answerFrame(*a, req(pngScene(40, 30)));
+  a->close();
+  drain.join();
+  EXPECT_EQ(left, 0u);
+  EXPECT_TRUE(daemon->draining());
 }
 
 TEST_F(DaemonGLTest, ShutdownWithSessionsOpenClosesThemCleanly) {
@@ -791,6 +844,10 @@ TEST_F(DaemonTokenGLTest, ATokenIsRequiredWhenSetAndTheOriginIsChecked) {
   EXPECT_NE(evil.error().message.find("403"), std::string::npos) << evil.error().message;
   e.origin = "http://127.0.0.1:" + std::to_string((*d)->port());
   EXPECT_TRUE(Connection::connect(e));
+  // Probes carry no token: /healthz and /readyz answer without one, other routes do not.
+  EXPECT_EQ(httpGet((*d)->port(), "/healthz").result_int(), 200u);
+  EXPECT_EQ(httpGet((*d)->port(), "/readyz").result_int(), 200u);
+  EXPECT_EQ(httpGet((*d)->port(), "/metrics").result_int(), 401u);
 }
 
 // DNS rebinding (issue 18): a token-less loopback daemon, reached from a page of evil.example
