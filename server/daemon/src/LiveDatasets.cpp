@@ -74,6 +74,9 @@ struct LiveRegistry::Live {
   std::uint64_t readyGeneration = 0, readyId = 0;
   std::vector<std::shared_ptr<const grid::Zone>> readyZones;
   std::vector<ZoneWarp> readyWarps;
+  // The node volumes of readyZones (field summaries' weights), computed once per generation
+  // with its warps: a snapshot per step shares them instead of integrating the grid again.
+  std::vector<std::shared_ptr<const std::vector<float>>> readyWeights;
 
   // A parallel simulation (publish_grid's `ranks` > 1): each rank's own zones, its last grid and
   // how many grids it sent (a moved grid is built when every rank has sent its part of it), and
@@ -293,6 +296,8 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     warps.push_back(std::move(zw));
     mMetrics.warpCacheMisses++;
   }
+  std::vector<std::shared_ptr<const std::vector<float>>> weights;
+  for (const auto& zone : zones) weights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*zone)));
   std::vector<Listener> listeners;
   std::shared_ptr<const OpenedDataset> snapshot;
   {
@@ -302,6 +307,7 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     live->readyId = kLiveIdBase + mNextId++;
     live->readyZones = std::move(zones);
     live->readyWarps = std::move(warps);
+    live->readyWeights = std::move(weights);
     listeners = refresh(*live);
     snapshot = live->snapshot;
   }
@@ -495,8 +501,8 @@ std::vector<LiveRegistry::Listener> LiveRegistry::refresh(Live& live) {
   for (const auto& z : live.readyZones) {
     ds->context.zoneBoxes.push_back(z->bounds());
     ds->context.zoneDims.push_back(z->dims());
-    ds->nodeWeights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*z)));
   }
+  ds->nodeWeights = live.readyWeights;
   ds->context.steps = live.times.size();
   ds->context.limits = mLimits;
   ds->notes.push_back("live dataset: the newest " + std::to_string(mOptions.ringSteps) +
