@@ -47,6 +47,7 @@ let opening = null; // a token while an open is under way
 let inflight = null; // {id, at}: the scene request not yet answered
 let dirty = false; // the view changed since the last scene was sent
 let reconnects = 0;
+let drainNotices = 0; // `reconnect` messages: a daemon that drained moved this page elsewhere
 let routed = false; // the session ended to move to the dataset's daemon (Connection.route)
 // The daemon's render + readback + encode per pixel, smoothed, of reduced (drag) frames and of
 // stills (which sample the rays about 3× as densely).
@@ -555,6 +556,8 @@ conn.addEventListener('message', (e) => {
       if (saving?.id === m.id) savedFrameArrived(null);
       else flush();
     } else if (m.id === null) showError(errorText(m, 'The daemon reported a problem'));
+  } else if (m.type === 'reconnect') {
+    drainNotices += 1; // the connection already moves (Connection.moveNow); the view follows
   } else if (m.type === 'play_state') {
     playing = m.playing;
     timeline.setPlaying(m.playing);
@@ -985,6 +988,7 @@ window.warpvis = {
   connection: 'connecting',
   get framesDrawn() { return display.framesDrawn; },
   get reconnects() { return reconnects; },
+  get drainNotices() { return drainNotices; },
   get view() { return JSON.parse(JSON.stringify(view)); },
   get transfer() { return editor.getState(); },
   get box() { return box; },

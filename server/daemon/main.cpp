@@ -203,7 +203,7 @@ int run(int argc, char** argv) {
   }).detach();
   if (drainSeconds > 0) {
     const std::size_t left = (*d)->drain(std::chrono::seconds(drainSeconds));
-    if (left > 0) log::info("drained: " + std::to_string(left) + " sessions still open are closed now");
+    if (left > 0) log::warn("drained: " + std::to_string(left) + " sessions still open are closed now");
   }
   (*d)->stop();
   return 0;

@@ -4,7 +4,7 @@
 import { after, before, test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  difference, drag, killDaemon, launch, openViewer, screenshot, settled, signature, startDaemon, URL_,
+  daemonLog, difference, drag, drainDaemon, killDaemon, launch, openViewer, screenshot, settled, signature, startDaemon, URL_,
 } from './harness.mjs';
 
 let browser;
@@ -546,6 +546,27 @@ test('killing and restarting the daemon reconnects and restores the view', async
   assert.deepEqual(restored, view);
   assert.equal((await page.evaluate(() => window.warpvis.transfer)).preset, 'hue');
   assert.equal((await page.evaluate(() => window.warpvis.lastFrame)).step, 12);
+  const d = difference(before_, await signature(page));
+  assert.ok(d < 3, `the restored frame differs from the one before (mean difference ${d.toFixed(2)})`);
+});
+
+// Issue 19: a daemon that drains (SIGTERM; a fleet's rolling restart) says `reconnect`; the page
+// leaves at once by itself — the daemon does not have to close it at the end of its drain — and
+// restores its view on the daemon it reaches next (here the same port, started again).
+test('a draining daemon moves the page, which restores its view on the next daemon', async () => {
+  const before_ = await signature(page);
+  const view = await page.evaluate(() => window.warpvis.view);
+  const reconnects = await page.evaluate(() => window.warpvis.reconnects);
+  const port = new URL(URL_).port;
+  await drainDaemon();
+  assert.equal(await page.evaluate(() => window.warpvis.drainNotices), 1);
+  // A session that stays until the drain's end is closed then, with a warning in the log.
+  assert.doesNotMatch(daemonLog(2), /sessions still open are closed now/, 'the page did not leave the draining daemon by itself');
+  await startDaemon(port, 3);
+  await page.waitForFunction((n) => window.warpvis.reconnects > n && window.warpvis.connection === 'open', reconnects, { timeout: 30000 });
+  await settled(page, { timeout: 60000 });
+  await page.waitForFunction(() => window.warpvis.lastFrame.sequence >= 0 && !window.warpvis.busy);
+  assert.deepEqual(await page.evaluate(() => window.warpvis.view), view);
   const d = difference(before_, await signature(page));
   assert.ok(d < 3, `the restored frame differs from the one before (mean difference ${d.toFixed(2)})`);
 });

@@ -135,6 +135,20 @@ export async function killDaemon() {
   for (let i = 0; i < 100 && alive(pid); i++) await new Promise((r) => setTimeout(r, 50));
 }
 
+// SIGTERM: the daemon drains (tells its sessions to reconnect) and exits; resolves once it has.
+export async function drainDaemon() {
+  const pid = daemonPid();
+  process.kill(pid, 'SIGTERM');
+  for (let i = 0; i < 600 && alive(pid); i++) await new Promise((r) => setTimeout(r, 50));
+  if (alive(pid)) throw new Error('warpvisd did not exit after SIGTERM');
+}
+
+// The log of the daemon started as `index` (1: run.sh's own).
+export function daemonLog(index) {
+  const name = index === 1 ? 'warpvisd.log' : `warpvisd-${index}.log`;
+  return fs.readFileSync(path.join(process.env.WARPVISD_LOG_DIR, name), 'utf8');
+}
+
 // Starts the daemon again with run.sh's arguments on `port`; resolves once it prints its address.
 export async function startDaemon(port, index = 2) {
   const args = [...JSON.parse(process.env.WARPVISD_ARGS_JSON), '--port', String(port)];

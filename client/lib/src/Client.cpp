@@ -253,8 +253,9 @@ Result<Frame> Client::nextFrame(std::chrono::milliseconds timeout) {
     if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
       m = makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
     }
-    if (!m && mReconnectWithin.count() > 0) {
-      // A follower that lost its daemon: the view (and its `follow`) back on a new connection.
+    // A follower that lost its daemon: the view (and its `follow`) back on a new connection. Not
+    // on the caller's own timeout (the read used up what was left): that is "no frame in time".
+    if (!m && mReconnectWithin.count() > 0 && std::chrono::steady_clock::now() < deadline) {
       if (auto r = restore(m.error().message); !r) return r.error();
       continue;
     }
