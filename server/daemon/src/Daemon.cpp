@@ -94,20 +94,22 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   ws.refuseBeforeUpgrade = [self]() -> std::string { return self->mDraining.load() ? kDrainingRefusal : ""; };
   ws.accept = [self](std::shared_ptr<service::WsConnection> connection, const service::WsRequestInfo& info,
                      std::string& refusal) -> std::shared_ptr<service::WsSession> {
-    if (self->mDraining.load()) {
-      refusal = kDrainingRefusal;
-      return nullptr;
-    }
     if (self->mMetrics.sessions.load() >= static_cast<std::int64_t>(self->mOptions.maxSessions)) {
       refusal = "the daemon serves at most " + std::to_string(self->mOptions.maxSessions) + " sessions";
       return nullptr;
     }
-    log::info("session from " + info.remote);
     {
+      // Under the lock drain() sets mDraining with: a session is either refused here or on the
+      // list the drain tells to reconnect, never neither (upgraded while the drain began).
       std::lock_guard lock(self->mSessionsMutex);
+      if (self->mDraining.load()) {
+        refusal = kDrainingRefusal;
+        return nullptr;
+      }
       std::erase_if(self->mConnections, [](const auto& w) { return w.expired(); });
       self->mConnections.push_back(connection);
     }
+    log::info("session from " + info.remote);
     return ClientSession::create(*self->mSessionContext, connection);
   };
 
@@ -145,14 +147,16 @@ service::HttpResponse Daemon::readiness() const {
 
 std::size_t Daemon::drain(std::chrono::milliseconds grace) {
   if (!mHttp) return 0;
-  const bool already = mDraining.exchange(true);
-  if (!already) {
-    std::vector<std::shared_ptr<service::WsConnection>> open;
-    {
-      std::lock_guard lock(mSessionsMutex);
+  bool already = false;
+  std::vector<std::shared_ptr<service::WsConnection>> open;
+  {
+    std::lock_guard lock(mSessionsMutex);  // with accept's check (Daemon::start)
+    already = mDraining.exchange(true);
+    if (!already)
       for (auto& w : mConnections)
         if (auto c = w.lock()) open.push_back(std::move(c));
-    }
+  }
+  if (!already) {
     const std::string notice = protocol::reconnectJson({"draining", 0, grace.count()}).dump();
     for (auto& c : open) c->sendText(notice);
     log::info("draining: " + std::to_string(open.size()) + " sessions told to reconnect; new sessions refused");
