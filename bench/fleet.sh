@@ -12,6 +12,8 @@
 #               (through the proxy, another daemon, the view restored); the daemon restarted
 #   drain       SIGTERM of a session's daemon mid-run: ms until the daemon exited and until the
 #               session's next frame
+#   rolling     every daemon drained and restarted in turn under one running session per
+#               dataset: each session's longest gap between two frames
 # Medians over RUNS runs.
 #   bench/fleet.sh        knobs: BUILD [build/dev], HAPROXY [haproxy], RUNS [3], SESSIONS [24], FRAMES [24]
 set -euo pipefail
@@ -117,6 +119,37 @@ for run in $(seq 1 "$RUNS"); do
   drain_gap+=("$gone_gap")
 done
 
+# rolling restart: one session per dataset runs through a drain and restart of every daemon in
+# turn (SIGTERM, exit, start on the same port, UP again); each session's longest gap between two
+# frames is what the restart cost it.
+roll=()
+for d in 0 1 2 3 4 5; do
+  "$client" frames --url "$via" --dataset "${names[$d]}" --steps 0:23 --frames 100000 --size 64x48 \
+    -o "$dir/r$d/%06d.jpg" >"$dir/r$d.log" 2>&1 &
+  roll+=("$!")
+done
+for d in 0 1 2 3 4 5; do
+  for _ in $(seq 1 600); do [ "$(ls "$dir/r$d" 2>/dev/null | wc -l)" -ge 4 ] && break; sleep 0.02; done
+done
+t0=$(ms)
+for n in 1 2 3; do
+  eval "rpid=\$pid$n rport=\$port$n"
+  kill -TERM "$rpid"
+  wait "$rpid" 2>/dev/null || true
+  fleet_daemon "$n" "$warpvisd" "$rport" --drain-seconds 20
+  for _ in $(seq 1 100); do [ "$(fleet_up)" -eq 3 ] && break; sleep 0.1; done
+done
+roll_ms=$(( $(ms) - t0 ))
+sleep 0.5  # a few frames after the last restart
+for p in "${roll[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+for p in "${roll[@]}"; do wait "$p" 2>/dev/null || true; done
+gaps=()
+for d in 0 1 2 3 4 5; do
+  gaps+=("$(ls "$dir/r$d" | sort | while read -r f; do stat -c '%.3Y' "$dir/r$d/$f"; done |
+    awk 'NR > 1 && $1 - prev > worst { worst = $1 - prev } { prev = $1 } END { printf "%d", 1000 * worst }')")
+done
+roll_frames=$(find "$dir"/r? -name '*.jpg' | wc -l)
+
 m1=$(printf '%s\n' "${one[@]}" | median)
 m3=$(printf '%s\n' "${three[@]}" | median)
 md=$(printf '%s\n' "${direct[@]}" | median)
@@ -131,4 +164,5 @@ echo "| ms per 64x48 frame, one session (straight to its daemon / through the pr
 echo
 echo "- proxy's added latency per frame: $(awk -v a="$md" -v b="$mp" 'BEGIN { printf "%.3f", b - a }') ms"
 echo "- kill -9 of a session's daemon -> its next frame: $(printf '%s\n' "${reconnect[@]}" | median) ms (runs: ${reconnect[*]})"
+echo "- rolling restart of all 3 daemons (drain, restart, UP) in $roll_ms ms under 6 running sessions: $roll_frames frames, each session's longest gap between frames: ${gaps[*]} ms"
 echo "- SIGTERM drain -> daemon exited: $(printf '%s\n' "${drain_exit[@]}" | median) ms; -> the session's next frame: $(printf '%s\n' "${drain_gap[@]}" | median) ms"
