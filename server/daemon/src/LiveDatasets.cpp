@@ -297,7 +297,8 @@ void LiveRegistry::buildWarps(const std::shared_ptr<Live>& live, std::uint64_t g
     mMetrics.warpCacheMisses++;
   }
   std::vector<std::shared_ptr<const std::vector<float>>> weights;
-  for (const auto& zone : zones) weights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*zone)));
+  for (const auto& zone : zones)
+    weights.push_back(std::make_shared<const std::vector<float>>(grid::nodeVolumes(*zone)));
   std::vector<Listener> listeners;
   std::shared_ptr<const OpenedDataset> snapshot;
   {
