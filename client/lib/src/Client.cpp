@@ -62,6 +62,14 @@ void Client::logScene(const protocol::SceneUpdate& update) {
   mSceneLog.push_back(update);
 }
 
+Result<Message> Client::readOrMove(std::chrono::milliseconds timeout) {
+  auto m = mConnection->read(timeout);
+  if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
+    return makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
+  }
+  return m;
+}
+
 void Client::noteMessage(const Message& m) {
   if (isReconnectNotice(m)) mReconnectAsked = true;
 }
@@ -197,11 +205,8 @@ Result<std::size_t> Client::play(const protocol::Play& request, const std::funct
   std::optional<std::int64_t> lastStep;
   protocol::Play resumed = request;
   for (;;) {
-    auto m = id ? mConnection->read(mTimeout) : Result<Message>(id.error());
     // Asked to move (a drain): at once, not when the daemon closes — playback frames never end.
-    if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
-      m = makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
-    }
+    auto m = id ? readOrMove(mTimeout) : Result<Message>(id.error());
     if (!m && mReconnectWithin.count() > 0) {
       // Lost mid-playback: the view back on a new connection, playback from the next step.
       if (auto r = restore(m.error().message); !r) return r.error();
@@ -249,10 +254,7 @@ Result<Frame> Client::nextFrame(std::chrono::milliseconds timeout) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return makeError(ErrorCode::Unavailable, "no frame in time");
-    auto m = mConnection->read(left);
-    if (m && isReconnectNotice(*m) && mReconnectWithin.count() > 0) {
-      m = makeError(ErrorCode::Unavailable, "the daemon asked to reconnect");
-    }
+    auto m = readOrMove(left);
     // A follower that lost its daemon: the view (and its `follow`) back on a new connection. Not
     // on the caller's own timeout (the read used up what was left): that is "no frame in time".
     if (!m && mReconnectWithin.count() > 0 && std::chrono::steady_clock::now() < deadline) {

@@ -152,9 +152,7 @@ std::size_t Daemon::drain(std::chrono::milliseconds grace) {
   {
     std::lock_guard lock(mSessionsMutex);  // with accept's check (Daemon::start)
     already = mDraining.exchange(true);
-    if (!already)
-      for (auto& w : mConnections)
-        if (auto c = w.lock()) open.push_back(std::move(c));
+    if (!already) open = openConnections();
   }
   if (!already) {
     const std::string notice = protocol::reconnectJson({"draining", 0, grace.count()}).dump();
@@ -162,11 +160,22 @@ std::size_t Daemon::drain(std::chrono::milliseconds grace) {
     log::info("draining: " + std::to_string(open.size()) + " sessions told to reconnect; new sessions refused");
   }
   // Sessions end as their clients leave (each closes after the frames it waits for).
-  const auto deadline = std::chrono::steady_clock::now() + grace;
+  waitForSessionsToEnd(grace);
+  return static_cast<std::size_t>(std::max<std::int64_t>(mMetrics.sessions.load(), 0));
+}
+
+std::vector<std::shared_ptr<service::WsConnection>> Daemon::openConnections() const {
+  std::vector<std::shared_ptr<service::WsConnection>> open;
+  for (const auto& w : mConnections)
+    if (auto c = w.lock()) open.push_back(std::move(c));
+  return open;
+}
+
+void Daemon::waitForSessionsToEnd(std::chrono::milliseconds within) const {
+  const auto deadline = std::chrono::steady_clock::now() + within;
   while (mMetrics.sessions.load() > 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return static_cast<std::size_t>(std::max<std::int64_t>(mMetrics.sessions.load(), 0));
 }
 
 void Daemon::stop() {
@@ -175,16 +184,12 @@ void Daemon::stop() {
   std::vector<std::shared_ptr<service::WsConnection>> open;
   {
     std::lock_guard lock(mSessionsMutex);
-    for (auto& w : mConnections)
-      if (auto c = w.lock()) open.push_back(std::move(c));
+    open = openConnections();
     mConnections.clear();
   }
   for (auto& c : open) c->close();
   open.clear();
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-  while (mMetrics.sessions.load() > 0 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  waitForSessionsToEnd(std::chrono::seconds(2));
   // Every thread that can hold a connection (network, render, encoders, builder, reader) stops
   // before the network's io_context is destroyed: a connection released last on another
   // thread after that would destroy its WebSocket stream against a dead io_context service.

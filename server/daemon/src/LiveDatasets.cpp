@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -22,6 +23,19 @@ constexpr std::uint64_t kLiveIdBase = std::uint64_t{1} << 62;
 
 std::int64_t nodesOf(const protocol::PublishZone& z) {
   return z.dims[0] * z.dims[1] * z.dims[2];
+}
+
+// The same zones with the same dims: what a moved grid must keep.
+bool sameLayout(const std::vector<protocol::PublishZone>& a, const std::vector<protocol::PublishZone>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const protocol::PublishZone& x, const protocol::PublishZone& y) { return x.dims == y.dims; });
+}
+
+// Node for node the same coordinates (a reconnecting publisher sends its grid again).
+bool sameCoordinates(const std::vector<std::shared_ptr<const grid::Zone>>& a,
+                     const std::vector<std::shared_ptr<const grid::Zone>>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const auto& x, const auto& y) { return x->coords() == y->coords(); });
 }
 
 }  // namespace
@@ -194,17 +208,11 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
       // One rank's part: the dataset's grid is every rank's, in rank order, once all are in.
       Live::RankGrid& mine = live->rankGrids[static_cast<std::size_t>(*request.rank)];
       if (mine.sent > 0) {
-        bool same = mine.zones.size() == request.zones.size();
-        for (std::size_t z = 0; same && z < request.zones.size(); ++z)
-          same = mine.zones[z].dims == request.zones[z].dims;
-        if (!same) {
+        if (!sameLayout(mine.zones, request.zones)) {
           return makeError(ErrorCode::InvalidArgument, "publish_grid: rank " + std::to_string(*request.rank) + " of " +
                                                            full + " published other zones or dims before");
         }
-        bool unchanged = true;
-        for (std::size_t z = 0; unchanged && z < zones.size(); ++z)
-          unchanged = zones[z]->coords() == mine.grid[z]->coords();
-        if (unchanged) {
+        if (sameCoordinates(zones, mine.grid)) {
           return protocol::Published{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(live->generation),
                                      true};
         }
@@ -231,19 +239,12 @@ Result<protocol::Published> LiveRegistry::publishGrid(const protocol::PublishGri
       }
       live->zones = std::move(all);
     } else if (!live->latestGrid.empty()) {
-      bool same = live->zones.size() == request.zones.size();
-      for (std::size_t z = 0; same && z < request.zones.size(); ++z)
-        same = live->zones[z].dims == request.zones[z].dims;
-      if (!same) {
+      if (!sameLayout(live->zones, request.zones)) {
         return makeError(
             ErrorCode::InvalidArgument,
             "publish_grid: " + full + " has other zones or dims; a moved grid keeps them (publish under a new name)");
       }
-      bool unchanged = true;
-      for (std::size_t z = 0; unchanged && z < zones.size(); ++z) {
-        unchanged = zones[z]->coords() == live->latestGrid[z]->coords();
-      }
-      if (unchanged) {
+      if (sameCoordinates(zones, live->latestGrid)) {
         protocol::Published p{full, "grid", std::nullopt, 0.0, static_cast<std::int64_t>(live->generation), true};
         return p;
       }

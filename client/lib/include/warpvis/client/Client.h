@@ -68,6 +68,8 @@ class Client {
   // the daemon asked.
   bool shouldRestore() const;
   void noteMessage(const Message& m);  // remembers a `reconnect` notice
+  // The next message; with reconnection on, a `reconnect` notice reads as a lost connection.
+  Result<Message> readOrMove(std::chrono::milliseconds timeout);
   void logScene(const protocol::SceneUpdate& update);
   Result<nlohmann::json> answerJson(protocol::RequestBody body, const std::function<void(const Message&)>& other = {});
   Result<protocol::Published> publish(protocol::RequestBody body, std::span<const std::uint8_t> payload);

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <vector>
 
 namespace warpvis::daemon {
 
@@ -60,6 +61,10 @@ class Daemon {
 
  private:
   Daemon() = default;
+  // The connections still open (mSessionsMutex held).
+  std::vector<std::shared_ptr<service::WsConnection>> openConnections() const;
+  // Returns when no session is left, or after `within`.
+  void waitForSessionsToEnd(std::chrono::milliseconds within) const;
   DaemonOptions mOptions;
   Metrics mMetrics;
   std::unique_ptr<catalog::Listing> mListing;
