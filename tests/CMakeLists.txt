@@ -50,7 +50,7 @@ warpvis_add_test(warpvis_image_tests
   LIBS warpvis::warpvis_image PNG::PNG ZLIB::ZLIB)  # the tests write PNG files with libpng themselves
 
 warpvis_add_test(warpvis_encode_tests
-  SOURCES encode/EncodeTest.cpp encode/EncoderPoolTest.cpp
+  SOURCES encode/EncodeTest.cpp encode/EncoderPoolTest.cpp encode/VideoTest.cpp
   LIBS warpvis::warpvis_encode warpvis::warpvis_image)
 
 warpvis_add_test(warpvis_catalog_tests

@@ -68,21 +68,6 @@ std::string libraryMessage(tjhandle h) {
   return m ? std::string(m) : std::string("unknown TurboJPEG error");
 }
 
-Result<void> checkImage(const image::Image& img) {
-  if (img.width < 1 || img.height < 1) {
-    return makeError(ErrorCode::InvalidArgument, "image size " + std::to_string(img.width) + "x" +
-                                                     std::to_string(img.height) +
-                                                     " is empty: width and height must be at least 1");
-  }
-  const std::size_t expected = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4;
-  if (img.rgba.size() != expected) {
-    return makeError(ErrorCode::InvalidArgument, "image rgba holds " + std::to_string(img.rgba.size()) + " bytes; " +
-                                                     std::to_string(img.width) + "x" + std::to_string(img.height) +
-                                                     " RGBA8 needs " + std::to_string(expected));
-  }
-  return {};
-}
-
 Result<Encoded> encodeJpeg(const image::Image& img, const EncodeOptions& options) {
   if (img.width > kMaxJpegSide || img.height > kMaxJpegSide) {
     return makeError(ErrorCode::LimitExceeded, "image size " + std::to_string(img.width) + "x" +
@@ -129,6 +114,21 @@ Result<Encoded> encodePngFrame(const image::Image& img) {
 
 }  // namespace
 
+Result<void> checkImage(const image::Image& img) {
+  if (img.width < 1 || img.height < 1) {
+    return makeError(ErrorCode::InvalidArgument, "image size " + std::to_string(img.width) + "x" +
+                                                     std::to_string(img.height) +
+                                                     " is empty: width and height must be at least 1");
+  }
+  const std::size_t expected = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 4;
+  if (img.rgba.size() != expected) {
+    return makeError(ErrorCode::InvalidArgument, "image rgba holds " + std::to_string(img.rgba.size()) + " bytes; " +
+                                                     std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                                     " RGBA8 needs " + std::to_string(expected));
+  }
+  return {};
+}
+
 const char* toString(Subsampling subsampling) {
   switch (subsampling) {
     case Subsampling::S444: return "444";
@@ -147,10 +147,46 @@ Result<Subsampling> parseSubsampling(std::string_view text) {
                    "subsampling \"" + std::string(text) + "\" is not one of \"444\", \"422\", \"420\", \"gray\"");
 }
 
+std::optional<EncodeOptions> stillOptions(const EncodeOptions& options) {
+  if (!isVideo(options.format) || !options.video.still) return std::nullopt;
+  EncodeOptions still;
+  still.format = *options.video.still;
+  still.quality = options.video.stillQuality;
+  still.subsampling = Subsampling::S444;  // a still is looked at: full chroma
+  return still;
+}
+
 Result<void> validate(const EncodeOptions& options) {
-  if (options.format != ImageEncoding::Jpeg && options.format != ImageEncoding::Png) {
-    return makeError(ErrorCode::InvalidArgument,
-                     "format " + std::to_string(static_cast<int>(options.format)) + " is not jpeg or png");
+  switch (options.format) {
+    case ImageEncoding::Jpeg:
+    case ImageEncoding::Png: break;
+    case ImageEncoding::H264:
+    case ImageEncoding::Vp9: {
+      const VideoOptions& v = options.video;
+      const int maxCrf = options.format == ImageEncoding::H264 ? kMaxCrfH264 : kMaxCrfVp9;
+      if (v.crf < 0 || v.crf > maxCrf) {
+        return makeError(ErrorCode::InvalidArgument, "crf " + std::to_string(v.crf) + " is outside 0.." +
+                                                         std::to_string(maxCrf) + " (" + toString(options.format) +
+                                                         ")");
+      }
+      if (v.bitrateKbps < 0 || v.bitrateKbps > kMaxBitrateKbps) {
+        return makeError(ErrorCode::InvalidArgument, "bitrate_kbps " + std::to_string(v.bitrateKbps) +
+                                                         " is outside 0.." + std::to_string(kMaxBitrateKbps));
+      }
+      if (v.still && *v.still != ImageEncoding::Jpeg && *v.still != ImageEncoding::Png) {
+        return makeError(ErrorCode::InvalidArgument,
+                         std::string("still ") + toString(*v.still) + " is not jpeg, png or none");
+      }
+      if (v.stillQuality < kMinQuality || v.stillQuality > kMaxQuality) {
+        return makeError(ErrorCode::InvalidArgument, "still_quality " + std::to_string(v.stillQuality) +
+                                                         " is outside " + std::to_string(kMinQuality) + ".." +
+                                                         std::to_string(kMaxQuality));
+      }
+      break;
+    }
+    default:
+      return makeError(ErrorCode::InvalidArgument,
+                       "format " + std::to_string(static_cast<int>(options.format)) + " is not jpeg, png, h264 or vp9");
   }
   if (options.quality < kMinQuality || options.quality > kMaxQuality) {
     return makeError(ErrorCode::InvalidArgument, "quality " + std::to_string(options.quality) + " is outside " +
@@ -168,6 +204,10 @@ Result<void> validate(const EncodeOptions& options) {
 
 Result<Encoded> encode(const image::Image& img, const EncodeOptions& options) {
   if (auto ok = validate(options); !ok) return ok.error();
+  if (isVideo(options.format)) {
+    return makeError(ErrorCode::InvalidArgument,
+                     std::string(toString(options.format)) + " frames belong to a stream: a VideoStream encodes them");
+  }
   if (auto ok = checkImage(img); !ok) return ok.error();
   return options.format == ImageEncoding::Png ? encodePngFrame(img) : encodeJpeg(img, options);
 }

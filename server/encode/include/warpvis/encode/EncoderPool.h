@@ -3,11 +3,16 @@
 // render thread instead of after it. Each worker owns its TurboJPEG handles (encode() keeps them
 // per thread). Images are shared immutable buffers: submit never copies pixels.
 //
+// A video stream's frames (submit with its VideoStream) run one at a time in the order they were
+// submitted: a worker takes a stream's job only when none of that stream's is running, so the
+// stream's encoder sees its frames in order while other sessions' jobs keep the workers busy.
+//
 // The queue is not bounded here: the scheduler above it keeps at most a frame or two per session
 // in flight (latest wins), and only it knows which frames are stale.
 
 #include <warpvis/core/Result.h>
 #include <warpvis/encode/Encode.h>
+#include <warpvis/encode/Video.h>
 #include <warpvis/image/Image.h>
 
 #include <condition_variable>
@@ -39,6 +44,10 @@ class EncoderPool {
   // Queues `image` for encoding with `options`; thread-safe. A null image or bad options reach
   // `done` as an InvalidArgument error, from a worker like any other result.
   void submit(std::shared_ptr<const image::Image> image, EncodeOptions options, Callback done);
+  // A frame of `stream` (VideoStream::encode with `keyframe`), after the stream's frames
+  // submitted before it. A null stream: InvalidArgument, from a worker.
+  void submit(std::shared_ptr<VideoStream> stream, std::shared_ptr<const image::Image> image, EncodeOptions options,
+              bool keyframe, Callback done);
 
   // Jobs submitted whose callback has not returned yet (queued plus running).
   std::size_t pending() const;
@@ -49,13 +58,20 @@ class EncoderPool {
     std::shared_ptr<const image::Image> image;
     EncodeOptions options;
     Callback done;
+    std::shared_ptr<VideoStream> stream;  // null: a frame of its own
+    bool keyframe = false;
+    bool serial = false;  // submitted with a stream (null or not)
   };
   void run();
+  void enqueue(Job job);
+  // The first job a worker may take (none of its stream's running); end() when none. Lock held.
+  std::deque<Job>::iterator nextRunnable();
 
   mutable std::mutex mMutex;
   std::condition_variable mWake;
   std::deque<Job> mQueue;
   std::size_t mRunning = 0;
+  std::vector<const VideoStream*> mBusyStreams;  // streams with a job running
   bool mStopping = false;
   std::vector<std::thread> mWorkers;
 };
