@@ -38,6 +38,8 @@ packages=(
   libcgns-dev libhdf5-dev libpugixml-dev zlib1g-dev libpng-dev
   # scalar bars burned into frames: glyphs and the font they come from
   libfreetype-dev fonts-dejavu-core
+  # video frames (H.264 by libx264, VP9 by libvpx) and video files: FFmpeg's libraries
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev glslang-tools curl clang-format
   chromium                  # the web client's browser tests (tests/browser, playwright-core)

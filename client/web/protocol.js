@@ -17,7 +17,9 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
   "frame": {
     "encodings": [
       "jpeg",
-      "png"
+      "png",
+      "h264",
+      "vp9"
     ],
     "fields": [
       {
@@ -142,7 +144,9 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
       }
     ],
     "flags": {
-      "playing": 1
+      "keyframe": 2,
+      "playing": 1,
+      "still": 4
     },
     "header_bytes": 72,
     "magic": "WVFR"
@@ -205,7 +209,8 @@ export const PROTOCOL = /* BEGIN PROTOCOL */ {
     "stats",
     "histogram",
     "publish_grid",
-    "publish_step"
+    "publish_step",
+    "keyframe"
   ],
   "version": 2
 } /* END PROTOCOL */;
@@ -238,6 +243,8 @@ export function parseFrameHeader(buffer) {
   if (header.payload_bytes !== bytes.length - PROTOCOL.frame.header_bytes) throw new Error('frame: payload size mismatch');
   header.encoding = PROTOCOL.frame.encodings[header.encoding];
   header.playing = (header.flags & PROTOCOL.frame.flags.playing) !== 0;
+  header.keyframe = (header.flags & PROTOCOL.frame.flags.keyframe) !== 0;
+  header.still = (header.flags & PROTOCOL.frame.flags.still) !== 0;
   header.payload = bytes.subarray(PROTOCOL.frame.header_bytes);
   return header;
 }

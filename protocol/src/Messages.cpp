@@ -464,7 +464,7 @@ std::vector<std::uint8_t> makeFrameMessage(const FrameHeader& h, std::span<const
   putLE<std::uint16_t>(p + 20, h.width);
   putLE<std::uint16_t>(p + 22, h.height);
   p[24] = static_cast<std::uint8_t>(h.encoding);
-  p[25] = h.playing ? 1 : 0;
+  p[25] = static_cast<std::uint8_t>((h.playing ? 1 : 0) | (h.keyframe ? 2 : 0) | (h.still ? 4 : 0));
   putLE<std::uint32_t>(p + 28, h.sequence);
   putLE<double>(p + 32, h.time);
   putLE<float>(p + 40, h.queueMs);
@@ -493,7 +493,8 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   }
   if (getLE<std::uint16_t>(p + 6) != kFrameHeaderBytes)
     return makeError(ErrorCode::BadData, "frame: header size is not " + std::to_string(kFrameHeaderBytes));
-  if (p[24] > 1) return makeError(ErrorCode::BadData, "frame: unknown encoding " + std::to_string(p[24]));
+  if (p[24] > static_cast<std::uint8_t>(ImageEncoding::Vp9))
+    return makeError(ErrorCode::BadData, "frame: unknown encoding " + std::to_string(p[24]));
   FrameHeader h;
   h.requestId = getLE<std::int64_t>(p + 8);
   h.step = getLE<std::uint32_t>(p + 16);
@@ -501,6 +502,8 @@ Result<FrameHeader> readFrameHeader(std::span<const std::uint8_t> m) {
   h.height = getLE<std::uint16_t>(p + 22);
   h.encoding = static_cast<ImageEncoding>(p[24]);
   h.playing = (p[25] & 1) != 0;
+  h.keyframe = (p[25] & 2) != 0;
+  h.still = (p[25] & 4) != 0;
   h.sequence = getLE<std::uint32_t>(p + 28);
   h.time = getLE<double>(p + 32);
   h.queueMs = getLE<float>(p + 40);
@@ -571,8 +574,8 @@ json describe() {
           {"frame",
            {{"magic", std::string(kFrameMagic.begin(), kFrameMagic.end())},
             {"header_bytes", kFrameHeaderBytes},
-            {"encodings", {"jpeg", "png"}},
-            {"flags", {{"playing", 1}}},
+            {"encodings", {"jpeg", "png", "h264", "vp9"}},
+            {"flags", {{"playing", 1}, {"keyframe", 2}, {"still", 4}}},
             {"fields", fields}}},
           {"publish",
            {{"magic", std::string(kPublishMagic.begin(), kPublishMagic.end())},

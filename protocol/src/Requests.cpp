@@ -45,6 +45,10 @@ Quality readQuality(const json& j) {
   q.format = r.string("format");
   if (auto v = r.integer("jpeg_quality", 1, 100)) q.jpegQuality = static_cast<int>(*v);
   q.subsampling = r.string("subsampling");
+  if (auto v = r.integer("bitrate_kbps", 0, 200000)) q.bitrateKbps = static_cast<int>(*v);
+  if (auto v = r.integer("crf", 0, 63)) q.crf = static_cast<int>(*v);
+  q.still = r.string("still");
+  if (auto v = r.integer("still_quality", 1, 100)) q.stillQuality = static_cast<int>(*v);
   r.finish();
   return q;
 }
@@ -190,6 +194,9 @@ Pause readBody(ObjectReader&, TypeTag<Pause>) {
 StatsRequest readBody(ObjectReader&, TypeTag<StatsRequest>) {
   return {};
 }
+KeyframeRequest readBody(ObjectReader&, TypeTag<KeyframeRequest>) {
+  return {};
+}
 
 HistogramRequest readBody(ObjectReader& r, TypeTag<HistogramRequest>) {
   HistogramRequest h;
@@ -222,6 +229,7 @@ const TypeEntry kTypes[] = {
     {"histogram", readAs<HistogramRequest>},
     {"publish_grid", readAs<PublishGrid>},
     {"publish_step", readAs<PublishStep>},
+    {"keyframe", readAs<KeyframeRequest>},
 };
 static_assert(std::size(kTypes) == std::variant_size_v<RequestBody>);
 
@@ -359,6 +367,10 @@ json bodyJson(const SceneUpdate& s) {
     put(q, "format", s.quality->format);
     put(q, "jpeg_quality", s.quality->jpegQuality);
     put(q, "subsampling", s.quality->subsampling);
+    put(q, "bitrate_kbps", s.quality->bitrateKbps);
+    put(q, "crf", s.quality->crf);
+    put(q, "still", s.quality->still);
+    put(q, "still_quality", s.quality->stillQuality);
     j["quality"] = q;
   }
   put(j, "follow", s.follow);
@@ -374,6 +386,9 @@ json bodyJson(const Pause&) {
   return json::object();
 }
 json bodyJson(const StatsRequest&) {
+  return json::object();
+}
+json bodyJson(const KeyframeRequest&) {
   return json::object();
 }
 json bodyJson(const HistogramRequest& h) {

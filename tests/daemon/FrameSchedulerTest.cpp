@@ -9,7 +9,9 @@
 #include <warpvis/daemon/DatasetStore.h>
 #include <warpvis/daemon/FrameScheduler.h>
 #include <warpvis/dataset/Dataset.h>
+#include <warpvis/encode/Video.h>
 #include <warpvis/grid/Synthetic.h>
+#include <warpvis/image/Compare.h>
 
 #include <gtest/gtest.h>
 
@@ -127,6 +129,23 @@ class NullRenderer final : public FrameRenderer {
       return makeError(ErrorCode::Internal, "the GPU fell over");
     }
     RenderedFrame f;
+    if (pictureSide > 0 && !band) {
+      // A picture that moves with the camera, for video tests: a smooth blob at x = cameraX.
+      f.image = image::Image::blank(pictureSide, pictureSide);
+      const double cx = view.scene.camera.position.x, r = pictureSide / 5.0;
+      for (int y = 0; y < pictureSide; ++y) {
+        for (int x = 0; x < pictureSide; ++x) {
+          const double d2 = ((x - cx) * (x - cx) + (y - pictureSide / 2.0) * (y - pictureSide / 2.0)) / (r * r);
+          std::uint8_t* p = f.image.pixel(x, y);
+          p[0] = image::toUnorm8(0.1 + 0.8 * std::exp(-d2));
+          p[1] = image::toUnorm8(0.2 + 0.5 * double(y) / pictureSide);
+          p[2] = image::toUnorm8(0.4);
+          p[3] = 255;
+        }
+      }
+      pictures.push_back(f.image);
+      return f;
+    }
     if (band) {
       f.image = image::Image::blank(view.scene.width, band->rows);
       for (int y = 0; y < band->rows; ++y)
@@ -144,6 +163,8 @@ class NullRenderer final : public FrameRenderer {
   std::vector<std::optional<render::RowBand>> bands;
   std::vector<int> finished;  // the height of each frame finish() was given
   bool failNext = false;
+  int pictureSide = 0;                 // > 0: whole frames are pictures of this side (video tests)
+  std::vector<image::Image> pictures;  // those drawn
 };
 
 // Holds every frame until the test completes it.
@@ -153,6 +174,27 @@ class ManualEncoder final : public FrameEncoder {
     images.push_back(std::move(image));
     jobs.push_back(std::move(done));
   }
+  // Video frames are encoded for real (the stream's state is the point), in submission order.
+  void submit(std::shared_ptr<encode::VideoStream> stream, std::shared_ptr<const image::Image> image,
+              const encode::EncodeOptions& options, bool keyframe, Done done) override {
+    videoJobs.push_back({std::move(stream), std::move(image), options, keyframe, std::move(done)});
+  }
+  // Encodes and completes the oldest waiting video frame; false when none waits.
+  bool completeVideo() {
+    if (videoJobs.empty()) return false;
+    VideoJob job = std::move(videoJobs.front());
+    videoJobs.pop_front();
+    job.done(job.stream->encode(*job.image, job.options, job.keyframe));
+    return true;
+  }
+  struct VideoJob {
+    std::shared_ptr<encode::VideoStream> stream;
+    std::shared_ptr<const image::Image> image;
+    encode::EncodeOptions options;
+    bool keyframe = false;
+    Done done;
+  };
+  std::deque<VideoJob> videoJobs;
   void complete(std::size_t index) {
     encode::Encoded e;
     e.bytes = {0xff, 0xd8, std::uint8_t(index)};
@@ -190,6 +232,22 @@ class RecordingClient final : public RenderClient {
     ASSERT_TRUE(header) << header.error().message;
     frames.push_back({r.requestId, r.step, r.reused, header->playing, header->sequence, header->scalarError});
     events.push_back("frame " + std::to_string(r.step));
+    headers.push_back(*header);
+    payloads.emplace_back(message->begin() + protocol::kFrameHeaderBytes, message->end());
+    if (r.sent) {
+      if (holdVideo) {
+        held.push_back(r.sent);
+      } else {
+        r.sent();
+      }
+    }
+  }
+  // The socket writes the oldest held video frame.
+  void write() {
+    ASSERT_FALSE(held.empty());
+    auto sent = held.front();
+    held.erase(held.begin());
+    sent();
   }
   void renderFailed(std::optional<std::int64_t>, const protocol::ProtocolError& error) override {
     failures.push_back(error.message);
@@ -200,6 +258,10 @@ class RecordingClient final : public RenderClient {
     events.push_back(state.playing ? "playing" : "stopped at " + std::to_string(state.step));
   }
   std::vector<Received> frames;
+  std::vector<protocol::FrameHeader> headers;
+  std::vector<std::vector<std::uint8_t>> payloads;
+  bool holdVideo = false;                   // a slow socket: video frames wait for write()
+  std::vector<std::function<void()>> held;  // their sent notices
   std::vector<std::string> failures;
   std::vector<protocol::PlayState> playStates;
   std::vector<std::string> events;
@@ -242,6 +304,8 @@ struct Fixture {
     while (scheduler.serveOne(renderer)) {
       ++served;
       encoder.completeAll();
+      while (encoder.completeVideo()) {
+      }
     }
     return served;
   }
@@ -645,6 +709,171 @@ TEST(ClientSafeMessageTest, ServerPathsBecomeTheNamesAClientKnows) {
             "<warp cache>/ab12.warp: checksum");
   EXPECT_EQ(clientSafeMessage("/srv/database/x: bad", "/srv/data", ""), "/srv/database/x: bad") << "a prefix of a name";
   EXPECT_EQ(clientSafeMessage("/a/b", "/", ""), "/a/b");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Video sessions: one stream, every encoded packet delivered, keyframes where a decoder needs one.
+
+ViewState videoView(double cameraX, ImageEncoding codec = ImageEncoding::H264) {
+  ViewState v = Fixture::view(cameraX);
+  v.encode.format = codec;
+  return v;
+}
+
+struct VideoFixture : Fixture {
+  VideoFixture() { renderer.pictureSide = 64; }
+};
+
+// Decodes every frame the client got in order, from a decoder that started with the first:
+// each video frame must decode to the picture drawn for it — the next one drawn, or the one
+// before again (an unchanged scene is encoded again, not drawn) — within 30 dB.
+void expectEveryFrameDecodes(const RecordingClient& client, const std::vector<image::Image>& pictures,
+                             ImageEncoding codec) {
+  auto decoder = encode::VideoDecoder::open(codec);
+  ASSERT_TRUE(decoder);
+  std::size_t next = 0;  // the next picture not yet matched
+  for (std::size_t k = 0; k < client.headers.size(); ++k) {
+    const protocol::FrameHeader& h = client.headers[k];
+    if (h.still) continue;
+    ASSERT_EQ(h.encoding, codec) << "frame " << k;
+    auto back = (*decoder)->decode(client.payloads[k], h.width, h.height);
+    ASSERT_TRUE(back) << "frame " << k << ": " << back.error().message;
+    auto quality = [&](std::size_t p) { return image::compareImages(*back, pictures.at(p))->psnr; };
+    if (next < pictures.size() && quality(next) >= 30.0) {
+      ++next;
+    } else {
+      ASSERT_GT(next, 0u) << "frame " << k;
+      EXPECT_GE(quality(next - 1), 30.0) << "frame " << k << " is neither the next picture nor the last again";
+    }
+  }
+  EXPECT_EQ(next, pictures.size()) << "a picture drawn never reached the client";
+}
+
+TEST(FrameSchedulerVideoTest, FramesAreOneStreamThatDecodesInOrder) {
+  for (ImageEncoding codec : {ImageEncoding::H264, ImageEncoding::Vp9}) {
+    VideoFixture f;
+    auto [id, client] = f.session();
+    for (int n = 0; n < 6; ++n) {
+      f.scheduler.submit(id, f.dataset, videoView(10.0 + 6 * n, codec), n);
+      f.drain();
+    }
+    ASSERT_EQ(client->headers.size(), 6u);
+    for (std::size_t k = 0; k < 6; ++k) {
+      EXPECT_EQ(client->headers[k].keyframe, k == 0) << toString(codec) << " frame " << k;
+      EXPECT_EQ(client->frames[k].requestId, std::int64_t(k));
+    }
+    expectEveryFrameDecodes(*client, f.renderer.pictures, codec);
+    EXPECT_EQ(f.scheduler.counters().keyframes, 1u);
+  }
+}
+
+// A slow socket: frames not yet written hold the next render back (latest wins before
+// rendering), and no encoded frame is dropped — what the client receives decodes frame by frame.
+TEST(FrameSchedulerVideoTest, ASlowSocketRendersFewerFramesAndDropsNoneEncoded) {
+  VideoFixture f;
+  auto [id, client] = f.session();
+  client->holdVideo = true;
+  f.scheduler.submit(id, f.dataset, videoView(10), 1);
+  f.drain();
+  f.scheduler.submit(id, f.dataset, videoView(14), 2);
+  f.drain();
+  ASSERT_EQ(client->headers.size(), 2u);  // two in flight: the per-session limit
+  for (int n = 3; n <= 9; ++n) f.scheduler.submit(id, f.dataset, videoView(10 + 4 * n), n);
+  EXPECT_EQ(f.drain(), 0) << "rendered while two frames wait for the socket";
+  client->write();
+  EXPECT_EQ(f.drain(), 1);
+  ASSERT_EQ(client->headers.size(), 3u);
+  EXPECT_EQ(client->frames[2].requestId, 9);  // the newest view; 3..8 were never rendered
+  EXPECT_EQ(f.scheduler.counters().coalesced, 6u);
+  EXPECT_EQ(f.metrics.framesDropped.load(), 0u);
+  expectEveryFrameDecodes(*client, f.renderer.pictures, ImageEncoding::H264);
+}
+
+TEST(FrameSchedulerVideoTest, KeyframesOnRequestAndOnANewDataset) {
+  VideoFixture f;
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, videoView(10), 1);
+  f.drain();
+  f.scheduler.submit(id, f.dataset, videoView(20), 2);
+  f.drain();
+  // Asked for: the unchanged scene's picture again, as a keyframe a fresh decoder starts from.
+  f.scheduler.requestKeyframe(id);
+  f.scheduler.submit(id, f.dataset, videoView(20), 3);
+  f.drain();
+  ASSERT_EQ(client->headers.size(), 3u);
+  EXPECT_FALSE(client->headers[1].keyframe);
+  EXPECT_TRUE(client->headers[2].keyframe);
+  EXPECT_EQ(f.renderer.pictures.size(), 2u) << "an unchanged scene is encoded again, not rendered";
+  auto fresh = encode::VideoDecoder::open(ImageEncoding::H264);
+  ASSERT_TRUE(fresh);
+  auto again = (*fresh)->decode(client->payloads[2]);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_GE(image::compareImages(*again, f.renderer.pictures[1])->psnr, 30.0);
+  // Another dataset: its first frame is a keyframe.
+  f.scheduler.submit(id, makeDataset(2), videoView(30), 4);
+  f.drain();
+  ASSERT_EQ(client->headers.size(), 4u);
+  EXPECT_TRUE(client->headers[3].keyframe);
+  EXPECT_EQ(f.scheduler.counters().keyframes, 3u);
+}
+
+// Once frames stop, the last one comes again as a JPEG still (q90, full chroma) under its
+// request's id; not while playing, and not when the view asks for none.
+TEST(FrameSchedulerVideoTest, AStillFollowsOnceFramesStop) {
+  VideoFixture f;
+  auto [id, client] = f.session();
+  f.scheduler.submit(id, f.dataset, videoView(20), 7);
+  f.drain();
+  ASSERT_EQ(client->headers.size(), 1u);
+  std::optional<TimePoint> due;
+  EXPECT_FALSE(f.scheduler.serveOne(f.renderer, &due));
+  ASSERT_TRUE(due);
+  EXPECT_EQ(*due, f.clock.now + SchedulerOptions{}.stillAfter);
+  f.clock.advance(SchedulerOptions{}.stillAfter - 1ms);
+  EXPECT_EQ(f.drain(), 0);
+  f.clock.advance(1ms);
+  EXPECT_EQ(f.drain(), 1);
+  ASSERT_EQ(client->headers.size(), 2u);
+  const protocol::FrameHeader& still = client->headers[1];
+  EXPECT_TRUE(still.still);
+  EXPECT_EQ(still.encoding, ImageEncoding::Jpeg);
+  EXPECT_EQ(still.requestId, 7);
+  EXPECT_GT(still.sequence, client->headers[0].sequence);
+  auto jpeg = encode::decodeJpeg(client->payloads[1]);
+  ASSERT_TRUE(jpeg);
+  EXPECT_GE(image::compareImages(*jpeg, f.renderer.pictures[0])->psnr, 38.0);  // q90 4:4:4
+  EXPECT_EQ(f.renderer.pictures.size(), 1u) << "the still is the frame encoded again, not rendered";
+  f.clock.advance(10s);
+  EXPECT_EQ(f.drain(), 0) << "one still per frame";
+  EXPECT_EQ(f.scheduler.counters().stills, 1u);
+
+  // Playback: no still between played frames; the last one gets its still after the pause.
+  PlayRequest play;
+  play.fps = 1.0;  // slower than stillAfter: a still between frames would come if allowed
+  play.last = 7;
+  f.scheduler.play(id, f.dataset, videoView(20), play, 8);
+  f.drain();
+  f.clock.advance(900ms);
+  EXPECT_EQ(f.drain(), 0);
+  f.clock.advance(100ms);
+  EXPECT_EQ(f.drain(), 1);
+  const std::size_t played = client->headers.size();
+  for (std::size_t k = 2; k < played; ++k) EXPECT_FALSE(client->headers[k].still) << "frame " << k;
+  f.scheduler.pause(id);
+  f.clock.advance(SchedulerOptions{}.stillAfter);
+  EXPECT_EQ(f.drain(), 1);
+  ASSERT_EQ(client->headers.size(), played + 1);
+  EXPECT_TRUE(client->headers.back().still);
+
+  // still: none
+  ViewState none = videoView(40);
+  none.encode.video.still.reset();
+  f.scheduler.submit(id, f.dataset, none, 9);
+  f.drain();
+  f.clock.advance(10s);
+  EXPECT_EQ(f.drain(), 0);
+  EXPECT_FALSE(client->headers.back().still);
+  expectEveryFrameDecodes(*client, f.renderer.pictures, ImageEncoding::H264);
 }
 
 }  // namespace

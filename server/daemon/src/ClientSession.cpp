@@ -143,6 +143,8 @@ void ClientSession::onMessage(std::string_view data, bool binary) {
           send(protocol::playStateJson(id, {false, 0.0, static_cast<std::int64_t>(mView.scene.step)}));
         } else if constexpr (std::is_same_v<T, protocol::StatsRequest>) {
           send(protocol::statsJson(id, statsJson()));
+        } else if constexpr (std::is_same_v<T, protocol::KeyframeRequest>) {
+          handle(id, body);
         } else if constexpr (std::is_same_v<T, protocol::PublishGrid> || std::is_same_v<T, protocol::PublishStep>) {
           handlePublish(id, body);
         }
@@ -379,6 +381,19 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Scene
   mContext.scheduler.submit(mSlot, ds, *next, id);
 }
 
+void ClientSession::handle(std::optional<std::int64_t> id, const protocol::KeyframeRequest&) {
+  std::shared_ptr<const OpenedDataset> ds;
+  ViewState view;
+  {
+    std::lock_guard lock(mMutex);
+    ds = mDataset;
+    view = mView;
+  }
+  if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "keyframe: open a dataset first");
+  mContext.scheduler.requestKeyframe(mSlot);
+  mContext.scheduler.submit(mSlot, ds, view, id);  // unchanged: the last picture, encoded as a keyframe
+}
+
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play& play) {
   std::shared_ptr<const OpenedDataset> ds;
   ViewState view;
@@ -514,7 +529,11 @@ void ClientSession::frameReady(std::shared_ptr<const std::vector<std::uint8_t>> 
     }
     mLastQueueMs = r.queueSeconds * 1e3;
   }
-  if (auto c = mConnection.lock()) c->sendFrame(std::move(message));
+  if (auto c = mConnection.lock()) {
+    c->sendFrame(std::move(message), r.sent);
+  } else if (r.sent) {
+    r.sent();  // nobody to write it to: it will never be written
+  }
 }
 
 void ClientSession::renderFailed(std::optional<std::int64_t> id, const protocol::ProtocolError& error) {

@@ -7,7 +7,7 @@
 
 namespace warpvis::daemon {
 
-// The last frame delivered, for an unchanged scene.
+// The last frame delivered, for an unchanged scene (and a video frame's still).
 struct LastFrame {
   std::uint64_t dataset = 0;
   std::size_t field = 0;
@@ -15,6 +15,7 @@ struct LastFrame {
   encode::EncodeOptions encode;
   std::shared_ptr<const std::vector<std::uint8_t>> payload;
   protocol::FrameHeader header;
+  std::shared_ptr<const image::Image> image;  // a video frame's picture: encoded again, not resent
 
   bool same(std::uint64_t otherDataset, const ViewState& view) const {
     return dataset == otherDataset && field == view.field && scene == view.scene && encode == view.encode;
@@ -42,6 +43,25 @@ struct FrameScheduler::Slot {
   std::atomic<std::uint32_t> delivered{0};    // highest sequence handed to the client (+1)
   std::optional<LastFrame> last;              // under the scheduler's mutex
   std::unique_ptr<Banded> banded;             // a frame drawn in bands, between its turns
+
+  // Video (the view's format h264 or vp9); under the scheduler's mutex unless atomic.
+  std::shared_ptr<encode::VideoStream> video;  // created with the slot's first video frame
+  std::atomic<int> unsent{0};                  // video frames handed to the client, not written yet
+  bool keyframeWanted = false;                 // the next video frame: asked for
+  std::uint64_t videoDataset = 0;              // the dataset of the last video frame
+  std::optional<TimePoint> stillDue;           // when the last video frame's still falls due
+
+  bool isVideoView() const { return isVideo(view.encode.format); }
+  int inFlight() const { return encoding.load() + (isVideoView() ? unsent.load() : 0); }
+};
+
+struct FrameScheduler::Waker {
+  std::mutex mutex;
+  FrameScheduler* scheduler = nullptr;  // null once the scheduler is gone
+  void wake() {
+    std::lock_guard lock(mutex);
+    if (scheduler) scheduler->bumpWork();
+  }
 };
 
 // A slot's pending request, taken for serving (a request arriving meanwhile waits for the next round).
@@ -55,6 +75,7 @@ struct FrameScheduler::Job {
   std::uint64_t epoch = 0;  // the data epoch when taken
   std::vector<std::size_t> visible;
   bool continuing = false;  // the slot's banded frame's next band
+  bool still = false;       // the still of the slot's last video frame
 };
 
 // A frame drawn a band per turn: what it needs between turns. Its job holds no slot (the slot
@@ -90,9 +111,19 @@ std::vector<std::size_t> visibleZones(const OpenedDataset& ds, const std::vector
 
 FrameScheduler::FrameScheduler(StepFeed& steps, FrameEncoder& encoder, Metrics& metrics, ClockFn clock,
                                SchedulerOptions options)
-    : mSteps(steps), mEncoder(encoder), mMetrics(metrics), mClock(std::move(clock)), mOptions(options) {}
+    : mSteps(steps),
+      mEncoder(encoder),
+      mMetrics(metrics),
+      mClock(std::move(clock)),
+      mOptions(options),
+      mWaker(std::make_shared<Waker>()) {
+  mWaker->scheduler = this;
+}
 
-FrameScheduler::~FrameScheduler() = default;
+FrameScheduler::~FrameScheduler() {
+  std::lock_guard lock(mWaker->mutex);
+  mWaker->scheduler = nullptr;
+}
 
 std::uint64_t FrameScheduler::addSession(std::weak_ptr<RenderClient> client) {
   std::lock_guard lock(mMutex);
@@ -169,11 +200,21 @@ void FrameScheduler::play(std::uint64_t session, std::shared_ptr<const OpenedDat
 }
 
 std::optional<std::size_t> FrameScheduler::pause(std::uint64_t session) {
+  std::optional<std::size_t> step;
+  {
+    std::lock_guard lock(mMutex);
+    auto it = mSlots.find(session);
+    if (it == mSlots.end() || !it->second->playing) return std::nullopt;
+    it->second->playing = false;
+    step = it->second->playStep;
+  }
+  bumpWork();  // the last played video frame's still may be due now
+  return step;
+}
+
+void FrameScheduler::requestKeyframe(std::uint64_t session) {
   std::lock_guard lock(mMutex);
-  auto it = mSlots.find(session);
-  if (it == mSlots.end() || !it->second->playing) return std::nullopt;
-  it->second->playing = false;
-  return it->second->playStep;
+  if (auto it = mSlots.find(session); it != mSlots.end()) it->second->keyframeWanted = true;
 }
 
 std::size_t FrameScheduler::queued() const {
@@ -233,11 +274,21 @@ std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoi
       due = s.nextDue;
     }
   }
+  // A still waits for playback to end and for the slot's frames to be out.
+  auto stillReady = [&](const Slot& s) {
+    return s.stillDue && *s.stillDue <= now && !s.playing && !s.pending && !s.banded &&
+           s.encoding.load() + s.unsent.load() == 0;
+  };
+  for (auto& [id, slot] : mSlots) {
+    const Slot& s = *slot;
+    if (s.stillDue && *s.stillDue > now && !s.playing && (!due || *s.stillDue < *due)) due = s.stillDue;
+  }
   if (nextDue) *nextDue = due;
   // Round-robin: the first ready slot after the one served last.
   auto ready = [&](const Slot& s) {
-    return (s.banded || (s.pending && (!s.waitingEpoch || *s.waitingEpoch != mDataEpoch))) &&
-           s.encoding.load() < mOptions.maxEncodesInFlightPerSession;
+    return ((s.banded || (s.pending && (!s.waitingEpoch || *s.waitingEpoch != mDataEpoch))) &&
+            s.inFlight() < mOptions.maxEncodesInFlightPerSession) ||
+           stillReady(s);
   };
   std::uint64_t chosen = 0;
   for (auto it = mSlots.upper_bound(mLastServed); it != mSlots.end() && !chosen; ++it)
@@ -246,6 +297,15 @@ std::optional<FrameScheduler::Job> FrameScheduler::takeJob(std::optional<TimePoi
     if (ready(*it->second)) chosen = it->first;
   if (!chosen) return std::nullopt;
   mLastServed = chosen;
+  if (!mSlots[chosen]->pending && !mSlots[chosen]->banded) {
+    Job job;
+    job.slot = mSlots[chosen];
+    job.slot->stillDue.reset();
+    job.dataset = job.slot->dataset;
+    job.view = job.slot->view;
+    job.still = true;
+    return job;
+  }
   if (!mSlots[chosen]->pending) {
     Job job = mSlots[chosen]->banded->job;
     job.slot = mSlots[chosen];
@@ -302,6 +362,7 @@ void FrameScheduler::advancePlayback(const Job& job, std::unique_lock<std::mutex
 
 void FrameScheduler::serve(Job& job, FrameRenderer& renderer) {
   Slot& s = *job.slot;
+  if (job.still) return sendStill(job);
   if (job.continuing) {
     std::unique_ptr<Banded> banded;
     {
@@ -485,22 +546,83 @@ void FrameScheduler::deliver(Job& job, const StepFetch& step, RenderedFrame fram
   }
   const auto playId = s.playRequestId;
   mCounters.rendered++;
-  s.encoding++;
+  const bool video = isVideo(view.encode.format);
+  bool keyframe = false;
+  if (video) {
+    // A new dataset starts a new picture: its first frame needs nothing before it.
+    keyframe = s.keyframeWanted || s.videoDataset != job.dataset->id;
+    s.keyframeWanted = false;
+    s.videoDataset = job.dataset->id;
+  }
   lock.unlock();
 
   auto image = std::make_shared<const image::Image>(std::move(frame.image));
-  std::shared_ptr<Slot> slot = job.slot;
-  mEncoder.submit(image, view.encode,
-                  [this, slot, header, job, started, renderSeconds, endState, playId](Result<encode::Encoded> result) {
-                    encoded(slot, std::move(result), header, job, started, renderSeconds);
-                    if (endState) {
-                      if (auto c = slot->client.lock()) c->playStateChanged(playId, *endState);
-                    }
-                    slot->encoding--;
-                    bumpWork();
-                  });
+  if (video) {
+    submitVideo(job, image, view.encode, keyframe, header, started, renderSeconds, endState);
+  } else {
+    std::shared_ptr<Slot> slot = job.slot;
+    slot->encoding++;
+    mEncoder.submit(
+        image, view.encode,
+        [this, slot, header, job, started, renderSeconds, endState, playId](Result<encode::Encoded> result) {
+          encoded(slot, std::move(result), header, job, started, renderSeconds, nullptr);
+          if (endState) {
+            if (auto c = slot->client.lock()) c->playStateChanged(playId, *endState);
+          }
+          slot->encoding--;
+          bumpWork();
+        });
+  }
   lock.lock();
   advancePlayback(job, lock, /*announceEnd=*/!endState);
+}
+
+void FrameScheduler::submitVideo(Job& job, std::shared_ptr<const image::Image> image,
+                                 const encode::EncodeOptions& options, bool keyframe, protocol::FrameHeader header,
+                                 TimePoint started, double renderSeconds, std::optional<protocol::PlayState> endState) {
+  std::shared_ptr<Slot> slot = job.slot;
+  std::shared_ptr<encode::VideoStream> stream;
+  std::optional<std::int64_t> playId;
+  {
+    std::lock_guard lock(mMutex);
+    if (!slot->video) slot->video = std::make_shared<encode::VideoStream>();
+    stream = slot->video;
+    slot->stillDue.reset();  // a newer frame is coming: its own still follows it
+    playId = slot->playRequestId;
+  }
+  slot->encoding++;
+  mEncoder.submit(
+      std::move(stream), image, options, keyframe,
+      [this, slot, header, job, started, renderSeconds, endState, playId, image](Result<encode::Encoded> result) {
+        encoded(slot, std::move(result), header, job, started, renderSeconds, image);
+        if (endState) {
+          if (auto c = slot->client.lock()) c->playStateChanged(playId, *endState);
+        }
+        slot->encoding--;
+        bumpWork();
+      });
+}
+
+void FrameScheduler::sendStill(Job& job) {
+  Slot& s = *job.slot;
+  std::optional<LastFrame> last;
+  {
+    std::lock_guard lock(mMutex);
+    last = s.last;
+  }
+  if (!last || !last->image) return;
+  const auto options = encode::stillOptions(last->encode);
+  if (!options) return;
+  protocol::FrameHeader header = last->header;
+  header.still = true;
+  header.keyframe = false;
+  header.playing = false;
+  header.queueMs = header.renderMs = header.readbackMs = 0.0f;
+  header.sequence = s.sequence++;
+  job.view.encode = last->encode;  // the frame's own settings, whatever the slot waits with
+  job.requestId = header.requestId >= 0 ? std::optional<std::int64_t>(header.requestId) : std::nullopt;
+  job.received = mClock();
+  submitVideo(job, last->image, *options, false, header, job.received, 0.0, std::nullopt);
 }
 
 void FrameScheduler::resend(Job& job, TimePoint started) {
@@ -508,10 +630,29 @@ void FrameScheduler::resend(Job& job, TimePoint started) {
   Slot& s = *job.slot;
   protocol::FrameHeader header;
   std::shared_ptr<const std::vector<std::uint8_t>> payload;
+  std::shared_ptr<const image::Image> image;
+  bool keyframe = false;
   {
     std::lock_guard lock(mMutex);
     header = s.last->header;
     payload = s.last->payload;
+    image = s.last->image;
+    keyframe = std::exchange(s.keyframeWanted, false);
+  }
+  if (image && isVideo(job.view.encode.format)) {
+    // A video packet cannot be sent twice (the decoder would apply its change again): the
+    // picture goes through the stream once more, a delta of almost nothing.
+    header.requestId = job.requestId.value_or(-1);
+    header.sequence = s.sequence++;
+    header.queueMs = static_cast<float>(seconds(started - job.received) * 1e3);
+    header.renderMs = header.readbackMs = 0.0f;
+    header.playing = job.fromTick;
+    mMetrics.framesReused++;
+    submitVideo(job, image, job.view.encode, keyframe, header, started, 0.0, std::nullopt);
+    std::unique_lock lock(mMutex);
+    mCounters.reused++;
+    advancePlayback(job, lock);
+    return;
   }
   header.requestId = job.requestId.value_or(-1);
   header.sequence = s.sequence++;
@@ -533,14 +674,22 @@ void FrameScheduler::resend(Job& job, TimePoint started) {
 }
 
 void FrameScheduler::encoded(const std::shared_ptr<Slot>& slot, Result<encode::Encoded> result,
-                             protocol::FrameHeader header, const Job& job, TimePoint started, double renderSeconds) {
+                             protocol::FrameHeader header, const Job& job, TimePoint started, double renderSeconds,
+                             std::shared_ptr<const image::Image> image) {
   Slot& s = *slot;
+  const bool video = image != nullptr;  // a frame of a video session (its still included)
   if (!result) {
+    if (video && !header.still) {
+      std::lock_guard lock(mMutex);
+      s.keyframeWanted = true;  // the stream may have lost its state: start again from a keyframe
+    }
     if (auto c = s.client.lock()) c->renderFailed(job.requestId, protocol::fromCore(result.error()));
     return;
   }
   mMetrics.encodeSeconds.observe(result->seconds);
   header.encodeMs = static_cast<float>(result->seconds * 1e3);
+  header.encoding = result->format;
+  header.keyframe = isVideo(result->format) && result->keyframe;
   auto payload = std::make_shared<const std::vector<std::uint8_t>>(std::move(result->bytes));
   auto message = std::make_shared<const std::vector<std::uint8_t>>(protocol::makeFrameMessage(header, *payload));
   // Never show an older frame after a newer one.
@@ -554,11 +703,31 @@ void FrameScheduler::encoded(const std::shared_ptr<Slot>& slot, Result<encode::E
   }
   if (!newest) {
     mMetrics.framesDropped++;
+    if (video && !header.still) {
+      // Cannot happen (a stream's frames are encoded and delivered in order); were it to, the
+      // packets after this one would lack their reference.
+      std::lock_guard lock(mMutex);
+      s.keyframeWanted = true;
+    }
     return;
   }
+  std::function<void()> sent;
   {
     std::lock_guard lock(mMutex);
-    s.last = LastFrame{job.dataset->id, job.view.field, job.view.scene, job.view.encode, payload, header};
+    if (header.still) {
+      mCounters.stills++;
+    } else {
+      s.last = LastFrame{job.dataset->id, job.view.field, job.view.scene, job.view.encode, payload, header, image};
+      if (header.keyframe) mCounters.keyframes++;
+      if (video && encode::stillOptions(job.view.encode)) s.stillDue = mClock() + mOptions.stillAfter;
+    }
+  }
+  if (video) {
+    s.unsent++;
+    sent = [waker = mWaker, slot] {
+      slot->unsent--;
+      waker->wake();
+    };
   }
   mMetrics.requestToFrameSeconds.observe(seconds(mClock() - job.received));
   if (auto c = s.client.lock()) {
@@ -569,8 +738,11 @@ void FrameScheduler::encoded(const std::shared_ptr<Slot>& slot, Result<encode::E
                   seconds(started - job.received),
                   message->size(),
                   false,
-                  header.warpErrorPx};
+                  header.warpErrorPx,
+                  std::move(sent)};
     c->frameReady(std::move(message), r);
+  } else if (sent) {
+    sent();
   }
 }
 

@@ -14,6 +14,10 @@ class RenderService::PoolEncoder final : public FrameEncoder {
   void submit(std::shared_ptr<const image::Image> image, const encode::EncodeOptions& options, Done done) override {
     if (mPool) mPool->submit(std::move(image), options, std::move(done));
   }
+  void submit(std::shared_ptr<encode::VideoStream> stream, std::shared_ptr<const image::Image> image,
+              const encode::EncodeOptions& options, bool keyframe, Done done) override {
+    if (mPool) mPool->submit(std::move(stream), std::move(image), options, keyframe, std::move(done));
+  }
   void stop() { mPool.reset(); }  // render thread joined: nothing submits any more
 
  private:

@@ -169,13 +169,9 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
   if (u.quality) {
     const protocol::Quality& q = *u.quality;
     if (q.format) {
-      if (*q.format == "jpeg") {
-        v.encode.format = ImageEncoding::Jpeg;
-      } else if (*q.format == "png") {
-        v.encode.format = ImageEncoding::Png;
-      } else {
-        return invalid("scene.quality.format: '" + *q.format + "' is not jpeg or png");
-      }
+      const auto format = parseImageEncoding(*q.format);
+      if (!format) return invalid("scene.quality.format: '" + *q.format + "' is not jpeg, png, h264 or vp9");
+      v.encode.format = *format;
     }
     if (q.jpegQuality) v.encode.quality = *q.jpegQuality;
     if (q.subsampling) {
@@ -183,7 +179,20 @@ Result<ViewState> applyUpdate(const protocol::SceneUpdate& u, const ViewState& c
       if (!ss) return makeError(ss.error().code, "scene.quality.subsampling: " + ss.error().message);
       v.encode.subsampling = *ss;
     }
-    if (auto ok = encode::validate(v.encode); !ok) return ok.error();
+    if (q.bitrateKbps) v.encode.video.bitrateKbps = *q.bitrateKbps;
+    if (q.crf) v.encode.video.crf = *q.crf;
+    if (q.still) {
+      if (*q.still == "none") {
+        v.encode.video.still.reset();
+      } else {
+        const auto still = parseImageEncoding(*q.still);
+        if (!still || isVideo(*still))
+          return invalid("scene.quality.still: '" + *q.still + "' is not jpeg, png or none");
+        v.encode.video.still = *still;
+      }
+    }
+    if (q.stillQuality) v.encode.video.stillQuality = *q.stillQuality;
+    if (auto ok = encode::validate(v.encode); !ok) return invalid("scene.quality: " + ok.error().message);
   }
   if (auto ok = render::validateScene(s, context.limits, box, context.zoneBoxes.size(), context.steps); !ok) {
     return ok.error();
@@ -242,7 +251,11 @@ json toJson(const ViewState& v, const ViewContext& context) {
           {"quality",
            {{"format", toString(v.encode.format)},
             {"jpeg_quality", v.encode.quality},
-            {"subsampling", encode::toString(v.encode.subsampling)}}},
+            {"subsampling", encode::toString(v.encode.subsampling)},
+            {"bitrate_kbps", v.encode.video.bitrateKbps},
+            {"crf", v.encode.video.crf},
+            {"still", v.encode.video.still ? toString(*v.encode.video.still) : "none"},
+            {"still_quality", v.encode.video.stillQuality}}},
           {"follow", v.follow}};
 }
 

@@ -101,6 +101,7 @@ void WsConnectionImpl::sendText(std::string text) {
       self->mTexts.clear();
       self->mTextBytes = 0;
       self->mPendingFrame.reset();
+      self->mOrderedFrames.clear();
       self->close();
       return;
     }
@@ -109,7 +110,29 @@ void WsConnectionImpl::sendText(std::string text) {
   });
 }
 
-void WsConnectionImpl::sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes) {
+struct WsConnectionImpl::OrderedFrame {
+  std::shared_ptr<const std::vector<std::uint8_t>> bytes;
+  std::function<void()> sent;
+  OrderedFrame(std::shared_ptr<const std::vector<std::uint8_t>> b, std::function<void()> s)
+      : bytes(std::move(b)), sent(std::move(s)) {}
+  OrderedFrame(const OrderedFrame&) = delete;
+  OrderedFrame& operator=(const OrderedFrame&) = delete;
+  ~OrderedFrame() {
+    if (sent) sent();
+  }
+};
+
+void WsConnectionImpl::sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes, std::function<void()> sent) {
+  if (sent) {
+    // Owned by the posted handler until queued: a handler destroyed unrun still fires the notice.
+    auto frame = std::make_shared<OrderedFrame>(std::move(bytes), std::move(sent));
+    net::post(mWs.get_executor(), [self = shared_from_this(), f = std::move(frame)]() mutable {
+      if (self->mFinished || self->mClosing) return;
+      self->mOrderedFrames.push_back(std::move(f));
+      self->pump();
+    });
+    return;
+  }
   net::post(mWs.get_executor(), [self = shared_from_this(), b = std::move(bytes)]() mutable {
     if (self->mFinished || self->mClosing) return;
     if (self->mPendingFrame) ++self->mDropped;  // latest wins: the waiting frame is stale
@@ -135,6 +158,15 @@ void WsConnectionImpl::pump() {
     mWriting = text;
     mWs.text(true);
     mWs.async_write(net::buffer(*text), beast::bind_front_handler(&WsConnectionImpl::onWrite, shared_from_this()));
+    return;
+  }
+  if (!mOrderedFrames.empty()) {
+    auto frame = std::move(mOrderedFrames.front());
+    mOrderedFrames.pop_front();
+    const auto& bytes = *frame->bytes;
+    mWriting = frame;  // released (its notice fired) when the write completes
+    mWs.binary(true);
+    mWs.async_write(net::buffer(bytes), beast::bind_front_handler(&WsConnectionImpl::onWrite, shared_from_this()));
     return;
   }
   if (mPendingFrame) {
@@ -169,6 +201,7 @@ void WsConnectionImpl::finish() {
   mFinished = true;
   mTexts.clear();
   mPendingFrame.reset();
+  mOrderedFrames.clear();
   if (auto session = std::move(mSession)) session->onClose();
 }
 

@@ -24,7 +24,7 @@ class WsConnectionImpl : public WsConnection, public std::enable_shared_from_thi
   void start(boost::beast::http::request<boost::beast::http::string_body> request, WsRequestInfo info);
 
   void sendText(std::string text) override;
-  void sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes) override;
+  void sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes, std::function<void()> sent) override;
   void close() override;
   const std::string& remote() const override { return mRemote; }
   std::uint64_t droppedFrames() const override { return mDropped.load(); }
@@ -51,6 +51,10 @@ class WsConnectionImpl : public WsConnection, public std::enable_shared_from_thi
   std::deque<std::string> mTexts;
   std::size_t mTextBytes = 0;
   std::shared_ptr<const std::vector<std::uint8_t>> mPendingFrame;
+  // Frames with a sent notice, in order; the notice fires when the frame (and with it the
+  // notice) is released: written, or dropped with the connection.
+  struct OrderedFrame;
+  std::deque<std::shared_ptr<OrderedFrame>> mOrderedFrames;
   std::shared_ptr<const void> mWriting;  // keeps the buffer being written alive
   bool mClosing = false, mFinished = false, mOpen = false;
 

@@ -71,11 +71,16 @@ struct Open {
   std::optional<std::string> warpMethod;   // "trilinear" (default) or "tetra"
 };
 
-// How the frame is encoded.
+// How the frame is encoded: one image each (jpeg, png) or a video stream (h264, vp9) whose last
+// frame is followed by a still once frames stop.
 struct Quality {
-  std::optional<std::string> format;       // "jpeg" (default) or "png" (lossless)
-  std::optional<int> jpegQuality;          // 1..100, default 80
-  std::optional<std::string> subsampling;  // "420" (default), "422", "444", "gray"
+  std::optional<std::string> format;                // "jpeg" (default), "png" (lossless), "h264", "vp9"
+  std::optional<int> jpegQuality;                   // 1..100, default 80
+  std::optional<std::string> subsampling;           // "420" (default), "422", "444", "gray"
+  std::optional<int> bitrateKbps = std::nullopt;    // video: target bitrate; 0 (default): constant quality crf
+  std::optional<int> crf = std::nullopt;            // video: constant quality, h264 0..51, vp9 0..63 (default 26)
+  std::optional<std::string> still = std::nullopt;  // video: "jpeg" (default), "png" or "none"
+  std::optional<int> stillQuality = std::nullopt;   // video: the JPEG still's quality, 1..100 (default 90)
 };
 
 // A scene's background: one colour (`top` absent) or a gradient from `bottom` (the bottom row)
@@ -131,6 +136,9 @@ struct Play {
 
 struct Pause {};
 struct StatsRequest {};
+// The session's next video frame is a keyframe (a decoder that was reset starts again there);
+// answered by a frame of the current scene.
+struct KeyframeRequest {};
 
 struct HistogramRequest {
   std::optional<std::string> field;  // default: the scene's
@@ -171,7 +179,7 @@ struct PublishStep {
 };
 
 using RequestBody = std::variant<Hello, ListDatasets, Open, SceneUpdate, Play, Pause, StatsRequest, HistogramRequest,
-                                 PublishGrid, PublishStep>;
+                                 PublishGrid, PublishStep, KeyframeRequest>;
 
 struct Request {
   std::optional<std::int64_t> id;  // echoed in the answer; any integer ≥ 0 the client chooses
@@ -338,7 +346,8 @@ Result<Published> publishedFromJson(const nlohmann::json& j);
 Result<Reconnect> reconnectFromJson(const nlohmann::json& j);
 
 // ---------------------------------------------------------------------------------------------
-// The binary frame: a 72-byte little-endian header, then `payloadBytes` of JPEG or PNG.
+// The binary frame: a 72-byte little-endian header, then `payloadBytes` of JPEG, PNG, or one
+// packet of the session's H.264 (Annex B) or VP9 stream.
 //
 //  offset size  field
 //       0    4  magic "WVFR"
@@ -347,7 +356,8 @@ Result<Reconnect> reconnectFromJson(const nlohmann::json& j);
 //       8    8  request id (int64; -1 when the frame answers no request, e.g. playback)
 //      16    4  time step index (uint32)
 //      20    2  width, 22 2 height (pixels)
-//      24    1  encoding (0 JPEG, 1 PNG), 25 1 flags (bit 0: playing), 26 2 reserved (0)
+//      24    1  encoding (0 JPEG, 1 PNG, 2 H.264, 3 VP9), 25 1 flags (bit 0: playing, bit 1: a
+//               video keyframe, bit 2: a still after video frames), 26 2 reserved (0)
 //      28    4  frame sequence number of the session (uint32)
 //      32    8  step time (float64)
 //      40    4  queue ms, 44 4 render ms, 48 4 readback ms, 52 4 encode ms (float32)
@@ -366,6 +376,8 @@ struct FrameHeader {
   std::uint16_t width = 0, height = 0;
   ImageEncoding encoding = ImageEncoding::Jpeg;
   bool playing = false;
+  bool keyframe = false;  // video: decodes without the stream's earlier packets
+  bool still = false;     // a JPEG or PNG of the last video frame, sent once frames stopped
   std::uint32_t sequence = 0;
   double time = 0.0;
   float queueMs = 0, renderMs = 0, readbackMs = 0, encodeMs = 0;

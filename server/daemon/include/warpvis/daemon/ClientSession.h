@@ -56,6 +56,7 @@ class ClientSession : public service::WsSession,
   void handle(std::optional<std::int64_t> id, const protocol::Open& open);
   void handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update);
   void handle(std::optional<std::int64_t> id, const protocol::Play& play);
+  void handle(std::optional<std::int64_t> id, const protocol::KeyframeRequest& request);
   void handle(std::optional<std::int64_t> id, const protocol::HistogramRequest& request);
   void handlePublish(std::optional<std::int64_t> id, protocol::RequestBody request);
   void onPublishData(std::span<const std::uint8_t> data);

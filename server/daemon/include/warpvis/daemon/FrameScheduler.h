@@ -21,6 +21,19 @@
 // readAheadSteps steps of its progression (stride, wrap-around) are asked of the step feed, so
 // their reads overlap this render.
 //
+// Video (a view whose quality format is h264 or vp9). The session has one stream (an encoder
+// with its references); its frames are encoded one at a time in order and every packet encoded
+// is delivered: a video frame is never dropped after encoding, so the decoder never lacks a
+// reference. Latest wins before rendering instead — a video slot is not served while
+// maxEncodesInFlightPerSession of its frames are being encoded or not yet written to the socket
+// (FrameReport::sent), so a slow link renders fewer frames rather than queueing or dropping
+// them. The next frame is a keyframe when the client asks (requestKeyframe), on a new dataset,
+// and whenever the stream's encoder opens (its first frame: a new session, a reconnect; a new
+// size or rate control). An unchanged scene is encoded again (a tiny delta), not resent. Once
+// no frame has followed a video frame for stillAfter and the slot is not playing, that frame is
+// sent again as a still (JPEG q90 or PNG, the header's `still` flag), so compression artefacts
+// never stay on screen.
+//
 // Costly frames are drawn in bands. A frame whose cost (render::frameSamples) exceeds
 // bandSamples is drawn a band of rows per turn, each band costing about bandSamples, and the
 // round-robin serves the other slots between its bands: a small frame beside the heaviest
@@ -31,6 +44,7 @@
 #include <warpvis/daemon/Metrics.h>
 #include <warpvis/daemon/ViewState.h>
 #include <warpvis/encode/Encode.h>
+#include <warpvis/encode/Video.h>
 #include <warpvis/image/Image.h>
 #include <warpvis/protocol/Protocol.h>
 #include <warpvis/stream/Quantize.h>
@@ -62,6 +76,9 @@ struct FrameReport {
   std::size_t bytes = 0;
   bool reused = false;  // an unchanged scene: the last frame sent again
   float warpErrorPx = 0;
+  // A video session's frame: the client must deliver it (never replace it by a newer one) and
+  // call this once it is written, or will never be (the connection closed). Empty otherwise.
+  std::function<void()> sent = {};
 };
 
 // What the scheduler talks to: the session. Called from the render or encoder threads.
@@ -146,6 +163,10 @@ class FrameEncoder {
   virtual ~FrameEncoder() = default;
   using Done = std::function<void(Result<encode::Encoded>)>;
   virtual void submit(std::shared_ptr<const image::Image> image, const encode::EncodeOptions& options, Done done) = 0;
+  // A frame of a video session: encoded by `stream` (VideoStream::encode with `keyframe`) after
+  // the stream's frames submitted before it, one at a time.
+  virtual void submit(std::shared_ptr<encode::VideoStream> stream, std::shared_ptr<const image::Image> image,
+                      const encode::EncodeOptions& options, bool keyframe, Done done) = 0;
 };
 
 struct SchedulerOptions {
@@ -156,6 +177,10 @@ struct SchedulerOptions {
   // A frame of more samples than this is drawn in bands of about this many (0: never). 2^27 is
   // ~0.4 s of llvmpipe on 2 cores (3.6·10^8 samples/s) and a few ms of a GPU.
   std::int64_t bandSamples = std::int64_t{1} << 27;
+  // A video session's last frame is sent again as a still once nothing has followed it for this
+  // long: longer than the gaps between the frames of a drag (a few tens of ms), short enough to
+  // read as the picture settling.
+  std::chrono::milliseconds stillAfter{250};
 };
 
 // The rendered zones whose dataset zone is listed in `zones` (ascending; empty: all).
@@ -181,6 +206,8 @@ class FrameScheduler {
             const PlayRequest& request, std::optional<std::int64_t> requestId);
   // Stops playback; returns the step it stopped at (nullopt when not playing).
   std::optional<std::size_t> pause(std::uint64_t session);
+  // The session's next video frame is a keyframe.
+  void requestKeyframe(std::uint64_t session);
 
   // Frames asked for and not yet delivered: slots with a view waiting (or a band between its
   // turns) plus frames in the encoder. The load a fleet's readiness probe reports.
@@ -188,6 +215,7 @@ class FrameScheduler {
 
   struct Counters {
     std::uint64_t rendered = 0, reused = 0, coalesced = 0;
+    std::uint64_t keyframes = 0, stills = 0;  // video frames encoded as keyframes, stills sent
   };
   Counters counters() const;
 
@@ -210,6 +238,7 @@ class FrameScheduler {
 
  private:
   struct Job;
+  struct Waker;
   struct Banded;
   std::optional<Job> takeJob(std::optional<TimePoint>* nextDue);  // lock held
   void serve(Job& job, FrameRenderer& renderer);
@@ -224,8 +253,15 @@ class FrameScheduler {
   // unless announceEnd is false: then the caller tells it after the frame). Lock held.
   void advancePlayback(const Job& job, std::unique_lock<std::mutex>& lock, bool announceEnd = true);
   void resend(Job& job, TimePoint started);
+  // A video slot: `image` into the slot's stream (after its earlier frames); the still too.
+  void submitVideo(Job& job, std::shared_ptr<const image::Image> image, const encode::EncodeOptions& options,
+                   bool keyframe, protocol::FrameHeader header, TimePoint started, double renderSeconds,
+                   std::optional<protocol::PlayState> endState);
+  // The still of a video slot's last frame (its stillDue passed).
+  void sendStill(Job& job);
+  // `image`: a video session's frame (kept for its still and for an unchanged scene); else null.
   void encoded(const std::shared_ptr<Slot>& slot, Result<encode::Encoded> result, protocol::FrameHeader header,
-               const Job& job, TimePoint started, double renderSeconds);
+               const Job& job, TimePoint started, double renderSeconds, std::shared_ptr<const image::Image> image);
   void bumpWork();  // a slot may be ready; lock not held
   void stepRead();  // a step read finished; lock not held
 
@@ -243,6 +279,9 @@ class FrameScheduler {
   std::uint64_t mWorkEpoch = 0;
   bool mStopping = false;
   Counters mCounters;
+  // What a written video frame's callback wakes: this scheduler while it lives (a connection may
+  // call back after it is gone).
+  std::shared_ptr<Waker> mWaker;
 };
 
 }  // namespace warpvis::daemon

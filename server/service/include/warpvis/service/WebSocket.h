@@ -6,7 +6,10 @@
 // without limit: text messages (small, each one matters) queue up to maxQueuedTextBytes, past
 // which the connection is closed; frames use a single latest-wins slot — a frame that arrives
 // while another is still waiting replaces it (the stale one is dropped and counted), so a slow
-// reader sees fewer, newer frames instead of an ever older backlog.
+// reader sees fewer, newer frames instead of an ever older backlog. A frame sent with a `sent`
+// notice is a packet of a stream and is never replaced: such frames go out in order, and each
+// notice is called once the frame is written or can no longer be (the connection ended), so the
+// sender paces itself by them.
 
 #include <chrono>
 #include <cstdint>
@@ -22,7 +25,7 @@ class WsConnection {
  public:
   virtual ~WsConnection() = default;
   virtual void sendText(std::string text) = 0;
-  virtual void sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes) = 0;
+  virtual void sendFrame(std::shared_ptr<const std::vector<std::uint8_t>> bytes, std::function<void()> sent = {}) = 0;
   // Closes with a normal close frame after what is queued; the session's onClose follows.
   virtual void close() = 0;
   virtual const std::string& remote() const = 0;  // "127.0.0.1:53422"
