@@ -262,7 +262,7 @@ if(WARPVIS_BUILD_GL_TESTS)
   warpvis_add_test(warpvis_client_cli_tests LABEL gl
     SOURCES client/ClientCliGLTest.cpp
     LIBS warpvis::warpvis_daemon warpvis::warpvis_client warpvis::warpvis_volume warpvis::warpvis_grid
-         warpvis::warpvis_image)
+         warpvis::warpvis_image warpvis::warpvis_encode)
   target_compile_definitions(warpvis_client_cli_tests PRIVATE WARPVIS_CLIENT_BIN="$<TARGET_FILE:warpvis-client>")
   add_dependencies(warpvis_client_cli_tests warpvis-client)
   warpvis_add_test(warpvis_insitu_tests LABEL gl

@@ -1,7 +1,8 @@
 # warpvis-client: scripted frame requests (frames, batch, list) over the C++ client library.
 warpvis_add_library(warpvis_client_jobs
   SOURCES Jobs.cpp
-  PUBLIC_DEPS warpvis::warpvis_client)
+  PUBLIC_DEPS warpvis::warpvis_client
+  PRIVATE_DEPS warpvis::warpvis_encode)
 target_include_directories(warpvis_client_jobs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(warpvis-client main.cpp)

@@ -1,5 +1,7 @@
 #include "Jobs.h"
 
+#include <warpvis/encode/Video.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -66,15 +68,24 @@ Result<void> checkJob(const FrameJob& job, std::size_t index) {
   const std::string where = "job " + std::to_string(index + 1);
   if (job.dataset.empty()) return invalid(where + ": no dataset");
   if (job.output.empty()) return invalid(where + ": no output pattern (-o out/%05d.png)");
-  if (job.format != "png" && job.format != "jpeg")
-    return invalid(where + ".format: '" + job.format + "' is not png or jpeg");
+  if (job.format != "png" && job.format != "jpeg" && !isVideoJob(job))
+    return invalid(where + ".format: '" + job.format + "' is not png, jpeg, mp4 or webm");
   if (job.frames && *job.frames < 1) return invalid(where + ".frames: must be at least 1");
+  if (isVideoJob(job)) {
+    if (job.output.find('%') != std::string::npos) {
+      return invalid(where + ": the output '" + job.output + "' is one " + job.format + " file: no %d");
+    }
+    if (job.fps < 1 || job.fps > 240) return invalid(where + ".fps: " + std::to_string(job.fps) + " is outside 1..240");
+    if (job.jpegQuality) return invalid(where + ".jpeg_quality: not for " + job.format + " (crf, bitrate_kbps)");
+  } else if (job.crf || job.bitrateKbps) {
+    return invalid(where + ": crf and bitrate_kbps are for mp4 and webm, not " + job.format);
+  }
   if (!job.steps.empty()) {
     if (auto s = parseSteps(job.steps, std::int64_t{1} << 40); !s)
       return makeError(s.error().code, where + ": " + s.error().message);
   }
   const bool several = job.frames ? *job.frames > 1 : job.steps.empty() || job.steps.find(':') != std::string::npos;
-  if (several && job.output.find('%') == std::string::npos) {
+  if (several && !isVideoJob(job) && job.output.find('%') == std::string::npos) {
     return invalid(where + ": the output '" + job.output + "' has no %d for the frame number");
   }
   if (auto s = sceneOf(job, where); !s) return s.error();
@@ -85,9 +96,9 @@ Result<Batch> parseBatch(const json& j) {
   if (!j.is_object()) return invalid("batch: expected a JSON object with \"jobs\"");
   Batch b;
   static const std::set<std::string> top{"url", "token", "jobs"};
-  static const std::set<std::string> keys{"dataset", "field",     "steps",      "frames", "orbit",
-                                          "azimuth", "elevation", "size",       "format", "jpeg_quality",
-                                          "scene",   "output",    "warp_voxels"};
+  static const std::set<std::string> keys{"dataset",   "field", "steps",  "frames",       "orbit", "azimuth",
+                                          "elevation", "size",  "format", "jpeg_quality", "crf",   "bitrate_kbps",
+                                          "fps",       "scene", "output", "warp_voxels"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!top.count(it.key())) return invalid("batch." + it.key() + ": unknown key");
   try {
@@ -125,6 +136,9 @@ Result<Batch> parseBatch(const json& j) {
       }
       job.format = item.value("format", "png");
       if (item.contains("jpeg_quality")) job.jpegQuality = item["jpeg_quality"].get<int>();
+      if (item.contains("crf")) job.crf = item["crf"].get<int>();
+      if (item.contains("bitrate_kbps")) job.bitrateKbps = item["bitrate_kbps"].get<int>();
+      if (item.contains("fps")) job.fps = item["fps"].get<int>();
       if (item.contains("scene")) job.scene = item["scene"];
       job.output = item.value("output", "");
       if (item.contains("warp_voxels")) job.warpVoxels = item["warp_voxels"].get<std::int64_t>();
@@ -150,7 +164,107 @@ void drawProgress(std::int64_t done, std::int64_t total, double seconds) {
   std::cerr << line << std::flush;
 }
 
+// Where a job's frames go: a file each, or packets into one video file.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // Frame i is in already (a file a frame, resuming): skip it.
+  virtual bool have(std::int64_t i) = 0;
+  virtual Result<void> put(std::int64_t i, const client::Frame& frame) = 0;
+  virtual Result<void> finish() { return {}; }
+};
+
+// Writes through a temporary and renames, so an existing file is a whole one.
+Result<void> writeWhole(const std::filesystem::path& out, std::span<const std::uint8_t> bytes,
+                        const std::string& where) {
+  std::error_code ec;
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
+  const std::filesystem::path tmp = out.string() + ".part";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!f) return makeError(ErrorCode::Unavailable, where + ": cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) return makeError(ErrorCode::Unavailable, where + ": cannot rename to " + out.string() + ": " + ec.message());
+  return {};
+}
+
+class FileSink final : public FrameSink {
+ public:
+  FileSink(const FrameJob& job, std::string where, bool force) : mJob(job), mWhere(std::move(where)), mForce(force) {}
+  bool have(std::int64_t i) override {
+    auto path = outputPath(mJob.output, i);
+    std::error_code ec;
+    return path && !mForce && std::filesystem::file_size(*path, ec) > 0 && !ec;
+  }
+  Result<void> put(std::int64_t i, const client::Frame& frame) override {
+    auto path = outputPath(mJob.output, i);
+    if (!path) return path.error();
+    return writeWhole(*path, frame.payload, mWhere);
+  }
+
+ private:
+  const FrameJob& mJob;
+  std::string mWhere;
+  bool mForce;
+};
+
+// The daemon's packets into one file (written as FILE.part, renamed when finished). The stream
+// after a reconnect starts with a keyframe of the new session: the file stays decodable.
+class VideoSink final : public FrameSink {
+ public:
+  VideoSink(const FrameJob& job, std::string where) : mJob(job), mWhere(std::move(where)) {}
+  bool have(std::int64_t) override { return false; }
+  Result<void> put(std::int64_t i, const client::Frame& frame) override {
+    const protocol::FrameHeader& h = frame.header;
+    if (!isVideo(h.encoding)) {
+      return makeError(ErrorCode::Internal, mWhere + ", frame " + std::to_string(i) + ": the daemon sent " +
+                                                toString(h.encoding) + ", not video");
+    }
+    if (!mWriter) {
+      std::error_code ec;
+      const std::filesystem::path out(mJob.output);
+      if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
+      auto writer = encode::VideoFileWriter::create(mJob.output + ".part", h.encoding, h.width, h.height, mJob.fps);
+      if (!writer) return makeError(writer.error().code, mWhere + ": " + writer.error().message);
+      mWriter = std::move(*writer);
+      mWidth = h.width;
+      mHeight = h.height;
+    }
+    if (h.width != mWidth || h.height != mHeight) {
+      return makeError(ErrorCode::InvalidArgument, mWhere + ", frame " + std::to_string(i) + ": " +
+                                                       std::to_string(h.width) + "x" + std::to_string(h.height) +
+                                                       " differs from the file's " + std::to_string(mWidth) + "x" +
+                                                       std::to_string(mHeight) + " (a video has one size)");
+    }
+    if (auto ok = mWriter->write(frame.payload, h.keyframe); !ok) {
+      return makeError(ok.error().code, mWhere + ", frame " + std::to_string(i) + ": " + ok.error().message);
+    }
+    return {};
+  }
+  Result<void> finish() override {
+    if (!mWriter) return {};
+    if (auto ok = mWriter->finish(); !ok) return makeError(ok.error().code, mWhere + ": " + ok.error().message);
+    std::error_code ec;
+    std::filesystem::rename(mJob.output + ".part", mJob.output, ec);
+    if (ec)
+      return makeError(ErrorCode::Unavailable, mWhere + ": cannot rename to " + mJob.output + ": " + ec.message());
+    return {};
+  }
+
+ private:
+  const FrameJob& mJob;
+  std::string mWhere;
+  std::unique_ptr<encode::VideoFileWriter> mWriter;
+  int mWidth = 0, mHeight = 0;
+};
+
 }  // namespace
+
+bool isVideoJob(const FrameJob& job) {
+  return job.format == "mp4" || job.format == "webm";
+}
 
 Result<RunReport> runJob(client::Client& client, const FrameJob& job, std::size_t index, const RunOptions& options) {
   const std::string where = "job " + std::to_string(index + 1);
@@ -165,13 +279,35 @@ Result<RunReport> runJob(client::Client& client, const FrameJob& job, std::size_
   const double az0 = job.azimuth.value_or(30.0), el = job.elevation.value_or(20.0);
 
   RunReport report;
+  const bool video = isVideoJob(job);
+  if (video) {
+    std::error_code ec;
+    if (!options.force && std::filesystem::file_size(job.output, ec) > 0 && !ec) {
+      report.skipped = frames;  // the whole file is there (it is renamed into place once finished)
+      return report;
+    }
+  }
+  std::unique_ptr<FrameSink> sink;
+  if (video) {
+    sink = std::make_unique<VideoSink>(job, where);
+  } else {
+    sink = std::make_unique<FileSink>(job, where, options.force);
+  }
+  protocol::Quality quality{job.format, job.jpegQuality, std::nullopt};
+  if (video) {
+    // No still: the file holds the stream, and the stills would only be skipped.
+    quality = protocol::Quality{job.format == "mp4" ? "h264" : "vp9",
+                                std::nullopt,
+                                std::nullopt,
+                                job.bitrateKbps,
+                                job.crf,
+                                "none",
+                                std::nullopt};
+  }
   const auto t0 = std::chrono::steady_clock::now();
   bool first = true;
   for (std::int64_t i = 0; i < frames; ++i) {
-    auto path = outputPath(job.output, i);
-    if (!path) return path.error();
-    std::error_code ec;
-    if (!options.force && std::filesystem::file_size(*path, ec) > 0 && !ec) {
+    if (sink->have(i)) {
       ++report.skipped;
       continue;
     }
@@ -181,29 +317,19 @@ Result<RunReport> runJob(client::Client& client, const FrameJob& job, std::size_
     u.step = (*steps)[stepIndex];
     if (orbiting) u.view = std::array<double, 2>{az0 + job.orbit * double(i) / double(frames), el};
     if (job.size) u.size = job.size;
-    u.quality = protocol::Quality{job.format, job.jpegQuality, std::nullopt};
+    u.quality = quality;
     auto frame = client.scene(u);
     if (!frame) {
       return makeError(frame.error().code, where + ", frame " + std::to_string(i) + " (step " +
                                                std::to_string(*u.step) + "): " + frame.error().message);
     }
-    const std::filesystem::path out(*path);
-    if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path(), ec);
-    const std::filesystem::path tmp = out.string() + ".part";
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      f.write(reinterpret_cast<const char*>(frame->payload.data()),
-              static_cast<std::streamsize>(frame->payload.size()));
-      if (!f) return makeError(ErrorCode::Unavailable, where + ": cannot write " + tmp.string());
-    }
-    std::filesystem::rename(tmp, out, ec);
-    if (ec)
-      return makeError(ErrorCode::Unavailable, where + ": cannot rename to " + out.string() + ": " + ec.message());
+    if (auto ok = sink->put(i, *frame); !ok) return ok.error();
     ++report.written;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (options.progress) drawProgress(report.written + report.skipped, frames, report.seconds);
   }
   if (options.progress) std::cerr << '\n';
+  if (auto ok = sink->finish(); !ok) return ok.error();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

@@ -24,10 +24,14 @@ struct FrameJob {
   double orbit = 0.0;                        // degrees of azimuth over the whole sequence
   std::optional<double> azimuth, elevation;  // the view of frame 0 (default 30, 20 when orbiting)
   std::optional<std::array<std::int64_t, 2>> size;
-  std::string format = "png";  // png | jpeg
+  // png | jpeg: a file a frame; mp4 | webm: one video file of every frame (H.264 / VP9, the
+  // daemon's packets muxed as they come, not encoded again).
+  std::string format = "png";
   std::optional<int> jpegQuality;
+  std::optional<int> crf, bitrateKbps;              // mp4 | webm: the stream's rate control (the daemon's default crf)
+  int fps = 24;                                     // mp4 | webm: frames per second of the file
   nlohmann::json scene = nlohmann::json::object();  // extra scene keys (a `scene` delta)
-  std::string output;                               // "out/%05d.png": %d / %0Nd is the frame number
+  std::string output;                               // "out/%05d.png": %d / %0Nd is the frame number; a video: its file
   std::optional<std::int64_t> warpVoxels;
 };
 
@@ -60,8 +64,11 @@ struct RunReport {
   double seconds = 0;
 };
 
+// Whether the job writes one video file (mp4, webm) rather than a file a frame.
+bool isVideoJob(const FrameJob& job);
+
 // Renders the job over `client`; files are written through a temporary and renamed, so an
-// existing file is a complete frame (what resuming skips).
+// existing file is a complete frame (what resuming skips) — or, for a video, the whole file.
 Result<RunReport> runJob(client::Client& client, const FrameJob& job, std::size_t index, const RunOptions& options);
 
 }  // namespace warpvis::cli

@@ -2,6 +2,7 @@
 //   warpvis-client list   --url ws://HOST:PORT
 //   warpvis-client frames --url ws://HOST:PORT --dataset NAME --steps 0:399 --orbit 360
 //                         --size 1280x720 --format png -o out/%05d.png [--scene scene.json]
+//   warpvis-client frames ... --format webm -o orbit.webm   (mp4: H.264, webm: VP9, one file)
 //   warpvis-client batch  job.json [--url ws://HOST:PORT]
 // Frames whose file exists are skipped (resume a job by running it again; --force renders all).
 // Exit status: 0 done, 1 a failure (connection, daemon error, file), 2 a bad command line or
@@ -82,8 +83,12 @@ int run(int argc, char** argv) {
   frames->add_option("--azimuth", job.azimuth, "Azimuth of frame 0 (30)");
   frames->add_option("--elevation", job.elevation, "Elevation (20)");
   frames->add_option("--size", size, "WIDTHxHEIGHT");
-  frames->add_option("--format", job.format, "png (lossless) or jpeg");
+  frames->add_option("--format", job.format,
+                     "png (lossless) or jpeg: a file a frame; mp4 (H.264) or webm (VP9): one video file (-o FILE)");
   frames->add_option("--jpeg-quality", job.jpegQuality, "1..100");
+  frames->add_option("--crf", job.crf, "mp4/webm: constant quality (h264 0..51, vp9 0..63; default 26)");
+  frames->add_option("--bitrate-kbps", job.bitrateKbps, "mp4/webm: target bitrate instead of constant quality");
+  frames->add_option("--fps", job.fps, "mp4/webm: frames per second of the file (24)");
   frames->add_option("--warp-voxels", job.warpVoxels, "Warp budget for the open");
   frames->add_option("--scene", sceneFile, "JSON file of scene keys (transfer, mode, camera, ...)");
   frames->add_option("-o,--output", job.output, "Output pattern, %05d is the frame number")->required();

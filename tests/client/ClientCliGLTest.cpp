@@ -4,6 +4,7 @@
 
 #include <warpvis/client/Client.h>
 #include <warpvis/daemon/Daemon.h>
+#include <warpvis/encode/Video.h>
 #include <warpvis/grid/DemoDataset.h>
 #include <warpvis/image/Compare.h>
 #include <warpvis/image/Png.h>
@@ -247,6 +248,76 @@ TEST_F(ClientCliGLTest, ScalarPrecisionPicksTheStepsStorage) {
   r = runCli(dir.path(), "frames --url " + url + " --dataset shell/demo-shell --scalar-precision unorm4 -o x.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unorm4"), std::string::npos) << r.err;
+}
+
+// Issue 20: an orbit of rendered frames as video, decoded by libavcodec's own decoders, against
+// the direct (lossless) render of each frame's scene. At the default crf 26 these frames measured
+// 40.2–41.2 dB (h264) and 42.0–43.7 dB (vp9); 34 dB leaves 6 dB for other encoder builds, and a
+// broken stream (a wrong reference, colour matrix or crop) measures under 20.
+TEST_F(ClientCliGLTest, VideoFramesDecodeToTheRenderedPictures) {
+  auto demo = openDemo(url, descriptor());
+  ASSERT_TRUE(demo);
+  for (const char* codec : {"h264", "vp9"}) {
+    auto c = client::Client::connect(url);
+    ASSERT_TRUE(c);
+    ASSERT_TRUE((*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt}));
+    auto decoder = encode::VideoDecoder::open(*parseImageEncoding(codec));
+    ASSERT_TRUE(decoder);
+    for (int i = 0; i < 6; ++i) {
+      protocol::SceneUpdate u;
+      u.step = 1;
+      u.view = std::array<double, 2>{30.0 + 4.0 * i, 20.0};
+      u.size = std::array<std::int64_t, 2>{161, 120};  // odd: H.264 pads, the client crops
+      u.quality =
+          protocol::Quality{codec, std::nullopt, std::nullopt, std::nullopt, std::nullopt, "none", std::nullopt};
+      auto frame = (*c)->scene(u);
+      ASSERT_TRUE(frame) << frame.error().message;
+      EXPECT_EQ(toString(frame->header.encoding), std::string(codec));
+      EXPECT_EQ(frame->header.keyframe, i == 0) << codec << " frame " << i;
+      EXPECT_FALSE(frame->decode()) << "a packet alone is not a picture";
+      auto got = (*decoder)->decode(frame->payload, frame->header.width, frame->header.height);
+      ASSERT_TRUE(got) << got.error().message;
+      u.quality.reset();
+      const image::Image expected = directRender(*demo->data, viewOf(demo->opened, demo->ctx, u));
+      auto cmp = image::compareImages(*got, expected);
+      ASSERT_TRUE(cmp) << cmp.error().message;
+      EXPECT_GE(cmp->psnr, 34.0) << codec << " frame " << i;
+    }
+  }
+}
+
+// `frames --format mp4|webm` writes one file of the daemon's packets; libavformat reads back
+// every frame, the codec and the size; a rerun finds the file whole and skips it.
+TEST_F(ClientCliGLTest, FramesAsAVideoFileHoldEveryFrame) {
+  for (const char* format : {"webm", "mp4"}) {
+    const auto file = dir.path() / "video" / (std::string("orbit.") + format);
+    const std::string args = "frames --url " + url + " --dataset shell/demo-shell --steps 0:3 --frames 10 --orbit 60" +
+                             " --size 96x64 --fps 12 --no-progress --format " + format + " -o " + file.string();
+    CliRun r = runCli(dir.path(), args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("10 frames written, 0 already there"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(file.string() + ".part"));
+    auto info = encode::probeVideoFile(file.string());
+    ASSERT_TRUE(info) << info.error().message;
+    EXPECT_EQ(info->codec, std::string(format) == "mp4" ? "h264" : "vp9");
+    EXPECT_EQ(info->width, 96);
+    EXPECT_EQ(info->height, 64);
+    EXPECT_EQ(info->frames, 10);
+    EXPECT_EQ(info->keyframes, 1);
+    EXPECT_NEAR(info->seconds, 10 / 12.0, 1.5 / 12.0);
+    r = runCli(dir.path(), args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("0 frames written, 10 already there"), std::string::npos) << r.err;
+  }
+  // One file, so no frame number in its name; and no JPEG settings for a video.
+  CliRun bad = runCli(dir.path(), "frames --url " + url + " --dataset shell/demo-shell --format webm -o " +
+                                      (dir.path() / "v%03d.webm").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("is one webm file: no %d"), std::string::npos) << bad.err;
+  bad = runCli(dir.path(), "frames --url " + url + " --dataset shell/demo-shell --format png --crf 20 -o " +
+                               (dir.path() / "p%03d.png").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("crf and bitrate_kbps are for mp4 and webm, not png"), std::string::npos) << bad.err;
 }
 
 TEST_F(ClientCliGLTest, ABatchRunsItsJobsAndABadSceneFailsWithAClearMessage) {

@@ -91,6 +91,11 @@ std::string upgradeTarget(const Endpoint& e) {
 }
 
 Result<image::Image> Frame::decode() const {
+  if (isVideo(header.encoding)) {
+    return makeError(ErrorCode::InvalidArgument, std::string("a ") + toString(header.encoding) +
+                                                     " frame is a packet of a stream: decode it with the stream "
+                                                     "(encode::VideoDecoder)");
+  }
   if (header.encoding == ImageEncoding::Png) return image::decodePng(payload, "frame");
   return encode::decodeJpeg(payload);
 }

@@ -274,7 +274,8 @@ void ClientSession::opened(std::optional<std::int64_t> id, std::shared_ptr<const
   }
   {
     std::lock_guard lock(mMutex);
-    mContext.scheduler.pause(mSlot);  // a new dataset ends playback of the old one
+    mContext.scheduler.pause(mSlot);            // a new dataset ends playback of the old one
+    mContext.scheduler.requestKeyframe(mSlot);  // and starts a video stream's picture anew
     mDataset = std::move(ds);
     mView = view;
     mFollowId.reset();

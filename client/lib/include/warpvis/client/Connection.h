@@ -37,7 +37,7 @@ Result<Endpoint> parseUrl(const std::string& url);
 
 struct Frame {
   protocol::FrameHeader header;
-  std::vector<std::uint8_t> payload;  // JPEG or PNG bytes
+  std::vector<std::uint8_t> payload;  // JPEG or PNG bytes, or a video packet (header.encoding)
   Result<image::Image> decode() const;
 };
 
