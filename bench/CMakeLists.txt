@@ -36,6 +36,8 @@ endif()
 
 add_executable(warpvis_bench_encode EncodeBench.cpp)
 target_link_libraries(warpvis_bench_encode PRIVATE warpvis::build_options warpvis::warpvis_encode warpvis::warpvis_image)
+add_executable(warpvis_bench_video VideoBench.cpp)
+target_link_libraries(warpvis_bench_video PRIVATE warpvis::build_options warpvis::warpvis_encode warpvis::warpvis_image)
 
 if(WARPVIS_BUILD_GL_TESTS)
   add_executable(warpvis_bench_insitu InsituBench.cpp)

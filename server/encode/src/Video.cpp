@@ -50,10 +50,12 @@ AVCodecID codecId(ImageEncoding codec) {
   return codec == ImageEncoding::H264 ? AV_CODEC_ID_H264 : AV_CODEC_ID_VP9;
 }
 
-// RGBA (full range) ↔ Y'CbCr 4:2:0 (BT.709, limited range): the matrix the stream declares.
-void setBt709(SwsContext* sws, bool toYuv) {
+// RGBA ↔ Y'CbCr 4:2:0 with BT.709's matrix, full range (0..255, as JPEG's): what the stream
+// declares. Limited range (16..235) would cap the round trip near 50 dB before any coding.
+void setBt709(SwsContext* sws, bool toYuv, bool yuvFullRange) {
   const int* coefficients = sws_getCoefficients(SWS_CS_ITU709);
-  sws_setColorspaceDetails(sws, coefficients, toYuv ? 1 : 0, coefficients, toYuv ? 0 : 1, 0, 1 << 16, 1 << 16);
+  const int rgb = 1, yuv = yuvFullRange ? 1 : 0;
+  sws_setColorspaceDetails(sws, coefficients, toYuv ? rgb : yuv, coefficients, toYuv ? yuv : rgb, 0, 1 << 16, 1 << 16);
 }
 
 // libav* print their progress and statistics to stderr by default; errors reach callers as
@@ -133,7 +135,7 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const VideoSettings& s)
   c->colorspace = AVCOL_SPC_BT709;
   c->color_primaries = AVCOL_PRI_BT709;
   c->color_trc = AVCOL_TRC_BT709;
-  c->color_range = AVCOL_RANGE_MPEG;
+  c->color_range = AVCOL_RANGE_JPEG;
   if (s.rate.bitrateKbps > 0) {
     c->bit_rate = std::int64_t{s.rate.bitrateKbps} * 1000;
     // A one-second buffer: the bitrate holds over any second of interaction, a keyframe may
@@ -171,12 +173,12 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const VideoSettings& s)
   f->width = st->codedWidth;
   f->height = st->codedHeight;
   f->colorspace = AVCOL_SPC_BT709;
-  f->color_range = AVCOL_RANGE_MPEG;
+  f->color_range = AVCOL_RANGE_JPEG;
   if (int e = av_frame_get_buffer(f, 0); e < 0) return makeError(ErrorCode::Internal, "libavutil: " + avMessage(e));
   st->sws.reset(sws_getContext(st->codedWidth, st->codedHeight, AV_PIX_FMT_RGBA, st->codedWidth, st->codedHeight,
                                AV_PIX_FMT_YUV420P, SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
   if (!st->sws) return makeError(ErrorCode::Internal, "libswscale: no RGBA to YUV 4:2:0 conversion");
-  setBt709(st->sws.get(), /*toYuv=*/true);
+  setBt709(st->sws.get(), /*toYuv=*/true, /*yuvFullRange=*/true);
   if (st->codedWidth != s.width || st->codedHeight != s.height) {
     st->padded = image::Image::blank(st->codedWidth, st->codedHeight);
   }
@@ -307,7 +309,7 @@ Result<image::Image> VideoDecoder::decode(std::span<const std::uint8_t> packet, 
     st.sws.reset(sws_getContext(f->width, f->height, format, f->width, f->height, AV_PIX_FMT_RGBA,
                                 SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
     if (!st.sws) return makeError(ErrorCode::Internal, "libswscale: no conversion of the decoded picture to RGBA");
-    setBt709(st.sws.get(), /*toYuv=*/false);
+    setBt709(st.sws.get(), /*toYuv=*/false, /*yuvFullRange=*/f->color_range == AVCOL_RANGE_JPEG);
     st.swsWidth = f->width;
     st.swsHeight = f->height;
     st.swsFormat = format;
@@ -376,7 +378,7 @@ Result<std::unique_ptr<VideoFileWriter>> VideoFileWriter::create(const std::stri
   par->color_space = AVCOL_SPC_BT709;
   par->color_primaries = AVCOL_PRI_BT709;
   par->color_trc = AVCOL_TRC_BT709;
-  par->color_range = AVCOL_RANGE_MPEG;
+  par->color_range = AVCOL_RANGE_JPEG;
   st->stream->time_base = AVRational{1, fps};
   st->stream->avg_frame_rate = AVRational{fps, 1};
   if (int e = avio_open(&st->format->pb, path.c_str(), AVIO_FLAG_WRITE); e < 0) {

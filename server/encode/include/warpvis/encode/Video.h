@@ -7,8 +7,8 @@
 // order (EncoderPool runs a VideoStream's jobs so), and a packet that is encoded must be
 // delivered.
 //
-// Pictures are converted by libswscale to 4:2:0 Y'CbCr, BT.709 limited range, which the stream
-// says in its colour description so every decoder (the browser's WebCodecs, VideoDecoder here)
+// Pictures are converted by libswscale to 4:2:0 Y'CbCr, BT.709 full range (as JPEG's), which the
+// stream says in its colour description so every decoder (the browser's WebCodecs, VideoDecoder here)
 // converts back with the same matrix. H.264 4:2:0 needs an even size, and its header can crop
 // only whole chroma samples: an odd side is padded by its last row or column, which the viewer
 // crops (the frame header holds the asked size; VideoDecoder::decode takes it).
