@@ -33,9 +33,21 @@ class ScriptedSession : public WsSession {
       }
       return c->sendText(nlohmann::json("sent " + std::to_string(n)).dump());
     }
+    if (data.rfind("stream ", 0) == 0) {  // N frames with sent notices: a video stream's packets
+      const int n = std::stoi(std::string(data.substr(7)));
+      for (int i = 0; i < n; ++i) {
+        protocol::FrameHeader h;
+        h.sequence = static_cast<std::uint32_t>(i);
+        std::vector<std::uint8_t> payload(1 << 18, static_cast<std::uint8_t>(i));
+        c->sendFrame(std::make_shared<const std::vector<std::uint8_t>>(protocol::makeFrameMessage(h, payload)),
+                     [this] { ++notices; });
+      }
+      return c->sendText(nlohmann::json("sent " + std::to_string(n)).dump());
+    }
     c->sendText(nlohmann::json(std::string(data)).dump());
   }
   void onClose() override { ++mClosed; }
+  static inline std::atomic<int> notices{0};
 
  private:
   std::weak_ptr<WsConnection> mConn;
@@ -118,6 +130,50 @@ TEST_F(WebSocketTest, FramesForAClientThatDoesNotReadAreReplacedNotQueued) {
   }
   EXPECT_LT(frames, 20) << "the slow client got " << frames << " of " << kFrames << " frames";
   EXPECT_EQ(lastSequence, std::uint32_t(kFrames - 1)) << "the newest frame is always delivered";
+}
+
+// Waits (up to 30 s) until `value` reaches `target`; the value then.
+int waitFor(const std::atomic<int>& value, int target) {
+  for (int i = 0; i < 3000 && value.load() < target; ++i) std::this_thread::sleep_for(10ms);
+  return value.load();
+}
+
+// Frames with a sent notice (a video stream's packets) are never replaced: a client that does
+// not read still gets every one, in order, and each notice fires once.
+TEST_F(WebSocketTest, FramesWithASentNoticeAreAllDeliveredInOrder) {
+  ScriptedSession::notices = 0;
+  auto c = connect();
+  constexpr int kFrames = 40;
+  ASSERT_TRUE(c->sendText("stream " + std::to_string(kFrames)));
+  std::this_thread::sleep_for(300ms);  // not reading: what the socket holds back must wait
+  int frames = 0;
+  for (int expected = 0; expected < kFrames;) {
+    auto m = c->read(30s);
+    ASSERT_TRUE(m) << m.error().message;
+    if (auto* f = std::get_if<client::Frame>(&*m)) {
+      ASSERT_EQ(f->header.sequence, std::uint32_t(expected)) << "every frame, in order";
+      ++expected;
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, kFrames);
+  EXPECT_EQ(waitFor(ScriptedSession::notices, kFrames), kFrames);
+  auto conn = lastConnection.lock();
+  ASSERT_TRUE(conn);
+  EXPECT_EQ(conn->droppedFrames(), 0u);
+}
+
+// A connection that ends with such frames still queued fires their notices (the sender would
+// otherwise wait for them for ever).
+TEST_F(WebSocketTest, AClosedConnectionFiresTheNoticesOfFramesItNeverWrote) {
+  ScriptedSession::notices = 0;
+  {
+    auto c = connect();
+    ASSERT_TRUE(c->sendText("stream 60"));  // 15 MiB: more than the socket buffers take
+    auto first = c->read(30s);              // the session has them: then the client goes
+    ASSERT_TRUE(first) << first.error().message;
+  }
+  EXPECT_EQ(waitFor(ScriptedSession::notices, 60), 60);
 }
 
 TEST_F(WebSocketTest, AMessageOverTheHardLimitClosesTheConnection) {
