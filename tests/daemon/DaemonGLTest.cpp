@@ -197,6 +197,10 @@ TEST_F(DaemonGLTest, HelloListOpenSceneGivesTheFrameOfADirectRender) {
   ASSERT_TRUE(h) << hello.dump();
   EXPECT_EQ(h->version, protocol::kVersion);
   EXPECT_EQ(h->limits.maxMessageBytes, 4096);
+  // Debian's FFmpeg has both encoders (install-deps.sh): the daemon offers both streams.
+  for (const char* codec : {"h264", "vp9"}) {
+    EXPECT_NE(std::find(h->capabilities.begin(), h->capabilities.end(), codec), h->capabilities.end()) << codec;
+  }
 
   auto list = protocol::datasetsFromJson(answerJson(*c, req(protocol::ListDatasets{})));
   ASSERT_TRUE(list);
@@ -420,6 +424,7 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
   expectError(R"({"type":"fly","id":3})", "unknown_type", "fly");
   expectError(R"({"type":"open","id":4,"dataset":"small/demo-shell","warp_voxel":9})", "bad_message", "warp_voxel");
   expectError(R"({"type":"scene","id":5})", "not_open", "open a dataset first");
+  expectError(R"({"type":"keyframe","id":50})", "not_open", "keyframe: open a dataset first");
   expectError(R"({"type":"open","id":6,"dataset":"../../etc/passwd"})", "invalid_argument", "..");
   expectError(R"({"type":"open","id":7,"dataset":"/etc/passwd"})", "invalid_argument", "");
   expectError(R"({"type":"open","id":8,"dataset":"nope"})", "not_found", "nope");
@@ -445,6 +450,12 @@ TEST_F(DaemonGLTest, BadRequestsGetAnErrorAndTheSessionStaysUsable) {
   expectError(R"({"type":"scene","id":22,"size":[9000,10]})", "limit_exceeded", "scene.width: 9000");
   expectError(R"({"type":"scene","id":23,"mode":"reference"})", "invalid_argument", "reference");
   expectError(R"({"type":"scene","id":24,"quality":{"jpeg_quality":0}})", "bad_message", "jpeg_quality");
+  expectError(R"({"type":"scene","id":25,"quality":{"format":"av1"}})", "invalid_argument",
+              "scene.quality.format: 'av1' is not jpeg, png, h264 or vp9");
+  expectError(R"({"type":"scene","id":26,"quality":{"format":"h264","crf":55}})", "invalid_argument",
+              "scene.quality: crf 55 is outside 0..51 (h264)");
+  expectError(R"({"type":"scene","id":27,"quality":{"still":"h264"}})", "invalid_argument",
+              "scene.quality.still: 'h264' is not jpeg, png or none");
   Frame f = answerFrame(*c, req(pngScene(40, 30)));
   EXPECT_EQ(f.header.width, 40);
 }

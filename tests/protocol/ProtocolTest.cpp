@@ -49,9 +49,19 @@ TEST(ProtocolTest, EveryRequestRoundTripsThroughItsJson) {
   p.loop = false;
   SceneUpdate gradient;
   gradient.background = Background{{0.0, 0.0, 0.1}, std::array<double, 3>{0.4, 0.5, 0.6}};
-  const std::vector<RequestBody> bodies = {
-      Hello{1, "t"}, ListDatasets{}, Open{"a/b", "f", 4096, "tetra"},   s, gradient, p,
-      Pause{},       StatsRequest{}, HistogramRequest{"f", 1, 32, true}};
+  SceneUpdate video;
+  video.quality = Quality{"vp9", std::nullopt, std::nullopt, 2500, 31, "png", 85};
+  const std::vector<RequestBody> bodies = {Hello{1, "t"},
+                                           ListDatasets{},
+                                           Open{"a/b", "f", 4096, "tetra"},
+                                           s,
+                                           gradient,
+                                           video,
+                                           p,
+                                           Pause{},
+                                           StatsRequest{},
+                                           HistogramRequest{"f", 1, 32, true},
+                                           KeyframeRequest{}};
   for (const RequestBody& body : bodies) {
     Request r{7, body};
     const std::string text = toJson(r).dump();
@@ -76,6 +86,11 @@ TEST(ProtocolTest, MalformedRequestsAreRefusedNamingWhatIsWrong) {
   EXPECT_EQ(parseBad(R"({"type":"scene","step":-1})").error.message, "scene.step: -1 is outside 0..2147483648");
   EXPECT_EQ(parseBad(R"({"type":"scene","quality":{"jpeg_quality":101}})").error.message,
             "scene.quality.jpeg_quality: 101 is outside 1..100");
+  EXPECT_EQ(parseBad(R"({"type":"scene","quality":{"bitrate_kbps":-5}})").error.message,
+            "scene.quality.bitrate_kbps: -5 is outside 0..200000");
+  EXPECT_EQ(parseBad(R"({"type":"scene","quality":{"crf":64}})").error.message,
+            "scene.quality.crf: 64 is outside 0..63");
+  EXPECT_EQ(parseBad(R"({"type":"keyframe","now":true})").error.message, "keyframe.now: unknown key");
   EXPECT_EQ(parseBad(R"({"type":"scene","surfaces":[3]})").error.message,
             "scene.surfaces[0]: expected a surface text of at most 128 characters (boundary, i=N, j=N, k=N)");
   EXPECT_EQ(parseBad(R"({"type":"scene","outline":1})").error.message, "scene.outline: expected true or false");
@@ -156,6 +171,36 @@ TEST(ProtocolTest, FrameHeaderRoundTripsAndRefusesDamage) {
   badMagic[0] = 'X';
   EXPECT_FALSE(readFrameHeader(badMagic));
   EXPECT_FALSE(readFrameHeader(std::span(m).first(10)));
+}
+
+// A video frame: encodings 2 and 3 and the keyframe and still flags, each at its documented bit.
+TEST(ProtocolTest, VideoFrameHeadersCarryCodecKeyframeAndStill) {
+  FrameHeader h;
+  h.encoding = ImageEncoding::Vp9;
+  h.keyframe = true;
+  auto m = makeFrameMessage(h, std::vector<std::uint8_t>{9});
+  EXPECT_EQ(m[24], 3);
+  EXPECT_EQ(m[25], 2);
+  auto back = readFrameHeader(m);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->encoding, ImageEncoding::Vp9);
+  EXPECT_TRUE(back->keyframe);
+  EXPECT_FALSE(back->still);
+  EXPECT_FALSE(back->playing);
+  h.encoding = ImageEncoding::Jpeg;
+  h.keyframe = false;
+  h.still = true;
+  h.playing = true;
+  m = makeFrameMessage(h, std::vector<std::uint8_t>{9});
+  EXPECT_EQ(m[25], 5);
+  back = readFrameHeader(m);
+  ASSERT_TRUE(back);
+  EXPECT_TRUE(back->still);
+  EXPECT_TRUE(back->playing);
+  m[24] = 4;  // no such encoding
+  auto bad = readFrameHeader(m);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().message, "frame: unknown encoding 4");
 }
 
 TEST(ProtocolTest, ServerMessagesReadBackThroughTheClientParsers) {

@@ -1,6 +1,7 @@
 #include <warpvis/core/Log.h>
 #include <warpvis/core/Version.h>
 #include <warpvis/daemon/Daemon.h>
+#include <warpvis/encode/Video.h>
 #include <warpvis/web/WebFiles.h>
 
 #include <thread>
@@ -47,6 +48,9 @@ Result<std::unique_ptr<Daemon>> Daemon::start(const DaemonOptions& options) {
   protocol::HelloReply hello;
   hello.server = std::string("warpvisd ") + kVersion;
   hello.capabilities = {"raycast", "slice", "resampled", "jpeg", "png", "play", "histogram", "stats", "follow"};
+  for (ImageEncoding codec : {ImageEncoding::H264, ImageEncoding::Vp9}) {
+    if (encode::videoEncoderAvailable(codec)) hello.capabilities.push_back(toString(codec));
+  }
   if (options.maxPublishBytes > 0) hello.capabilities.push_back("publish");
   hello.renderer = d->mRender->contextInfo().glRenderer;
   hello.limits = {static_cast<std::int64_t>(options.maxMessageBytes),

@@ -75,6 +75,10 @@ const char* encoderName(ImageEncoding codec) {
   return codec == ImageEncoding::H264 ? "libx264" : codec == ImageEncoding::Vp9 ? "libvpx-vp9" : "";
 }
 
+bool videoEncoderAvailable(ImageEncoding codec) {
+  return isVideo(codec) && avcodec_find_encoder_by_name(encoderName(codec)) != nullptr;
+}
+
 const char* videoContainer(ImageEncoding codec) {
   return codec == ImageEncoding::H264 ? "mp4" : codec == ImageEncoding::Vp9 ? "webm" : nullptr;
 }

@@ -47,6 +47,8 @@ struct VideoSettings {
 
 // The libavcodec encoder a codec uses ("libx264", "libvpx-vp9").
 const char* encoderName(ImageEncoding codec);
+// Whether this FFmpeg has that encoder (the daemon's `hello` lists the codecs it can stream).
+bool videoEncoderAvailable(ImageEncoding codec);
 
 class VideoEncoder {
  public:
