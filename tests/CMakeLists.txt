@@ -169,6 +169,10 @@ if(WARPVIS_BUILD_GL_TESTS)
   set_tests_properties(daemon.bounded_stop_GLTest PROPERTIES LABELS "gl" TIMEOUT 400)
   add_test(NAME browser.client_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>)
   set_tests_properties(browser.client_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
+  # Issue 20: frames as H.264 / VP9 decoded by WebCodecs, the JPEG fallback, keyframe recovery.
+  add_test(NAME browser.video_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:warpvisd>
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/browser/video.test.mjs)
+  set_tests_properties(browser.video_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)
   add_test(NAME browser.zones_GLTest COMMAND ${BASH} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run-zones.sh
            $<TARGET_FILE:warpvisd> $<TARGET_FILE:warpvis>)
   set_tests_properties(browser.zones_GLTest PROPERTIES LABELS "gl;end_to_end" TIMEOUT 300)

@@ -17,7 +17,8 @@ set(WARPVIS_WEB_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/stats.js
   ${CMAKE_CURRENT_SOURCE_DIR}/timeline.js
   ${CMAKE_CURRENT_SOURCE_DIR}/transfer.js
-  ${CMAKE_CURRENT_SOURCE_DIR}/urlstate.js)
+  ${CMAKE_CURRENT_SOURCE_DIR}/urlstate.js
+  ${CMAKE_CURRENT_SOURCE_DIR}/video.js)
 add_library(warpvis_web STATIC src/WebFiles.cpp)
 add_library(warpvis::warpvis_web ALIAS warpvis_web)
 target_include_directories(warpvis_web PUBLIC include)

@@ -12,6 +12,7 @@ import { TransferEditor, formatNumber } from './transfer.js';
 import { stopsOf } from './colormaps.js';
 import { nextPlayScale } from './playquality.js';
 import { Stats } from './stats.js';
+import { CODEC_CHOICES, VideoPath, chooseCodec, isVideo } from './video.js';
 import { SHORTCUTS, bindKeyboard } from './keyboard.js';
 import { readHash, writeHash } from './urlstate.js';
 import * as cam from './camera.js';
@@ -22,6 +23,11 @@ const $ = (id) => document.getElementById(id);
 // aims at TARGET_MS per frame from the measured cost per pixel, down to MIN_SCALE).
 const INTERACTIVE = { maxScale: 0.5, minScale: 0.2, targetMs: 60, jpeg: 50, samplesAlongDiagonal: 150 };
 const STILL_JPEG = 85;
+// Video (#codec=): the moving frames only — a drag's and played ones — are one H.264 or VP9
+// stream at constant quality (crf 28: closer to the exact picture than the JPEG q50 drag frames,
+// at a twentieth of their bytes on the demo: measure-video.mjs); the still after them stays this
+// page's own full-quality JPEG, so the daemon sends none of its own.
+const VIDEO_QUALITY = { crf: 28, still: 'none' };
 const SCENE_TIMEOUT_MS = 4000;
 
 // What the user wants to see. `camera` null: take the daemon's default on open.
@@ -58,6 +64,12 @@ let playScale = 1;
 let playMsPerPixel = 0;
 let playAdjustedAt = 0;
 let sessions = 0;
+// The moving frames' codec: the URL's choice (auto, h264, vp9, jpeg), the choice the format was
+// found for, the format (null: JPEG) and its decoder.
+let codecChoice = 'auto';
+let codecFor = null;
+let videoFormat = null;
+let video = null;
 
 const conn = new Connection((dataset) => socketUrl(location, dataset));
 const display = new Display($('view'));
@@ -153,6 +165,9 @@ function buildScene() {
   const still = view.samples > 0 ? diagonal() / view.samples : 0;
   scene.sample_distance = reduced ? Math.max(still, diagonal() / INTERACTIVE.samplesAlongDiagonal) : still;
   scene.quality = { format: 'jpeg', jpeg_quality: reduced ? INTERACTIVE.jpeg : STILL_JPEG, subsampling: '420' };
+  // The size of these frames changes only with the drag's or playback's scale (a new size is a
+  // keyframe), not from frame to frame.
+  if (videoFormat && (interacting || playing)) scene.quality = { format: videoFormat, ...VIDEO_QUALITY };
   if (saving) {
     // The image to save: full quality (PNG, or JPEG without chroma subsampling) at its size.
     scene.size = saving.size;
@@ -189,10 +204,14 @@ function flush() {
   if (inflight && performance.now() - inflight.at < SCENE_TIMEOUT_MS) return;
   if (saving?.id) return; // the image to save comes first; the view follows it
   dirty = false;
-  const id = conn.send(buildScene());
+  const scene = buildScene();
+  const id = conn.send(scene);
   inflight = id === null ? null : { id, at: performance.now() };
   if (saving) saving.id = id;
-  if (id !== null) window.warpvis.lastSceneId = id;
+  if (id !== null) {
+    window.warpvis.lastSceneId = id;
+    window.warpvis.lastScene = structuredClone({ ...scene, id });
+  }
   saveHashSoon();
 }
 
@@ -447,6 +466,7 @@ async function startSession() {
   if (sessions > 1 && !routed) reconnects += 1; // a move to the dataset's daemon is not a reconnect
   routed = false;
   display.resetSequence();
+  video?.reset();
   inflight = null;
   try {
     const hello = await conn.request({ type: 'hello', version: PROTOCOL.version, client: 'warpvis-web 0.1' }, 'hello');
@@ -540,12 +560,47 @@ conn.addEventListener('frame', async (e) => {
     return;
   }
   answered(header.playing ? null : header.request_id);
-  const drawn = await display.show(header);
-  if (drawn) {
-    window.warpvis.lastDrawnAt = performance.now();
-    window.warpvis.lastFrame = { ...header, payload: undefined, latency: e.detail.sentAt === undefined ? undefined : e.detail.receivedAt - e.detail.sentAt };
+  if (isVideo(header.encoding)) {
+    // Fed now, in arrival order (nothing awaited before this in the handler); drawn by
+    // drawVideoFrame when decoded. A frame of a codec given up meanwhile is dropped.
+    video?.decode(header, e.detail);
+    return;
   }
+  const drawn = await display.show(header);
+  if (drawn) frameDrawn(header, e.detail);
 });
+
+function frameDrawn(header, { sentAt, receivedAt }) {
+  window.warpvis.lastDrawnAt = performance.now();
+  window.warpvis.lastFrame = { ...header, payload: undefined, latency: sentAt === undefined ? undefined : receivedAt - sentAt };
+}
+
+function drawVideoFrame(frame, header, detail, ms) {
+  stats.recordDecode(ms, video?.codec);
+  if (display.showVideoFrame(frame, header)) frameDrawn(header, detail);
+}
+
+// The format of the moving frames for the URL's choice (WebCodecs is asked, which takes a moment;
+// JPEG meanwhile). A refused codec is given up for JPEG, and the stats say so.
+async function chooseVideo() {
+  if (codecFor === codecChoice) return;
+  const choice = (codecFor = codecChoice);
+  const { format, note } = await chooseCodec(choice);
+  if (codecFor === choice) useVideo(format, note);
+}
+
+function useVideo(format, note) {
+  video?.close();
+  videoFormat = format;
+  video = format ? new VideoPath(format, {
+    draw: drawVideoFrame,
+    keyframe: () => conn.send({ type: 'keyframe' }),
+    refused: (why) => useVideo(null, why),
+  }) : null;
+  stats.setVideo({ format, note });
+  window.warpvis.videoNote = note;
+  if (interacting || playing) requestFrame(); // the frames in motion change format now
+}
 
 conn.addEventListener('message', (e) => {
   const m = e.detail;
@@ -561,8 +616,8 @@ conn.addEventListener('message', (e) => {
   } else if (m.type === 'play_state') {
     playing = m.playing;
     timeline.setPlaying(m.playing);
-    if (!m.playing && playScale < 1) {
-      playScale = 1; // the still after playback: full quality
+    if (!m.playing && (playScale < 1 || videoFormat)) {
+      playScale = 1; // the still after playback: full quality (a JPEG after video frames)
       requestFrame();
     }
     if (!m.playing) {
@@ -627,6 +682,7 @@ function startPlay(fps) {
   playMsPerPixel = 0;
   playAdjustedAt = performance.now();
   timeline.setPlaying(true);
+  if (videoFormat) requestFrame(); // the view as video, for the played frames that follow it
   conn.request({ type: 'play', fps, loop: true }, 'play_state').catch((err) => {
     if (err.code !== 'disconnected') showError(errorText(err, 'Playback could not start'));
     playing = false;
@@ -729,7 +785,7 @@ function saveSize() {
 
 function saveImage() {
   const name = `warpvis-${(view.dataset ?? 'view').replace(/[^\w.-]+/g, '-')}-${view.field ?? ''}-step${view.step}`;
-  if (!display.bitmap || !info) {
+  if (!display.hasPicture || !info) {
     showError('There is no image to save yet.');
     return;
   }
@@ -738,8 +794,9 @@ function saveImage() {
   const { size, capped } = saveSize();
   window.warpvis.saveNote = capped ? `The image is ${size[0]}×${size[1]}: the daemon renders at most that at this shape.` : '';
   if (capped) showError(window.warpvis.saveNote);
+  // A video frame on screen is not kept (and is not the full-quality picture): rendered again.
   const frame = display.bitmap;
-  if (format === 'png' && frame.width === size[0] && frame.height === size[1] && !interacting) {
+  if (format === 'png' && !display.showingVideo && frame.width === size[0] && frame.height === size[1] && !interacting) {
     writeImage(frame, name, format);
     return;
   }
@@ -856,6 +913,11 @@ function backgroundChanged() {
   requestFrame();
 }
 for (const id of ['background', 'gradient', 'background-top']) $(id).addEventListener('input', backgroundChanged);
+$('codec').addEventListener('change', () => {
+  codecChoice = CODEC_CHOICES.includes($('codec').value) ? $('codec').value : 'auto';
+  chooseVideo();
+  saveHashSoon();
+});
 $('samples').addEventListener('change', () => {
   view.samples = Number($('samples').value);
   requestFrame();
@@ -915,7 +977,7 @@ function saveHashSoon() {
     const tf = editor.getState();
     lastHash = writeHash({
       ...view, preset: tf.preset, range: haveRange ? tf.range : undefined, mapping: tf.mapping, points: tf.points,
-      invert: tf.invert, colors: tf.colors, colorName: tf.colorName,
+      invert: tf.invert, colors: tf.colors, colorName: tf.colorName, codec: codecChoice,
     });
     if (lastHash !== location.hash) history.replaceState(null, '', lastHash);
   }, 250);
@@ -951,6 +1013,9 @@ function applyHash(h) {
   $('background-top').disabled = !view.backgroundTop;
   $('warp-voxels').value = String(view.warpVoxels);
   $('warp-method').value = view.warpMethod;
+  if (h.codec) codecChoice = h.codec;
+  $('codec').value = codecChoice;
+  chooseVideo();
 }
 
 window.addEventListener('hashchange', () => {
@@ -985,8 +1050,14 @@ window.warpvis = {
   warnings: [],
   summary: null,
   lastSceneId: 0,
+  videoNote: null,
   connection: 'connecting',
   get framesDrawn() { return display.framesDrawn; },
+  // The moving frames' codec: the choice, the format in use (null: JPEG) and the decoder's counts.
+  get video() {
+    return { choice: codecChoice, format: videoFormat, codec: video?.codec ?? null, note: window.warpvis.videoNote ?? null, ...video?.counts };
+  },
+  breakVideoDecoder() { video?.breakDecoder(); }, // for tests: the decoder fails as a lost GPU process leaves it
   get reconnects() { return reconnects; },
   get drainNotices() { return drainNotices; },
   get view() { return JSON.parse(JSON.stringify(view)); },
@@ -998,6 +1069,7 @@ window.warpvis = {
   get playing() { return playing; },
   get busy() { return Boolean(opening || inflight || dirty); },
   conn,
+  display,
 };
 
 const initial = readHash();

@@ -1,6 +1,8 @@
 // The frame canvas: decodes frames (createImageBitmap, which decodes off the main thread in
 // Chromium and Firefox) and draws the newest one, scaled to the canvas. A frame that finishes
 // decoding after a newer one was drawn is dropped. Keeps the newest payload for "save image".
+// Video frames come decoded (video.js) and are drawn the same way, by the same sequence rule, so
+// a JPEG still and the stream's frames never overwrite a newer picture of the other.
 
 // The size in device pixels a canvas covers on screen (CSS size × devicePixelRatio).
 export function screenPixels(canvas) {
@@ -27,6 +29,12 @@ export class Display extends EventTarget {
     this.framesDrawn = 0;
     this.last = null; // {header, blob}
     this.bitmap = null;
+    this.showingVideo = false; // the canvas holds a video frame (newer than `bitmap`)
+  }
+
+  // Something was drawn: a JPEG/PNG frame or a video frame.
+  get hasPicture() {
+    return Boolean(this.bitmap) || this.showingVideo;
   }
 
   // The size in device pixels the canvas covers on screen (CSS size × devicePixelRatio).
@@ -56,8 +64,29 @@ export class Display extends EventTarget {
     this.drawnSequence = header.sequence;
     if (this.bitmap) this.bitmap.close();
     this.bitmap = bitmap;
+    this.showingVideo = false;
     this.last = { header, blob };
     this.draw();
+    this.framesDrawn += 1;
+    this.dispatchEvent(new CustomEvent('drawn', { detail: { header } }));
+    return true;
+  }
+
+  // A decoded VideoFrame: drawn unless a newer frame is on screen, cropped to the header's size
+  // (an odd-sized H.264 picture decodes a row or column wider), then closed either way: the
+  // decoder's frames are few, and one held back stalls it.
+  showVideoFrame(frame, header) {
+    if (header.sequence <= this.drawnSequence) {
+      frame.close();
+      return false;
+    }
+    this.drawnSequence = header.sequence;
+    const { ctx, canvas } = this;
+    ctx.imageSmoothingEnabled = true;
+    ctx.imageSmoothingQuality = 'high';
+    ctx.drawImage(frame, 0, 0, header.width, header.height, 0, 0, canvas.width, canvas.height);
+    frame.close();
+    this.showingVideo = true;
     this.framesDrawn += 1;
     this.dispatchEvent(new CustomEvent('drawn', { detail: { header } }));
     return true;
@@ -68,10 +97,19 @@ export class Display extends EventTarget {
   fitToScreen() {
     const [w, h] = this.deviceSize();
     if (this.canvas.width !== w || this.canvas.height !== h) {
+      // A video frame is closed once drawn: the canvas itself is its only copy.
+      const copy = this.showingVideo && this.canvas.width > 0 && this.canvas.height > 0 ? this.copy() : null;
       this.canvas.width = w;
       this.canvas.height = h;
-      this.draw();
+      if (copy) this.ctx.drawImage(copy, 0, 0, w, h);
+      else this.draw();
     }
+  }
+
+  copy() {
+    const c = new OffscreenCanvas(this.canvas.width, this.canvas.height);
+    c.getContext('2d').drawImage(this.canvas, 0, 0);
+    return c;
   }
 
   draw() {

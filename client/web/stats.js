@@ -2,27 +2,55 @@
 // sending a request to its frame's arrival, matched by request id), bytes per frame and the
 // daemon's own timings, warp error and scalar quantisation error from the frame header, and for
 // a moving grid the cost of its last change of grid (grid_ms: upload, and build when first shown).
+// The moving frames' codec (video.js) too: the bitrate of every frame's payload over the last two
+// seconds and the decoder's time per video frame, or why the frames are JPEG when video was asked.
 
 import { PROTOCOL } from './protocol.js';
+import { VIDEO_NAMES } from './video.js';
 
 const WINDOW_MS = 2000;
 
 export class Stats {
   constructor(element) {
     this.el = element;
-    this.frames = []; // {at, bytes, latency}
+    this.frames = []; // {at, bytes, payload, latency}
     this.last = null;
+    this.video = { format: null, note: null, codec: null };
+    this.decodeMs = [];
     this.visible = !element.hidden;
     setInterval(() => this.render(), 500);
   }
 
   record({ header, sentAt, receivedAt }) {
     const latency = sentAt !== undefined && !header.playing ? receivedAt - sentAt : undefined;
-    this.frames.push({ at: receivedAt, bytes: header.payload_bytes + PROTOCOL.frame.header_bytes, latency });
+    this.frames.push({ at: receivedAt, bytes: header.payload_bytes + PROTOCOL.frame.header_bytes, payload: header.payload_bytes, latency });
     this.prune(receivedAt);
     this.last = header;
     if (latency !== undefined) this.lastLatency = latency;
     if (header.grid_ms > 0) this.lastGridChange = { ms: header.grid_ms, step: header.step };
+  }
+
+  // The codec of the moving frames: format null is JPEG, with `note` saying why when video was
+  // asked for; `codec` the decoder's codec string once known.
+  setVideo({ format = null, note = null, codec = null }) {
+    this.video = { format, note, codec };
+    this.decodeMs = [];
+    this.lastDecodeMs = undefined;
+  }
+
+  // A video frame's time from decode() to the decoder's output.
+  recordDecode(ms, codec) {
+    this.lastDecodeMs = ms;
+    this.decodeMs.push(ms);
+    if (this.decodeMs.length > 30) this.decodeMs.shift();
+    if (codec) this.video.codec = codec;
+  }
+
+  // Payload bits per second over the last two seconds (every frame, video or not: what the
+  // link carried).
+  bitrate(now = performance.now()) {
+    this.prune(now);
+    return (8 * this.frames.reduce((sum, f) => sum + f.payload, 0)) / (WINDOW_MS / 1000);
   }
 
   prune(now) {
@@ -51,6 +79,9 @@ export class Stats {
       warpErrorPx: h?.warp_error_px,
       scalarError: h?.scalar_error,
       gridChange: this.lastGridChange,
+      bitsPerSecond: this.bitrate(),
+      video: this.video.format ? { ...this.video, decodeMs: this.lastDecodeMs, decodeMedianMs: median(this.decodeMs) } : null,
+      videoNote: this.video.note,
     };
   }
 
@@ -75,6 +106,11 @@ export class Stats {
     ];
     // Only a moving grid changes grid: the row would say nothing for the others.
     if (s.gridChange) rows.push(['grid change', `${ms(s.gridChange.ms)} (step ${s.gridChange.step})`]);
+    rows.push(['bitrate', bitrateText(s.bitsPerSecond)]);
+    if (s.video) {
+      rows.push(['video', `${VIDEO_NAMES[s.video.format]}${s.video.codec ? ` (${s.video.codec})` : ''} while moving`]);
+      rows.push(['decode', s.video.decodeMedianMs === undefined ? ms(s.video.decodeMs) : `${ms(s.video.decodeMs)} (median ${ms(s.video.decodeMedianMs)})`]);
+    }
     this.el.replaceChildren(
       ...rows.map(([k, v]) => {
         const row = document.createElement('div');
@@ -86,5 +122,22 @@ export class Stats {
         return row;
       }),
     );
+    // Why the frames are JPEG though video was asked for: a sentence, not a row.
+    if (s.videoNote) {
+      const note = document.createElement('p');
+      note.className = 'note';
+      note.textContent = s.videoNote;
+      this.el.append(note);
+    }
   }
+}
+
+function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.floor(s.length / 2)] : undefined;
+}
+
+function bitrateText(bits) {
+  if (!(bits > 0)) return '–';
+  return bits >= 1e6 ? `${(bits / 1e6).toFixed(bits < 1e7 ? 2 : 1)} Mbit/s` : `${(bits / 1e3).toFixed(0)} kbit/s`;
 }

@@ -3,8 +3,10 @@
 //    &tf=viridis&range=0,1&mapping=log&opacity=0:0,0.5:0.2,1:0.8&mode=raycast&samples=500&precision=unorm8
 //    &warp=2097152&method=trilinear&surfaces=k=0+boundary@1&outline=1&shading=1&bg=000000&bg2=52576e
 //    &invert=1&colors=0:000080,0.5:ffffff,1:800000&cmap=Name (edited or imported stops)
+//    &codec=h264 (the moving frames: auto, h264, vp9 or jpeg)
 // Only what differs from the defaults needs to be there; unknown keys are ignored.
 import { cameraFromText, cameraToText } from './camera.js';
+import { CODEC_CHOICES } from './video.js';
 
 export function readHash(hash = location.hash) {
   const p = new URLSearchParams(hash.replace(/^#/, ''));
@@ -45,6 +47,7 @@ export function readHash(hash = location.hash) {
   const hex = (k) => (/^[0-9a-f]{6}$/i.test(p.get(k) ?? '') ? `#${p.get(k).toLowerCase()}` : undefined);
   if (hex('bg')) out.background = hex('bg');
   if (p.has('bg2')) out.backgroundTop = hex('bg2') ?? null;
+  if (p.get('codec')) out.codec = CODEC_CHOICES.includes(p.get('codec')) ? p.get('codec') : 'auto';
   return out;
 }
 
@@ -75,6 +78,7 @@ export function writeHash(v) {
   }
   if (v.background && v.background !== '#000000') p.set('bg', v.background.slice(1));
   if (v.backgroundTop) p.set('bg2', v.backgroundTop.slice(1));
+  if (v.codec && v.codec !== 'auto') p.set('codec', v.codec);
   // URLSearchParams escapes ',' and ':'; they are safe in a fragment and keep the link readable.
   return '#' + p.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%2F/g, '/').replace(/%40/g, '@')
     .replace(/%3D/g, '=');

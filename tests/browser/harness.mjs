@@ -9,15 +9,36 @@ export const URL_ = process.env.WARPVIS_URL;
 export const ARTIFACTS = process.env.WARPVIS_ARTIFACTS ?? path.resolve('browser-artifacts');
 
 export async function launch() {
-  return chromium.launch({
-    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'],
+  const args = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking'];
+  // A page whose document the test serves (WARPVIS_WEB_DIR) has no address to Chromium, which then
+  // blocks its socket to 127.0.0.1 as a public page's reach into the local network.
+  if (process.env.WARPVIS_WEB_DIR) args.push('--disable-features=LocalNetworkAccessChecks');
+  return chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium', args });
+}
+
+// WARPVIS_WEB_DIR (e.g. client/web; relative to the repository's root): the page's files come
+// from that folder instead of those embedded in warpvisd, to try client changes against a daemon
+// built before them.
+const ROOT = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../..');
+export const WEB_DIR = process.env.WARPVIS_WEB_DIR ? path.resolve(ROOT, process.env.WARPVIS_WEB_DIR) : null;
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css' };
+
+async function serveWebDir(page) {
+  const origin = new URL(URL_).origin;
+  await page.route((url) => url.origin === origin && url.pathname !== '/ws', async (route) => {
+    const name = new URL(route.request().url()).pathname.replace(/^\/$/, '/index.html');
+    const file = path.join(WEB_DIR, path.normalize(name));
+    if (!file.startsWith(WEB_DIR + path.sep) || !fs.existsSync(file)) return route.continue();
+    return route.fulfill({ body: fs.readFileSync(file), contentType: TYPES[path.extname(file)] ?? 'application/octet-stream' });
   });
 }
 
 // A page of the viewer, with console errors and page errors collected in `page.problems`.
-export async function openViewer(browser, { width = 480, height = 360, hash = '' } = {}) {
+// `init`: a function run in the page before its own scripts (page.addInitScript).
+export async function openViewer(browser, { width = 480, height = 360, hash = '', init } = {}) {
   const page = await browser.newPage({ viewport: { width, height } });
+  if (WEB_DIR) await serveWebDir(page);
+  if (init) await page.addInitScript(init);
   page.problems = [];
   page.on('pageerror', (e) => page.problems.push(`pageerror: ${e.message}`));
   page.on('console', (m) => {
