@@ -637,7 +637,7 @@ void FrameScheduler::resend(Job& job, TimePoint started) {
     header = s.last->header;
     payload = s.last->payload;
     image = s.last->image;
-    keyframe = std::exchange(s.keyframeWanted, false);
+    if (image && isVideo(job.view.encode.format)) keyframe = std::exchange(s.keyframeWanted, false);
   }
   if (image && isVideo(job.view.encode.format)) {
     // A video packet cannot be sent twice (the decoder would apply its change again): the
