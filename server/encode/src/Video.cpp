@@ -310,8 +310,11 @@ Result<image::Image> VideoDecoder::decode(std::span<const std::uint8_t> packet, 
   }
   const auto format = static_cast<AVPixelFormat>(f->format);
   if (!st.sws || st.swsWidth != f->width || st.swsHeight != f->height || st.swsFormat != format) {
+    // Chroma interpolated at every pixel (full_chroma_int), as libjpeg-turbo's fancy upsampling
+    // does: nearest-neighbour chroma alone capped the round trip of a rendered frame at 56.6 dB
+    // before any coding (59.0 with it; ffmpeg's psnr filter on a 720p Blunt Fin frame).
     st.sws.reset(sws_getContext(f->width, f->height, format, f->width, f->height, AV_PIX_FMT_RGBA,
-                                SWS_BILINEAR | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
+                                SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
     if (!st.sws) return makeError(ErrorCode::Internal, "libswscale: no conversion of the decoded picture to RGBA");
     setBt709(st.sws.get(), /*toYuv=*/false, /*yuvFullRange=*/f->color_range == AVCOL_RANGE_JPEG);
     st.swsWidth = f->width;
