@@ -286,6 +286,44 @@ TEST_F(ClientCliGLTest, VideoFramesDecodeToTheRenderedPictures) {
   }
 }
 
+// A burst of camera updates to a video session, read only after all are sent: the daemon may
+// render fewer frames than asked (latest wins), but every frame it sends is the next packet of
+// one stream — each decodes, in order, from a decoder that started with the first — and the last
+// request is answered.
+TEST_F(ClientCliGLTest, ABurstToAVideoSessionDecodesFrameByFrame) {
+  auto c = client::Client::connect(url);
+  ASSERT_TRUE(c);
+  ASSERT_TRUE((*c)->open({"shell/demo-shell", std::nullopt, std::nullopt, std::nullopt}));
+  client::Connection& conn = (*c)->connection();
+  constexpr int kRequests = 40;
+  std::int64_t last = 0;
+  for (int i = 0; i < kRequests; ++i) {
+    protocol::SceneUpdate u;
+    u.view = std::array<double, 2>{30.0 + 2.0 * i, 20.0};
+    u.size = std::array<std::int64_t, 2>{160, 120};
+    u.quality = protocol::Quality{"h264", std::nullopt, std::nullopt, std::nullopt, std::nullopt, "none", std::nullopt};
+    auto id = conn.send({std::nullopt, u});
+    ASSERT_TRUE(id) << id.error().message;
+    last = *id;
+  }
+  auto decoder = encode::VideoDecoder::open(ImageEncoding::H264);
+  ASSERT_TRUE(decoder);
+  int frames = 0;
+  for (bool done = false; !done;) {
+    auto m = conn.read(std::chrono::seconds(60));
+    ASSERT_TRUE(m) << m.error().message;
+    const auto* f = std::get_if<client::Frame>(&*m);
+    if (!f) continue;
+    ASSERT_EQ(f->header.encoding, ImageEncoding::H264);
+    EXPECT_EQ(f->header.keyframe, frames == 0) << "frame " << frames;
+    auto picture = (*decoder)->decode(f->payload, f->header.width, f->header.height);
+    ASSERT_TRUE(picture) << "frame " << frames << ": " << picture.error().message;
+    ++frames;
+    done = f->header.requestId == last;
+  }
+  EXPECT_LE(frames, kRequests);  // how many coalesce depends on timing: not asserted
+}
+
 // `frames --format mp4|webm` writes one file of the daemon's packets; libavformat reads back
 // every frame, the codec and the size; a rerun finds the file whole and skips it.
 TEST_F(ClientCliGLTest, FramesAsAVideoFileHoldEveryFrame) {
