@@ -815,6 +815,7 @@ TEST(FrameSchedulerVideoTest, KeyframesOnRequestAndOnANewDataset) {
   ASSERT_EQ(client->headers.size(), 4u);
   EXPECT_TRUE(client->headers[3].keyframe);
   EXPECT_EQ(f.scheduler.counters().keyframes, 3u);
+  EXPECT_EQ(f.metrics.videoKeyframes.load(), 3u);
 }
 
 // Once frames stop, the last one comes again as a JPEG still (q90, full chroma) under its
@@ -846,6 +847,7 @@ TEST(FrameSchedulerVideoTest, AStillFollowsOnceFramesStop) {
   f.clock.advance(10s);
   EXPECT_EQ(f.drain(), 0) << "one still per frame";
   EXPECT_EQ(f.scheduler.counters().stills, 1u);
+  EXPECT_EQ(f.metrics.videoStills.load(), 1u);
 
   // Playback: no still between played frames; the last one gets its still after the pause.
   PlayRequest play;

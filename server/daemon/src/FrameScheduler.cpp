@@ -716,9 +716,13 @@ void FrameScheduler::encoded(const std::shared_ptr<Slot>& slot, Result<encode::E
     std::lock_guard lock(mMutex);
     if (header.still) {
       mCounters.stills++;
+      mMetrics.videoStills++;
     } else {
       s.last = LastFrame{job.dataset->id, job.view.field, job.view.scene, job.view.encode, payload, header, image};
-      if (header.keyframe) mCounters.keyframes++;
+      if (header.keyframe) {
+        mCounters.keyframes++;
+        mMetrics.videoKeyframes++;
+      }
       if (video && encode::stillOptions(job.view.encode)) s.stillDue = mClock() + mOptions.stillAfter;
     }
   }

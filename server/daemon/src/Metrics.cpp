@@ -82,6 +82,10 @@ std::string Metrics::prometheusText() const {
   counter("warpvis_frames_dropped_total", "Frames replaced by a newer one before a slow client took them.",
           framesDropped);
   counter("warpvis_frames_reused_total", "Requests for an unchanged scene answered with the last frame.", framesReused);
+  counter("warpvis_video_keyframes_total", "Video frames sent as keyframes (a stream's start, a new size, asked).",
+          videoKeyframes);
+  counter("warpvis_video_stills_total", "Stills (JPEG or PNG) sent once a video session's frames stopped.",
+          videoStills);
   counter("warpvis_requests_coalesced_total", "Scene requests superseded by a newer one before rendering.",
           requestsCoalesced);
   counter("warpvis_bytes_sent_total", "Frame bytes sent (headers included).", bytesSent);

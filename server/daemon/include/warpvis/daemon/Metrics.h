@@ -32,6 +32,8 @@ struct Metrics {
   std::atomic<std::uint64_t> framesSent{0};
   std::atomic<std::uint64_t> framesDropped{0};      // replaced in a slow client's latest-wins slot
   std::atomic<std::uint64_t> framesReused{0};       // unchanged scene: last frame sent again
+  std::atomic<std::uint64_t> videoKeyframes{0};     // video frames sent as keyframes
+  std::atomic<std::uint64_t> videoStills{0};        // stills sent after a video session's frames stopped
   std::atomic<std::uint64_t> requestsCoalesced{0};  // scene requests superseded before rendering
   std::atomic<std::uint64_t> bytesSent{0};
   std::atomic<std::uint64_t> warpCacheHits{0}, warpCacheMisses{0}, warpCacheEvictions{0};
