@@ -357,14 +357,13 @@ void ClientSession::onPublishData(std::span<const std::uint8_t> data) {
   send(protocol::publishedJson(pending.id, *published));
 }
 
+std::pair<std::shared_ptr<const OpenedDataset>, ViewState> ClientSession::openView() {
+  std::lock_guard lock(mMutex);
+  return {mDataset, mView};
+}
+
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update) {
-  std::shared_ptr<const OpenedDataset> ds;
-  ViewState view;
-  {
-    std::lock_guard lock(mMutex);
-    ds = mDataset;
-    view = mView;
-  }
+  auto [ds, view] = openView();
   if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "scene: open a dataset first");
   auto next = applyUpdate(update, view, ds->context);
   if (!next) return sendError(id, protocol::fromCoreError(next.error().code), next.error().message);
@@ -383,26 +382,14 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Scene
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::KeyframeRequest&) {
-  std::shared_ptr<const OpenedDataset> ds;
-  ViewState view;
-  {
-    std::lock_guard lock(mMutex);
-    ds = mDataset;
-    view = mView;
-  }
+  auto [ds, view] = openView();
   if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "keyframe: open a dataset first");
   mContext.scheduler.requestKeyframe(mSlot);
   mContext.scheduler.submit(mSlot, ds, view, id);  // unchanged: the last picture, encoded as a keyframe
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play& play) {
-  std::shared_ptr<const OpenedDataset> ds;
-  ViewState view;
-  {
-    std::lock_guard lock(mMutex);
-    ds = mDataset;
-    view = mView;
-  }
+  auto [ds, view] = openView();
   if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "play: open a dataset first");
   const auto steps = static_cast<std::int64_t>(ds->context.steps);
   PlayRequest p;
@@ -421,13 +408,7 @@ void ClientSession::handle(std::optional<std::int64_t> id, const protocol::Play&
 }
 
 void ClientSession::handle(std::optional<std::int64_t> id, const protocol::HistogramRequest& request) {
-  std::shared_ptr<const OpenedDataset> ds;
-  ViewState view;
-  {
-    std::lock_guard lock(mMutex);
-    ds = mDataset;
-    view = mView;
-  }
+  auto [ds, view] = openView();
   if (!ds) return sendError(id, protocol::ErrorCode::NotOpen, "histogram: open a dataset first");
   std::size_t field = view.field;
   if (request.field) {

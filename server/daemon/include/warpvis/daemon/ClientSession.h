@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <mutex>
 #include <span>
+#include <utility>
 
 namespace warpvis::daemon {
 
@@ -53,6 +54,8 @@ class ClientSession : public service::WsSession,
   ClientSession(SessionContext& context, std::weak_ptr<service::WsConnection> connection);
   void send(const nlohmann::json& message);
   void sendError(std::optional<std::int64_t> id, protocol::ErrorCode code, std::string message);
+  // The open dataset (null: none) and the session's view, as one snapshot.
+  std::pair<std::shared_ptr<const OpenedDataset>, ViewState> openView();
   void handle(std::optional<std::int64_t> id, const protocol::Open& open);
   void handle(std::optional<std::int64_t> id, const protocol::SceneUpdate& update);
   void handle(std::optional<std::int64_t> id, const protocol::Play& play);
