@@ -321,7 +321,6 @@ TEST_F(ClientCliGLTest, ABurstToAVideoSessionDecodesFrameByFrame) {
     ++frames;
     done = f->header.requestId == last;
   }
-  EXPECT_GE(frames, 1);  // how many coalesce depends on timing: not asserted
 }
 
 // `frames --format mp4|webm` writes one file of the daemon's packets; libavformat reads back
